@@ -1,0 +1,2 @@
+//! `taskman`: the trainer and its command-line tools.
+fn main() {}

@@ -1,0 +1,75 @@
+//! The end-effector trait: what an adapter may do to a hand, simulated or real.
+//!
+//! Modelled on openrr's `arci` capability traits: one small trait, `Send`, no physics or
+//! driver types in its signature, so the same adapter drives a Rapier hand or a real hand's
+//! driver. Limit enforcement wraps any implementation (see the adapters issue).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+
+/// Static description of one independently commanded joint.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JointInfo {
+    /// Joint name as in the URDF.
+    pub name: String,
+    /// Lower position limit (rad or m).
+    pub lower: f32,
+    /// Upper position limit (rad or m).
+    pub upper: f32,
+    /// Largest torque (N·m) or force (N) the joint may exert.
+    pub max_effort: f32,
+    /// Largest speed (rad/s or m/s).
+    pub max_velocity: f32,
+}
+
+/// An impedance command for one joint: a position target with stiffness and damping.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct JointCommand {
+    /// Target position (rad or m).
+    pub position: f32,
+    /// Stiffness (N·m/rad or N/m).
+    pub stiffness: f32,
+    /// Damping (N·m·s/rad or N·s/m).
+    pub damping: f32,
+}
+
+/// Measured state of one joint.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct JointState {
+    /// Position (rad or m).
+    pub position: f32,
+    /// Velocity (rad/s or m/s).
+    pub velocity: f32,
+    /// Torque/force estimate (N·m or N); positive drives the joint positively.
+    pub effort: f32,
+}
+
+/// Contact readout of one link (a fingertip or phalanx).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LinkContact {
+    /// Link name as in the URDF.
+    pub link: String,
+    /// Whether the link touches anything other than the hand.
+    pub in_contact: bool,
+    /// Total normal force on the link (N).
+    pub normal_force: f32,
+}
+
+/// A hand that accepts joint impedance commands and reports its state.
+pub trait EndEffector: Send {
+    /// The independently commanded joints (mimic followers excluded), in command order.
+    fn joints(&self) -> &[JointInfo];
+
+    /// Sets impedance commands, one per joint in [`EndEffector::joints`] order.
+    fn command(&mut self, commands: &[JointCommand]) -> Result<()>;
+
+    /// Reads joint states into `out` (one per joint, same order).
+    fn read_state(&self, out: &mut [JointState]) -> Result<()>;
+
+    /// Contact readouts of the hand's links.
+    fn contacts(&self) -> Vec<LinkContact>;
+
+    /// The effector's clock in seconds (simulated time for a simulation).
+    fn time(&self) -> f64;
+}

@@ -1,0 +1,70 @@
+//! Error types of the task library.
+
+use std::path::PathBuf;
+
+use thiserror::Error;
+
+/// A code or value that does not parse: what was given and why it is wrong.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("`{input}`: {reason}")]
+pub struct ParseError {
+    /// The offending text.
+    pub input: String,
+    /// What is wrong with it.
+    pub reason: String,
+}
+
+impl ParseError {
+    /// Builds a parse error for `input`.
+    pub fn new(input: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self { input: input.into(), reason: reason.into() }
+    }
+}
+
+/// Everything that can go wrong in the task library.
+#[derive(Debug, Error)]
+pub enum Error {
+    /// A code or value did not parse.
+    #[error(transparent)]
+    Parse(#[from] ParseError),
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// A line of an input file is malformed.
+    #[error("{path}:{line}:{column}: {message}")]
+    Format {
+        /// The file (or `<memory>` for in-memory input).
+        path: PathBuf,
+        /// 1-based line number.
+        line: usize,
+        /// 1-based column (field) number; 0 when the whole line is wrong.
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A configuration file or value is invalid.
+    #[error("config {path}: {message}")]
+    Config {
+        /// The file, or `<defaults>`.
+        path: PathBuf,
+        /// What is wrong (names the field).
+        message: String,
+    },
+    /// A wire byte or datagram does not decode.
+    #[error("wire: {0}")]
+    Wire(String),
+    /// An end effector rejected a command or lost its connection.
+    #[error("end effector: {0}")]
+    Effector(String),
+    /// An argument is outside what the operation accepts.
+    #[error("invalid argument: {0}")]
+    Invalid(String),
+}
+
+/// Result alias for the task library.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,1 @@
+//! The HandyMan recognizer (to be written).
