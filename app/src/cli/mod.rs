@@ -1,0 +1,43 @@
+//! Subcommands, one file each.
+
+use clap::{Parser, Subcommand};
+
+pub mod bench;
+pub mod check_urdf;
+pub mod recognize;
+pub mod synth;
+
+/// TaskMan Studio: gesture-commanded task-space telemanipulation of robot hands.
+#[derive(Debug, Parser)]
+#[command(name = "taskman", version, about, long_about = None)]
+pub struct Cli {
+    /// Subcommand; none opens the trainer.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Generate synthetic glove traces (one gesture, or a whole session) as CSV.
+    Synth(synth::Args),
+    /// Run HandyMan and the master state machine over a glove trace.
+    Recognize(recognize::Args),
+    /// Load a URDF hand and report what was found.
+    CheckUrdf(check_urdf::Args),
+    /// Benchmarks (`taskman bench sim`, …).
+    Bench(bench::Args),
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Some(Command::Synth(a)) => synth::run(&a),
+        Some(Command::Recognize(a)) => recognize::run(&a),
+        Some(Command::CheckUrdf(a)) => check_urdf::run(&a),
+        Some(Command::Bench(a)) => bench::run(&a),
+        None => anyhow::bail!(
+            "the windowed trainer is not built yet; see `taskman --help` for the tools"
+        ),
+    }
+}
