@@ -251,6 +251,7 @@ impl Master {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
     use crate::gesture::{FingerMode, Formation};

@@ -237,6 +237,7 @@ impl Slave {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
     use crate::gesture::{FingerMode, Manipulation};

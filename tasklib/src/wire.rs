@@ -277,6 +277,7 @@ impl TaskCommand {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
     use crate::gesture::Gesture;

@@ -181,6 +181,7 @@ impl Master {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
     use crate::gesture::{Dof, FingerMode, Gesture, Manipulation};
