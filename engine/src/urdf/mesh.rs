@@ -1,0 +1,157 @@
+//! Mesh file loading: STL, OBJ (+MTL colours) and DAE through `mesh-loader`, GLB/glTF through
+//! `gltf` (node transforms applied). URDF `scale` is applied to every vertex.
+
+use std::path::Path;
+
+use rapier3d::glamx::Mat4;
+use rapier3d::math::Vec3;
+
+use crate::model::{MeshData, MeshPart};
+
+/// Loads the mesh at `path`, scaling vertices by `scale`. The error is a plain message; the
+/// caller wraps it with the URDF file and element.
+pub fn load_mesh(path: &Path, scale: Vec3) -> Result<MeshData, String> {
+    let format = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    let mut parts = match format.as_str() {
+        "stl" | "obj" | "dae" => load_with_mesh_loader(&bytes, path, &format)?,
+        "glb" | "gltf" => load_gltf(&bytes, path)?,
+        other => return Err(format!("unsupported mesh format `{other}`")),
+    };
+    for part in &mut parts {
+        for v in &mut part.vertices {
+            *v = (Vec3::from_array(*v) * scale).to_array();
+        }
+    }
+    parts.retain(|p| !p.vertices.is_empty());
+    let n_vertices: usize = parts.iter().map(|p| p.vertices.len()).sum();
+    if n_vertices == 0 {
+        return Err("mesh has no vertices".into());
+    }
+    if parts.iter().flat_map(|p| &p.vertices).any(|v| v.iter().any(|c| !c.is_finite())) {
+        return Err("mesh has non-finite vertex coordinates".into());
+    }
+    Ok(MeshData { path: path.to_path_buf(), format, parts })
+}
+
+fn load_with_mesh_loader(bytes: &[u8], path: &Path, format: &str) -> Result<Vec<MeshPart>, String> {
+    let loader = mesh_loader::Loader::default();
+    let scene = match format {
+        "stl" => loader.load_stl_from_slice(bytes, path),
+        "obj" => loader.load_obj_from_slice(bytes, path),
+        _ => loader.load_collada_from_slice(bytes, path),
+    }
+    .map_err(|e| e.to_string())?;
+    let mut parts = Vec::with_capacity(scene.meshes.len());
+    for (i, mesh) in scene.meshes.into_iter().enumerate() {
+        let color = scene.materials.get(i).and_then(|m| m.color.diffuse);
+        let n = mesh.vertices.len() as u32;
+        if mesh.faces.iter().flatten().any(|&ix| ix >= n) {
+            return Err(format!("mesh part {i} has a face index out of range"));
+        }
+        parts.push(MeshPart { vertices: mesh.vertices, triangles: mesh.faces, color });
+    }
+    Ok(parts)
+}
+
+fn load_gltf(bytes: &[u8], path: &Path) -> Result<Vec<MeshPart>, String> {
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| e.to_string())?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut buffers: Vec<Vec<u8>> = Vec::new();
+    for buffer in gltf.document.buffers() {
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => gltf.blob.clone().ok_or("GLB has no binary chunk")?,
+            gltf::buffer::Source::Uri(uri) if !uri.starts_with("data:") => {
+                std::fs::read(dir.join(uri)).map_err(|e| format!("buffer {uri}: {e}"))?
+            }
+            gltf::buffer::Source::Uri(_) => return Err("embedded data: URIs not supported".into()),
+        };
+        buffers.push(data);
+    }
+    let scene = gltf
+        .document
+        .default_scene()
+        .or_else(|| gltf.document.scenes().next())
+        .ok_or("glTF has no scene")?;
+    let mut parts = Vec::new();
+    let mut stack: Vec<(gltf::Node<'_>, Mat4)> =
+        scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
+    // Depth-first over the node tree, accumulating node transforms.
+    while let Some((node, parent)) = stack.pop() {
+        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        if let Some(mesh) = node.mesh() {
+            for prim in mesh.primitives() {
+                if prim.mode() != gltf::mesh::Mode::Triangles {
+                    continue;
+                }
+                let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+                let Some(positions) = reader.read_positions() else { continue };
+                let vertices: Vec<[f32; 3]> = positions
+                    .map(|p| world.transform_point3(Vec3::from_array(p)).to_array())
+                    .collect();
+                let n = vertices.len() as u32;
+                let flat: Vec<u32> = match reader.read_indices() {
+                    Some(ix) => ix.into_u32().collect(),
+                    None => (0..n).collect(),
+                };
+                if flat.iter().any(|&i| i >= n) {
+                    return Err("glTF primitive index out of range".into());
+                }
+                let triangles = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+                let color = Some(prim.material().pbr_metallic_roughness().base_color_factor());
+                parts.push(MeshPart { vertices, triangles, color });
+            }
+        }
+        for child in node.children() {
+            stack.push((child, world));
+        }
+    }
+    Ok(parts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ascii_stl_with_scale() -> std::io::Result<()> {
+        let tmp = tempfile::tempdir()?;
+        let p = tmp.path().join("t.stl");
+        std::fs::write(
+            &p,
+            "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n\
+             endloop\nendfacet\nendsolid t\n",
+        )?;
+        let m = load_mesh(&p, Vec3::splat(0.001)).map_err(std::io::Error::other)?;
+        assert_eq!(m.format, "stl");
+        let max = m.all_vertices().fold(0.0f32, |a, v| a.max(v.x));
+        assert!((max - 0.001).abs() < 1e-9);
+        Ok(())
+    }
+
+    #[test]
+    fn obj_with_mtl_colour() -> std::io::Result<()> {
+        let tmp = tempfile::tempdir()?;
+        std::fs::write(tmp.path().join("t.mtl"), "newmtl red\nKd 1 0 0\n")?;
+        let p = tmp.path().join("t.obj");
+        std::fs::write(&p, "mtllib t.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")?;
+        let m = load_mesh(&p, Vec3::ONE).map_err(std::io::Error::other)?;
+        assert_eq!(m.parts.len(), 1);
+        let c = m.parts[0].color.unwrap_or_default();
+        assert!((c[0] - 1.0).abs() < 1e-6 && c[1].abs() < 1e-6, "{c:?}");
+        Ok(())
+    }
+
+    #[test]
+    fn garbage_is_an_error() -> std::io::Result<()> {
+        let tmp = tempfile::tempdir()?;
+        let p = tmp.path().join("bad.glb");
+        std::fs::write(&p, b"not a glb at all")?;
+        assert!(load_mesh(&p, Vec3::ONE).is_err());
+        Ok(())
+    }
+}
