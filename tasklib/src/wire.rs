@@ -8,7 +8,7 @@
 //! ```text
 //!  bit  7 6 | 5 4   | 3 2 1 0
 //!       ver | group | code
-//!  ver   00 = protocol v1; 01, 10, 11 are unknown versions (rejected)
+//!  ver   00 = protocol version 0 (this one); 01, 10, 11 are unknown versions (rejected)
 //!  group 00 = control: 0x01 STANDBY, 0x02 PISTOL (released), 0x03 PISTOL:SQ; 0x00, 0x04–0x0F reserved
 //!        01 = 2-finger, 10 = 3-finger, 11 = 5-finger:
 //!             code 0 = GRASP (hold), 1..=12 = manipulation Table-I row + 1 (XRN … ZTP),
