@@ -1,7 +1,216 @@
 //! Glove input: samples, calibration, file formats and the [`source::GloveSource`] trait.
+//!
+//! Trace files come in two formats, chosen by extension or explicitly ([`TraceFormat`]):
+//! - [`csv`]: our own format, `t` in seconds plus the 22 sensors in canonical radians, with an
+//!   optional `label` column; read and written.
+//! - [`virtualhand`]: recordings of the VirtualHandSharp emulator (VirtualHand SDK angles),
+//!   converted to the canonical convention on reading.
+//!
+//! [`load_trace`] reads either into a [`Trace`].
 
 pub mod calibration;
 pub mod csv;
 pub mod sample;
 pub mod source;
 pub mod virtualhand;
+
+use std::fmt;
+use std::path::Path;
+use std::str::FromStr;
+
+use crate::error::{Error, ParseError, Result};
+use crate::glove::sample::GloveSample;
+
+/// A loaded glove trace: samples in canonical radians with non-decreasing `t`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Trace {
+    /// The samples, in file order.
+    pub samples: Vec<GloveSample>,
+    /// The optional `label` column of a CSV file, one entry per sample (`""` when empty).
+    pub labels: Option<Vec<String>>,
+}
+
+/// A glove trace file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TraceFormat {
+    /// Our CSV format (see [`csv`]).
+    Csv,
+    /// The VirtualHandSharp recording format (see [`virtualhand`]).
+    VirtualHand,
+}
+
+impl TraceFormat {
+    /// All formats, for help texts.
+    pub const ALL: [TraceFormat; 2] = [TraceFormat::Csv, TraceFormat::VirtualHand];
+
+    /// The name used on the command line (`csv`, `virtualhand`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            TraceFormat::Csv => "csv",
+            TraceFormat::VirtualHand => "virtualhand",
+        }
+    }
+
+    /// Guesses the format from the extension (case-insensitive): `.csv` is [`TraceFormat::Csv`],
+    /// `.txt` and `.vh` are [`TraceFormat::VirtualHand`]. Anything else is an error that
+    /// suggests `--format`.
+    pub fn from_path(path: &Path) -> Result<TraceFormat> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("csv") => Ok(TraceFormat::Csv),
+            Some("txt" | "vh") => Ok(TraceFormat::VirtualHand),
+            other => {
+                let what = match other {
+                    Some(e) => format!("extension `.{e}`"),
+                    None => "a file without extension".to_string(),
+                };
+                Err(Error::Invalid(format!(
+                    "{}: cannot tell the trace format from {what} (known: .csv → csv, \
+                     .txt/.vh → virtualhand); pass --format csv|virtualhand",
+                    path.display()
+                )))
+            }
+        }
+    }
+}
+
+impl fmt::Display for TraceFormat {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for TraceFormat {
+    type Err = ParseError;
+
+    /// Parses `csv` or `virtualhand` (also `vh`), case-insensitive.
+    fn from_str(s: &str) -> Result<Self, ParseError> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "csv" => Ok(TraceFormat::Csv),
+            "virtualhand" | "vh" => Ok(TraceFormat::VirtualHand),
+            _ => Err(ParseError::new(
+                s,
+                "unknown trace format; expected `csv` or `virtualhand`",
+            )),
+        }
+    }
+}
+
+/// Reads a trace file in `format`, or in the format its extension implies when `None`
+/// (see [`TraceFormat::from_path`]). VirtualHand files carry no labels.
+pub fn load_trace(path: &Path, format: Option<TraceFormat>) -> Result<Trace> {
+    let format = match format {
+        Some(f) => f,
+        None => TraceFormat::from_path(path)?,
+    };
+    match format {
+        TraceFormat::Csv => csv::read_csv(path),
+        TraceFormat::VirtualHand => Ok(Trace {
+            samples: virtualhand::read_virtualhand(path)?,
+            labels: None,
+        }),
+    }
+}
+
+/// Reads a whole text file, mapping failures to [`Error::Io`].
+pub(crate) fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Builds an [`Error::Format`] for `origin` at a 1-based `line` and `column`.
+pub(crate) fn format_error(
+    origin: &Path,
+    line: usize,
+    column: usize,
+    message: impl Into<String>,
+) -> Error {
+    Error::Format {
+        path: origin.to_path_buf(),
+        line,
+        column,
+        message: message.into(),
+    }
+}
+
+/// Strips a leading UTF-8 byte order mark.
+pub(crate) fn strip_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
+/// Where the shared glove files (`../shared/glove`) live, if present (tests only).
+#[cfg(test)]
+pub(crate) fn shared_glove_dir() -> Option<std::path::PathBuf> {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    [
+        manifest.join("../../shared/glove"),
+        manifest.join("../shared/glove"),
+    ]
+    .into_iter()
+    .find(|p| p.is_dir())
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn format_names_round_trip() {
+        for f in TraceFormat::ALL {
+            assert_eq!(f.to_string().parse::<TraceFormat>().unwrap(), f);
+        }
+        assert_eq!(
+            "VH".parse::<TraceFormat>().unwrap(),
+            TraceFormat::VirtualHand
+        );
+        assert!("json".parse::<TraceFormat>().is_err());
+    }
+
+    #[test]
+    fn format_from_extension() {
+        assert_eq!(
+            TraceFormat::from_path(Path::new("a/b.CSV")).unwrap(),
+            TraceFormat::Csv
+        );
+        assert_eq!(
+            TraceFormat::from_path(Path::new("x.txt")).unwrap(),
+            TraceFormat::VirtualHand
+        );
+        assert_eq!(
+            TraceFormat::from_path(Path::new("x.vh")).unwrap(),
+            TraceFormat::VirtualHand
+        );
+        let e = TraceFormat::from_path(Path::new("x.dat"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("--format") && e.contains(".dat"), "{e}");
+        let e = TraceFormat::from_path(Path::new("noext"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("--format"), "{e}");
+    }
+
+    #[test]
+    fn load_trace_dispatches() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.csv");
+        let s = vec![
+            GloveSample::uniform(0.0, 0.25),
+            GloveSample::uniform(0.1, 0.5),
+        ];
+        csv::write_csv(&p, &s, None).unwrap();
+        assert_eq!(load_trace(&p, None).unwrap().samples, s);
+        let q = dir.path().join("t.data");
+        std::fs::copy(&p, &q).unwrap();
+        assert!(load_trace(&q, None).is_err());
+        assert_eq!(load_trace(&q, Some(TraceFormat::Csv)).unwrap().samples, s);
+        let missing = load_trace(&dir.path().join("none.csv"), None).unwrap_err();
+        assert!(matches!(missing, Error::Io { .. }));
+    }
+}
