@@ -60,7 +60,7 @@
 //! values of a line must differ, and every problem is an [`Error::Format`] naming the line and
 //! the field (1 `rad1`, 2 `raw1`, 3 `rad2`, 4 `raw2`). Blank lines and `#` comments are skipped.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::Deserialize;
 
@@ -69,29 +69,14 @@ use crate::glove::sample::{GloveSample, SENSORS, Sensor};
 use crate::glove::{format_error, read_text};
 
 /// Glove sensor calibrated by each line of an ASR two-point `.cal` file (see module doc).
+#[rustfmt::skip]
 pub const ASR_LINE_ORDER: [Sensor; SENSORS] = [
-    Sensor::WristYaw,
-    Sensor::WristPitch,
-    Sensor::ThumbIndexAbd,
-    Sensor::ThumbRotate,
-    Sensor::ThumbMcp,
-    Sensor::ThumbIp,
-    Sensor::IndexMcp,
-    Sensor::MiddleIndexAbd,
-    Sensor::IndexPip,
-    Sensor::IndexDip,
-    Sensor::MiddleMcp,
-    Sensor::PalmArch,
-    Sensor::MiddlePip,
-    Sensor::MiddleDip,
-    Sensor::RingMcp,
-    Sensor::RingMiddleAbd,
-    Sensor::RingPip,
-    Sensor::RingDip,
-    Sensor::PinkieMcp,
-    Sensor::PinkieRingAbd,
-    Sensor::PinkiePip,
-    Sensor::PinkieDip,
+    Sensor::WristYaw, Sensor::WristPitch,
+    Sensor::ThumbIndexAbd, Sensor::ThumbRotate, Sensor::ThumbMcp, Sensor::ThumbIp,
+    Sensor::IndexMcp, Sensor::MiddleIndexAbd, Sensor::IndexPip, Sensor::IndexDip,
+    Sensor::MiddleMcp, Sensor::PalmArch, Sensor::MiddlePip, Sensor::MiddleDip,
+    Sensor::RingMcp, Sensor::RingMiddleAbd, Sensor::RingPip, Sensor::RingDip,
+    Sensor::PinkieMcp, Sensor::PinkieRingAbd, Sensor::PinkiePip, Sensor::PinkieDip,
 ];
 
 /// Factor from the ASR driver's angle convention to canonical, per glove sensor (22 order).
@@ -130,9 +115,10 @@ impl Calibration {
     }
 
     /// A generic mapping of raw bytes to plausible radians for gloves without a calibration
-    /// file. It assumes raw grows with flexion and spreading (as on the ASR and Shadow
-    /// calibrations of real CyberGloves); individual gloves and hands differ, so expect offsets
-    /// of a few tenths of a radian — enough for rate-based recognition.
+    /// file. It assumes raw grows with flexion (as in the ASR and Shadow Robot calibrations of
+    /// real CyberGloves) and with spreading (as the ASR file implies, see the module doc);
+    /// gloves and hands differ, so expect errors of a few tenths of a radian — enough for
+    /// rate-based recognition.
     ///
     /// | sensors | raw at 0 rad | gain (rad/count) | raw 1 … 254 |
     /// |---|---|---|---|
@@ -295,42 +281,36 @@ impl Calibration {
                 raw.len()
             )));
         }
-        let sensors: Vec<Sensor> = if raw.len() == SENSORS {
-            Sensor::ALL.to_vec()
-        } else {
-            Sensor::eighteen().collect()
-        };
+        let full = raw.len() == SENSORS;
         if let Some(pos) = raw.iter().position(|&b| b == 0) {
+            let sensor = if full {
+                Some(Sensor::ALL[pos])
+            } else {
+                Sensor::eighteen().nth(pos)
+            };
             return Err(format_error(
-                &PathBuf::from("<glove record>"),
+                Path::new("<glove record>"),
                 1,
                 pos + 1,
                 format!(
                     "sensor byte {} ({}) is 0; a glove sends 1..=254, never 0",
                     pos + 1,
-                    sensors[pos].name()
+                    sensor.map_or("?", Sensor::name)
                 ),
             ));
         }
         let value =
             |s: Sensor, b: u8| self.gain[s as usize] * f32::from(b) + self.offset[s as usize];
-        if raw.len() == SENSORS {
+        if full {
             let values = std::array::from_fn(|i| value(Sensor::ALL[i], raw[i]));
             Ok(GloveSample { t, values })
         } else {
             let mut v = [0.0f32; 18];
-            for ((o, &s), &b) in v.iter_mut().zip(&sensors).zip(raw) {
+            for ((o, s), &b) in v.iter_mut().zip(Sensor::eighteen()).zip(raw) {
                 *o = value(s, b);
             }
             Ok(GloveSample::from_eighteen(t, &v))
         }
-    }
-}
-
-impl Default for Calibration {
-    /// [`Calibration::nominal_raw`].
-    fn default() -> Self {
-        Self::nominal_raw()
     }
 }
 
