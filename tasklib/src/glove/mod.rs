@@ -197,6 +197,20 @@ mod tests {
     }
 
     #[test]
+    fn real_recording_loads_by_extension_and_survives_csv() {
+        let Some(dir) = shared_glove_dir() else {
+            eprintln!("skipping: ../shared/glove not found");
+            return;
+        };
+        let trace = load_trace(&dir.join("virtualhandsharp_mock.txt"), None).unwrap();
+        assert_eq!((trace.samples.len(), trace.labels.as_ref()), (300, None));
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("vh.csv");
+        csv::write_csv(&p, &trace.samples, None).unwrap();
+        assert_eq!(load_trace(&p, None).unwrap(), trace);
+    }
+
+    #[test]
     fn load_trace_dispatches() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("t.csv");
