@@ -32,7 +32,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::gesture::{Gesture, GraspKind, Trigger};
+use crate::gesture::{FingerMode, Gesture, GraspKind, Trigger};
 use crate::state::{MasterState, SlaveState, TriggerState};
 
 pub use reject::{RejectCounts, RejectReason};
@@ -52,7 +52,7 @@ pub fn next_state(state: MasterState, gesture: Gesture) -> Result<MasterState, R
         S::Standby => match gesture {
             G::Standby => Ok(S::Standby),
             G::Formation(f) => Ok(S::Formation(f)),
-            G::Grasp(GraspKind::Five) => Ok(S::Grasp(crate::gesture::FingerMode::Five)),
+            G::Grasp(GraspKind::Five) => Ok(S::Grasp(FingerMode::Five)),
             G::Grasp(GraspKind::Pistol) => Ok(S::Pistol(TriggerState::Released)),
             G::Grasp(_) => Err(RejectReason::NeedsFormation),
             G::Manipulate { .. } | G::Trigger(_) => Err(RejectReason::NothingGrasped),
@@ -133,7 +133,14 @@ impl fmt::Display for Rejection {
             f,
             "{} rejected in {}: {}",
             self.gesture, self.state, self.reason
-        )
+        )?;
+        match (self.reason, self.gesture) {
+            (RejectReason::NeedsFormation, Gesture::Grasp(k)) => match k.formation() {
+                Some(form) => write!(f, " (FORM{} first)", form.mode()),
+                None => Ok(()),
+            },
+            _ => Ok(()),
+        }
     }
 }
 
@@ -181,6 +188,15 @@ impl Master {
         m.state = state;
         m.sync.reset_status(state.slave_projection());
         Ok(m)
+    }
+
+    /// A master already holding an object in `mode` (e.g. `taskman recognize --mode 3`);
+    /// see [`Master::with_state`].
+    pub fn grasped(mode: FingerMode) -> Self {
+        let mut m = Self::new();
+        m.state = MasterState::Grasp(mode);
+        m.sync.reset_status(m.state.slave_projection());
+        m
     }
 
     /// The current state.
@@ -297,8 +313,11 @@ mod tests {
         rejects(&[], "GRASP3", RejectReason::NeedsFormation);
         rejects(&[], "3:XTP", RejectReason::NothingGrasped);
         rejects(&[], "TRIGSQ", RejectReason::NothingGrasped);
-        let r = Master::new().apply(g("GRASP2")).unwrap_err();
-        assert!(r.to_string().contains("FORM2"), "{r}");
+        let r = Master::new().apply(g("GRASP3")).unwrap_err();
+        assert!(r.to_string().ends_with("(FORM3 first)"), "{r}");
+        let m = Master::grasped(FingerMode::Two);
+        assert_eq!(m.state(), MasterState::Grasp(FingerMode::Two));
+        assert!(!m.sync().is_in_sync(), "the slave is assumed in standby");
     }
 
     #[test]

@@ -59,9 +59,7 @@ impl RejectReason {
     /// Human-readable explanation.
     pub const fn message(self) -> &'static str {
         match self {
-            RejectReason::NeedsFormation => {
-                "a 2- or 3-finger grasp needs its formation first (FORM2 before GRASP2)"
-            }
+            RejectReason::NeedsFormation => "a 2- or 3-finger grasp needs its formation first",
             RejectReason::NeedsStandby => "5-finger and pistol grasps start from standby",
             RejectReason::GraspMismatch => "the grasp does not match the current formation",
             RejectReason::NothingGrasped => "nothing grasped",
