@@ -39,8 +39,8 @@
 //! | 11 | middle root | 7 middle MCP | | 22 | pinky top | 17 pinkie DIP |
 //!
 //! The file's values confirm it: with this order every MCP line reads 0 → −1.5 rad, every PIP
-//! 0 → −1.7, every DIP 0 → −1.3, the wrist ±0.8, the ignored palm line 0 → 0; in the glove's
-//! order the same lines would give, e.g., a palm arch of −1.7 rad and a wrist pitch of −1.7.
+//! 0 → −1.7, every DIP 0 → −1.3, the wrist lines span ±0.4 and ±0.8 rad, the ignored palm line
+//! 0 → 0; in the glove's order they would give, e.g., a palm arch and a wrist pitch of −1.7 rad.
 //!
 //! **Signs.** The driver's `RADSIGN` table is all `1` and not effectively used, so the file's
 //! angles are that driver's hand-model angles as they are: flexion negative (flat 0, flexed
@@ -53,8 +53,10 @@
 //! raw 79 → 216, raw growing with thumb abduction as in other CyberGlove calibrations) is
 //! spread-negative. Conversion to canonical therefore negates the file's angles for every
 //! sensor except ring–middle abduction, pinkie–ring abduction and palm arch
-//! ([`ASR_TO_CANONICAL`]). The flexion, thumb and wrist-pitch signs are clear; the abduction and
-//! wrist-yaw signs are inferred as above (no documentation states them).
+//! ([`ASR_TO_CANONICAL`]). Only the finger and thumb flexion signs are unambiguous; the
+//! abduction signs are inferred as above, and the wrist signs (pitch negative = flexion, yaw
+//! negative = radial) are assumed to follow the same hand model as the VirtualHand SDK (see
+//! [`crate::glove::virtualhand`]) — no documentation states them.
 //!
 //! Raw values of calibration points must lie in 1..=254 (a glove never sends 0), the two raw
 //! values of a line must differ, and every problem is an [`Error::Format`] naming the line and

@@ -26,8 +26,8 @@
 //!   with the fingers in the same direction (correlation +0.5 / +0.7 with the finger PIPs) and
 //!   the thumb roll becomes more negative as the thumb crosses the palm: the SDK applies the
 //!   same "flexion negative" rule to the thumb.
-//! - Abduction is a rotation about one palm-normal axis, positive towards the ulnar (pinkie)
-//!   side, and belongs to the more ulnar finger of each pair: the SDK's `middle`, `ring` and
+//! - Abduction reads as a rotation about one palm-normal axis, positive towards the ulnar
+//!   (pinkie) side, belonging to the more ulnar finger of each pair: the SDK's `middle`, `ring` and
 //!   `pinky` abduction angles are the middle–index, ring–middle and pinkie–ring sensors
 //!   (`getData(11/15/19)`), so spreading makes them positive (ring–middle 0.07…0.73,
 //!   pinkie–ring up to 0.79 in the recording). The thumb's abduction is measured against the
@@ -51,11 +51,12 @@
 //! | palm arch | keep |
 //! | wrist pitch, wrist yaw | negate |
 //!
-//! The flexion and thumb signs are clear from the data. The wrist-yaw sign and the palm arch
-//! are inferred (the recording barely moves the wrist), and the middle–index abduction is
-//! constant ≈ 0 in this recording, as index PIP/DIP are exactly 0 (sensors unused by that
-//! calibration); their sign follows the SDK's per-finger rule above. The VirtualHand SDK's own
-//! offsets remain: the "open" hand is not exactly 0 (thumb roll ≈ 0.4, palm arch ≈ −0.6).
+//! Clear from the data: finger and thumb flexion, thumb abduction and the direction of the palm
+//! arch. Inferred: the finger–finger abductions (their ranges fit spreading-positive, but in
+//! this recording they mostly show flexion cross-talk, and middle–index is constant ≈ 0, as
+//! index PIP/DIP are exactly 0 — sensors unused by that calibration) and both wrist signs (the
+//! wrist barely moves). The VirtualHand SDK's own offsets remain: the "open" hand is not
+//! exactly 0 (thumb roll ≈ 0.4, palm arch ≈ −0.6).
 
 use std::path::Path;
 
