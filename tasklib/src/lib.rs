@@ -16,6 +16,7 @@ pub mod glove;
 pub mod handyman;
 pub mod master;
 pub mod operator;
+pub mod poses;
 pub mod slave;
 pub mod state;
 pub mod wire;
