@@ -104,7 +104,9 @@
   <joint name="thumb_mcp" type="revolute">
     <parent link="thumb_base"/>
     <child link="thumb_proximal"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <!-- [OURS] the thumb module is mounted pre-rotated 0.35 rad outwards (away from the
+         fingers) so that a 5 cm object fits between the open thumb and the fingers -->
+    <origin xyz="0 0 0" rpy="0 -0.35 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0.0" upper="1.4835" effort="1.15" velocity="3.0"/>
     <dynamics damping="0.01" friction="0"/>

@@ -1,0 +1,61 @@
+//! Per-link contact sensing: contact flag and total normal force from the solver's impulses.
+
+use tasklib::effector::LinkContact;
+
+use crate::sim::Sim;
+use crate::world::{TAG_HAND, TAG_OBJECT};
+
+const TAG_MASK: u128 = !0xffff_ffff;
+
+impl Sim {
+    /// Contact readouts of every hand link that has collision shapes: whether it touches
+    /// anything but the hand, and the total normal force on it (N) over the last step.
+    pub fn link_contacts(&self) -> Vec<LinkContact> {
+        let model = &self.hand.model;
+        let mut force = vec![0.0f32; model.links.len()];
+        let mut touching = vec![false; model.links.len()];
+        let inv_dt = 1.0 / self.last_dt.max(1e-6);
+        for pair in self.world.narrow_phase.contact_pairs() {
+            if !pair.has_any_active_contact() {
+                continue;
+            }
+            let tag = |h| self.world.colliders.get(h).map(|c| c.user_data).unwrap_or(0);
+            let (a, b) = (tag(pair.collider1), tag(pair.collider2));
+            let link = match (a & TAG_MASK == TAG_HAND, b & TAG_MASK == TAG_HAND) {
+                (true, false) => a,
+                (false, true) => b,
+                _ => continue,
+            };
+            let l = (link & 0xffff_ffff) as usize;
+            if let (Some(t), Some(f)) = (touching.get_mut(l), force.get_mut(l)) {
+                *t = true;
+                *f += pair.total_impulse_magnitude() * inv_dt;
+            }
+        }
+        self.hand
+            .sensing_links
+            .iter()
+            .map(|&l| LinkContact {
+                link: model.links[l].name.clone(),
+                in_contact: touching[l],
+                normal_force: force[l],
+            })
+            .collect()
+    }
+
+    /// Total normal force (N) between hand links and object `object` (0 when not touching).
+    pub fn hand_object_force(&self, object: crate::objects::ObjectId) -> f32 {
+        let inv_dt = 1.0 / self.last_dt.max(1e-6);
+        let want = TAG_OBJECT | object.0 as u128;
+        let mut total = 0.0;
+        for pair in self.world.narrow_phase.contact_pairs() {
+            let tag = |h| self.world.colliders.get(h).map(|c| c.user_data).unwrap_or(0);
+            let (a, b) = (tag(pair.collider1), tag(pair.collider2));
+            let hand_obj = (a & TAG_MASK == TAG_HAND && b == want) || (b & TAG_MASK == TAG_HAND && a == want);
+            if hand_obj && pair.has_any_active_contact() {
+                total += pair.total_impulse_magnitude() * inv_dt;
+            }
+        }
+        total
+    }
+}
