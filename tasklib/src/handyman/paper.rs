@@ -20,16 +20,19 @@ pub fn scores(rates: &[f32; 10], zero_band: f32) -> [f32; 12] {
     })
 }
 
-/// The winning manipulation among `allowed`, if its score clears the threshold.
+/// The winning manipulation among `allowed`, if its score clears the threshold. Equal scores
+/// (Eq. 1 scores a pattern and its supersets alike) go to the pattern with fewer moving
+/// sensors, the more specific one.
 pub fn classify(
     scores: &[f32; 12],
     allowed: impl Iterator<Item = Manipulation>,
     cfg: &HandymanConfig,
 ) -> Option<Manipulation> {
+    let moving = |m: Manipulation| TABLE_I[m.index()].iter().filter(|p| **p != 0).count();
     allowed
         .map(|m| (m, scores[m.index()]))
         .filter(|(_, s)| *s > cfg.rate_threshold)
-        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .max_by(|a, b| a.1.total_cmp(&b.1).then(moving(b.0).cmp(&moving(a.0))))
         .map(|(m, _)| m)
 }
 

@@ -34,8 +34,9 @@ pub struct OperatorProfile {
     pub leakage: f32,
     /// Probability per sample of a one-sample spike on one sensor.
     pub spike_probability: f32,
-    /// Fraction of a positive stroke by which the thumb leads the fingers (an operator habit
-    /// that makes XT strokes start thumb-only: the paper's XT→YR drift).
+    /// Fraction of a positive stroke by which the thumb starts before the fingers (both finish
+    /// together): an operator habit that makes XT strokes start thumb-only, which Eq. 1 reads
+    /// as Y-rotate — the paper's XT→YR drift.
     pub thumb_lead: f32,
     /// Timing jitter of samples as a fraction of the sample period.
     pub jitter: f32,
@@ -63,14 +64,17 @@ impl OperatorProfile {
     }
 
     /// A realistic operator drawn from `seed`: hand-size offsets ±0.08 rad, gains 0.85–1.15,
-    /// stroke gains 0.7–1.3, amplitude 0.28–0.45 rad, stroke 0.45–0.9 s, tremor 1–3 mrad at
-    /// 8–12 Hz, noise 2–4 mrad, 8-bit quantization, ~20 % leakage, spikes, thumb lead 4–12 %.
+    /// stroke gains 0.7–1.3 (thumb–index abduction 0.2–0.5), amplitude 0.28–0.45 rad, stroke 0.45–0.9 s, tremor 1–3 mrad at
+    /// 8–12 Hz, noise 2–4 mrad, 8-bit quantization, ~20 % leakage, spikes, thumb lead 15–35 %.
     pub fn random(seed: u64) -> Self {
         let mut r = ChaCha8Rng::seed_from_u64(seed ^ 0x7a5c_0a11);
         Self {
             offset: std::array::from_fn(|_| r.random_range(-0.08..0.08)),
             gain: std::array::from_fn(|_| r.random_range(0.85..1.15)),
-            stroke_gain: std::array::from_fn(|_| r.random_range(0.7..1.3)),
+            // The thumb–index abduction sensor (h) is the glove's least responsive one.
+            stroke_gain: std::array::from_fn(|i| {
+                if i == 7 { r.random_range(0.2..0.5) } else { r.random_range(0.7..1.3) }
+            }),
             stroke_amplitude: r.random_range(0.28..0.45),
             stroke_time: r.random_range(0.45..0.9),
             move_time: r.random_range(0.45..0.8),
@@ -80,7 +84,7 @@ impl OperatorProfile {
             quantize_8bit: true,
             leakage: r.random_range(0.15..0.25),
             spike_probability: 0.002,
-            thumb_lead: r.random_range(0.04..0.12),
+            thumb_lead: r.random_range(0.15..0.35),
             jitter: 0.3,
         }
     }

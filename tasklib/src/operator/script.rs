@@ -133,8 +133,9 @@ impl Script {
         let x = ((t - seg.start) / seg.secs).clamp(0.0, 1.0);
         let mut pose = seg.from;
         let lead = f64::from(seg.lead);
+        // The fingers start `lead` late; the thumb starts at once and both finish together.
         let main = min_jerk(((x - lead) / (1.0 - lead)) as f32);
-        let thumb = min_jerk((x / (1.0 - lead)) as f32);
+        let thumb = min_jerk(x as f32);
         for (k, p) in pose.iter_mut().enumerate() {
             let is_thumb = THUMB.iter().any(|s| s.index() == k);
             let s = if is_thumb { thumb } else { main };

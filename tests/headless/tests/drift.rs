@@ -1,0 +1,48 @@
+//! The paper's weakness (Fig. 12): bursts of false recognition during X-translate strokes
+//! drive the coupled Y-rotate command out of range. The paper-faithful recognizer shows it;
+//! the robust default removes it.
+
+use tasklib::handyman::{HandymanConfig, Pipeline, RecognizerKind};
+use tasklib::operator::SyntheticOperator;
+use tasklib::{Dof, Gesture};
+
+/// Largest |Y-rotate command| and final X-translate command over 10 full-range XT cycles.
+fn run(kind: RecognizerKind, seed: u64) -> (f32, f32, f32) {
+    let cfg = HandymanConfig { recognizer: kind, ..HandymanConfig::default() };
+    let range = cfg.range[Dof::YR.index()];
+    let mut op = SyntheticOperator::new(seed);
+    let g: Gesture = "3:XTP".parse().expect("code");
+    let (script, start) = op.gesture_script(g, 10).expect("script");
+    let trace = op.render(&script, 100.0).expect("render");
+    let mut p = Pipeline::new(cfg, start).expect("pipeline");
+    let reports = p.run(&trace.samples).expect("run");
+    let yr = reports.iter().map(|r| r.output.dx[Dof::YR.index()].abs()).fold(0.0, f32::max);
+    let xt = reports.iter().map(|r| r.output.dx[Dof::XT.index()].abs()).fold(0.0, f32::max);
+    (yr, range, xt)
+}
+
+#[test]
+fn robust_mode_keeps_y_rotate_still_during_x_translate_cycles() {
+    for seed in 1..=10 {
+        let (paper_yr, range, _) = run(RecognizerKind::Paper, seed);
+        let (robust_yr, _, robust_xt) = run(RecognizerKind::Robust, seed);
+        println!(
+            "operator {seed}: max |YR| paper {paper_yr:.2}° ({:.1} % of ±{range}°), robust {robust_yr:.2}° ({:.2} %); XT reached {robust_xt:.1} mm",
+            100.0 * paper_yr / range,
+            100.0 * robust_yr / range
+        );
+        assert!(robust_yr < 0.02 * range, "robust YR drift {robust_yr}° for operator {seed}");
+        assert!(robust_xt > 10.0, "X-translate must still be commanded: {robust_xt} mm");
+    }
+}
+
+#[test]
+fn paper_mode_drifts_in_y_rotate() {
+    let drifted = (1..=10)
+        .filter(|seed| {
+            let (yr, range, _) = run(RecognizerKind::Paper, *seed);
+            yr > 0.2 * range
+        })
+        .count();
+    assert!(drifted >= 5, "paper mode drifted past 20 % of range for only {drifted} of 10 operators");
+}
