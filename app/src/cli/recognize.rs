@@ -1,10 +1,125 @@
-//! `taskman recognize` (to be written).
+//! `taskman recognize`: HandyMan and the master state machine over a glove trace.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use serde::Serialize;
+use tasklib::glove::{TraceFormat, load_trace};
+use tasklib::handyman::eval::{Evaluation, truths_at};
+use tasklib::handyman::{CycleReport, HandymanConfig, Pipeline, RecognizerKind};
+use tasklib::state::MasterState;
+use tasklib::{FingerMode, Gesture};
 
 /// Arguments of `taskman recognize`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Glove trace (CSV or VirtualHand recording).
+    #[arg(long)]
+    pub input: PathBuf,
+    /// Trace format; by default chosen from the extension.
+    #[arg(long, value_parser = parse_format)]
+    pub format: Option<TraceFormat>,
+    /// Start the master already grasped in this finger mode (for isolated manipulations).
+    #[arg(long, value_parser = super::synth::parse_mode)]
+    pub mode: Option<FingerMode>,
+    /// Manipulation classifier: `robust` (default, drift-free) or `paper` (Eq. 1 literally).
+    #[arg(long, value_parser = parse_kind)]
+    pub recognizer: Option<RecognizerKind>,
+    /// HandyMan configuration (TOML); missing fields take their defaults.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// One JSON object per cycle on stdout instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_format(s: &str) -> Result<TraceFormat, String> {
+    s.parse().map_err(|e: tasklib::ParseError| e.to_string())
+}
+
+fn parse_kind(s: &str) -> Result<RecognizerKind, String> {
+    s.parse().map_err(|e: tasklib::ParseError| e.to_string())
+}
+
+/// One cycle as printed with `--json`.
+#[derive(Debug, Serialize)]
+struct CycleLine {
+    t: f64,
+    gesture: Option<String>,
+    state: String,
+    dof: Option<&'static str>,
+    dx: f32,
+    rejected: Option<String>,
+}
+
+impl From<&CycleReport> for CycleLine {
+    fn from(r: &CycleReport) -> Self {
+        Self {
+            t: (r.output.t * 1e4).round() / 1e4,
+            gesture: r.output.gesture.map(Gesture::code),
+            state: r.state.label(),
+            dof: r.output.active.map(|d| d.code()),
+            dx: (r.output.active_dx() * 100.0).round() / 100.0,
+            rejected: r.rejection.map(|x| x.to_string()),
+        }
+    }
+}
 
 /// Runs the subcommand.
-pub fn run(_args: &Args) -> anyhow::Result<()> {
-    anyhow::bail!("`taskman recognize` is not implemented yet")
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let mut cfg = match &args.config {
+        Some(p) => HandymanConfig::load(p)?,
+        None => HandymanConfig::default(),
+    };
+    if let Some(k) = args.recognizer {
+        cfg.recognizer = k;
+    }
+    let trace = load_trace(&args.input, args.format)?;
+    let start = args.mode.map_or(MasterState::Standby, MasterState::Grasp);
+    let mut pipeline = Pipeline::new(cfg, start)?;
+    let reports = pipeline
+        .run(&trace.samples)
+        .with_context(|| format!("recognizing {}", args.input.display()))?;
+
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    if args.json {
+        for r in &reports {
+            serde_json::to_writer(&mut out, &CycleLine::from(r))?;
+            writeln!(out)?;
+        }
+        return Ok(out.flush()?);
+    }
+    let secs = trace.samples.last().map_or(0.0, |s| s.t) - trace.samples.first().map_or(0.0, |s| s.t);
+    writeln!(
+        out,
+        "{}: {} samples over {secs:.2} s → {} cycles ({} recognizer), final state {}",
+        args.input.display(),
+        trace.samples.len(),
+        reports.len(),
+        match pipeline.recognizer().config().recognizer {
+            RecognizerKind::Robust => "robust",
+            RecognizerKind::Paper => "paper",
+        },
+        pipeline.master().state()
+    )?;
+    let mut counts: BTreeMap<String, u32> = BTreeMap::new();
+    for g in reports.iter().filter_map(|r| r.output.gesture) {
+        *counts.entry(g.code()).or_default() += 1;
+    }
+    writeln!(out, "cycles per recognized gesture:")?;
+    for (g, n) in &counts {
+        writeln!(out, "  {g:<12} {n}")?;
+    }
+    let rejected = pipeline.master().rejections().total();
+    writeln!(out, "rejected transitions: {rejected}; spikes filtered: {}", pipeline.recognizer().spikes_filtered())?;
+    if let Some(labels) = &trace.labels {
+        let times: Vec<f64> = trace.samples.iter().map(|s| s.t).collect();
+        let mut eval = Evaluation::default();
+        eval.add(&reports, &truths_at(&reports, &times, labels));
+        writeln!(out, "against the label column:\n{}", eval.table())?;
+    }
+    Ok(out.flush()?)
 }

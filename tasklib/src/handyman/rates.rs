@@ -86,17 +86,20 @@ impl Resampler {
         self.next_cycle = Some(next);
     }
 
-    /// Causal spike filter (no delay): a value jumping more than `spike_jump` from the last
-    /// accepted one is held at that value for one sample; a jump that persists is real and
+    /// Causal spike filter (no delay): a value jumping more than `spike_jump` (plus what a
+    /// fast real motion of 8 rad/s covers between the two samples) from the last accepted one
+    /// is held at that value for one sample; a jump that persists is real and
     /// accepted on the next sample.
     fn despike(&mut self, s: GloveSample) -> GloveSample {
         let Some(prev) = self.filtered.back().copied() else {
             self.flagged = [false; SENSORS];
             return s;
         };
+        // A fast real motion moves up to ~8 rad/s: allow for it at low sample rates.
+        let limit = self.spike_jump + 8.0 * (s.t - prev.t).max(0.0) as f32;
         let mut out = s;
         for i in 0..SENSORS {
-            if (s.values[i] - prev.values[i]).abs() > self.spike_jump && !self.flagged[i] {
+            if (s.values[i] - prev.values[i]).abs() > limit && !self.flagged[i] {
                 out.values[i] = prev.values[i];
                 self.flagged[i] = true;
                 self.spikes += 1;
