@@ -21,6 +21,7 @@ pub mod hand;
 pub mod kinematics;
 pub mod model;
 pub mod objects;
+pub mod report;
 pub mod scenes;
 mod sensing;
 pub mod sim;

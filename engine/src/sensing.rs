@@ -6,6 +6,10 @@ use crate::sim::Sim;
 use crate::world::{TAG_HAND, TAG_OBJECT};
 
 const TAG_MASK: u128 = !0xffff_ffff;
+/// A link touches when its deepest contact is within this distance (m)…
+pub const CONTACT_DIST: f32 = 1e-4;
+/// …or when it carries more than this normal force (N).
+pub const MIN_CONTACT_FORCE: f32 = 1e-3;
 
 impl Sim {
     /// Contact readouts of every hand link that has collision shapes: whether it touches
@@ -27,9 +31,12 @@ impl Sim {
                 _ => continue,
             };
             let l = (link & 0xffff_ffff) as usize;
+            let f_pair = pair.total_impulse_magnitude() * inv_dt;
+            // Speculative contacts within the prediction distance do not count as touching.
+            let penetrating = pair.find_deepest_contact().is_some_and(|(_, c)| c.dist <= CONTACT_DIST);
             if let (Some(t), Some(f)) = (touching.get_mut(l), force.get_mut(l)) {
-                *t = true;
-                *f += pair.total_impulse_magnitude() * inv_dt;
+                *t |= penetrating || f_pair > MIN_CONTACT_FORCE;
+                *f += f_pair;
             }
         }
         self.hand

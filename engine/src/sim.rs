@@ -520,6 +520,40 @@ impl Sim {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::objects::ObjectSpec;
+
+    #[test]
+    #[ignore = "exploration printout"]
+    fn explore_grasp() -> Result<()> {
+        let m = crate::builtin::dlr_hit_hand()?;
+        let mut sim = Sim::new(&m, &SimConfig { gravity: Vec3::ZERO, ..SimConfig::default() })?;
+        let bx: Vec<f32> = std::env::var("BOX").unwrap_or("0.045,0.024,0.17".into()).split(',').filter_map(|x| x.parse().ok()).collect();
+        let tg: Vec<f32> = std::env::var("TG").unwrap_or("1.2,0.6,1.2,0.6".into()).split(',').filter_map(|x| x.parse().ok()).collect();
+        let eff: f32 = std::env::var("EFF").ok().and_then(|x| x.parse().ok()).unwrap_or(0.5);
+        let k: f32 = std::env::var("K").ok().and_then(|x| x.parse().ok()).unwrap_or(1.5);
+        let g: Vec3 = if std::env::var("SIDE").is_ok() { Vec3::new(0.0, -9.81, 0.0) } else { Vec3::new(0.0, 0.0, -9.81) };
+        let obj = sim.add_object(&ObjectSpec::cube("box", 0.05, 0.1, Pose::from_translation(Vec3::new(bx[0], bx[1], bx[2]))));
+        for i in 0..sim.dof_info().len() {
+            let name = sim.dof_info()[i].name.clone();
+            let thumb = name.starts_with("thumb");
+            if !(thumb || name.starts_with("index") || name.starts_with("middle")) { continue; }
+            let t = if name.ends_with("mcp") { if thumb { tg[0] } else { tg[2] } } else if name.ends_with("pip") { if thumb { tg[1] } else { tg[3] } } else { 0.0 };
+            sim.set_impedance(i, Impedance { target: t, stiffness: k, damping: 0.02, max_effort: eff })?;
+        }
+        for step in 0..6000 {
+            if step == 600 { sim.set_gravity(g); }
+            sim.step(0.001);
+            if step % 500 == 499 {
+                let p = sim.object_pose(obj)?.translation;
+                let tip = sim.link_pose("index_tip")?;
+                let rel = tip.inverse_transform_point(p);
+                let c: Vec<String> = sim.link_contacts().iter().filter(|c| c.in_contact).map(|c| format!("{}:{:.1}", c.link, c.normal_force)).collect();
+                let q: Vec<f32> = sim.joint_states().iter().map(|s| (s.position*100.0).round()/100.0).collect();
+                println!("t={:.1} box={:.4?} rel={:.5?} {:?} q={:?}", sim.time(), p, rel, c, &q[..9]);
+            }
+        }
+        Ok(())
+    }
 
     #[test]
     fn explore() -> Result<()> {

@@ -1,10 +1,110 @@
-//! `taskman bench` (to be written).
+//! `taskman bench`: benchmarks (`taskman bench sim`, more to come).
+
+use anyhow::Context;
+use engine::scenes::{GravityDir, Scene, SceneParams, run_scene};
+use engine::urdf::LoadOptions;
 
 /// Arguments of `taskman bench`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Which benchmark.
+    #[command(subcommand)]
+    pub which: Bench,
+}
+
+/// The benchmarks.
+#[derive(Debug, clap::Subcommand)]
+pub enum Bench {
+    /// Simulation speed and grasp quality of the Rapier hand.
+    Sim(SimArgs),
+}
+
+/// Scene of `taskman bench sim`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum SceneArg {
+    /// All joints through a periodic pattern.
+    Hand,
+    /// Thumb, index and middle grasp and hold a 5 cm box.
+    Grasp3,
+}
+
+/// Gravity direction.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum GravityArg {
+    /// Along the fingers (−z).
+    Down,
+    /// Across the fingers (−y).
+    Sideways,
+}
+
+/// Arguments of `taskman bench sim`.
+#[derive(Debug, clap::Args)]
+pub struct SimArgs {
+    /// Hand: `builtin:dlr_hit_hand` or a URDF path.
+    #[arg(long, default_value = engine::builtin::DEFAULT_HAND)]
+    pub hand: String,
+    /// Scene.
+    #[arg(long, value_enum, default_value = "grasp3")]
+    pub scene: SceneArg,
+    /// Seconds: the hold under gravity for `grasp3`, the whole run for `hand`.
+    #[arg(long, default_value_t = 5.0)]
+    pub seconds: f64,
+    /// Time step (s).
+    #[arg(long, default_value_t = 0.001)]
+    pub dt: f32,
+    /// Gravity direction.
+    #[arg(long, value_enum, default_value = "down")]
+    pub gravity: GravityArg,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// Runs the subcommand.
-pub fn run(_args: &Args) -> anyhow::Result<()> {
-    anyhow::bail!("`taskman bench` is not implemented yet")
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    match &args.which {
+        Bench::Sim(a) => sim(a),
+    }
+}
+
+fn sim(a: &SimArgs) -> anyhow::Result<()> {
+    let model = engine::builtin::load_hand(&a.hand, &LoadOptions::default())?;
+    let params = SceneParams {
+        scene: match a.scene {
+            SceneArg::Hand => Scene::Hand,
+            SceneArg::Grasp3 => Scene::Grasp3,
+        },
+        seconds: a.seconds,
+        dt: a.dt,
+        gravity: match a.gravity {
+            GravityArg::Down => GravityDir::Down,
+            GravityArg::Sideways => GravityDir::Sideways,
+        },
+    };
+    let r = run_scene(&model, &params).with_context(|| format!("bench sim on {}", a.hand))?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+        return Ok(());
+    }
+    println!(
+        "{} on {} (dt {} s, gravity {:?}): {} steps, {:.0} steps/s, real-time factor {:.1}",
+        match a.scene {
+            SceneArg::Hand => "hand",
+            SceneArg::Grasp3 => "grasp3",
+        },
+        r.hand,
+        r.dt,
+        a.gravity,
+        r.steps,
+        r.steps_per_s,
+        r.real_time_factor
+    );
+    if let (Some(s), Some(d)) = (r.slip_mm, r.object_dropped) {
+        println!("  slip {s:.4} mm over the last 4 s, dropped: {d}");
+    }
+    println!("  max mimic coupling error {:.2e} rad", r.max_coupling_error_rad);
+    if cfg!(debug_assertions) {
+        println!("  (debug build: timings are not representative; use --release)");
+    }
+    Ok(())
 }

@@ -1,10 +1,62 @@
-//! `taskman check-urdf` (to be written).
+//! `taskman check-urdf`: load a URDF hand and report what was found.
+
+use anyhow::Context;
+use engine::report::UrdfReport;
+use engine::urdf::LoadOptions;
 
 /// Arguments of `taskman check-urdf`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// URDF file, or `builtin:dlr_hit_hand`.
+    pub path: String,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// `NAME=DIR`: resolve `package://NAME/…` in DIR (repeatable).
+    #[arg(long = "package", value_name = "NAME=DIR")]
+    pub packages: Vec<String>,
+}
 
 /// Runs the subcommand.
-pub fn run(_args: &Args) -> anyhow::Result<()> {
-    anyhow::bail!("`taskman check-urdf` is not implemented yet")
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let mut options = LoadOptions::default();
+    for p in &args.packages {
+        let (name, dir) = p
+            .split_once('=')
+            .with_context(|| format!("--package `{p}`: expected NAME=DIR"))?;
+        options.package_overrides.insert(name.to_string(), dir.into());
+    }
+    let model = engine::builtin::load_hand(&args.path, &options)?;
+    // Building the simulation checks what loading alone cannot (e.g. joint loops).
+    engine::Sim::new(&model, &engine::SimConfig::default())
+        .with_context(|| format!("{}: cannot be simulated", args.path))?;
+    let r = UrdfReport::new(&model);
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+        return Ok(());
+    }
+    println!("{}: robot \"{}\"", r.file, r.robot);
+    println!("  links: {}   joints: {}   independent DoF: {}", r.links, r.joints, r.dof);
+    let types: Vec<String> = r.joint_types.iter().map(|(k, v)| format!("{k} {v}")).collect();
+    println!("  joint types: {}", types.join(", "));
+    if !r.locked.is_empty() {
+        println!("  locked joints: {}", r.locked.join(", "));
+    }
+    println!("  mimic couplings: {}", r.mimic.len());
+    for m in &r.mimic {
+        println!("    {} = {} * {} + {}", m.joint, m.multiplier, m.leader, m.offset);
+    }
+    let fmt = |m: &std::collections::BTreeMap<String, usize>| {
+        m.iter().map(|(k, v)| format!("{k} {v}")).collect::<Vec<_>>().join(", ")
+    };
+    println!("  visual shapes: {}", fmt(&r.visual));
+    println!("  collision shapes: {}", fmt(&r.collision));
+    println!("  mesh formats: {}", if r.mesh_formats.is_empty() { "none".into() } else { fmt(&r.mesh_formats) });
+    if !r.mass_fallbacks.is_empty() {
+        println!("  mass fallback (no/zero inertia): {}", r.mass_fallbacks.join(", "));
+    }
+    for w in &r.warnings {
+        println!("  warning: {w}");
+    }
+    Ok(())
 }
