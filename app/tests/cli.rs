@@ -1,18 +1,28 @@
 //! The `taskman` binary's tool commands, run as a user would run them.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn taskman(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_taskman")).args(args).output().expect("run taskman")
+    Command::new(env!("CARGO_BIN_EXE_taskman"))
+        .args(args)
+        .output()
+        .expect("run taskman")
 }
 
 fn shared(rel: &str) -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared").join(rel);
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared")
+        .join(rel);
     if p.exists() {
         Some(p)
     } else {
-        println!("skipped: {} not present (needs the shared/ folder beside the repo)", p.display());
+        println!(
+            "skipped: {} not present (needs the shared/ folder beside the repo)",
+            p.display()
+        );
         None
     }
 }
@@ -32,17 +42,42 @@ fn synth_then_recognize_json() {
     let dir = tempfile::tempdir().expect("tempdir");
     let csv = dir.path().join("xtp.csv");
     let csv_s = csv.to_str().expect("utf-8 path");
-    let out = taskman(&["synth", "--gesture", "XTP", "--mode", "3", "--cycles", "2", "--seed", "3", "--rate", "90", "--out", csv_s]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = taskman(&[
+        "synth",
+        "--gesture",
+        "XTP",
+        "--mode",
+        "3",
+        "--cycles",
+        "2",
+        "--seed",
+        "3",
+        "--rate",
+        "90",
+        "--out",
+        csv_s,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let out = taskman(&["recognize", "--input", csv_s, "--mode", "3", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
         .lines()
         .map(|l| serde_json::from_str(l).expect("one JSON object per line"))
         .collect();
     assert!(lines.len() > 50);
     for l in &lines {
-        assert!(l["t"].is_number() && l["state"].is_string() && l["dx"].is_number(), "{l}");
+        assert!(
+            l["t"].is_number() && l["state"].is_string() && l["dx"].is_number(),
+            "{l}"
+        );
         assert!(l["gesture"].is_string() || l["gesture"].is_null(), "{l}");
     }
     let max_dx = lines
@@ -50,7 +85,10 @@ fn synth_then_recognize_json() {
         .filter(|l| l["gesture"] == "3:XTP")
         .map(|l| l["dx"].as_f64().unwrap_or(0.0))
         .fold(0.0, f64::max);
-    assert!(max_dx > 10.0, "X-translate displacement reached only {max_dx} mm");
+    assert!(
+        max_dx > 10.0,
+        "X-translate displacement reached only {max_dx} mm"
+    );
     // Cycles are 40 ms apart.
     let dt = lines[11]["t"].as_f64().unwrap() - lines[10]["t"].as_f64().unwrap();
     assert!((dt - 0.04).abs() < 1e-3, "{dt}");
@@ -61,7 +99,11 @@ fn session_summary_scores_against_labels() {
     let dir = tempfile::tempdir().expect("tempdir");
     let csv = dir.path().join("session.csv");
     let csv_s = csv.to_str().expect("utf-8 path");
-    assert!(taskman(&["synth", "--session", "--seed", "9", "--out", csv_s]).status.success());
+    assert!(
+        taskman(&["synth", "--session", "--seed", "9", "--out", csv_s])
+            .status
+            .success()
+    );
     let out = taskman(&["recognize", "--input", csv_s]);
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
@@ -73,9 +115,22 @@ fn session_summary_scores_against_labels() {
 
 #[test]
 fn real_recording_runs_through_the_recognizer() {
-    let Some(path) = shared("glove/virtualhandsharp_mock.txt") else { return };
-    let out = taskman(&["recognize", "--input", path.to_str().expect("utf-8"), "--format", "virtualhand", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let Some(path) = shared("glove/virtualhandsharp_mock.txt") else {
+        return;
+    };
+    let out = taskman(&[
+        "recognize",
+        "--input",
+        path.to_str().expect("utf-8"),
+        "--format",
+        "virtualhand",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let n = String::from_utf8_lossy(&out.stdout).lines().count();
     // 300 frames at 24 fps = 12.46 s = 312 cycles of 40 ms.
     assert_eq!(n, 312);
@@ -104,6 +159,12 @@ fn bad_input_names_file_line_and_column() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("three fingers"));
     let cfg = dir.path().join("c.toml");
     std::fs::write(&cfg, "margin = \"wide\"\n").expect("write");
-    let out = taskman(&["recognize", "--input", csv.to_str().expect("utf-8"), "--config", cfg.to_str().expect("utf-8")]);
+    let out = taskman(&[
+        "recognize",
+        "--input",
+        csv.to_str().expect("utf-8"),
+        "--config",
+        cfg.to_str().expect("utf-8"),
+    ]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("margin"));
 }

@@ -1,13 +1,15 @@
 //! One HandyMan recognition cycle (issue 2: ≤ 5 µs median on the reference machine).
 
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // bench code; criterion macros make undocumented fns
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use tasklib::FingerMode;
 use tasklib::Gesture;
 use tasklib::handyman::rates::{CycleInput, Resampler};
 use tasklib::handyman::{HandymanConfig, Pipeline, Recognizer, RecognizerKind};
 use tasklib::operator::SyntheticOperator;
 use tasklib::state::MasterState;
-use tasklib::FingerMode;
 
 fn cycles_of(g: &str, rate: f64) -> (Vec<tasklib::GloveSample>, Vec<CycleInput>) {
     let mut op = SyntheticOperator::new(7);
@@ -27,7 +29,10 @@ fn bench(c: &mut Criterion) {
     let (samples, cycles) = cycles_of("3:XTP", 100.0);
     let state = MasterState::Grasp(FingerMode::Three);
     for kind in [RecognizerKind::Robust, RecognizerKind::Paper] {
-        let cfg = HandymanConfig { recognizer: kind, ..HandymanConfig::default() };
+        let cfg = HandymanConfig {
+            recognizer: kind,
+            ..HandymanConfig::default()
+        };
         let name = format!("recognition cycle ({kind:?})");
         let mut rec = Recognizer::new(cfg).expect("config");
         let mut i = 0;
@@ -50,7 +55,7 @@ fn bench(c: &mut Criterion) {
             out.clear();
             for _ in 0..per_cycle {
                 let mut s = samples[k % samples.len()];
-                if k % samples.len() == 0 && k > 0 {
+                if k.is_multiple_of(samples.len()) && k > 0 {
                     t0 += samples[samples.len() - 1].t + 0.01;
                 }
                 s.t += t0;

@@ -17,7 +17,10 @@ pub struct ParseError {
 impl ParseError {
     /// Builds a parse error for `input`.
     pub fn new(input: impl Into<String>, reason: impl Into<String>) -> Self {
-        Self { input: input.into(), reason: reason.into() }
+        Self {
+            input: input.into(),
+            reason: reason.into(),
+        }
     }
 }
 

@@ -41,7 +41,10 @@ impl FingerMode {
             2 => Ok(FingerMode::Two),
             3 => Ok(FingerMode::Three),
             5 => Ok(FingerMode::Five),
-            _ => Err(ParseError::new(n.to_string(), "finger mode must be 2, 3 or 5")),
+            _ => Err(ParseError::new(
+                n.to_string(),
+                "finger mode must be 2, 3 or 5",
+            )),
         }
     }
 
@@ -115,8 +118,12 @@ pub enum GraspKind {
 
 impl GraspKind {
     /// All grasp kinds.
-    pub const ALL: [GraspKind; 4] =
-        [GraspKind::Two, GraspKind::Three, GraspKind::Five, GraspKind::Pistol];
+    pub const ALL: [GraspKind; 4] = [
+        GraspKind::Two,
+        GraspKind::Three,
+        GraspKind::Five,
+        GraspKind::Pistol,
+    ];
 
     /// The manipulation mode this grasp enables (`None` for the pistol grip, which only
     /// operates its trigger).
@@ -181,17 +188,35 @@ pub struct Dof {
 
 impl Dof {
     /// X-rotate.
-    pub const XR: Dof = Dof { axis: Axis::X, motion: Motion::Rotate };
+    pub const XR: Dof = Dof {
+        axis: Axis::X,
+        motion: Motion::Rotate,
+    };
     /// X-translate.
-    pub const XT: Dof = Dof { axis: Axis::X, motion: Motion::Translate };
+    pub const XT: Dof = Dof {
+        axis: Axis::X,
+        motion: Motion::Translate,
+    };
     /// Y-rotate.
-    pub const YR: Dof = Dof { axis: Axis::Y, motion: Motion::Rotate };
+    pub const YR: Dof = Dof {
+        axis: Axis::Y,
+        motion: Motion::Rotate,
+    };
     /// Y-translate.
-    pub const YT: Dof = Dof { axis: Axis::Y, motion: Motion::Translate };
+    pub const YT: Dof = Dof {
+        axis: Axis::Y,
+        motion: Motion::Translate,
+    };
     /// Z-rotate.
-    pub const ZR: Dof = Dof { axis: Axis::Z, motion: Motion::Rotate };
+    pub const ZR: Dof = Dof {
+        axis: Axis::Z,
+        motion: Motion::Rotate,
+    };
     /// Z-translate.
-    pub const ZT: Dof = Dof { axis: Axis::Z, motion: Motion::Translate };
+    pub const ZT: Dof = Dof {
+        axis: Axis::Z,
+        motion: Motion::Translate,
+    };
 
     /// The six DoF in the paper's table order.
     pub const ALL: [Dof; 6] = [Dof::XR, Dof::XT, Dof::YR, Dof::YT, Dof::ZR, Dof::ZT];
@@ -280,12 +305,19 @@ pub struct Manipulation {
 impl Manipulation {
     /// The 12 manipulation types in Table I order (XRN, XRP, XTN, …, ZTP).
     pub const ALL: [Manipulation; 12] = {
-        let mut out = [Manipulation { dof: Dof::XR, dir: Direction::Negative }; 12];
+        let mut out = [Manipulation {
+            dof: Dof::XR,
+            dir: Direction::Negative,
+        }; 12];
         let mut i = 0;
         while i < 12 {
             out[i] = Manipulation {
                 dof: Dof::ALL[i / 2],
-                dir: if i % 2 == 0 { Direction::Negative } else { Direction::Positive },
+                dir: if i % 2 == 0 {
+                    Direction::Negative
+                } else {
+                    Direction::Positive
+                },
             };
             i += 1;
         }
@@ -310,7 +342,10 @@ impl Manipulation {
 
     /// The same DoF in the opposite direction.
     pub const fn opposite(self) -> Manipulation {
-        Manipulation { dof: self.dof, dir: self.dir.flip() }
+        Manipulation {
+            dof: self.dof,
+            dir: self.dir.flip(),
+        }
     }
 }
 
@@ -376,7 +411,13 @@ const fn manip_row(mode: FingerMode, skip_zr: bool) -> [Option<Gesture>; 12] {
     let mut i = 0;
     while i < 12 {
         let m = Manipulation::ALL[i];
-        let is_zr = matches!(m.dof, Dof { axis: Axis::Z, motion: Motion::Rotate });
+        let is_zr = matches!(
+            m.dof,
+            Dof {
+                axis: Axis::Z,
+                motion: Motion::Rotate
+            }
+        );
         if !(skip_zr && is_zr) {
             out[i] = Some(Gesture::Manipulate { mode, manip: m });
         }
@@ -424,7 +465,8 @@ impl Gesture {
 
     /// A manipulation gesture, if `mode` allows the DoF.
     pub fn manipulate(mode: FingerMode, manip: Manipulation) -> Option<Gesture> {
-        mode.allows(manip.dof).then_some(Gesture::Manipulate { mode, manip })
+        mode.allows(manip.dof)
+            .then_some(Gesture::Manipulate { mode, manip })
     }
 
     /// Whether this is one of the 43 library gestures (rejects 2-finger Z-rotate).
@@ -446,7 +488,10 @@ impl Gesture {
     /// Whether this is a static (pose) gesture recognized by threshold triggers rather than
     /// by sensor rates.
     pub const fn is_static(self) -> bool {
-        matches!(self, Gesture::Standby | Gesture::Formation(_) | Gesture::Grasp(_))
+        matches!(
+            self,
+            Gesture::Standby | Gesture::Formation(_) | Gesture::Grasp(_)
+        )
     }
 
     /// The text code (`STANDBY`, `FORM3`, `GRASPPISTOL`, `3:XTP`, `TRIGSQ`, …).
@@ -528,7 +573,11 @@ mod tests {
         assert_eq!(count(&|g| matches!(g, Gesture::Formation(_))), 2);
         assert_eq!(count(&|g| matches!(g, Gesture::Grasp(_))), 4);
         assert_eq!(count(&|g| matches!(g, Gesture::Trigger(_))), 2);
-        for (mode, n) in [(FingerMode::Two, 10), (FingerMode::Three, 12), (FingerMode::Five, 12)] {
+        for (mode, n) in [
+            (FingerMode::Two, 10),
+            (FingerMode::Three, 12),
+            (FingerMode::Five, 12),
+        ] {
             assert_eq!(
                 count(&|g| matches!(g, Gesture::Manipulate { mode: m, .. } if *m == mode)),
                 n,
@@ -547,7 +596,10 @@ mod tests {
         }
         assert_eq!(
             Gesture::parse_with_mode("XTP", Some(FingerMode::Three)),
-            Ok(Gesture::Manipulate { mode: FingerMode::Three, manip: "XTP".parse().unwrap() })
+            Ok(Gesture::Manipulate {
+                mode: FingerMode::Three,
+                manip: "XTP".parse().unwrap()
+            })
         );
     }
 

@@ -35,7 +35,11 @@ fn set_finger(p: &mut Pose, finger: [Sensor; 3], flex: [f32; 3]) {
 
 /// Thumb (rotate, MCP, IP, thumb–index abduction) for an open hand and for opposition.
 fn set_thumb(p: &mut Pose, opposed: bool) {
-    let v = if opposed { [0.70, 0.45, 0.35, 0.15] } else { [0.10, 0.10, 0.10, 0.50] };
+    let v = if opposed {
+        [0.70, 0.45, 0.35, 0.15]
+    } else {
+        [0.10, 0.10, 0.10, 0.50]
+    };
     p[Sensor::ThumbRotate.index()] = v[0];
     p[Sensor::ThumbMcp.index()] = v[1];
     p[Sensor::ThumbIp.index()] = v[2];
@@ -82,8 +86,16 @@ pub fn grasp_pose(kind: GraspKind) -> Pose {
         GraspKind::Two | GraspKind::Three | GraspKind::Five => {
             set_thumb(&mut p, true);
             set_finger(&mut p, INDEX, GRASP_FINGER);
-            let middle = if kind == GraspKind::Two { RETRACTED_FINGER } else { GRASP_FINGER };
-            let outer = if kind == GraspKind::Five { GRASP_FINGER } else { RETRACTED_FINGER };
+            let middle = if kind == GraspKind::Two {
+                RETRACTED_FINGER
+            } else {
+                GRASP_FINGER
+            };
+            let outer = if kind == GraspKind::Five {
+                GRASP_FINGER
+            } else {
+                RETRACTED_FINGER
+            };
             set_finger(&mut p, MIDDLE, middle);
             set_finger(&mut p, RING, outer);
             set_finger(&mut p, PINKIE, outer);
@@ -136,7 +148,11 @@ mod tests {
     use super::*;
 
     fn dist(a: &[f32; FEATURES], b: &[f32; FEATURES]) -> f32 {
-        a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f32>().sqrt()
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).powi(2))
+            .sum::<f32>()
+            .sqrt()
     }
 
     #[test]

@@ -92,7 +92,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         return Ok(out.flush()?);
     }
-    let secs = trace.samples.last().map_or(0.0, |s| s.t) - trace.samples.first().map_or(0.0, |s| s.t);
+    let secs =
+        trace.samples.last().map_or(0.0, |s| s.t) - trace.samples.first().map_or(0.0, |s| s.t);
     writeln!(
         out,
         "{}: {} samples over {secs:.2} s → {} cycles ({} recognizer), final state {}",
@@ -114,7 +115,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         writeln!(out, "  {g:<12} {n}")?;
     }
     let rejected = pipeline.master().rejections().total();
-    writeln!(out, "rejected transitions: {rejected}; spikes filtered: {}", pipeline.recognizer().spikes_filtered())?;
+    writeln!(
+        out,
+        "rejected transitions: {rejected}; spikes filtered: {}",
+        pipeline.recognizer().spikes_filtered()
+    )?;
     if let Some(labels) = &trace.labels {
         let times: Vec<f64> = trace.samples.iter().map(|s| s.t).collect();
         let mut eval = Evaluation::default();

@@ -87,8 +87,12 @@ impl Sensor {
     ];
 
     /// The four DIP sensors an 18-sensor glove lacks.
-    pub const DIP: [Sensor; 4] =
-        [Sensor::IndexDip, Sensor::MiddleDip, Sensor::RingDip, Sensor::PinkieDip];
+    pub const DIP: [Sensor; 4] = [
+        Sensor::IndexDip,
+        Sensor::MiddleDip,
+        Sensor::RingDip,
+        Sensor::PinkieDip,
+    ];
 
     /// Index in the 22-channel order.
     pub const fn index(self) -> usize {
@@ -189,7 +193,10 @@ pub struct GloveSample {
 impl GloveSample {
     /// A sample with every sensor at `value`.
     pub const fn uniform(t: f64, value: f32) -> Self {
-        Self { t, values: [value; SENSORS] }
+        Self {
+            t,
+            values: [value; SENSORS],
+        }
     }
 
     /// Value of a glove sensor.
@@ -238,7 +245,10 @@ mod tests {
 
     #[test]
     fn paper_sensors_map_as_design_says() {
-        let idx: Vec<usize> = PaperSensor::ALL.iter().map(|p| p.sensor().index()).collect();
+        let idx: Vec<usize> = PaperSensor::ALL
+            .iter()
+            .map(|p| p.sensor().index())
+            .collect();
         assert_eq!(idx, vec![0, 1, 2, 4, 5, 7, 8, 3, 20, 21]);
         assert_eq!(PaperSensor::J.letter(), 'j');
     }

@@ -36,7 +36,11 @@ pub struct TraceSource {
 impl TraceSource {
     /// Wraps `samples` (non-decreasing `t`) under a description.
     pub fn new(name: impl Into<String>, samples: Vec<GloveSample>) -> Self {
-        Self { name: name.into(), samples, next: 0 }
+        Self {
+            name: name.into(),
+            samples,
+            next: 0,
+        }
     }
 
     /// The whole trace.

@@ -25,7 +25,10 @@ impl std::str::FromStr for RecognizerKind {
         match s.trim().to_ascii_lowercase().as_str() {
             "robust" => Ok(RecognizerKind::Robust),
             "paper" => Ok(RecognizerKind::Paper),
-            _ => Err(crate::error::ParseError::new(s, "recognizer must be `robust` or `paper`")),
+            _ => Err(crate::error::ParseError::new(
+                s,
+                "recognizer must be `robust` or `paper`",
+            )),
         }
     }
 }
@@ -106,8 +109,10 @@ impl Default for HandymanConfig {
 impl HandymanConfig {
     /// Reads and validates a TOML file; missing fields take their defaults.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
         Self::from_toml(&text, path)
     }
 
@@ -117,7 +122,10 @@ impl HandymanConfig {
             path: origin.to_path_buf(),
             message: e.to_string(),
         })?;
-        cfg.validate().map_err(|message| Error::Config { path: origin.to_path_buf(), message })?;
+        cfg.validate().map_err(|message| Error::Config {
+            path: origin.to_path_buf(),
+            message,
+        })?;
         Ok(cfg)
     }
 
@@ -129,7 +137,11 @@ impl HandymanConfig {
     /// Checks every field's range; the message names the field.
     pub fn validate(&self) -> std::result::Result<(), String> {
         let pos = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("`{name}` must be > 0, got {v}")) }
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("`{name}` must be > 0, got {v}"))
+            }
         };
         pos("cycle_s", self.cycle_s)?;
         pos("rate_window_s", self.rate_window_s)?;
@@ -141,7 +153,10 @@ impl HandymanConfig {
         pos("trigger_rate", f64::from(self.trigger_rate))?;
         pos("input_timeout_s", self.input_timeout_s)?;
         if self.cycle_s > 1.0 {
-            return Err(format!("`cycle_s` must be at most 1 s, got {}", self.cycle_s));
+            return Err(format!(
+                "`cycle_s` must be at most 1 s, got {}",
+                self.cycle_s
+            ));
         }
         for (i, s) in self.sensor_scale.iter().enumerate() {
             pos(&format!("sensor_scale[{i}]"), f64::from(*s))?;
@@ -153,19 +168,31 @@ impl HandymanConfig {
             }
         }
         if !(0.0..=1.0).contains(&self.min_cosine) {
-            return Err(format!("`min_cosine` must be in 0..=1, got {}", self.min_cosine));
+            return Err(format!(
+                "`min_cosine` must be in 0..=1, got {}",
+                self.min_cosine
+            ));
         }
         if !(0.0..2.0).contains(&self.instant_margin) {
-            return Err(format!("`instant_margin` must be in 0..2, got {}", self.instant_margin));
+            return Err(format!(
+                "`instant_margin` must be in 0..2, got {}",
+                self.instant_margin
+            ));
         }
         if !(0.0..=1.0).contains(&self.hysteresis) {
-            return Err(format!("`hysteresis` must be in 0..=1, got {}", self.hysteresis));
+            return Err(format!(
+                "`hysteresis` must be in 0..=1, got {}",
+                self.hysteresis
+            ));
         }
         if !(0.0..2.0).contains(&self.margin) {
             return Err(format!("`margin` must be in 0..2, got {}", self.margin));
         }
         if self.confirm_cycles > 20 {
-            return Err(format!("`confirm_cycles` must be at most 20, got {}", self.confirm_cycles));
+            return Err(format!(
+                "`confirm_cycles` must be at most 20, got {}",
+                self.confirm_cycles
+            ));
         }
         Ok(())
     }
@@ -185,8 +212,9 @@ mod tests {
 
     #[test]
     fn partial_file_takes_defaults() {
-        let c = HandymanConfig::from_toml("cycle_s = 0.02\nrecognizer = \"paper\"\n", Path::new("a"))
-            .unwrap();
+        let c =
+            HandymanConfig::from_toml("cycle_s = 0.02\nrecognizer = \"paper\"\n", Path::new("a"))
+                .unwrap();
         assert_eq!(c.cycle_s, 0.02);
         assert_eq!(c.recognizer, RecognizerKind::Paper);
         assert_eq!(c.margin, HandymanConfig::default().margin);
@@ -195,7 +223,10 @@ mod tests {
     #[test]
     fn bad_values_name_the_field() {
         let e = HandymanConfig::from_toml("cycle_s = -1.0", Path::new("c.toml")).unwrap_err();
-        assert!(e.to_string().contains("cycle_s") && e.to_string().contains("c.toml"), "{e}");
+        assert!(
+            e.to_string().contains("cycle_s") && e.to_string().contains("c.toml"),
+            "{e}"
+        );
         let e = HandymanConfig::from_toml("nonsense = 1", Path::new("c.toml")).unwrap_err();
         assert!(e.to_string().contains("nonsense"), "{e}");
         let e = HandymanConfig::from_toml("gains = [1.0]", Path::new("c.toml")).unwrap_err();

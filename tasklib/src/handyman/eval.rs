@@ -17,7 +17,9 @@ pub fn truths_at(reports: &[CycleReport], times: &[f64], labels: &[String]) -> V
         .iter()
         .map(|r| {
             let i = times.partition_point(|t| *t <= r.output.t);
-            labels.get(i.saturating_sub(1)).map_or(Truth::DontCare, |l| Truth::from_label(l))
+            labels
+                .get(i.saturating_sub(1))
+                .map_or(Truth::DontCare, |l| Truth::from_label(l))
         })
         .collect()
 }
@@ -55,13 +57,13 @@ impl Evaluation {
                 Truth::Gesture(g) if !matches!(g, Gesture::Manipulate { .. }) => Some(*g),
                 _ => None,
             };
-            if let Some((g, hit)) = run {
-                if this_event != Some(g) {
-                    let e = self.events.entry(g.code()).or_default();
-                    e.0 += u32::from(hit);
-                    e.1 += 1;
-                    run = None;
-                }
+            if let Some((g, hit)) = run
+                && this_event != Some(g)
+            {
+                let e = self.events.entry(g.code()).or_default();
+                e.0 += u32::from(hit);
+                e.1 += 1;
+                run = None;
             }
             match truth {
                 Truth::DontCare => {}
@@ -70,7 +72,12 @@ impl Evaluation {
                     if got.is_some_and(|g| g.manipulation().is_some()) {
                         self.still_false += 1;
                     }
-                    *self.confusion.entry("still".into()).or_default().entry(got_code).or_default() += 1;
+                    *self
+                        .confusion
+                        .entry("still".into())
+                        .or_default()
+                        .entry(got_code)
+                        .or_default() += 1;
                 }
                 Truth::Gesture(g) => {
                     let code = g.code();
@@ -92,7 +99,12 @@ impl Evaluation {
                             }
                         }
                     }
-                    *self.confusion.entry(code).or_default().entry(got_code).or_default() += 1;
+                    *self
+                        .confusion
+                        .entry(code)
+                        .or_default()
+                        .entry(got_code)
+                        .or_default() += 1;
                 }
             }
             if *truth != Truth::DontCare {
@@ -128,13 +140,21 @@ impl Evaluation {
     /// A text table: per-gesture accuracy, events, stillness and the confusion matrix rows.
     pub fn table(&self) -> String {
         let mut s = String::new();
-        let _ = writeln!(s, "{:<12} {:>8} {:>8} {:>8}", "gesture", "correct", "cycles", "acc");
+        let _ = writeln!(
+            s,
+            "{:<12} {:>8} {:>8} {:>8}",
+            "gesture", "correct", "cycles", "acc"
+        );
         for (k, (c, n)) in &self.active {
             let acc = 100.0 * f64::from(*c) / f64::from((*n).max(1));
             let _ = writeln!(s, "{k:<12} {c:>8} {n:>8} {acc:>7.1}%");
         }
         for (k, (h, n)) in &self.events {
-            let _ = writeln!(s, "{k:<12} {h:>8} {n:>8} {:>7} (recognized / performed)", "");
+            let _ = writeln!(
+                s,
+                "{k:<12} {h:>8} {n:>8} {:>7} (recognized / performed)",
+                ""
+            );
         }
         let _ = writeln!(
             s,

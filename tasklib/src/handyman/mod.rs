@@ -26,7 +26,6 @@ pub mod table;
 pub use config::{HandymanConfig, RecognizerKind};
 pub use pipeline::{CycleReport, Pipeline};
 
-
 use serde::Serialize;
 
 use crate::error::{Error, Result};
@@ -105,7 +104,10 @@ fn allowed(mode: FingerMode) -> &'static [Manipulation] {
 impl Recognizer {
     /// A recognizer with a validated configuration.
     pub fn new(cfg: HandymanConfig) -> Result<Self> {
-        cfg.validate().map_err(|message| Error::Config { path: "<config>".into(), message })?;
+        cfg.validate().map_err(|message| Error::Config {
+            path: "<config>".into(),
+            message,
+        })?;
         Ok(Self {
             resampler: Resampler::new(cfg.cycle_s, cfg.rate_window_s, cfg.spike_jump),
             cfg,
@@ -133,7 +135,10 @@ impl Recognizer {
     /// A non-finite value or a timestamp going backwards is an error and changes nothing.
     pub fn push(&mut self, s: &GloveSample, out: &mut Vec<CycleInput>) -> Result<()> {
         if !s.t.is_finite() {
-            return Err(Error::Invalid(format!("glove sample time {} is not finite", s.t)));
+            return Err(Error::Invalid(format!(
+                "glove sample time {} is not finite",
+                s.t
+            )));
         }
         if let Some((i, v)) = s.values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(Error::Invalid(format!(
@@ -186,8 +191,9 @@ impl Recognizer {
 
     /// Runs one cycle against the master state in force before it.
     pub fn cycle(&mut self, c: &CycleInput, state: MasterState) -> CycleOutput {
-        let rates: [f32; 10] =
-            std::array::from_fn(|i| c.rate[PaperSensor::ALL[i].sensor().index()] / self.cfg.sensor_scale[i]);
+        let rates: [f32; 10] = std::array::from_fn(|i| {
+            c.rate[PaperSensor::ALL[i].sensor().index()] / self.cfg.sensor_scale[i]
+        });
         let pos: [f32; 10] = std::array::from_fn(|i| c.pos[PaperSensor::ALL[i].sensor().index()]);
         let inc = match self.prev_pos {
             Some(p) => std::array::from_fn(|i| pos[i] - p[i]),
@@ -253,12 +259,11 @@ impl Recognizer {
                 }
                 Decision::Emit { manip, newly } => {
                     let mut d = self.robust_increment(manip.dof, &inc);
-                    if newly {
-                        if let Some((dof, acc)) = self.pending.take() {
-                            if dof == manip.dof {
-                                d += acc;
-                            }
-                        }
+                    if newly
+                        && let Some((dof, acc)) = self.pending.take()
+                        && dof == manip.dof
+                    {
+                        d += acc;
                     }
                     self.add(manip.dof, d);
                     Some(manip)
@@ -281,7 +286,11 @@ impl Recognizer {
             num += a[i] * inc[i];
             den += a[i] * a[i];
         }
-        if den > 0.0 { self.cfg.gains[dof.index()] * num / den } else { 0.0 }
+        if den > 0.0 {
+            self.cfg.gains[dof.index()] * num / den
+        } else {
+            0.0
+        }
     }
 
     fn add(&mut self, dof: Dof, d: f32) {

@@ -12,11 +12,14 @@ use crate::handyman::table::TABLE_I;
 pub fn scores(rates: &[f32; 10], zero_band: f32) -> [f32; 12] {
     let r: [f32; 10] = rates.map(|x| if x.abs() < zero_band { 0.0 } else { x });
     std::array::from_fn(|w| {
-        TABLE_I[w].iter().zip(r.iter()).fold(0.0, |acc, (p, x)| match p {
-            1 => acc + x,
-            -1 => acc - x,
-            _ => acc - x.abs(),
-        })
+        TABLE_I[w]
+            .iter()
+            .zip(r.iter())
+            .fold(0.0, |acc, (p, x)| match p {
+                1 => acc + x,
+                -1 => acc - x,
+                _ => acc - x.abs(),
+            })
     })
 }
 
@@ -56,7 +59,11 @@ mod tests {
         for m in Manipulation::ALL {
             let r = TABLE_I[m.index()].map(f32::from);
             let s = scores(&r, 0.1);
-            let best = classify(&s, Manipulation::ALL.into_iter(), &HandymanConfig::default());
+            let best = classify(
+                &s,
+                Manipulation::ALL.into_iter(),
+                &HandymanConfig::default(),
+            );
             // Subsets tie with supersets in Eq. 1; the full pattern must at least tie for best.
             let top = s.iter().copied().fold(f32::MIN, f32::max);
             assert_eq!(s[m.index()], top, "{m}");

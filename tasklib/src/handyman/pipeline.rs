@@ -38,7 +38,11 @@ impl Pipeline {
     pub fn new(cfg: HandymanConfig, start: MasterState) -> Result<Self> {
         let mut recognizer = Recognizer::new(cfg)?;
         recognizer.observe_state(start);
-        Ok(Self { recognizer, master: Master::with_state(start)?, scratch: Vec::new() })
+        Ok(Self {
+            recognizer,
+            master: Master::with_state(start)?,
+            scratch: Vec::new(),
+        })
     }
 
     /// The recognizer.
@@ -77,14 +81,22 @@ impl Pipeline {
             Err(r) => (Some(r), false),
         };
         self.recognizer.observe_state(self.master.state());
-        CycleReport { output, state: self.master.state(), rejection, released }
+        CycleReport {
+            output,
+            state: self.master.state(),
+            rejection,
+            released,
+        }
     }
 
     /// The glove stopped sending or sent garbage: go to standby (releasing), forget input
     /// history. Returns whether this released something.
     pub fn input_lost(&mut self) -> bool {
         self.recognizer.reset_input();
-        let released = self.master.apply(Gesture::Standby).is_ok_and(|t| t.released);
+        let released = self
+            .master
+            .apply(Gesture::Standby)
+            .is_ok_and(|t| t.released);
         self.recognizer.observe_state(self.master.state());
         released
     }

@@ -119,15 +119,19 @@ impl Resampler {
         match self.filtered.get(idx + 1) {
             Some(s1) if s1.t > s0.t => {
                 let w = ((t - s0.t) / (s1.t - s0.t)).clamp(0.0, 1.0) as f32;
-                for i in 0..SENSORS {
-                    pos[i] = s0.values[i] + w * (s1.values[i] - s0.values[i]);
+                for ((p, a), b) in pos.iter_mut().zip(&s0.values).zip(&s1.values) {
+                    *p = a + w * (b - a);
                 }
             }
             _ => pos = s0.values,
         }
         // Rate: least-squares slope over samples in [t - window, t] (at least two samples).
         let start = t - self.window;
-        let mut first = self.filtered.iter().position(|x| x.t >= start).unwrap_or(idx);
+        let mut first = self
+            .filtered
+            .iter()
+            .position(|x| x.t >= start)
+            .unwrap_or(idx);
         if idx.saturating_sub(first) < 1 {
             first = idx.saturating_sub(1);
         }
@@ -144,8 +148,8 @@ impl Resampler {
                 let x = &self.filtered[k];
                 let dt = x.t - tm;
                 stt += dt * dt;
-                for i in 0..SENSORS {
-                    mean[i] += x.values[i];
+                for (m, v) in mean.iter_mut().zip(&x.values) {
+                    *m += v;
                 }
             }
             if stt > 0.0 {
@@ -156,8 +160,8 @@ impl Resampler {
                 for k in first..=idx {
                     let x = &self.filtered[k];
                     let dt = (x.t - tm) as f32;
-                    for i in 0..SENSORS {
-                        rate[i] += dt * (x.values[i] - mean[i]);
+                    for ((r, v), m) in rate.iter_mut().zip(&x.values).zip(&mean) {
+                        *r += dt * (v - m);
                     }
                 }
                 let inv = 1.0 / stt as f32;
@@ -194,7 +198,11 @@ mod tests {
             for s in ramp(hz, 2.0, 0.5) {
                 r.push(s, &mut out);
             }
-            assert!((out.len() as i64 - 50).abs() <= 2, "{hz} Hz: {} cycles", out.len());
+            assert!(
+                (out.len() as i64 - 50).abs() <= 2,
+                "{hz} Hz: {} cycles",
+                out.len()
+            );
             for c in &out[5..] {
                 assert!((c.rate[3] - 0.5).abs() < 1e-3, "{hz} Hz rate {}", c.rate[3]);
                 assert!((c.pos[3] - 0.5 * c.t as f32).abs() < 1e-3);
@@ -215,6 +223,9 @@ mod tests {
             r.push(s, &mut out);
         }
         assert_eq!(r.spikes_filtered(), 1);
-        assert!(out.iter().all(|c| c.pos[7].abs() < 1e-6 && c.rate[7].abs() < 1e-6));
+        assert!(
+            out.iter()
+                .all(|c| c.pos[7].abs() < 1e-6 && c.rate[7].abs() < 1e-6)
+        );
     }
 }

@@ -96,12 +96,7 @@ impl Robust {
     }
 
     /// Classifies one cycle among `allowed` manipulations.
-    pub fn step(
-        &mut self,
-        m: &Match,
-        allowed: &[Manipulation],
-        cfg: &HandymanConfig,
-    ) -> Decision {
+    pub fn step(&mut self, m: &Match, allowed: &[Manipulation], cfg: &HandymanConfig) -> Decision {
         let mut best: Option<(Manipulation, f32)> = None;
         let mut second = -1.0f32;
         for &w in allowed {
@@ -137,7 +132,10 @@ impl Robust {
             return Decision::None;
         };
         if self.active == Some(w) && strong {
-            return Decision::Emit { manip: w, newly: false };
+            return Decision::Emit {
+                manip: w,
+                newly: false,
+            };
         }
         self.active = None;
         let count = match self.pending {
@@ -147,7 +145,10 @@ impl Robust {
         if strong && (clear || count >= cfg.confirm_cycles.max(1)) {
             self.pending = None;
             self.active = Some(w);
-            Decision::Emit { manip: w, newly: true }
+            Decision::Emit {
+                manip: w,
+                newly: true,
+            }
         } else {
             self.pending = Some((w, count));
             Decision::Pending(w)
@@ -182,9 +183,24 @@ mod tests {
         let x = matches(&r, 0.0);
         assert!(x.cosine[m("XTP").index()] - x.cosine[m("YRP").index()] < cfg.instant_margin);
         let mut c = Robust::default();
-        assert_eq!(c.step(&x, &Manipulation::ALL, &cfg), Decision::Pending(m("XTP")));
-        assert_eq!(c.step(&x, &Manipulation::ALL, &cfg), Decision::Emit { manip: m("XTP"), newly: true });
-        assert_eq!(c.step(&x, &Manipulation::ALL, &cfg), Decision::Emit { manip: m("XTP"), newly: false });
+        assert_eq!(
+            c.step(&x, &Manipulation::ALL, &cfg),
+            Decision::Pending(m("XTP"))
+        );
+        assert_eq!(
+            c.step(&x, &Manipulation::ALL, &cfg),
+            Decision::Emit {
+                manip: m("XTP"),
+                newly: true
+            }
+        );
+        assert_eq!(
+            c.step(&x, &Manipulation::ALL, &cfg),
+            Decision::Emit {
+                manip: m("XTP"),
+                newly: false
+            }
+        );
         let still = matches(&[0.0; 10], 0.0);
         assert_eq!(c.step(&still, &Manipulation::ALL, &cfg), Decision::None);
     }
@@ -195,7 +211,13 @@ mod tests {
         let r = TABLE_I[m("ZTP").index()].map(|p| f32::from(p) * 1.5);
         let mut c = Robust::default();
         let d = c.step(&matches(&r, 0.0), &Manipulation::ALL, &cfg);
-        assert_eq!(d, Decision::Emit { manip: m("ZTP"), newly: true });
+        assert_eq!(
+            d,
+            Decision::Emit {
+                manip: m("ZTP"),
+                newly: true
+            }
+        );
     }
 
     #[test]
@@ -210,8 +232,17 @@ mod tests {
         b[1] = 0.0;
         let yr = matches(&a, 0.0);
         let xt = matches(&b, 0.0);
-        assert_eq!(c.step(&yr, &Manipulation::ALL, &cfg), Decision::Pending(m("YRN")));
-        assert_eq!(c.step(&xt, &Manipulation::ALL, &cfg), Decision::Pending(m("XTP")));
-        assert!(matches!(c.step(&xt, &Manipulation::ALL, &cfg), Decision::Emit { .. }));
+        assert_eq!(
+            c.step(&yr, &Manipulation::ALL, &cfg),
+            Decision::Pending(m("YRN"))
+        );
+        assert_eq!(
+            c.step(&xt, &Manipulation::ALL, &cfg),
+            Decision::Pending(m("XTP"))
+        );
+        assert!(matches!(
+            c.step(&xt, &Manipulation::ALL, &cfg),
+            Decision::Emit { .. }
+        ));
     }
 }

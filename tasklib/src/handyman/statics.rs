@@ -18,12 +18,16 @@ pub fn candidates(state: MasterState) -> &'static [Gesture] {
             G::Grasp(GraspKind::Five),
             G::Grasp(GraspKind::Pistol),
         ],
-        MasterState::Formation(Formation::Two) => {
-            &[G::Standby, G::Formation(Formation::Three), G::Grasp(GraspKind::Two)]
-        }
-        MasterState::Formation(Formation::Three) => {
-            &[G::Standby, G::Formation(Formation::Two), G::Grasp(GraspKind::Three)]
-        }
+        MasterState::Formation(Formation::Two) => &[
+            G::Standby,
+            G::Formation(Formation::Three),
+            G::Grasp(GraspKind::Two),
+        ],
+        MasterState::Formation(Formation::Three) => &[
+            G::Standby,
+            G::Formation(Formation::Two),
+            G::Grasp(GraspKind::Three),
+        ],
         MasterState::Grasp(m) | MasterState::Manipulate { mode: m, .. } => match m.fingers() {
             2 => &[G::Standby, G::Formation(Formation::Two)],
             3 => &[G::Standby, G::Formation(Formation::Three)],
@@ -34,7 +38,11 @@ pub fn candidates(state: MasterState) -> &'static [Gesture] {
 }
 
 fn distance(a: &[f32; FEATURES], b: &[f32; FEATURES]) -> f32 {
-    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f32>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f32>()
+        .sqrt()
 }
 
 /// Stateful static-gesture trigger (dwell counting).
@@ -119,7 +127,11 @@ pub fn finger_motion(rate: &[f32; SENSORS], cfg: &HandymanConfig) -> f32 {
         Sensor::PinkieMcp,
         Sensor::PinkiePip,
     ];
-    sensors.iter().map(|s| (rate[s.index()] / scale).powi(2)).sum::<f32>().sqrt()
+    sensors
+        .iter()
+        .map(|s| (rate[s.index()] / scale).powi(2))
+        .sum::<f32>()
+        .sqrt()
 }
 
 /// Pistol trigger from the index-PIP rate (Table II): squeeze on flexion, release on extension.

@@ -39,7 +39,10 @@ impl SyntheticOperator {
 
     /// An operator with the given traits; `seed` drives per-stroke variation and noise.
     pub fn with_profile(profile: OperatorProfile, seed: u64) -> Self {
-        Self { profile, rng: ChaCha8Rng::seed_from_u64(seed) }
+        Self {
+            profile,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        }
     }
 
     /// The master state a gesture's isolated trace starts in (so that the gesture is legal).
@@ -75,7 +78,10 @@ impl SyntheticOperator {
                 }
             }
             Gesture::Grasp(kind) => {
-                let form = kind.formation().map(Gesture::Formation).unwrap_or(Gesture::Standby);
+                let form = kind
+                    .formation()
+                    .map(Gesture::Formation)
+                    .unwrap_or(Gesture::Standby);
                 b.pose(form);
                 for _ in 0..cycles {
                     b.pose(g);
@@ -88,8 +94,16 @@ impl SyntheticOperator {
                 }
             }
             Gesture::Trigger(t) => {
-                let other = if t == Trigger::Squeeze { Trigger::Release } else { Trigger::Squeeze };
-                let (first, second) = if t == Trigger::Squeeze { (t, other) } else { (other, t) };
+                let other = if t == Trigger::Squeeze {
+                    Trigger::Release
+                } else {
+                    Trigger::Squeeze
+                };
+                let (first, second) = if t == Trigger::Squeeze {
+                    (t, other)
+                } else {
+                    (other, t)
+                };
                 for _ in 0..cycles {
                     b.trigger(first);
                     b.pause(Truth::Still);
@@ -109,8 +123,10 @@ impl SyntheticOperator {
         let profile = self.profile.clone();
         let mut order: Vec<Vec<Manipulation>> = Vec::new();
         for mode in [FingerMode::Three, FingerMode::Two, FingerMode::Five] {
-            let mut m: Vec<Manipulation> =
-                Manipulation::ALL.into_iter().filter(|m| mode.allows(m.dof)).collect();
+            let mut m: Vec<Manipulation> = Manipulation::ALL
+                .into_iter()
+                .filter(|m| mode.allows(m.dof))
+                .collect();
             for i in (1..m.len()).rev() {
                 let j = self.rng.random_range(0..=i);
                 m.swap(i, j);
@@ -118,7 +134,9 @@ impl SyntheticOperator {
             order.push(m);
         }
         let mut b = Builder::new(&profile, &mut self.rng, MasterState::Standby);
-        for (mode, manips) in [FingerMode::Three, FingerMode::Two, FingerMode::Five].iter().zip(&order)
+        for (mode, manips) in [FingerMode::Three, FingerMode::Two, FingerMode::Five]
+            .iter()
+            .zip(&order)
         {
             let formation = match mode {
                 FingerMode::Two => Some(Formation::Two),
@@ -151,7 +169,9 @@ impl SyntheticOperator {
     /// Samples a script at `rate_hz` through this operator's hand and glove.
     pub fn render(&mut self, script: &Script, rate_hz: f64) -> Result<Trace> {
         if !(rate_hz.is_finite() && (1.0..=10_000.0).contains(&rate_hz)) {
-            return Err(Error::Invalid(format!("sample rate {rate_hz} Hz is outside 1..10000")));
+            return Err(Error::Invalid(format!(
+                "sample rate {rate_hz} Hz is outside 1..10000"
+            )));
         }
         let p = self.profile.clone();
         let n = (script.duration() * rate_hz).floor() as usize + 1;
@@ -190,7 +210,10 @@ impl SyntheticOperator {
             samples.push(GloveSample { t, values: v });
             labels.push(truth.label());
         }
-        Ok(Trace { samples, labels: Some(labels) })
+        Ok(Trace {
+            samples,
+            labels: Some(labels),
+        })
     }
 
     fn gaussian(&mut self) -> f32 {
@@ -203,7 +226,12 @@ impl SyntheticOperator {
 
 /// Convenience: a labelled trace of `cycles` repetitions of `g` by operator `seed`, sampled at
 /// `rate_hz`, and the master state it starts in.
-pub fn gesture_trace(g: Gesture, cycles: u32, seed: u64, rate_hz: f64) -> Result<(Trace, MasterState)> {
+pub fn gesture_trace(
+    g: Gesture,
+    cycles: u32,
+    seed: u64,
+    rate_hz: f64,
+) -> Result<(Trace, MasterState)> {
     let mut op = SyntheticOperator::new(seed);
     let (script, start) = op.gesture_script(g, cycles)?;
     Ok((op.render(&script, rate_hz)?, start))

@@ -73,7 +73,11 @@ impl OperatorProfile {
             gain: std::array::from_fn(|_| r.random_range(0.85..1.15)),
             // The thumb–index abduction sensor (h) is the glove's least responsive one.
             stroke_gain: std::array::from_fn(|i| {
-                if i == 7 { r.random_range(0.2..0.5) } else { r.random_range(0.7..1.3) }
+                if i == 7 {
+                    r.random_range(0.2..0.5)
+                } else {
+                    r.random_range(0.7..1.3)
+                }
             }),
             stroke_amplitude: r.random_range(0.28..0.45),
             stroke_time: r.random_range(0.45..0.9),

@@ -68,8 +68,12 @@ pub struct Script {
     t: f64,
 }
 
-const THUMB: [Sensor; 4] =
-    [Sensor::ThumbRotate, Sensor::ThumbMcp, Sensor::ThumbIp, Sensor::ThumbIndexAbd];
+const THUMB: [Sensor; 4] = [
+    Sensor::ThumbRotate,
+    Sensor::ThumbMcp,
+    Sensor::ThumbIp,
+    Sensor::ThumbIndexAbd,
+];
 
 /// Minimum-jerk position profile on 0..1.
 fn min_jerk(x: f32) -> f32 {
@@ -79,13 +83,21 @@ fn min_jerk(x: f32) -> f32 {
 
 /// Speed of the minimum-jerk profile relative to its peak.
 fn speed_ratio(x: f64) -> f64 {
-    if (0.0..=1.0).contains(&x) { 16.0 * x * x * (1.0 - x) * (1.0 - x) } else { 0.0 }
+    if (0.0..=1.0).contains(&x) {
+        16.0 * x * x * (1.0 - x) * (1.0 - x)
+    } else {
+        0.0
+    }
 }
 
 impl Script {
     /// An empty script starting (and held) at `pose`.
     pub fn new(pose: Pose) -> Self {
-        Self { segments: Vec::new(), current: pose, t: 0.0 }
+        Self {
+            segments: Vec::new(),
+            current: pose,
+            t: 0.0,
+        }
     }
 
     /// Total duration (s).
@@ -100,7 +112,14 @@ impl Script {
 
     fn push(&mut self, secs: f64, to: Pose, lead: f32, kind: SegmentKind) {
         let secs = secs.max(1e-3);
-        self.segments.push(Segment { start: self.t, secs, from: self.current, to, lead, kind });
+        self.segments.push(Segment {
+            start: self.t,
+            secs,
+            from: self.current,
+            to,
+            lead,
+            kind,
+        });
         self.current = to;
         self.t += secs;
     }
@@ -146,7 +165,11 @@ impl Script {
             SegmentKind::Hold(truth) => truth,
             SegmentKind::Stroke(g) => {
                 let xm = ((x - lead) / (1.0 - lead)).clamp(-1.0, 2.0);
-                if speed_ratio(xm) >= 0.5 { Truth::Gesture(g) } else { Truth::DontCare }
+                if speed_ratio(xm) >= 0.5 {
+                    Truth::Gesture(g)
+                } else {
+                    Truth::DontCare
+                }
             }
         };
         (pose, truth)
@@ -164,7 +187,11 @@ pub struct Builder<'a> {
 impl<'a> Builder<'a> {
     /// Starts at the pose of `state`, held briefly.
     pub fn new(profile: &'a OperatorProfile, rng: &'a mut ChaCha8Rng, state: MasterState) -> Self {
-        let mut b = Self { script: Script::new(poses::pose_of_state(state)), profile, rng };
+        let mut b = Self {
+            script: Script::new(poses::pose_of_state(state)),
+            profile,
+            rng,
+        };
         b.pause(Truth::Still);
         b
     }
@@ -181,7 +208,9 @@ impl<'a> Builder<'a> {
 
     /// Performs a static gesture: move to its pose, hold it (labelled) until recognized.
     pub fn pose(&mut self, g: Gesture) {
-        let Some(target) = poses::pose_of(g) else { return };
+        let Some(target) = poses::pose_of(g) else {
+            return;
+        };
         let secs = self.vary(f64::from(self.profile.move_time), 0.15);
         self.script.move_to(target, secs);
         let hold = self.vary(0.5, 0.1);
@@ -209,11 +238,9 @@ impl<'a> Builder<'a> {
         let amp = self.profile.stroke_amplitude * fraction;
         let mut d = [0.0f32; SENSORS];
         for (i, p) in table::pattern(manip).iter().enumerate() {
-            let wrist = matches!(PaperSensor::ALL[i], PaperSensor::I | PaperSensor::J);
-            let scale = if wrist { 1.0 } else { 1.0 };
             let v = self.rng.random_range(0.85f32..1.15);
             d[PaperSensor::ALL[i].sensor().index()] =
-                f32::from(*p) * amp * scale * self.profile.stroke_gain[i] * v;
+                f32::from(*p) * amp * self.profile.stroke_gain[i] * v;
         }
         if mode == FingerMode::Five {
             // Ring and little fingers follow the middle finger.
@@ -226,7 +253,11 @@ impl<'a> Builder<'a> {
                 d[to.index()] = d[from.index()];
             }
         }
-        let lead = if manip.dir == Direction::Positive { self.profile.thumb_lead } else { 0.0 };
+        let lead = if manip.dir == Direction::Positive {
+            self.profile.thumb_lead
+        } else {
+            0.0
+        };
         let secs = self.vary(f64::from(self.profile.stroke_time), 0.15);
         self.finish_stroke(d, secs, lead, Gesture::Manipulate { mode, manip });
     }
@@ -298,7 +329,10 @@ mod tests {
         let m: Manipulation = "XTP".parse().unwrap();
         b.manipulate(FingerMode::Three, m, 1.0);
         let end = b.script.duration();
-        let g = Gesture::Manipulate { mode: FingerMode::Three, manip: m };
+        let g = Gesture::Manipulate {
+            mode: FingerMode::Three,
+            manip: m,
+        };
         assert_eq!(b.script.at(start + 0.01).1, Truth::DontCare);
         assert_eq!(b.script.at(0.5 * (start + end)).1, Truth::Gesture(g));
         assert_eq!(b.script.at(end - 0.01).1, Truth::DontCare);
@@ -310,7 +344,11 @@ mod tests {
 
     #[test]
     fn labels_round_trip() {
-        for t in [Truth::DontCare, Truth::Still, Truth::Gesture(Gesture::Standby)] {
+        for t in [
+            Truth::DontCare,
+            Truth::Still,
+            Truth::Gesture(Gesture::Standby),
+        ] {
             assert_eq!(Truth::from_label(&t.label()), t);
         }
     }

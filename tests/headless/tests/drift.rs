@@ -2,13 +2,18 @@
 //! drive the coupled Y-rotate command out of range. The paper-faithful recognizer shows it;
 //! the robust default removes it.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
+
 use tasklib::handyman::{HandymanConfig, Pipeline, RecognizerKind};
 use tasklib::operator::SyntheticOperator;
 use tasklib::{Dof, Gesture};
 
 /// Largest |Y-rotate command| and final X-translate command over 10 full-range XT cycles.
 fn run(kind: RecognizerKind, seed: u64) -> (f32, f32, f32) {
-    let cfg = HandymanConfig { recognizer: kind, ..HandymanConfig::default() };
+    let cfg = HandymanConfig {
+        recognizer: kind,
+        ..HandymanConfig::default()
+    };
     let range = cfg.range[Dof::YR.index()];
     let mut op = SyntheticOperator::new(seed);
     let g: Gesture = "3:XTP".parse().expect("code");
@@ -16,8 +21,14 @@ fn run(kind: RecognizerKind, seed: u64) -> (f32, f32, f32) {
     let trace = op.render(&script, 100.0).expect("render");
     let mut p = Pipeline::new(cfg, start).expect("pipeline");
     let reports = p.run(&trace.samples).expect("run");
-    let yr = reports.iter().map(|r| r.output.dx[Dof::YR.index()].abs()).fold(0.0, f32::max);
-    let xt = reports.iter().map(|r| r.output.dx[Dof::XT.index()].abs()).fold(0.0, f32::max);
+    let yr = reports
+        .iter()
+        .map(|r| r.output.dx[Dof::YR.index()].abs())
+        .fold(0.0, f32::max);
+    let xt = reports
+        .iter()
+        .map(|r| r.output.dx[Dof::XT.index()].abs())
+        .fold(0.0, f32::max);
     (yr, range, xt)
 }
 
@@ -31,8 +42,14 @@ fn robust_mode_keeps_y_rotate_still_during_x_translate_cycles() {
             100.0 * paper_yr / range,
             100.0 * robust_yr / range
         );
-        assert!(robust_yr < 0.02 * range, "robust YR drift {robust_yr}° for operator {seed}");
-        assert!(robust_xt > 10.0, "X-translate must still be commanded: {robust_xt} mm");
+        assert!(
+            robust_yr < 0.02 * range,
+            "robust YR drift {robust_yr}° for operator {seed}"
+        );
+        assert!(
+            robust_xt > 10.0,
+            "X-translate must still be commanded: {robust_xt} mm"
+        );
     }
 }
 
@@ -44,5 +61,8 @@ fn paper_mode_drifts_in_y_rotate() {
             yr > 0.2 * range
         })
         .count();
-    assert!(drifted >= 5, "paper mode drifted past 20 % of range for only {drifted} of 10 operators");
+    assert!(
+        drifted >= 5,
+        "paper mode drifted past 20 % of range for only {drifted} of 10 operators"
+    );
 }
