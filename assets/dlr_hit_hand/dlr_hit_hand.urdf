@@ -16,7 +16,8 @@
    [OURS] Our own choices where no figure is published: the thumb's mounting rotation (rotated
          pi about z so it flexes towards the fingers, tilted 0.25 rad towards the middle finger),
          link masses/inertias (box approximations, ~1.5 kg hand), phalanx cross-section 18 mm,
-         palm box, velocity limits, colours. Visuals and collisions are primitives only.
+         palm box, velocity limits, colours. Visuals and collisions are primitives only; the
+         phalanx collisions are capsules (a urdf-rs/SDF extension; the visuals stay boxes).
 
   Frames: palm frame as in [RD]; each finger frame has z along the finger, abduction about x,
   flexion about y (positive flexion closes the finger towards the palmar side, +x).
@@ -95,9 +96,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0275" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.055"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0370"/></geometry>
     </collision>
   </link>
   <!-- MCP flexion 0..85 deg [L08]; torque ~1.15 N*m [L08]; velocity limit [OURS] -->
@@ -128,9 +130,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0125" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.025"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0070"/></geometry>
     </collision>
   </link>
   <!-- PIP 0..65 deg [L08]; torque ~0.6 N*m [L08]; velocity limit [OURS] -->
@@ -159,9 +162,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.035"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0170"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
@@ -228,9 +232,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0275" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.055"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0370"/></geometry>
     </collision>
   </link>
   <!-- MCP flexion 0..85 deg [L08]; torque ~1.15 N*m [L08]; velocity limit [OURS] -->
@@ -259,9 +264,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0125" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.025"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0070"/></geometry>
     </collision>
   </link>
   <!-- PIP 0..65 deg [L08]; torque ~0.6 N*m [L08]; velocity limit [OURS] -->
@@ -290,9 +296,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.035"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0170"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
@@ -359,9 +366,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0275" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.055"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0370"/></geometry>
     </collision>
   </link>
   <!-- MCP flexion 0..85 deg [L08]; torque ~1.15 N*m [L08]; velocity limit [OURS] -->
@@ -390,9 +398,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0125" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.025"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0070"/></geometry>
     </collision>
   </link>
   <!-- PIP 0..65 deg [L08]; torque ~0.6 N*m [L08]; velocity limit [OURS] -->
@@ -421,9 +430,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.035"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0170"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
@@ -490,9 +500,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0275" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.055"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0370"/></geometry>
     </collision>
   </link>
   <!-- MCP flexion 0..85 deg [L08]; torque ~1.15 N*m [L08]; velocity limit [OURS] -->
@@ -521,9 +532,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0125" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.025"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0070"/></geometry>
     </collision>
   </link>
   <!-- PIP 0..65 deg [L08]; torque ~0.6 N*m [L08]; velocity limit [OURS] -->
@@ -552,9 +564,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.035"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0170"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
@@ -621,9 +634,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0275" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.055"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0370"/></geometry>
     </collision>
   </link>
   <!-- MCP flexion 0..85 deg [L08]; torque ~1.15 N*m [L08]; velocity limit [OURS] -->
@@ -652,9 +666,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0125" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.025"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0070"/></geometry>
     </collision>
   </link>
   <!-- PIP 0..65 deg [L08]; torque ~0.6 N*m [L08]; velocity limit [OURS] -->
@@ -683,9 +698,10 @@
       <geometry><cylinder radius="0.0095" length="0.02"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <!-- collision: capsule of radius 9 mm spanning the phalanx [OURS] -->
     <collision>
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.035"/></geometry>
+      <geometry><capsule radius="0.009" length="0.0170"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->

@@ -37,11 +37,21 @@ pub struct HandOptions {
     pub friction: f32,
     /// Reflected rotor inertia added to every joint (kg·m² or kg); stabilises light links.
     pub armature: f32,
+    /// Let fingers that are at rest and touch no awake object sleep (Rapier islands); a finger
+    /// wakes when its command changes, when the mount moves, or when something touches it.
+    /// Objects never sleep, so a finger holding an object is always simulated.
+    pub allow_sleep: bool,
 }
 
 impl Default for HandOptions {
     fn default() -> Self {
-        Self { mount: Pose::IDENTITY, kinematic_mount: false, friction: 1.0, armature: 2e-5 }
+        Self {
+            mount: Pose::IDENTITY,
+            kinematic_mount: false,
+            friction: 1.0,
+            armature: 2e-5,
+            allow_sleep: true,
+        }
     }
 }
 
@@ -69,6 +79,8 @@ pub(crate) struct SimHand {
     /// Indices into `joints` of the independent DoF, in command order.
     pub dofs: Vec<usize>,
     pub control: Vec<Impedance>,
+    /// The commands last written into the multibody springs (to detect changes and wake).
+    pub applied: Vec<Option<Impedance>>,
     pub link_body: Vec<RigidBodyHandle>,
     pub link_in_body: Vec<Pose>,
     /// Links that own at least one collider (the contact-sensing links).
@@ -228,7 +240,7 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
             RigidBodyBuilder::dynamic().additional_mass_properties(mass)
         };
         let h = world.bodies.insert(
-            builder.pose(world_pose[l]).can_sleep(false).user_data(TAG_HAND | l as u128),
+            builder.pose(world_pose[l]).can_sleep(opts.allow_sleep).user_data(TAG_HAND | l as u128),
         );
         body_of.insert(l, h);
     }
@@ -389,7 +401,7 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
         }
     }
     let dofs: Vec<usize> = (0..joints.len()).filter(|&i| joints[i].coupling.is_none()).collect();
-    let control = dofs
+    let control: Vec<Impedance> = dofs
         .iter()
         .map(|&i| {
             let j = &model.joints[joints[i].model_joint];
@@ -404,6 +416,7 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
         num_multibodies: touched.len(),
         joints,
         dofs,
+        applied: vec![None; control.len()],
         control,
         link_body,
         link_in_body: in_body,

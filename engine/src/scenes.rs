@@ -89,6 +89,9 @@ pub struct SceneReport {
     pub steps_per_s: f64,
     /// Simulated time per wall-clock time.
     pub real_time_factor: f64,
+    /// Steps per second of this thread's CPU time (Linux; `null` elsewhere): unlike
+    /// `steps_per_s`, unaffected by other processes competing for the cores.
+    pub steps_per_cpu_s: Option<f64>,
     /// Box motion relative to the index fingertip over the last 4 s of the hold (mm); `null`
     /// for scenes without an object.
     pub slip_mm: Option<f64>,
@@ -106,18 +109,30 @@ pub struct SceneReport {
 
 struct Timer {
     wall: f64,
+    cpu: Option<f64>,
     steps: u64,
     max_coupling: f32,
 }
 
+/// CPU time of the calling thread (s) from Linux's `/proc/thread-self/schedstat`, if readable.
+fn thread_cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 impl Timer {
     fn run(&mut self, sim: &mut Sim, n: usize, dt: f32) {
+        let c0 = thread_cpu_seconds();
         let t0 = Instant::now();
         for _ in 0..n {
             sim.step(dt);
             self.max_coupling = self.max_coupling.max(sim.max_coupling_error());
         }
         self.wall += t0.elapsed().as_secs_f64();
+        if let (Some(a), Some(b)) = (c0, thread_cpu_seconds()) {
+            self.cpu = Some(self.cpu.unwrap_or(0.0) + (b - a));
+        }
         self.steps += n as u64;
     }
 }
@@ -152,7 +167,7 @@ pub fn run_scene(model: &HandModel, params: &SceneParams) -> Result<SceneReport>
     }
     let dt = params.dt;
     let steps = |s: f64| (s / f64::from(dt)).round() as usize;
-    let mut timer = Timer { wall: 0.0, steps: 0, max_coupling: 0.0 };
+    let mut timer = Timer { wall: 0.0, cpu: None, steps: 0, max_coupling: 0.0 };
     let (mut sim, slip, dropped) = match params.scene {
         Scene::Hand => {
             let mut sim = Sim::new(model, &SimConfig { gravity: params.gravity.vector(), ..SimConfig::default() })?;
@@ -200,6 +215,7 @@ pub fn run_scene(model: &HandModel, params: &SceneParams) -> Result<SceneReport>
         wall_seconds: timer.wall,
         steps_per_s: timer.steps as f64 / wall,
         real_time_factor: sim_seconds / wall,
+        steps_per_cpu_s: timer.cpu.map(|c| timer.steps as f64 / c.max(1e-9)),
         slip_mm: slip,
         object_dropped: dropped,
         max_coupling_error_rad: f64::from(timer.max_coupling),

@@ -27,6 +27,9 @@ pub struct SimConfig {
     pub pgs_iterations: usize,
     /// Optional table.
     pub table: Option<TableSpec>,
+    /// Rapier's length unit (m): scales slop, prediction distance and contact recycling. Hands
+    /// are ~0.1 m, so 0.1 keeps speculative contacts within 2 mm instead of 2 cm.
+    pub length_unit: f32,
 }
 
 impl Default for SimConfig {
@@ -37,6 +40,7 @@ impl Default for SimConfig {
             solver_iterations: 1,
             pgs_iterations: 4,
             table: None,
+            length_unit: 0.1,
         }
     }
 }
@@ -100,6 +104,9 @@ impl Sim {
         let mut params = IntegrationParameters::default();
         params.num_solver_iterations = config.solver_iterations.max(1);
         params.num_internal_pgs_iterations = config.pgs_iterations.max(1);
+        if config.length_unit.is_finite() && config.length_unit > 0.0 {
+            params.length_unit = config.length_unit;
+        }
         let dof_info = hand
             .dofs
             .iter()
@@ -207,6 +214,7 @@ impl Sim {
     pub fn restore(&mut self, s: &Snapshot) {
         self.world = s.world.clone();
         self.hand.control.clone_from(&s.control);
+        self.hand.applied.iter_mut().for_each(|a| *a = None);
         self.time = s.time;
         self.steps = s.steps;
         self.hand.mount_pose = s.mount_pose;
@@ -267,9 +275,12 @@ impl Sim {
     pub fn set_mount_pose(&mut self, pose: Pose) {
         self.hand.mount_pose = pose;
         let bodies = std::iter::once(self.hand.palm).chain(self.hand.mounts.iter().copied());
-        for h in bodies.collect::<Vec<_>>() {
+        let fingers = self.hand.link_body.clone();
+        for h in bodies.chain(fingers).collect::<Vec<_>>() {
             if let Some(b) = self.world.bodies.get_mut(h) {
-                if b.is_kinematic() {
+                if !b.is_fixed() && !b.is_kinematic() {
+                    b.wake_up(true);
+                } else if b.is_kinematic() {
                     b.set_next_kinematic_position(pose);
                 } else {
                     b.set_position(pose, true);
@@ -473,6 +484,13 @@ impl Sim {
             let (q, _) = self.joint_qv(slot);
             let c = self.hand.control[i];
             let hj = &self.hand.joints[slot];
+            if self.hand.applied[i] != Some(c) {
+                self.hand.applied[i] = Some(c);
+                let child = self.hand.model.joints[hj.model_joint].child;
+                if let Some(b) = self.world.bodies.get_mut(self.hand.link_body[child]) {
+                    b.wake_up(true);
+                }
+            }
             let Some((mb, id)) = self.world.multibody_joints.get_mut_internal(hj.handle) else {
                 continue;
             };
