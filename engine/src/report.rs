@@ -34,9 +34,12 @@ pub struct UrdfReport {
     pub joint_types: BTreeMap<String, usize>,
     /// Mimic couplings.
     pub mimic: Vec<MimicReport>,
-    /// Independent DoF count.
+    /// Independent DoF: revolute, continuous and prismatic joints that are not mimic
+    /// followers (locked joints included, as the URDF declares them movable).
     pub dof: usize,
-    /// Independent DoF joint names (command order).
+    /// DoF free in simulation (`dof` minus the locked joints): the commanded joints.
+    pub free_dof: usize,
+    /// Free DoF joint names (command order).
     pub dof_joints: Vec<String>,
     /// Locked joints (lower == upper).
     pub locked: Vec<String>,
@@ -98,7 +101,12 @@ impl UrdfReport {
                     })
                 })
                 .collect(),
-            dof: dofs.len(),
+            dof: model
+                .joints
+                .iter()
+                .filter(|j| j.mimic.is_none() && (j.is_movable() || j.locked))
+                .count(),
+            free_dof: dofs.len(),
             dof_joints: dofs.iter().map(|&j| model.joints[j].name.clone()).collect(),
             locked: model.joints.iter().filter(|j| j.locked).map(|j| j.name.clone()).collect(),
             visual,

@@ -24,7 +24,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let (name, dir) = p
             .split_once('=')
             .with_context(|| format!("--package `{p}`: expected NAME=DIR"))?;
-        options.package_overrides.insert(name.to_string(), dir.into());
+        options
+            .package_overrides
+            .insert(name.to_string(), dir.into());
     }
     let model = engine::builtin::load_hand(&args.path, &options)?;
     // Building the simulation checks what loading alone cannot (e.g. joint loops).
@@ -36,24 +38,47 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         return Ok(());
     }
     println!("{}: robot \"{}\"", r.file, r.robot);
-    println!("  links: {}   joints: {}   independent DoF: {}", r.links, r.joints, r.dof);
-    let types: Vec<String> = r.joint_types.iter().map(|(k, v)| format!("{k} {v}")).collect();
+    println!(
+        "  links: {}   joints: {}   independent DoF: {}",
+        r.links, r.joints, r.dof
+    );
+    let types: Vec<String> = r
+        .joint_types
+        .iter()
+        .map(|(k, v)| format!("{k} {v}"))
+        .collect();
     println!("  joint types: {}", types.join(", "));
     if !r.locked.is_empty() {
         println!("  locked joints: {}", r.locked.join(", "));
     }
     println!("  mimic couplings: {}", r.mimic.len());
     for m in &r.mimic {
-        println!("    {} = {} * {} + {}", m.joint, m.multiplier, m.leader, m.offset);
+        println!(
+            "    {} = {} * {} + {}",
+            m.joint, m.multiplier, m.leader, m.offset
+        );
     }
     let fmt = |m: &std::collections::BTreeMap<String, usize>| {
-        m.iter().map(|(k, v)| format!("{k} {v}")).collect::<Vec<_>>().join(", ")
+        m.iter()
+            .map(|(k, v)| format!("{k} {v}"))
+            .collect::<Vec<_>>()
+            .join(", ")
     };
     println!("  visual shapes: {}", fmt(&r.visual));
     println!("  collision shapes: {}", fmt(&r.collision));
-    println!("  mesh formats: {}", if r.mesh_formats.is_empty() { "none".into() } else { fmt(&r.mesh_formats) });
+    println!(
+        "  mesh formats: {}",
+        if r.mesh_formats.is_empty() {
+            "none".into()
+        } else {
+            fmt(&r.mesh_formats)
+        }
+    );
     if !r.mass_fallbacks.is_empty() {
-        println!("  mass fallback (no/zero inertia): {}", r.mass_fallbacks.join(", "));
+        println!(
+            "  mass fallback (no/zero inertia): {}",
+            r.mass_fallbacks.join(", ")
+        );
     }
     for w in &r.warnings {
         println!("  warning: {w}");
