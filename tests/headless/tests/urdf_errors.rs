@@ -1,0 +1,205 @@
+//! Malformed URDFs give one clear error naming the file and the element, never a panic.
+
+use std::path::{Path, PathBuf};
+
+use engine::Error;
+use engine::urdf::{LoadOptions, load_file};
+
+const LINK: &str = r#"<link name="NAME"><inertial><mass value="0.1"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial></link>"#;
+
+fn link(name: &str) -> String {
+    LINK.replace("NAME", name)
+}
+
+fn joint(name: &str, parent: &str, child: &str, extra: &str) -> String {
+    format!(
+        r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>{extra}</joint>"#
+    )
+}
+
+fn write(dir: &Path, name: &str, body: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(
+        &p,
+        format!("<?xml version=\"1.0\"?>\n<robot name=\"t\">{body}</robot>\n"),
+    )
+    .expect("write urdf");
+    p
+}
+
+/// Loads `path`, expects an error, and checks it names the file and `element`.
+fn expect_error(path: &Path, element: &str) -> Error {
+    let err = match load_file(path, &LoadOptions::default()) {
+        Ok(_) => panic!("{} loaded but should not", path.display()),
+        Err(e) => e,
+    };
+    let msg = err.to_string();
+    let file = path.file_name().and_then(|f| f.to_str()).unwrap_or("");
+    assert!(msg.contains(file), "error does not name the file: {msg}");
+    assert!(
+        msg.contains(element),
+        "error does not name `{element}`: {msg}"
+    );
+    println!("{msg}");
+    err
+}
+
+#[test]
+fn bad_xml() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let p = tmp.path().join("bad_xml.urdf");
+    std::fs::write(&p, "<robot name=\"t\"><link name=\"a\"></robot").expect("write");
+    let e = expect_error(&p, "malformed URDF");
+    assert!(matches!(e, Error::Xml { .. }), "{e:?}");
+}
+
+#[test]
+fn unknown_parent_and_child_links() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let body = format!("{}{}{}", link("a"), link("b"), joint("j1", "nope", "b", ""));
+    let p = write(tmp.path(), "unknown_parent.urdf", &body);
+    let e = expect_error(&p, "joint \"j1\"");
+    assert!(
+        e.to_string().contains("unknown parent link \"nope\""),
+        "{e}"
+    );
+    let body = format!(
+        "{}{}{}",
+        link("a"),
+        link("b"),
+        joint("j2", "a", "ghost", "")
+    );
+    let p = write(tmp.path(), "unknown_child.urdf", &body);
+    let e = expect_error(&p, "joint \"j2\"");
+    assert!(
+        e.to_string().contains("unknown child link \"ghost\""),
+        "{e}"
+    );
+}
+
+#[test]
+fn cycles() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    // Every link has a parent: no root.
+    let body = format!(
+        "{}{}{}{}",
+        link("a"),
+        link("b"),
+        joint("ab", "a", "b", ""),
+        joint("ba", "b", "a", "")
+    );
+    let p = write(tmp.path(), "cycle.urdf", &body);
+    let e = expect_error(&p, "joint \"");
+    assert!(e.to_string().contains("cycle"), "{e}");
+    // A root plus a detached loop.
+    let body = format!(
+        "{}{}{}{}{}{}",
+        link("r"),
+        link("a"),
+        link("b"),
+        joint("ra", "r", "a", ""),
+        joint("ab", "a", "b", ""),
+        joint("bb", "b", "b", "")
+    );
+    let p = write(tmp.path(), "self_loop.urdf", &body);
+    let e = expect_error(&p, "joint \"bb\"");
+    assert!(e.to_string().contains("cycle"), "{e}");
+    // A link with two parents.
+    let body = format!(
+        "{}{}{}{}{}",
+        link("r"),
+        link("a"),
+        link("b"),
+        joint("ra", "r", "a", ""),
+        joint("rb", "r", "a", "")
+    );
+    let p = write(tmp.path(), "two_parents.urdf", &body);
+    expect_error(&p, "joint \"rb\"");
+}
+
+#[test]
+fn two_roots() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let body = format!("{}{}{}", link("a"), link("b"), link("c"));
+    let p = write(tmp.path(), "roots.urdf", &body);
+    let e = expect_error(&p, "link \"a\"");
+    assert!(e.to_string().contains("root links"), "{e}");
+}
+
+#[test]
+fn nan_and_inf_numbers() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let body = format!(
+        "{}{}{}",
+        link("a"),
+        link("b"),
+        joint("j", "a", "b", r#"<origin xyz="NaN 0 0" rpy="0 0 0"/>"#)
+    );
+    let p = write(tmp.path(), "nan.urdf", &body);
+    let e = expect_error(&p, "joint \"j\"");
+    assert!(e.to_string().contains("origin xyz"), "{e}");
+    let body = format!("{}{}", link("a"), link("b"))
+        + &joint("j", "a", "b", "").replace(r#"lower="-1""#, r#"lower="-inf""#);
+    let p = write(tmp.path(), "inf.urdf", &body);
+    let e = expect_error(&p, "joint \"j\"");
+    assert!(e.to_string().contains("limit"), "{e}");
+    let body = r#"<link name="a"><inertial><mass value="inf"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#;
+    let p = write(tmp.path(), "inf_mass.urdf", body);
+    expect_error(&p, "link \"a\" inertial");
+}
+
+fn mesh_link(file: &str) -> String {
+    format!(
+        r#"<link name="m"><collision><geometry><mesh filename="{file}" scale="0.001 0.001 0.001"/></geometry></collision></link>"#
+    )
+}
+
+#[test]
+fn missing_mesh_file() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let p = write(
+        tmp.path(),
+        "missing_mesh.urdf",
+        &mesh_link("meshes/nowhere.stl"),
+    );
+    let e = expect_error(&p, "link \"m\" collision 0");
+    assert!(matches!(e, Error::MissingMesh { .. }), "{e:?}");
+    assert!(e.to_string().contains("nowhere.stl"), "{e}");
+    let p = write(
+        tmp.path(),
+        "missing_pkg.urdf",
+        &mesh_link("package://no_such_pkg/x.stl"),
+    );
+    let e = expect_error(&p, "package://no_such_pkg/x.stl");
+    assert!(matches!(e, Error::MissingMesh { .. }), "{e:?}");
+}
+
+#[test]
+fn unreadable_mesh_file() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    std::fs::write(
+        tmp.path().join("broken.glb"),
+        b"glTF\x02\x00\x00\x00garbage",
+    )
+    .expect("write");
+    let p = write(tmp.path(), "bad_glb.urdf", &mesh_link("broken.glb"));
+    let e = expect_error(&p, "broken.glb");
+    assert!(matches!(e, Error::BadMesh { .. }), "{e:?}");
+    std::fs::write(tmp.path().join("empty.obj"), "# nothing here\n").expect("write");
+    let p = write(tmp.path(), "bad_obj.urdf", &mesh_link("empty.obj"));
+    let e = expect_error(&p, "link \"m\" collision 0");
+    assert!(matches!(e, Error::BadMesh { .. }), "{e:?}");
+}
+
+#[test]
+fn unknown_mimic_leader() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let body = format!(
+        "{}{}{}",
+        link("a"),
+        link("b"),
+        joint("j", "a", "b", r#"<mimic joint="ghost"/>"#)
+    );
+    let p = write(tmp.path(), "mimic.urdf", &body);
+    expect_error(&p, "joint \"j\" mimic");
+}
