@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 
 pub mod bench;
 pub mod check_urdf;
+pub mod demo;
 pub mod recognize;
 pub mod synth;
 
@@ -11,7 +12,7 @@ pub mod synth;
 #[derive(Debug, Parser)]
 #[command(name = "taskman", version, about, long_about = None)]
 pub struct Cli {
-    /// Subcommand; none opens the trainer.
+    /// Subcommand; none runs the trainer (for now the terminal demo).
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -19,6 +20,8 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// The TaskMan chain in the terminal: operator → HandyMan → master → wire → slave.
+    Demo(demo::Args),
     /// Generate synthetic glove traces (one gesture, or a whole session) as CSV.
     Synth(synth::Args),
     /// Run HandyMan and the master state machine over a glove trace.
@@ -32,12 +35,15 @@ pub enum Command {
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Some(Command::Demo(a)) => demo::run(&a),
         Some(Command::Synth(a)) => synth::run(&a),
         Some(Command::Recognize(a)) => recognize::run(&a),
         Some(Command::CheckUrdf(a)) => check_urdf::run(&a),
         Some(Command::Bench(a)) => bench::run(&a),
-        None => anyhow::bail!(
-            "the windowed trainer is not built yet; see `taskman --help` for the tools"
-        ),
+        // Until the windowed trainer lands, the default is the terminal demo of the chain.
+        None => demo::run(&demo::Args {
+            seed: 1,
+            rate: 100.0,
+        }),
     }
 }
