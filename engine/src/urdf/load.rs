@@ -33,6 +33,15 @@ pub fn load_file(path: &Path, options: &LoadOptions) -> Result<HandModel> {
 
 /// Loads and validates URDF text. `source` names it in errors; meshes resolve against `dir`.
 pub fn load_str(text: &str, source: &Path, dir: &Path, options: &LoadOptions) -> Result<HandModel> {
+    // roxmltree first: its errors carry line and column, urdf-rs's often do not.
+    if let Err(e) = roxmltree::Document::parse(text) {
+        let pos = e.pos();
+        let mut message = e.to_string();
+        if !message.contains(&format!("{}:{}", pos.row, pos.col)) {
+            message = format!("{message} at {}:{}", pos.row, pos.col);
+        }
+        return Err(Error::Xml { path: source.to_path_buf(), message });
+    }
     let robot = urdf_rs::read_from_string(text)
         .map_err(|e| Error::Xml { path: source.to_path_buf(), message: e.to_string() })?;
     Builder { source, dir, options, meshes: HashMap::new(), warnings: Vec::new() }.build(&robot)

@@ -51,6 +51,10 @@ fn bad_xml() {
     std::fs::write(&p, "<robot name=\"t\"><link name=\"a\"></robot").expect("write");
     let e = expect_error(&p, "malformed URDF");
     assert!(matches!(e, Error::Xml { .. }), "{e:?}");
+    let p = tmp.path().join("mismatched.urdf");
+    std::fs::write(&p, "<robot name=\"t\">\n  <link name=\"a\">\n</robot>\n").expect("write");
+    let e = expect_error(&p, "link");
+    assert!(e.to_string().contains("3:"), "no line number: {e}");
 }
 
 #[test]
