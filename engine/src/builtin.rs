@@ -57,6 +57,9 @@ mod tests {
 
     #[test]
     fn unknown_builtin_is_an_error() {
-        assert!(matches!(load_hand("builtin:nope", &LoadOptions::default()), Err(Error::UnknownBuiltin(_))));
+        assert!(matches!(
+            load_hand("builtin:nope", &LoadOptions::default()),
+            Err(Error::UnknownBuiltin(_))
+        ));
     }
 }

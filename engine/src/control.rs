@@ -36,7 +36,11 @@ impl Impedance {
             target,
             stiffness: DEFAULT_STIFFNESS,
             damping: DEFAULT_DAMPING,
-            max_effort: if max_effort > 0.0 { max_effort } else { DEFAULT_MAX_EFFORT },
+            max_effort: if max_effort > 0.0 {
+                max_effort
+            } else {
+                DEFAULT_MAX_EFFORT
+            },
         }
     }
 
@@ -44,7 +48,11 @@ impl Impedance {
     pub fn sanitized(self) -> Self {
         let pos = |x: f32, d: f32| if x.is_finite() && x >= 0.0 { x } else { d };
         Self {
-            target: if self.target.is_finite() { self.target } else { 0.0 },
+            target: if self.target.is_finite() {
+                self.target
+            } else {
+                0.0
+            },
             stiffness: pos(self.stiffness, 0.0),
             damping: pos(self.damping, 0.0),
             max_effort: if self.max_effort.is_finite() && self.max_effort > 0.0 {
@@ -77,12 +85,22 @@ mod tests {
 
     #[test]
     fn torque_is_clamped_and_rest_moves_with_the_limit() {
-        let c = Impedance { target: 1.0, stiffness: 10.0, damping: 0.0, max_effort: 2.0 };
+        let c = Impedance {
+            target: 1.0,
+            stiffness: 10.0,
+            damping: 0.0,
+            max_effort: 2.0,
+        };
         assert_eq!(c.torque(0.0, 0.0), 2.0);
         assert!((c.spring_rest(0.0) - 0.2).abs() < 1e-6);
         assert!((c.spring_rest(0.95) - 1.0).abs() < 1e-6);
         assert!((c.torque(0.9, 0.0) - 1.0).abs() < 1e-5);
-        let bad = Impedance { target: f32::NAN, stiffness: -1.0, damping: f32::INFINITY, max_effort: 0.0 };
+        let bad = Impedance {
+            target: f32::NAN,
+            stiffness: -1.0,
+            damping: f32::INFINITY,
+            max_effort: 0.0,
+        };
         let s = bad.sanitized();
         assert_eq!((s.target, s.stiffness, s.damping), (0.0, 0.0, 0.0));
     }

@@ -24,7 +24,12 @@ impl Sim {
         for (l, link) in self.model().links.iter().enumerate() {
             let p = poses[l];
             for s in &link.visuals {
-                d.shape(&link.name, p * s.origin, s, s.color.unwrap_or(DEFAULT_COLOR));
+                d.shape(
+                    &link.name,
+                    p * s.origin,
+                    s,
+                    s.color.unwrap_or(DEFAULT_COLOR),
+                );
             }
             let o = p.translation;
             let k = 0.01;

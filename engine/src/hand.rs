@@ -96,9 +96,10 @@ fn shape_for(geometry: &Geometry) -> Option<(SharedShape, Pose)> {
             SharedShape::cylinder(length * 0.5, *radius),
             Pose::from_rotation(Rotation::from_rotation_x(std::f32::consts::FRAC_PI_2)),
         ),
-        Geometry::Capsule { radius, length } => {
-            (SharedShape::capsule_z(length * 0.5, *radius), Pose::IDENTITY)
-        }
+        Geometry::Capsule { radius, length } => (
+            SharedShape::capsule_z(length * 0.5, *radius),
+            Pose::IDENTITY,
+        ),
         Geometry::Sphere { radius } => (SharedShape::ball(*radius), Pose::IDENTITY),
         Geometry::Mesh(m) => {
             let pts: Vec<Vector> = m.all_vertices().collect();
@@ -114,7 +115,10 @@ fn shape_for(geometry: &Geometry) -> Option<(SharedShape, Pose)> {
                         |(lo, hi), p| (lo.min(*p), hi.max(*p)),
                     );
                     let h = ((hi - lo) * 0.5).max(Vector::splat(1e-4));
-                    (SharedShape::cuboid(h.x, h.y, h.z), Pose::from_translation((lo + hi) * 0.5))
+                    (
+                        SharedShape::cuboid(h.x, h.y, h.z),
+                        Pose::from_translation((lo + hi) * 0.5),
+                    )
                 }
             }
         }
@@ -140,7 +144,8 @@ pub(crate) fn link_mass(link: &Link) -> MassProperties {
             .iter()
             .filter_map(|s| {
                 shape_for(&s.geometry).map(|(sh, extra)| {
-                    sh.mass_properties(FALLBACK_DENSITY).transform_by(&(s.origin * extra))
+                    sh.mass_properties(FALLBACK_DENSITY)
+                        .transform_by(&(s.origin * extra))
                 })
             })
             .sum()
@@ -151,7 +156,11 @@ pub(crate) fn link_mass(link: &Link) -> MassProperties {
     }
     if mp.mass() <= 0.0 {
         let r = 0.01f32;
-        return MassProperties::new(Vector::ZERO, MIN_LINK_MASS, Vector::splat(0.4 * MIN_LINK_MASS * r * r));
+        return MassProperties::new(
+            Vector::ZERO,
+            MIN_LINK_MASS,
+            Vector::splat(0.4 * MIN_LINK_MASS * r * r),
+        );
     }
     if mp.mass() < MIN_LINK_MASS {
         mp.set_mass(MIN_LINK_MASS, true);
@@ -175,14 +184,22 @@ fn floor_inertia(mut mp: MassProperties) -> MassProperties {
 }
 
 /// Builds `model` into `world`.
-pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOptions) -> Result<SimHand> {
+pub(crate) fn build_hand(
+    world: &mut World,
+    model: &HandModel,
+    opts: &HandOptions,
+) -> Result<SimHand> {
     let nl = model.links.len();
     let order = model.links_topological();
     // Initial joint positions: 0 clamped into the limits; followers from their leader.
     let mut q0 = vec![0.0f32; model.joints.len()];
     for (j, joint) in model.joints.iter().enumerate() {
         if joint.is_movable() {
-            q0[j] = if joint.locked { joint.lower } else { 0.0f32.clamp(joint.lower, joint.upper) };
+            q0[j] = if joint.locked {
+                joint.lower
+            } else {
+                0.0f32.clamp(joint.lower, joint.upper)
+            };
         } else if joint.locked {
             q0[j] = joint.lower;
         }
@@ -196,7 +213,9 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
     let is_articulated = |j: usize| -> bool {
         let joint = &model.joints[j];
         joint.is_movable()
-            && model.resolved_mimic(j).is_none_or(|(l, _, _)| model.joints[l].is_movable())
+            && model
+                .resolved_mimic(j)
+                .is_none_or(|(l, _, _)| model.joints[l].is_movable())
     };
     // Link → (body-owner link, pose in that body) with rigid joints merged.
     let mut owner = vec![usize::MAX; nl];
@@ -223,8 +242,11 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
     }
     // Bodies.
     let root = model.root;
-    let fixed_type =
-        if opts.kinematic_mount { RigidBodyType::KinematicPositionBased } else { RigidBodyType::Fixed };
+    let fixed_type = if opts.kinematic_mount {
+        RigidBodyType::KinematicPositionBased
+    } else {
+        RigidBodyType::Fixed
+    };
     let mut body_of: HashMap<usize, RigidBodyHandle> = HashMap::new();
     for &l in &order {
         if owner[l] != l {
@@ -240,7 +262,10 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
             RigidBodyBuilder::dynamic().additional_mass_properties(mass)
         };
         let h = world.bodies.insert(
-            builder.pose(world_pose[l]).can_sleep(opts.allow_sleep).user_data(TAG_HAND | l as u128),
+            builder
+                .pose(world_pose[l])
+                .can_sleep(opts.allow_sleep)
+                .user_data(TAG_HAND | l as u128),
         );
         body_of.insert(l, h);
     }
@@ -250,14 +275,18 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
     for (l, link) in model.links.iter().enumerate() {
         let mut any = false;
         for s in &link.collisions {
-            let Some((shape, extra)) = shape_for(&s.geometry) else { continue };
+            let Some((shape, extra)) = shape_for(&s.geometry) else {
+                continue;
+            };
             let c = ColliderBuilder::new(shape)
                 .position(in_body[l] * s.origin * extra)
                 .density(0.0)
                 .friction(opts.friction)
                 .collision_groups(hand_groups())
                 .user_data(TAG_HAND | l as u128);
-            world.colliders.insert_with_parent(c, link_body[l], &mut world.bodies);
+            world
+                .colliders
+                .insert_with_parent(c, link_body[l], &mut world.bodies);
             any = true;
         }
         if any {
@@ -310,7 +339,9 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
     let mut joints = Vec::new();
     let mut joint_slot = vec![usize::MAX; model.joints.len()];
     for &l in &order {
-        let Some(j) = model.links[l].parent_joint else { continue };
+        let Some(j) = model.links[l].parent_joint else {
+            continue;
+        };
         if !is_articulated(j) {
             continue;
         }
@@ -320,7 +351,9 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
             let g = find(&mut group, chain_of(l));
             *mount_of_group.entry(g).or_insert_with(|| {
                 let h = world.bodies.insert(
-                    RigidBodyBuilder::new(fixed_type).pose(opts.mount).can_sleep(false),
+                    RigidBodyBuilder::new(fixed_type)
+                        .pose(opts.mount)
+                        .can_sleep(false),
                 );
                 mounts.push(h);
                 h
@@ -348,7 +381,12 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
             .insert(parent_body, link_body[l], data, true)
             .ok_or_else(|| Error::Invalid(format!("joint \"{}\" closes a loop", joint.name)))?;
         joint_slot[j] = joints.len();
-        joints.push(HandJoint { model_joint: j, handle, axis, coupling: None });
+        joints.push(HandJoint {
+            model_joint: j,
+            handle,
+            axis,
+            coupling: None,
+        });
     }
     for hj in &mut joints {
         if let Some((l, m, o)) = model.resolved_mimic(hj.model_joint) {
@@ -357,12 +395,16 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
     }
     // Couplings, initial coordinates, damping and armature.
     for hj in &joints {
-        let Some((li, m, o)) = hj.coupling else { continue };
+        let Some((li, m, o)) = hj.coupling else {
+            continue;
+        };
         let leader = &joints[li];
         let Some(lid) = world.multibody_joints.get(leader.handle).map(|(_, id)| id) else {
             continue;
         };
-        let Some((mb, fid)) = world.multibody_joints.get_mut(hj.handle) else { continue };
+        let Some((mb, fid)) = world.multibody_joints.get_mut(hj.handle) else {
+            continue;
+        };
         mb.add_dof_coupling(MultibodyDofCoupling {
             link1: lid,
             dof1: 0,
@@ -377,7 +419,9 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
     let mut touched = Vec::new();
     for hj in &joints {
         let j = &model.joints[hj.model_joint];
-        let Some((mb, id)) = world.multibody_joints.get_mut(hj.handle) else { continue };
+        let Some((mb, id)) = world.multibody_joints.get_mut(hj.handle) else {
+            continue;
+        };
         let Some(link) = mb.link(id) else { continue };
         let a = link.assembly_id();
         let mut disp = vec![0.0; mb.ndofs()];
@@ -388,10 +432,10 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
         mb.damping_mut()[a] = j.damping;
         mb.armature_mut()[a] = opts.armature;
         mb.set_self_contacts_enabled(false);
-        if let Some(li) = world.multibody_joints.rigid_body_link(link_body[j.child]) {
-            if !touched.contains(&li.multibody) {
-                touched.push(li.multibody);
-            }
+        if let Some(li) = world.multibody_joints.rigid_body_link(link_body[j.child])
+            && !touched.contains(&li.multibody)
+        {
+            touched.push(li.multibody);
         }
     }
     for m in &touched {
@@ -400,7 +444,9 @@ pub(crate) fn build_hand(world: &mut World, model: &HandModel, opts: &HandOption
             mb.update_rigid_bodies(&mut world.bodies, false);
         }
     }
-    let dofs: Vec<usize> = (0..joints.len()).filter(|&i| joints[i].coupling.is_none()).collect();
+    let dofs: Vec<usize> = (0..joints.len())
+        .filter(|&i| joints[i].coupling.is_none())
+        .collect();
     let control: Vec<Impedance> = dofs
         .iter()
         .map(|&i| {

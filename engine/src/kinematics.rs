@@ -39,7 +39,13 @@ pub fn forward_kinematics(model: &HandModel, q: &[f32], base: Pose) -> Vec<Pose>
 
 /// Positional Jacobian of point `p_link` (in link `link`'s frame) with respect to the
 /// independent DoF: column `k` is `∂p/∂q_k` in world coordinates (mimic chains included).
-pub fn point_jacobian(model: &HandModel, dofs: &[f32], base: Pose, link: usize, p_link: Vec3) -> Vec<Vec3> {
+pub fn point_jacobian(
+    model: &HandModel,
+    dofs: &[f32],
+    base: Pose,
+    link: usize,
+    p_link: Vec3,
+) -> Vec<Vec3> {
     let q = expand_dofs(model, dofs);
     let poses = forward_kinematics(model, &q, base);
     let p = poses[link].transform_point(p_link);
@@ -53,8 +59,10 @@ pub fn point_jacobian(model: &HandModel, dofs: &[f32], base: Pose, link: usize, 
             Some((leader, m, _)) => (leader, m),
             None => (j, 1.0),
         };
-        if joint.is_movable() {
-            if let Some(k) = dof_joints.iter().position(|&d| d == dof_joint) {
+        if joint.is_movable()
+            && let Some(k) = dof_joints.iter().position(|&d| d == dof_joint)
+        {
+            {
                 // The joint frame in the world at the current q: parent pose · origin.
                 let frame = poses[joint.parent] * joint.origin;
                 let axis = frame.rotation * joint.axis;
@@ -81,12 +89,18 @@ mod tests {
         let n = m.dof_joints().len();
         let dofs: Vec<f32> = (0..n).map(|i| 0.1 + 0.03 * i as f32).collect();
         let jac = point_jacobian(&m, &dofs, Pose::IDENTITY, tip, Vec3::ZERO);
-        let f = |d: &[f32]| forward_kinematics(&m, &expand_dofs(&m, d), Pose::IDENTITY)[tip].translation;
+        let f = |d: &[f32]| {
+            forward_kinematics(&m, &expand_dofs(&m, d), Pose::IDENTITY)[tip].translation
+        };
         for k in 0..n {
             let mut d = dofs.clone();
             d[k] += 1e-3;
             let num = (f(&d) - f(&dofs)) / 1e-3;
-            assert!((num - jac[k]).length() < 2e-3, "dof {k}: {num:?} vs {:?}", jac[k]);
+            assert!(
+                (num - jac[k]).length() < 2e-3,
+                "dof {k}: {num:?} vs {:?}",
+                jac[k]
+            );
         }
         Ok(())
     }

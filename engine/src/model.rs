@@ -115,7 +115,9 @@ pub struct MeshData {
 impl MeshData {
     /// All vertices of all parts.
     pub fn all_vertices(&self) -> impl Iterator<Item = Vec3> + '_ {
-        self.parts.iter().flat_map(|p| p.vertices.iter().map(|v| Vec3::from_array(*v)))
+        self.parts
+            .iter()
+            .flat_map(|p| p.vertices.iter().map(|v| Vec3::from_array(*v)))
     }
 }
 
@@ -205,8 +207,10 @@ pub struct Joint {
 impl Joint {
     /// Whether the joint moves at all (revolute, continuous or prismatic, not locked).
     pub fn is_movable(&self) -> bool {
-        matches!(self.kind, JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic)
-            && !self.locked
+        matches!(
+            self.kind,
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic
+        ) && !self.locked
     }
 
     /// Whether the joint is an independent degree of freedom (movable and not a mimic follower).
@@ -223,7 +227,8 @@ impl Joint {
     pub fn child_pose(&self, q: f32) -> Pose {
         match self.kind {
             JointKind::Revolute | JointKind::Continuous => {
-                self.origin * Pose::from_rotation(rapier3d::math::Rotation::from_axis_angle(self.axis, q))
+                self.origin
+                    * Pose::from_rotation(rapier3d::math::Rotation::from_axis_angle(self.axis, q))
             }
             JointKind::Prismatic => self.origin * Pose::from_translation(self.axis * q),
             JointKind::Fixed | JointKind::Unsupported => self.origin,
@@ -244,7 +249,9 @@ impl HandModel {
 
     /// Indices of the independent DoF joints, in file order (the command order).
     pub fn dof_joints(&self) -> Vec<usize> {
-        (0..self.joints.len()).filter(|&j| self.joints[j].is_dof()).collect()
+        (0..self.joints.len())
+            .filter(|&j| self.joints[j].is_dof())
+            .collect()
     }
 
     /// Joint counts by URDF type name.

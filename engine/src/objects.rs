@@ -3,6 +3,8 @@
 
 use rapier3d::prelude::*;
 
+use crate::error::{Error, Result};
+use crate::sim::Sim;
 use crate::world::{ENV_GROUP, OBJECT_GROUP, TAG_ENV, TAG_OBJECT, World, object_groups};
 
 /// Identifies an object in a [`crate::Sim`].
@@ -34,9 +36,13 @@ pub enum ObjectShape {
 impl ObjectShape {
     pub(crate) fn collider(&self) -> ColliderBuilder {
         match *self {
-            ObjectShape::Box { size } => ColliderBuilder::cuboid(size.x / 2.0, size.y / 2.0, size.z / 2.0),
-            ObjectShape::Cylinder { radius, length } => ColliderBuilder::cylinder(length / 2.0, radius)
-                .rotation(Vec3::X * std::f32::consts::FRAC_PI_2),
+            ObjectShape::Box { size } => {
+                ColliderBuilder::cuboid(size.x / 2.0, size.y / 2.0, size.z / 2.0)
+            }
+            ObjectShape::Cylinder { radius, length } => {
+                ColliderBuilder::cylinder(length / 2.0, radius)
+                    .rotation(Vec3::X * std::f32::consts::FRAC_PI_2)
+            }
             ObjectShape::Sphere { radius } => ColliderBuilder::ball(radius),
         }
     }
@@ -62,7 +68,9 @@ impl ObjectSpec {
     pub fn cube(name: &str, size: f32, mass: f32, pose: Pose) -> Self {
         Self {
             name: name.into(),
-            shape: ObjectShape::Box { size: Vec3::splat(size) },
+            shape: ObjectShape::Box {
+                size: Vec3::splat(size),
+            },
             mass,
             friction: 1.0,
             pose,
@@ -179,30 +187,60 @@ fn object_collider(c: ColliderBuilder, friction: f32, index: usize) -> ColliderB
 }
 
 pub(crate) fn add_plain(world: &mut World, spec: &ObjectSpec, index: usize) -> SimObject {
-    let body = world.bodies.insert(RigidBodyBuilder::dynamic().pose(spec.pose).can_sleep(false));
+    let body = world
+        .bodies
+        .insert(RigidBodyBuilder::dynamic().pose(spec.pose).can_sleep(false));
     let c = object_collider(spec.shape.collider(), spec.friction, index).mass(spec.mass.max(1e-4));
-    world.colliders.insert_with_parent(c, body, &mut world.bodies);
-    SimObject { name: spec.name.clone(), body, kind: ObjectKind::Plain }
+    world
+        .colliders
+        .insert_with_parent(c, body, &mut world.bodies);
+    SimObject {
+        name: spec.name.clone(),
+        body,
+        kind: ObjectKind::Plain,
+    }
 }
 
 pub(crate) fn add_pistol(world: &mut World, spec: &PistolSpec, index: usize) -> Option<SimObject> {
-    let body = world.bodies.insert(RigidBodyBuilder::dynamic().pose(spec.pose).can_sleep(false));
+    let body = world
+        .bodies
+        .insert(RigidBodyBuilder::dynamic().pose(spec.pose).can_sleep(false));
     let m = spec.mass.max(1e-3);
-    let grip = object_collider(ColliderBuilder::cuboid(0.015, 0.0175, 0.05), spec.friction, index)
-        .mass(m * 0.6);
-    let barrel = object_collider(ColliderBuilder::cuboid(0.075, 0.015, 0.0175), spec.friction, index)
-        .translation(Vec3::new(0.05, 0.0, 0.0675))
-        .mass(m * 0.4);
-    world.colliders.insert_with_parent(grip, body, &mut world.bodies);
-    world.colliders.insert_with_parent(barrel, body, &mut world.bodies);
+    let grip = object_collider(
+        ColliderBuilder::cuboid(0.015, 0.0175, 0.05),
+        spec.friction,
+        index,
+    )
+    .mass(m * 0.6);
+    let barrel = object_collider(
+        ColliderBuilder::cuboid(0.075, 0.015, 0.0175),
+        spec.friction,
+        index,
+    )
+    .translation(Vec3::new(0.05, 0.0, 0.0675))
+    .mass(m * 0.4);
+    world
+        .colliders
+        .insert_with_parent(grip, body, &mut world.bodies);
+    world
+        .colliders
+        .insert_with_parent(barrel, body, &mut world.bodies);
     // Trigger: slides along −x into the grip, starting 12 mm in front of it.
     let start = Vec3::new(0.015 + 0.012, 0.0, 0.025);
     let trigger = world.bodies.insert(
-        RigidBodyBuilder::dynamic().pose(spec.pose * Pose::from_translation(start)).can_sleep(false),
+        RigidBodyBuilder::dynamic()
+            .pose(spec.pose * Pose::from_translation(start))
+            .can_sleep(false),
     );
-    let tc = object_collider(ColliderBuilder::cuboid(0.005, 0.008, 0.012), spec.friction, index)
-        .mass(0.005);
-    world.colliders.insert_with_parent(tc, trigger, &mut world.bodies);
+    let tc = object_collider(
+        ColliderBuilder::cuboid(0.005, 0.008, 0.012),
+        spec.friction,
+        index,
+    )
+    .mass(0.005);
+    world
+        .colliders
+        .insert_with_parent(tc, trigger, &mut world.bodies);
     let align = Pose::from_rotation(Rotation::from_rotation_arc(Vec3::X, -Vec3::X));
     let data = GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
         .local_frame1(Pose::from_translation(start) * align)
@@ -213,27 +251,42 @@ pub(crate) fn add_pistol(world: &mut World, spec: &PistolSpec, index: usize) -> 
     let trigger_joint = world.multibody_joints.insert(body, trigger, data, true)?;
     let (mb, id) = world.multibody_joints.get_mut(trigger_joint)?;
     let k = spec.spring.max(0.0);
-    let rest = if k > 0.0 { -spec.preload.max(0.0) / k } else { 0.0 };
+    let rest = if k > 0.0 {
+        -spec.preload.max(0.0) / k
+    } else {
+        0.0
+    };
     let link = mb.link_mut(id)?;
     link.joint.set_spring(0, k, rest);
     Some(SimObject {
         name: spec.name.clone(),
         body,
-        kind: ObjectKind::Pistol { trigger: trigger_joint },
+        kind: ObjectKind::Pistol {
+            trigger: trigger_joint,
+        },
     })
 }
 
 pub(crate) fn add_puck(world: &mut World, spec: &PuckSpec, index: usize) -> Option<SimObject> {
-    let anchor = world.bodies.insert(RigidBodyBuilder::fixed().pose(spec.pose));
-    let body = world.bodies.insert(RigidBodyBuilder::dynamic().pose(spec.pose).can_sleep(false));
+    let anchor = world
+        .bodies
+        .insert(RigidBodyBuilder::fixed().pose(spec.pose));
+    let body = world
+        .bodies
+        .insert(RigidBodyBuilder::dynamic().pose(spec.pose).can_sleep(false));
     let c = object_collider(
-        ColliderBuilder::cylinder(spec.height / 2.0, spec.radius).rotation(Vec3::X * std::f32::consts::FRAC_PI_2),
+        ColliderBuilder::cylinder(spec.height / 2.0, spec.radius)
+            .rotation(Vec3::X * std::f32::consts::FRAC_PI_2),
         spec.friction,
         index,
     )
     .mass(spec.mass.max(1e-3));
-    world.colliders.insert_with_parent(c, body, &mut world.bodies);
-    let data = GenericJointBuilder::new(JointAxesMask::empty()).contacts_enabled(false).build();
+    world
+        .colliders
+        .insert_with_parent(c, body, &mut world.bodies);
+    let data = GenericJointBuilder::new(JointAxesMask::empty())
+        .contacts_enabled(false)
+        .build();
     let joint = world.multibody_joints.insert(anchor, body, data, true)?;
     let (mb, id) = world.multibody_joints.get_mut(joint)?;
     let a = mb.link(id)?.assembly_id();
@@ -242,10 +295,16 @@ pub(crate) fn add_puck(world: &mut World, spec: &PuckSpec, index: usize) -> Opti
     }
     let link = mb.link_mut(id)?;
     for i in 0..3 {
-        link.joint.set_spring(i, spec.linear_stiffness.max(0.0), 0.0);
-        link.joint.set_spring(i + 3, spec.angular_stiffness.max(0.0), 0.0);
+        link.joint
+            .set_spring(i, spec.linear_stiffness.max(0.0), 0.0);
+        link.joint
+            .set_spring(i + 3, spec.angular_stiffness.max(0.0), 0.0);
     }
-    Some(SimObject { name: spec.name.clone(), body, kind: ObjectKind::Puck { rest: spec.pose } })
+    Some(SimObject {
+        name: spec.name.clone(),
+        body,
+        kind: ObjectKind::Puck { rest: spec.pose },
+    })
 }
 
 pub(crate) fn add_table(world: &mut World, spec: &TableSpec) {
@@ -256,4 +315,106 @@ pub(crate) fn add_table(world: &mut World, spec: &TableSpec) {
         .collision_groups(object_groups(ENV_GROUP))
         .user_data(TAG_ENV);
     world.colliders.insert(c);
+}
+
+impl Sim {
+    /// Adds a plain object.
+    pub fn add_object(&mut self, spec: &ObjectSpec) -> ObjectId {
+        let id = self.objects.len();
+        let o = add_plain(&mut self.world, spec, id);
+        self.objects.push(o);
+        ObjectId(id)
+    }
+
+    /// Adds a pistol-grip tool.
+    pub fn add_pistol(&mut self, spec: &PistolSpec) -> Result<ObjectId> {
+        let id = self.objects.len();
+        let o = add_pistol(&mut self.world, spec, id)
+            .ok_or_else(|| Error::Invalid("could not build the pistol tool".into()))?;
+        self.objects.push(o);
+        Ok(ObjectId(id))
+    }
+
+    /// Adds a SpaceMouse-like puck.
+    pub fn add_puck(&mut self, spec: &PuckSpec) -> Result<ObjectId> {
+        let id = self.objects.len();
+        let o = add_puck(&mut self.world, spec, id)
+            .ok_or_else(|| Error::Invalid("could not build the puck".into()))?;
+        self.objects.push(o);
+        Ok(ObjectId(id))
+    }
+
+    /// Adds a table.
+    pub fn add_table(&mut self, spec: &TableSpec) {
+        add_table(&mut self.world, spec);
+    }
+
+    /// Number of objects.
+    pub fn num_objects(&self) -> usize {
+        self.objects.len()
+    }
+
+    /// Name of an object.
+    pub fn object_name(&self, id: ObjectId) -> Option<&str> {
+        self.objects.get(id.0).map(|o| o.name.as_str())
+    }
+
+    fn object_body(&self, id: ObjectId) -> Result<&RigidBody> {
+        self.objects
+            .get(id.0)
+            .and_then(|o| self.world.bodies.get(o.body))
+            .ok_or_else(|| Error::Unknown {
+                kind: "object",
+                name: id.0.to_string(),
+            })
+    }
+
+    /// World pose of an object.
+    pub fn object_pose(&self, id: ObjectId) -> Result<Pose> {
+        Ok(*self.object_body(id)?.position())
+    }
+
+    /// Linear velocity of an object (m/s).
+    pub fn object_velocity(&self, id: ObjectId) -> Result<Vec3> {
+        Ok(self.object_body(id)?.linvel())
+    }
+
+    /// Teleports an object (velocity zeroed).
+    pub fn set_object_pose(&mut self, id: ObjectId, pose: Pose) -> Result<()> {
+        let h = self.objects.get(id.0).map(|o| o.body);
+        let b = h
+            .and_then(|h| self.world.bodies.get_mut(h))
+            .ok_or_else(|| Error::Unknown {
+                kind: "object",
+                name: id.0.to_string(),
+            })?;
+        b.set_position(pose, true);
+        b.set_linvel(Vec3::ZERO, true);
+        b.set_angvel(Vec3::ZERO, true);
+        Ok(())
+    }
+
+    /// Trigger travel of a pistol tool (m, 0 = released), `None` for other objects.
+    pub fn trigger_travel(&self, id: ObjectId) -> Option<f32> {
+        let o = self.objects.get(id.0)?;
+        let ObjectKind::Pistol { trigger } = o.kind else {
+            return None;
+        };
+        let (mb, lid) = self.world.multibody_joints.get(trigger)?;
+        Some(mb.link(lid)?.joint.coords()[0])
+    }
+
+    /// 6-DoF displacement of a puck from its rest pose, `[x, y, z, rx, ry, rz]` (m and a
+    /// rotation vector in rad, in the rest frame), `None` for other objects.
+    pub fn puck_displacement(&self, id: ObjectId) -> Option<[f32; 6]> {
+        let o = self.objects.get(id.0)?;
+        let ObjectKind::Puck { rest } = o.kind else {
+            return None;
+        };
+        let pose = self.world.bodies.get(o.body)?.position();
+        let rel = rest.inverse() * *pose;
+        let r = rel.rotation.to_scaled_axis();
+        let t = rel.translation;
+        Some([t.x, t.y, t.z, r.x, r.y, r.z])
+    }
 }

@@ -79,7 +79,9 @@ impl UrdfReport {
             }
         }
         let mut warnings = model.warnings.clone();
-        if collision.values().sum::<usize>() > 0 && collision.keys().any(|k| k.len() == 3 && k != "box") {
+        if collision.values().sum::<usize>() > 0
+            && collision.keys().any(|k| k.len() == 3 && k != "box")
+        {
             warnings.push("collision meshes are simulated as their convex hulls".into());
         }
         let dofs = model.dof_joints();
@@ -108,7 +110,12 @@ impl UrdfReport {
                 .count(),
             free_dof: dofs.len(),
             dof_joints: dofs.iter().map(|&j| model.joints[j].name.clone()).collect(),
-            locked: model.joints.iter().filter(|j| j.locked).map(|j| j.name.clone()).collect(),
+            locked: model
+                .joints
+                .iter()
+                .filter(|j| j.locked)
+                .map(|j| j.name.clone())
+                .collect(),
             visual,
             collision,
             mesh_formats: model.mesh_formats.clone(),

@@ -64,7 +64,12 @@ pub struct SceneParams {
 
 impl Default for SceneParams {
     fn default() -> Self {
-        Self { scene: Scene::Grasp3, seconds: 5.0, dt: 0.001, gravity: GravityDir::Down }
+        Self {
+            scene: Scene::Grasp3,
+            seconds: 5.0,
+            dt: 0.001,
+            gravity: GravityDir::Down,
+        }
     }
 }
 
@@ -160,17 +165,34 @@ pub const GRASP3_BOX: [f32; 3] = [0.034, 0.022, 0.185];
 /// Runs a scene on `model`.
 pub fn run_scene(model: &HandModel, params: &SceneParams) -> Result<SceneReport> {
     if !(params.dt.is_finite() && params.dt > 0.0 && params.dt <= 0.05) {
-        return Err(Error::Invalid(format!("dt {} outside (0, 0.05] s", params.dt)));
+        return Err(Error::Invalid(format!(
+            "dt {} outside (0, 0.05] s",
+            params.dt
+        )));
     }
     if !(params.seconds.is_finite() && params.seconds > 0.0) {
-        return Err(Error::Invalid(format!("seconds {} must be positive", params.seconds)));
+        return Err(Error::Invalid(format!(
+            "seconds {} must be positive",
+            params.seconds
+        )));
     }
     let dt = params.dt;
     let steps = |s: f64| (s / f64::from(dt)).round() as usize;
-    let mut timer = Timer { wall: 0.0, cpu: None, steps: 0, max_coupling: 0.0 };
+    let mut timer = Timer {
+        wall: 0.0,
+        cpu: None,
+        steps: 0,
+        max_coupling: 0.0,
+    };
     let (mut sim, slip, dropped) = match params.scene {
         Scene::Hand => {
-            let mut sim = Sim::new(model, &SimConfig { gravity: params.gravity.vector(), ..SimConfig::default() })?;
+            let mut sim = Sim::new(
+                model,
+                &SimConfig {
+                    gravity: params.gravity.vector(),
+                    ..SimConfig::default()
+                },
+            )?;
             let n = sim.dof_info().len();
             let total = steps(params.seconds);
             let chunk = steps(0.04).max(1); // a 40 ms command cycle
@@ -228,7 +250,13 @@ pub fn run_scene(model: &HandModel, params: &SceneParams) -> Result<SceneReport>
 fn grasp3(model: &HandModel, params: &SceneParams, timer: &mut Timer) -> Result<(Sim, f64, bool)> {
     let dt = params.dt;
     let steps = |s: f64| (s / f64::from(dt)).round() as usize;
-    let mut sim = Sim::new(model, &SimConfig { gravity: Vec3::ZERO, ..SimConfig::default() })?;
+    let mut sim = Sim::new(
+        model,
+        &SimConfig {
+            gravity: Vec3::ZERO,
+            ..SimConfig::default()
+        },
+    )?;
     let fingers = ["thumb", "index", "middle"];
     for f in fingers {
         if finger_dof(&sim, f).is_empty() {
@@ -241,10 +269,18 @@ fn grasp3(model: &HandModel, params: &SceneParams, timer: &mut Timer) -> Result<
     let index_tip = model
         .link_index("index_tip")
         .or_else(|| model.link_index("index_distal"))
-        .ok_or_else(|| Error::Unknown { kind: "link", name: "index_tip".into() })?;
+        .ok_or_else(|| Error::Unknown {
+            kind: "link",
+            name: "index_tip".into(),
+        })?;
     let index_tip_name = model.links[index_tip].name.clone();
     let b = Vec3::from_array(GRASP3_BOX);
-    let obj = sim.add_object(&ObjectSpec::cube("box", 0.05, 0.1, Pose::from_translation(b)));
+    let obj = sim.add_object(&ObjectSpec::cube(
+        "box",
+        0.05,
+        0.1,
+        Pose::from_translation(b),
+    ));
     for f in fingers {
         for i in finger_dof(&sim, f) {
             let name = sim.dof_info()[i].name.clone();
@@ -256,7 +292,12 @@ fn grasp3(model: &HandModel, params: &SceneParams, timer: &mut Timer) -> Result<
             let max_effort = sim.dof_info()[i].max_effort.clamp(0.05, GRASP_MAX_EFFORT);
             sim.set_impedance(
                 i,
-                Impedance { target, stiffness: GRASP_STIFFNESS, damping: 0.02, max_effort },
+                Impedance {
+                    target,
+                    stiffness: GRASP_STIFFNESS,
+                    damping: 0.02,
+                    max_effort,
+                },
             )?;
         }
     }
@@ -289,7 +330,13 @@ mod tests {
     #[test]
     fn grasp3_short_run_reports() -> Result<()> {
         let m = crate::builtin::dlr_hit_hand()?;
-        let r = run_scene(&m, &SceneParams { seconds: 1.0, ..SceneParams::default() })?;
+        let r = run_scene(
+            &m,
+            &SceneParams {
+                seconds: 1.0,
+                ..SceneParams::default()
+            },
+        )?;
         println!("{r:?}");
         assert!(r.slip_mm.is_some() && !r.non_finite);
         Ok(())

@@ -23,7 +23,13 @@ impl Sim {
             if !pair.has_any_active_contact() {
                 continue;
             }
-            let tag = |h| self.world.colliders.get(h).map(|c| c.user_data).unwrap_or(0);
+            let tag = |h| {
+                self.world
+                    .colliders
+                    .get(h)
+                    .map(|c| c.user_data)
+                    .unwrap_or(0)
+            };
             let (a, b) = (tag(pair.collider1), tag(pair.collider2));
             let link = match (a & TAG_MASK == TAG_HAND, b & TAG_MASK == TAG_HAND) {
                 (true, false) => a,
@@ -33,7 +39,9 @@ impl Sim {
             let l = (link & 0xffff_ffff) as usize;
             let f_pair = pair.total_impulse_magnitude() * inv_dt;
             // Speculative contacts within the prediction distance do not count as touching.
-            let penetrating = pair.find_deepest_contact().is_some_and(|(_, c)| c.dist <= CONTACT_DIST);
+            let penetrating = pair
+                .find_deepest_contact()
+                .is_some_and(|(_, c)| c.dist <= CONTACT_DIST);
             if let (Some(t), Some(f)) = (touching.get_mut(l), force.get_mut(l)) {
                 *t |= penetrating || f_pair > MIN_CONTACT_FORCE;
                 *f += f_pair;
@@ -56,9 +64,16 @@ impl Sim {
         let want = TAG_OBJECT | object.0 as u128;
         let mut total = 0.0;
         for pair in self.world.narrow_phase.contact_pairs() {
-            let tag = |h| self.world.colliders.get(h).map(|c| c.user_data).unwrap_or(0);
+            let tag = |h| {
+                self.world
+                    .colliders
+                    .get(h)
+                    .map(|c| c.user_data)
+                    .unwrap_or(0)
+            };
             let (a, b) = (tag(pair.collider1), tag(pair.collider2));
-            let hand_obj = (a & TAG_MASK == TAG_HAND && b == want) || (b & TAG_MASK == TAG_HAND && a == want);
+            let hand_obj =
+                (a & TAG_MASK == TAG_HAND && b == want) || (b & TAG_MASK == TAG_HAND && a == want);
             if hand_obj && pair.has_any_active_contact() {
                 total += pair.total_impulse_magnitude() * inv_dt;
             }

@@ -8,10 +8,7 @@ use crate::control::Impedance;
 use crate::error::{Error, Result};
 use crate::hand::{HandOptions, SimHand, build_hand};
 use crate::model::HandModel;
-use crate::objects::{
-    ObjectId, ObjectKind, ObjectSpec, PistolSpec, PuckSpec, SimObject, TableSpec, add_pistol,
-    add_plain, add_puck, add_table,
-};
+use crate::objects::{SimObject, TableSpec, add_table};
 use crate::world::World;
 
 /// Settings of a [`Sim`].
@@ -50,6 +47,7 @@ impl Default for SimConfig {
 pub struct Snapshot {
     world: World,
     control: Vec<Impedance>,
+    applied: Vec<Option<Impedance>>,
     time: f64,
     steps: u64,
     mount_pose: Pose,
@@ -101,9 +99,11 @@ impl Sim {
         if let Some(t) = &config.table {
             add_table(&mut world, t);
         }
-        let mut params = IntegrationParameters::default();
-        params.num_solver_iterations = config.solver_iterations.max(1);
-        params.num_internal_pgs_iterations = config.pgs_iterations.max(1);
+        let mut params = IntegrationParameters {
+            num_solver_iterations: config.solver_iterations.max(1),
+            num_internal_pgs_iterations: config.pgs_iterations.max(1),
+            ..IntegrationParameters::default()
+        };
         if config.length_unit.is_finite() && config.length_unit > 0.0 {
             params.length_unit = config.length_unit;
         }
@@ -149,7 +149,11 @@ impl Sim {
 
     /// Advances the simulation by `dt` seconds (one step).
     pub fn step(&mut self, dt: f32) {
-        let dt = if dt.is_finite() && dt > 0.0 { dt } else { self.fixed_dt };
+        let dt = if dt.is_finite() && dt > 0.0 {
+            dt
+        } else {
+            self.fixed_dt
+        };
         self.apply_control();
         self.params.dt = dt;
         self.pipeline.step(
@@ -204,6 +208,7 @@ impl Sim {
         Snapshot {
             world: self.world.clone(),
             control: self.hand.control.clone(),
+            applied: self.hand.applied.clone(),
             time: self.time,
             steps: self.steps,
             mount_pose: self.hand.mount_pose,
@@ -214,11 +219,10 @@ impl Sim {
     pub fn restore(&mut self, s: &Snapshot) {
         self.world = s.world.clone();
         self.hand.control.clone_from(&s.control);
-        self.hand.applied.iter_mut().for_each(|a| *a = None);
+        self.hand.applied.clone_from(&s.applied);
         self.time = s.time;
         self.steps = s.steps;
         self.hand.mount_pose = s.mount_pose;
-        self.pipeline = PhysicsPipeline::new();
     }
 
     // ----- run / pause / single step -----
@@ -271,20 +275,32 @@ impl Sim {
 
     // ----- hand mount -----
 
-    /// Moves the palm mount (teleports a fixed mount; a kinematic mount follows smoothly).
+    /// Moves the palm mount. A kinematic palm moves there over the next step (so contacts see
+    /// its velocity); a fixed one is teleported. The finger chains' mount bodies are placed
+    /// directly (Rapier re-derives a multibody root from its body pose each step), so move the
+    /// mount in small steps, once per simulation step, for smooth motion.
     pub fn set_mount_pose(&mut self, pose: Pose) {
         self.hand.mount_pose = pose;
-        let bodies = std::iter::once(self.hand.palm).chain(self.hand.mounts.iter().copied());
-        let fingers = self.hand.link_body.clone();
-        for h in bodies.chain(fingers).collect::<Vec<_>>() {
+        if let Some(b) = self.world.bodies.get_mut(self.hand.palm) {
+            if b.is_kinematic() {
+                b.set_next_kinematic_position(pose);
+            } else {
+                b.set_position(pose, true);
+            }
+        }
+        for &h in &self.hand.mounts {
             if let Some(b) = self.world.bodies.get_mut(h) {
-                if !b.is_fixed() && !b.is_kinematic() {
-                    b.wake_up(true);
-                } else if b.is_kinematic() {
+                b.set_position(pose, true);
+                if b.is_kinematic() {
                     b.set_next_kinematic_position(pose);
-                } else {
-                    b.set_position(pose, true);
                 }
+            }
+        }
+        for &h in &self.hand.link_body {
+            if let Some(b) = self.world.bodies.get_mut(h)
+                && b.is_dynamic()
+            {
+                b.wake_up(true);
             }
         }
     }
@@ -292,98 +308,6 @@ impl Sim {
     /// The palm mount pose.
     pub fn mount_pose(&self) -> Pose {
         self.hand.mount_pose
-    }
-
-    // ----- objects -----
-
-    /// Adds a plain object.
-    pub fn add_object(&mut self, spec: &ObjectSpec) -> ObjectId {
-        let id = self.objects.len();
-        let o = add_plain(&mut self.world, spec, id);
-        self.objects.push(o);
-        ObjectId(id)
-    }
-
-    /// Adds a pistol-grip tool.
-    pub fn add_pistol(&mut self, spec: &PistolSpec) -> Result<ObjectId> {
-        let id = self.objects.len();
-        let o = add_pistol(&mut self.world, spec, id)
-            .ok_or_else(|| Error::Invalid("could not build the pistol tool".into()))?;
-        self.objects.push(o);
-        Ok(ObjectId(id))
-    }
-
-    /// Adds a SpaceMouse-like puck.
-    pub fn add_puck(&mut self, spec: &PuckSpec) -> Result<ObjectId> {
-        let id = self.objects.len();
-        let o = add_puck(&mut self.world, spec, id)
-            .ok_or_else(|| Error::Invalid("could not build the puck".into()))?;
-        self.objects.push(o);
-        Ok(ObjectId(id))
-    }
-
-    /// Adds a table.
-    pub fn add_table(&mut self, spec: &TableSpec) {
-        add_table(&mut self.world, spec);
-    }
-
-    /// Number of objects.
-    pub fn num_objects(&self) -> usize {
-        self.objects.len()
-    }
-
-    /// Name of an object.
-    pub fn object_name(&self, id: ObjectId) -> Option<&str> {
-        self.objects.get(id.0).map(|o| o.name.as_str())
-    }
-
-    fn object_body(&self, id: ObjectId) -> Result<&RigidBody> {
-        self.objects
-            .get(id.0)
-            .and_then(|o| self.world.bodies.get(o.body))
-            .ok_or_else(|| Error::Unknown { kind: "object", name: id.0.to_string() })
-    }
-
-    /// World pose of an object.
-    pub fn object_pose(&self, id: ObjectId) -> Result<Pose> {
-        Ok(*self.object_body(id)?.position())
-    }
-
-    /// Linear velocity of an object (m/s).
-    pub fn object_velocity(&self, id: ObjectId) -> Result<Vec3> {
-        Ok(self.object_body(id)?.linvel())
-    }
-
-    /// Teleports an object (velocity zeroed).
-    pub fn set_object_pose(&mut self, id: ObjectId, pose: Pose) -> Result<()> {
-        let h = self.objects.get(id.0).map(|o| o.body);
-        let b = h
-            .and_then(|h| self.world.bodies.get_mut(h))
-            .ok_or_else(|| Error::Unknown { kind: "object", name: id.0.to_string() })?;
-        b.set_position(pose, true);
-        b.set_linvel(Vec3::ZERO, true);
-        b.set_angvel(Vec3::ZERO, true);
-        Ok(())
-    }
-
-    /// Trigger travel of a pistol tool (m, 0 = released), `None` for other objects.
-    pub fn trigger_travel(&self, id: ObjectId) -> Option<f32> {
-        let o = self.objects.get(id.0)?;
-        let ObjectKind::Pistol { trigger } = o.kind else { return None };
-        let (mb, lid) = self.world.multibody_joints.get(trigger)?;
-        Some(mb.link(lid)?.joint.coords()[0])
-    }
-
-    /// 6-DoF displacement of a puck from its rest pose, `[x, y, z, rx, ry, rz]` (m and a
-    /// rotation vector in rad, in the rest frame), `None` for other objects.
-    pub fn puck_displacement(&self, id: ObjectId) -> Option<[f32; 6]> {
-        let o = self.objects.get(id.0)?;
-        let ObjectKind::Puck { rest } = o.kind else { return None };
-        let pose = self.world.bodies.get(o.body)?.position();
-        let rel = rest.inverse() * *pose;
-        let r = rel.rotation.to_scaled_axis();
-        let t = rel.translation;
-        Some([t.x, t.y, t.z, r.x, r.y, r.z])
     }
 
     // ----- joints -----
@@ -398,16 +322,18 @@ impl Sim {
         self.dof_info
             .iter()
             .position(|j| j.name == name)
-            .ok_or_else(|| Error::Unknown { kind: "joint", name: name.to_string() })
+            .ok_or_else(|| Error::Unknown {
+                kind: "joint",
+                name: name.to_string(),
+            })
     }
 
     /// Sets the impedance command of DoF `i` (takes effect from the next step).
     pub fn set_impedance(&mut self, i: usize, command: Impedance) -> Result<()> {
-        let c = self
-            .hand
-            .control
-            .get_mut(i)
-            .ok_or_else(|| Error::Unknown { kind: "joint index", name: i.to_string() })?;
+        let c = self.hand.control.get_mut(i).ok_or_else(|| Error::Unknown {
+            kind: "joint index",
+            name: i.to_string(),
+        })?;
         *c = command.sanitized();
         Ok(())
     }
@@ -434,9 +360,15 @@ impl Sim {
 
     /// Position and velocity of hand joint slot `slot` (independent or follower).
     fn joint_qv(&self, slot: usize) -> (f32, f32) {
-        let Some(hj) = self.hand.joints.get(slot) else { return (0.0, 0.0) };
-        let Some((mb, id)) = self.world.multibody_joints.get(hj.handle) else { return (0.0, 0.0) };
-        let Some(link) = mb.link(id) else { return (0.0, 0.0) };
+        let Some(hj) = self.hand.joints.get(slot) else {
+            return (0.0, 0.0);
+        };
+        let Some((mb, id)) = self.world.multibody_joints.get(hj.handle) else {
+            return (0.0, 0.0);
+        };
+        let Some(link) = mb.link(id) else {
+            return (0.0, 0.0);
+        };
         let q = link.joint.coords()[hj.axis];
         let v = mb.joint_velocity(link).get(0).copied().unwrap_or(0.0);
         (q, v)
@@ -444,22 +376,37 @@ impl Sim {
 
     /// State of DoF `i`: position, velocity and the estimated joint torque.
     pub fn joint_state(&self, i: usize) -> JointState {
-        let Some(&slot) = self.hand.dofs.get(i) else { return JointState::default() };
+        let Some(&slot) = self.hand.dofs.get(i) else {
+            return JointState::default();
+        };
         let (q, v) = self.joint_qv(slot);
-        let effort = self.hand.control.get(i).map(|c| c.torque(q, v)).unwrap_or(0.0);
-        JointState { position: q, velocity: v, effort }
+        let effort = self
+            .hand
+            .control
+            .get(i)
+            .map(|c| c.torque(q, v))
+            .unwrap_or(0.0);
+        JointState {
+            position: q,
+            velocity: v,
+            effort,
+        }
     }
 
     /// States of all DoF.
     pub fn joint_states(&self) -> Vec<JointState> {
-        (0..self.hand.dofs.len()).map(|i| self.joint_state(i)).collect()
+        (0..self.hand.dofs.len())
+            .map(|i| self.joint_state(i))
+            .collect()
     }
 
     /// Positions of every movable joint (followers included) by model joint name.
     pub fn all_joint_positions(&self) -> Vec<(String, f32)> {
         (0..self.hand.joints.len())
             .map(|s| {
-                let name = self.hand.model.joints[self.hand.joints[s].model_joint].name.clone();
+                let name = self.hand.model.joints[self.hand.joints[s].model_joint]
+                    .name
+                    .clone();
                 (name, self.joint_qv(s).0)
             })
             .collect()
@@ -494,12 +441,15 @@ impl Sim {
             let Some((mb, id)) = self.world.multibody_joints.get_mut_internal(hj.handle) else {
                 continue;
             };
-            let Some(a) = mb.link(id).map(|l| l.assembly_id()) else { continue };
+            let Some(a) = mb.link(id).map(|l| l.assembly_id()) else {
+                continue;
+            };
             if let Some(d) = mb.damping_mut().get_mut(a) {
                 *d = c.damping;
             }
             if let Some(link) = mb.link_mut(id) {
-                link.joint.set_spring(hj.axis, c.stiffness, c.spring_rest(q));
+                link.joint
+                    .set_spring(hj.axis, c.stiffness, c.spring_rest(q));
             }
         }
     }
@@ -508,12 +458,19 @@ impl Sim {
 
     /// World pose of every model link (index as in [`HandModel::links`]).
     pub fn link_poses(&self) -> Vec<Pose> {
-        (0..self.hand.model.links.len()).map(|l| self.link_pose_index(l)).collect()
+        (0..self.hand.model.links.len())
+            .map(|l| self.link_pose_index(l))
+            .collect()
     }
 
     fn link_pose_index(&self, l: usize) -> Pose {
         let b = self.hand.link_body[l];
-        let body = self.world.bodies.get(b).map(|b| *b.position()).unwrap_or(Pose::IDENTITY);
+        let body = self
+            .world
+            .bodies
+            .get(b)
+            .map(|b| *b.position())
+            .unwrap_or(Pose::IDENTITY);
         body * self.hand.link_in_body[l]
     }
 
@@ -523,7 +480,10 @@ impl Sim {
             .hand
             .model
             .link_index(name)
-            .ok_or_else(|| Error::Unknown { kind: "link", name: name.to_string() })?;
+            .ok_or_else(|| Error::Unknown {
+                kind: "link",
+                name: name.to_string(),
+            })?;
         Ok(self.link_pose_index(l))
     }
 
@@ -538,67 +498,31 @@ impl Sim {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::objects::ObjectSpec;
 
     #[test]
-    #[ignore = "exploration printout"]
-    fn explore_grasp() -> Result<()> {
+    fn kinematic_mount_moves_fingers() -> Result<()> {
         let m = crate::builtin::dlr_hit_hand()?;
-        let mut sim = Sim::new(&m, &SimConfig { gravity: Vec3::ZERO, ..SimConfig::default() })?;
-        let bx: Vec<f32> = std::env::var("BOX").unwrap_or("0.045,0.024,0.17".into()).split(',').filter_map(|x| x.parse().ok()).collect();
-        let tg: Vec<f32> = std::env::var("TG").unwrap_or("1.2,0.6,1.2,0.6".into()).split(',').filter_map(|x| x.parse().ok()).collect();
-        let eff: f32 = std::env::var("EFF").ok().and_then(|x| x.parse().ok()).unwrap_or(0.5);
-        let k: f32 = std::env::var("K").ok().and_then(|x| x.parse().ok()).unwrap_or(1.5);
-        let g: Vec3 = if std::env::var("SIDE").is_ok() { Vec3::new(0.0, -9.81, 0.0) } else { Vec3::new(0.0, 0.0, -9.81) };
-        let obj = sim.add_object(&ObjectSpec::cube("box", 0.05, 0.1, Pose::from_translation(Vec3::new(bx[0], bx[1], bx[2]))));
-        for i in 0..sim.dof_info().len() {
-            let name = sim.dof_info()[i].name.clone();
-            let thumb = name.starts_with("thumb");
-            if !(thumb || name.starts_with("index") || name.starts_with("middle")) { continue; }
-            let t = if name.ends_with("mcp") { if thumb { tg[0] } else { tg[2] } } else if name.ends_with("pip") { if thumb { tg[1] } else { tg[3] } } else { 0.0 };
-            sim.set_impedance(i, Impedance { target: t, stiffness: k, damping: 0.02, max_effort: eff })?;
-        }
-        for step in 0..6000 {
-            if step == 600 { sim.set_gravity(g); }
-            sim.step(0.001);
-            if step % 500 == 499 {
-                let p = sim.object_pose(obj)?.translation;
-                let tip = sim.link_pose("index_tip")?;
-                let rel = tip.inverse_transform_point(p);
-                let c: Vec<String> = sim.link_contacts().iter().filter(|c| c.in_contact).map(|c| format!("{}:{:.1}", c.link, c.normal_force)).collect();
-                let q: Vec<f32> = sim.joint_states().iter().map(|s| (s.position*100.0).round()/100.0).collect();
-                println!("t={:.1} box={:.4?} rel={:.5?} {:?} q={:?}", sim.time(), p, rel, c, &q[..9]);
-            }
-        }
-        Ok(())
-    }
-
-    #[test]
-    fn explore() -> Result<()> {
-        let m = crate::builtin::dlr_hit_hand()?;
-        let mut sim = Sim::new(&m, &SimConfig { gravity: Vec3::ZERO, ..SimConfig::default() })?;
-        println!("multibodies {}", sim.num_hand_multibodies());
-        for name in ["thumb_tip", "index_tip", "middle_tip"] {
-            println!("{name} {:?}", sim.link_pose(name)?.translation);
-        }
-        let n = sim.dof_info().len();
-        for i in 0..n {
-            let name = sim.dof_info()[i].name.clone();
-            let t = if name.ends_with("abd") { 0.1 } else { 0.6 };
-            sim.set_impedance(i, Impedance { target: t, stiffness: 2.0, damping: 0.02, max_effort: 1.0 })?;
-        }
-        for k in 0..5 {
-            sim.step_n(200, 0.001);
-            let st = sim.joint_states();
-            println!("t={:.1} q={:?} coupl={:.2e}", sim.time(), st.iter().map(|s| (s.position * 100.0).round() / 100.0).collect::<Vec<_>>(), sim.max_coupling_error());
-            let _ = k;
-        }
-        let q = crate::kinematics::expand_dofs(&m, &sim.joint_states().iter().map(|s| s.position).collect::<Vec<_>>());
-        let fk = crate::kinematics::forward_kinematics(&m, &q, Pose::IDENTITY);
-        for name in ["thumb_tip", "index_tip", "middle_tip"] {
-            let l = m.link_index(name).unwrap_or(0);
-            println!("{name} sim {:?} fk {:?}", sim.link_pose(name)?.translation, fk[l].translation);
-        }
+        let cfg = SimConfig {
+            hand: HandOptions {
+                kinematic_mount: true,
+                ..HandOptions::default()
+            },
+            ..SimConfig::default()
+        };
+        let mut sim = Sim::new(&m, &cfg)?;
+        sim.step_n(10, 0.001);
+        let before = sim.link_pose("index_tip")?.translation;
+        sim.set_mount_pose(Pose::from_translation(Vec3::new(0.0, 0.0, 0.02)));
+        sim.step_n(5, 0.001);
+        let palm = sim.link_pose("palm")?.translation;
+        let root = sim
+            .world
+            .bodies
+            .get(sim.hand.mounts[0])
+            .map(|b| b.translation());
+        let after = sim.link_pose("index_tip")?.translation;
+        println!("palm {palm:?} root {root:?} tip {before:?} -> {after:?}");
+        assert!((after.z - before.z - 0.02).abs() < 2e-3);
         Ok(())
     }
 }

@@ -18,7 +18,11 @@ pub const TAG_ENV: u128 = 3 << 32;
 
 /// Interaction groups for hand colliders: the hand never collides with itself.
 pub fn hand_groups() -> InteractionGroups {
-    InteractionGroups::new(HAND_GROUP, OBJECT_GROUP | ENV_GROUP, InteractionTestMode::And)
+    InteractionGroups::new(
+        HAND_GROUP,
+        OBJECT_GROUP | ENV_GROUP,
+        InteractionTestMode::And,
+    )
 }
 
 /// Interaction groups for objects and the environment: collide with everything.

@@ -102,7 +102,10 @@ fn sim(a: &SimArgs) -> anyhow::Result<()> {
     if let (Some(s), Some(d)) = (r.slip_mm, r.object_dropped) {
         println!("  slip {s:.4} mm over the last 4 s, dropped: {d}");
     }
-    println!("  max mimic coupling error {:.2e} rad", r.max_coupling_error_rad);
+    println!(
+        "  max mimic coupling error {:.2e} rad",
+        r.max_coupling_error_rad
+    );
     if cfg!(debug_assertions) {
         println!("  (debug build: timings are not representative; use --release)");
     }

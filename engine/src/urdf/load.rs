@@ -9,9 +9,7 @@ use rapier3d::math::{Pose, Rotation, Vec3};
 use super::mesh::load_mesh;
 use super::resolve::resolve_mesh_uri;
 use crate::error::{Error, Result};
-use crate::model::{
-    Geometry, HandModel, Inertial, Joint, JointKind, Link, MeshData, Mimic, Shape,
-};
+use crate::model::{Geometry, HandModel, Inertial, Joint, JointKind, Link, MeshData, Mimic, Shape};
 
 /// Options for loading a URDF.
 #[derive(Debug, Clone, Default)]
@@ -25,8 +23,10 @@ pub struct LoadOptions {
 
 /// Loads and validates the URDF file at `path`.
 pub fn load_file(path: &Path, options: &LoadOptions) -> Result<HandModel> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     load_str(&text, path, &dir, options)
 }
@@ -40,11 +40,23 @@ pub fn load_str(text: &str, source: &Path, dir: &Path, options: &LoadOptions) ->
         if !message.contains(&format!("{}:{}", pos.row, pos.col)) {
             message = format!("{message} at {}:{}", pos.row, pos.col);
         }
-        return Err(Error::Xml { path: source.to_path_buf(), message });
+        return Err(Error::Xml {
+            path: source.to_path_buf(),
+            message,
+        });
     }
-    let robot = urdf_rs::read_from_string(text)
-        .map_err(|e| Error::Xml { path: source.to_path_buf(), message: e.to_string() })?;
-    Builder { source, dir, options, meshes: HashMap::new(), warnings: Vec::new() }.build(&robot)
+    let robot = urdf_rs::read_from_string(text).map_err(|e| Error::Xml {
+        path: source.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    Builder {
+        source,
+        dir,
+        options,
+        meshes: HashMap::new(),
+        warnings: Vec::new(),
+    }
+    .build(&robot)
 }
 
 struct Builder<'a> {
@@ -72,7 +84,10 @@ impl Builder<'_> {
         if values.iter().all(|v| v.is_finite()) {
             Ok(())
         } else {
-            Err(self.err(element, format!("{what} is not a finite number: {values:?}")))
+            Err(self.err(
+                element,
+                format!("{what} is not a finite number: {values:?}"),
+            ))
         }
     }
 
@@ -149,7 +164,9 @@ impl Builder<'_> {
     }
 
     fn find_root(&self, links: &[Link], joints: &[Joint]) -> Result<usize> {
-        let roots: Vec<usize> = (0..links.len()).filter(|&l| links[l].parent_joint.is_none()).collect();
+        let roots: Vec<usize> = (0..links.len())
+            .filter(|&l| links[l].parent_joint.is_none())
+            .collect();
         let root = match roots.as_slice() {
             [r] => *r,
             [] => {
@@ -160,11 +177,16 @@ impl Builder<'_> {
                 ));
             }
             many => {
-                let names: Vec<String> =
-                    many.iter().map(|&l| format!("\"{}\"", links[l].name)).collect();
+                let names: Vec<String> = many
+                    .iter()
+                    .map(|&l| format!("\"{}\"", links[l].name))
+                    .collect();
                 return Err(self.err(
                     format!("link {}", names.join(", link ")),
-                    format!("{} root links (links with no parent joint); a hand has one", many.len()),
+                    format!(
+                        "{} root links (links with no parent joint); a hand has one",
+                        many.len()
+                    ),
                 ));
             }
         };
@@ -178,10 +200,16 @@ impl Builder<'_> {
             stack.extend(links[l].child_joints.iter().map(|&j| joints[j].child));
         }
         if let Some(l) = (0..links.len()).find(|&l| !seen[l]) {
-            let j = links[l].parent_joint.map(|j| joints[j].name.as_str()).unwrap_or("?");
+            let j = links[l]
+                .parent_joint
+                .map(|j| joints[j].name.as_str())
+                .unwrap_or("?");
             return Err(self.err(
                 format!("joint \"{j}\""),
-                format!("the joint graph has a cycle through link \"{}\"", links[l].name),
+                format!(
+                    "the joint graph has a cycle through link \"{}\"",
+                    links[l].name
+                ),
             ));
         }
         Ok(root)
@@ -233,16 +261,21 @@ impl Builder<'_> {
             urdf_rs::JointType::Spherical => (JointKind::Unsupported, "spherical"),
         };
         if kind == JointKind::Unsupported {
-            self.warnings.push(format!("{el}: type {urdf_type} is simulated as fixed"));
+            self.warnings
+                .push(format!("{el}: type {urdf_type} is simulated as fixed"));
         }
-        let movable = matches!(kind, JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic);
+        let movable = matches!(
+            kind,
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic
+        );
         let axis = if movable {
             let n = axis.length();
             if n < 1e-9 {
                 return Err(self.err(&el, "axis has zero length"));
             }
             if (n - 1.0).abs() > 1e-4 {
-                self.warnings.push(format!("{el}: axis normalised (length {n})"));
+                self.warnings
+                    .push(format!("{el}: axis normalised (length {n})"));
             }
             axis / n
         } else {
@@ -271,12 +304,23 @@ impl Builder<'_> {
             None => None,
             Some(m) => {
                 let leader = *joints.get(m.joint.as_str()).ok_or_else(|| {
-                    self.err(format!("{el} mimic"), format!("unknown leader joint \"{}\"", m.joint))
+                    self.err(
+                        format!("{el} mimic"),
+                        format!("unknown leader joint \"{}\"", m.joint),
+                    )
                 })?;
                 let multiplier = m.multiplier.unwrap_or(1.0);
                 let offset = m.offset.unwrap_or(0.0);
-                self.finite(&format!("{el} mimic"), "multiplier/offset", &[multiplier, offset])?;
-                Some(Mimic { leader, multiplier: f(multiplier), offset: f(offset) })
+                self.finite(
+                    &format!("{el} mimic"),
+                    "multiplier/offset",
+                    &[multiplier, offset],
+                )?;
+                Some(Mimic {
+                    leader,
+                    multiplier: f(multiplier),
+                    offset: f(offset),
+                })
             }
         };
         Ok(Joint {
@@ -309,20 +353,31 @@ impl Builder<'_> {
         for (i, v) in l.visual.iter().enumerate() {
             let el = format!("{el} visual {i}");
             let color = v.material.as_ref().and_then(|m| {
-                m.color.as_ref().map(|c| rgba(&c.rgba.0)).or_else(|| materials.get(m.name.as_str()).copied())
+                m.color
+                    .as_ref()
+                    .map(|c| rgba(&c.rgba.0))
+                    .or_else(|| materials.get(m.name.as_str()).copied())
             });
             let skip = self.options.skip_visual_meshes;
             let origin = self.pose(&el, &v.origin)?;
             let geometry = self.geometry(&el, &v.geometry, skip, formats)?;
             let color = color.or_else(|| mesh_color(&geometry));
-            visuals.push(Shape { origin, geometry, color });
+            visuals.push(Shape {
+                origin,
+                geometry,
+                color,
+            });
         }
         let mut collisions = Vec::with_capacity(l.collision.len());
         for (i, c) in l.collision.iter().enumerate() {
             let el = format!("{el} collision {i}");
             let origin = self.pose(&el, &c.origin)?;
             let geometry = self.geometry(&el, &c.geometry, false, formats)?;
-            collisions.push(Shape { origin, geometry, color: None });
+            collisions.push(Shape {
+                origin,
+                geometry,
+                color: None,
+            });
         }
         Ok(Link {
             name: l.name.clone(),
@@ -347,7 +402,11 @@ impl Builder<'_> {
         if i.mass.value <= 0.0 || (t.ixx <= 0.0 && t.iyy <= 0.0 && t.izz <= 0.0) {
             return Ok(None);
         }
-        Ok(Some(Inertial { mass: f(i.mass.value), origin, inertia: tensor.map(f) }))
+        Ok(Some(Inertial {
+            mass: f(i.mass.value),
+            origin,
+            inertia: tensor.map(f),
+        }))
     }
 
     fn geometry(
@@ -368,15 +427,23 @@ impl Builder<'_> {
             urdf_rs::Geometry::Box { size } => {
                 positive(self, "box size", &size.0)?;
                 let [x, y, z] = size.0;
-                Geometry::Box { half_extents: Vec3::new(f(x), f(y), f(z)) * 0.5 }
+                Geometry::Box {
+                    half_extents: Vec3::new(f(x), f(y), f(z)) * 0.5,
+                }
             }
             urdf_rs::Geometry::Cylinder { radius, length } => {
                 positive(self, "cylinder radius/length", &[*radius, *length])?;
-                Geometry::Cylinder { radius: f(*radius), length: f(*length) }
+                Geometry::Cylinder {
+                    radius: f(*radius),
+                    length: f(*length),
+                }
             }
             urdf_rs::Geometry::Capsule { radius, length } => {
                 positive(self, "capsule radius/length", &[*radius, *length])?;
-                Geometry::Capsule { radius: f(*radius), length: f(*length) }
+                Geometry::Capsule {
+                    radius: f(*radius),
+                    length: f(*length),
+                }
             }
             urdf_rs::Geometry::Sphere { radius } => {
                 positive(self, "sphere radius", &[*radius])?;
@@ -425,7 +492,13 @@ impl Builder<'_> {
 }
 
 fn rgba(c: &[f64; 4]) -> [f32; 4] {
-    c.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) as f32 } else { 1.0 })
+    c.map(|x| {
+        if x.is_finite() {
+            x.clamp(0.0, 1.0) as f32
+        } else {
+            1.0
+        }
+    })
 }
 
 fn mesh_color(g: &Geometry) -> Option<[f32; 4]> {

@@ -32,10 +32,18 @@ pub fn load_mesh(path: &Path, scale: Vec3) -> Result<MeshData, String> {
     if n_vertices == 0 {
         return Err("mesh has no vertices".into());
     }
-    if parts.iter().flat_map(|p| &p.vertices).any(|v| v.iter().any(|c| !c.is_finite())) {
+    if parts
+        .iter()
+        .flat_map(|p| &p.vertices)
+        .any(|v| v.iter().any(|c| !c.is_finite()))
+    {
         return Err("mesh has non-finite vertex coordinates".into());
     }
-    Ok(MeshData { path: path.to_path_buf(), format, parts })
+    Ok(MeshData {
+        path: path.to_path_buf(),
+        format,
+        parts,
+    })
 }
 
 fn load_with_mesh_loader(bytes: &[u8], path: &Path, format: &str) -> Result<Vec<MeshPart>, String> {
@@ -53,7 +61,11 @@ fn load_with_mesh_loader(bytes: &[u8], path: &Path, format: &str) -> Result<Vec<
         if mesh.faces.iter().flatten().any(|&ix| ix >= n) {
             return Err(format!("mesh part {i} has a face index out of range"));
         }
-        parts.push(MeshPart { vertices: mesh.vertices, triangles: mesh.faces, color });
+        parts.push(MeshPart {
+            vertices: mesh.vertices,
+            triangles: mesh.faces,
+            color,
+        });
     }
     Ok(parts)
 }
@@ -89,7 +101,9 @@ fn load_gltf(bytes: &[u8], path: &Path) -> Result<Vec<MeshPart>, String> {
                     continue;
                 }
                 let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
-                let Some(positions) = reader.read_positions() else { continue };
+                let Some(positions) = reader.read_positions() else {
+                    continue;
+                };
                 let vertices: Vec<[f32; 3]> = positions
                     .map(|p| world.transform_point3(Vec3::from_array(p)).to_array())
                     .collect();
@@ -103,7 +117,11 @@ fn load_gltf(bytes: &[u8], path: &Path) -> Result<Vec<MeshPart>, String> {
                 }
                 let triangles = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
                 let color = Some(prim.material().pbr_metallic_roughness().base_color_factor());
-                parts.push(MeshPart { vertices, triangles, color });
+                parts.push(MeshPart {
+                    vertices,
+                    triangles,
+                    color,
+                });
             }
         }
         for child in node.children() {
@@ -138,7 +156,10 @@ mod tests {
         let tmp = tempfile::tempdir()?;
         std::fs::write(tmp.path().join("t.mtl"), "newmtl red\nKd 1 0 0\n")?;
         let p = tmp.path().join("t.obj");
-        std::fs::write(&p, "mtllib t.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")?;
+        std::fs::write(
+            &p,
+            "mtllib t.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+        )?;
         let m = load_mesh(&p, Vec3::ONE).map_err(std::io::Error::other)?;
         assert_eq!(m.parts.len(), 1);
         let c = m.parts[0].color.unwrap_or_default();

@@ -44,15 +44,27 @@ fn candidate_path(
     }
     if let Some(rest) = uri.strip_prefix("file://") {
         let p = Path::new(rest);
-        return Some(if p.is_absolute() { p.to_path_buf() } else { urdf_dir.join(p) });
+        return Some(if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            urdf_dir.join(p)
+        });
     }
     let p = Path::new(uri);
-    Some(if p.is_absolute() { p.to_path_buf() } else { urdf_dir.join(p) })
+    Some(if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        urdf_dir.join(p)
+    })
 }
 
 /// Walks up from `start` looking for the folder of package `name`.
 pub fn find_package(name: &str, start: &Path) -> Option<PathBuf> {
-    let start = if start.as_os_str().is_empty() { Path::new(".") } else { start };
+    let start = if start.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        start
+    };
     let abs = start.canonicalize().unwrap_or_else(|_| start.to_path_buf());
     for dir in abs.ancestors() {
         if dir.file_name().is_some_and(|n| n == name) {
@@ -88,7 +100,10 @@ mod tests {
         std::fs::create_dir_all(root.join("my_pkg/meshes"))?;
         std::fs::create_dir_all(root.join("other/urdf"))?;
         std::fs::create_dir_all(root.join("named/meshes"))?;
-        std::fs::write(root.join("named/package.xml"), "<package><name>fancy</name></package>")?;
+        std::fs::write(
+            root.join("named/package.xml"),
+            "<package><name>fancy</name></package>",
+        )?;
         std::fs::write(root.join("my_pkg/meshes/a.stl"), "x")?;
         std::fs::write(root.join("named/meshes/b.stl"), "x")?;
         std::fs::write(root.join("other/urdf/c.stl"), "x")?;
