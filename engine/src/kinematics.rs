@@ -62,16 +62,14 @@ pub fn point_jacobian(
         if joint.is_movable()
             && let Some(k) = dof_joints.iter().position(|&d| d == dof_joint)
         {
-            {
-                // The joint frame in the world at the current q: parent pose · origin.
-                let frame = poses[joint.parent] * joint.origin;
-                let axis = frame.rotation * joint.axis;
-                let col = match joint.kind {
-                    JointKind::Prismatic => axis,
-                    _ => axis.cross(p - frame.translation),
-                };
-                cols[k] += col * gain;
-            }
+            // The joint frame in the world at the current q: parent pose · origin.
+            let frame = poses[joint.parent] * joint.origin;
+            let axis = frame.rotation * joint.axis;
+            let col = match joint.kind {
+                JointKind::Prismatic => axis,
+                _ => axis.cross(p - frame.translation),
+            };
+            cols[k] += col * gain;
         }
         l = joint.parent;
     }
