@@ -158,6 +158,9 @@ const GRASP_TARGETS: [(&str, f32, f32); 3] =
 /// Grasp stiffness (N·m/rad) and torque cap (N·m).
 const GRASP_STIFFNESS: f32 = 2.0;
 const GRASP_MAX_EFFORT: f32 = 0.6;
+/// Grasp damping (N·m·s/rad): slows the approach so the impact on the box does not strain the
+/// PIP/DIP coupling (0.02 gave 0.86 mrad of coupling error during closing, 0.1 gives 0.14).
+const GRASP_DAMPING: f32 = 0.1;
 /// Box centre at the start of `grasp3` (world = palm frame, metres): between the thumb and the
 /// index/middle distal pads of the open hand.
 pub const GRASP3_BOX: [f32; 3] = [0.034, 0.022, 0.185];
@@ -295,7 +298,7 @@ fn grasp3(model: &HandModel, params: &SceneParams, timer: &mut Timer) -> Result<
                 Impedance {
                     target,
                     stiffness: GRASP_STIFFNESS,
-                    damping: 0.02,
+                    damping: GRASP_DAMPING,
                     max_effort,
                 },
             )?;
