@@ -9,7 +9,9 @@
 //! 4. the displacement Δx of the recognized DoF integrates (Eq. 2): each cycle in which DoF d
 //!    is recognized adds `k_gain[d]` × its sensor change, so with one DoF commanded it equals
 //!    `k_gain · (x_current − x_0)` with `x_0` latched at grasp completion. Only the recognized
-//!    DoF integrates; everything resets on release.
+//!    DoF integrates; everything resets on release. The robust mode also credits the motion
+//!    since the stroke began (its slow onset, before the DoF was certain) to the DoF it turns
+//!    out to be, so out-and-back strokes return to where they started.
 //!
 //! [`Pipeline`] bundles the recognizer with the master state machine.
 
@@ -74,7 +76,8 @@ pub struct Recognizer {
     statics: StaticTrigger,
     robust: Robust,
     prev_pos: Option<[f32; 10]>,
-    pending: Option<(Dof, f32)>,
+    /// Robust mode: per-DoF displacement of the motion since it began, not yet credited.
+    onset: [f32; 6],
     dx: [f32; 6],
     grasping: bool,
     axes: [[f32; 10]; 6],
@@ -114,7 +117,7 @@ impl Recognizer {
             statics: StaticTrigger::default(),
             robust: Robust::default(),
             prev_pos: None,
-            pending: None,
+            onset: [0.0; 6],
             dx: [0.0; 6],
             grasping: false,
             axes: Dof::ALL.map(table::dof_axis),
@@ -174,7 +177,7 @@ impl Recognizer {
         self.statics.reset();
         self.robust.reset();
         self.prev_pos = None;
-        self.pending = None;
+        self.onset = [0.0; 6];
     }
 
     /// Tells the recognizer the master's state after a cycle: entering a grasp latches `x_0`
@@ -184,7 +187,7 @@ impl Recognizer {
         if grasping != self.grasping {
             self.dx = [0.0; 6];
             self.robust.reset();
-            self.pending = None;
+            self.onset = [0.0; 6];
         }
         self.grasping = grasping;
     }
@@ -222,7 +225,7 @@ impl Recognizer {
 
         if let Some(g) = self.statics.step(state, &c.pos, still, &self.cfg) {
             self.robust.reset();
-            self.pending = None;
+            self.onset = [0.0; 6];
             out.gesture = Some(g);
             return out;
         }
@@ -244,31 +247,36 @@ impl Recognizer {
                 }
                 m
             }
-            RecognizerKind::Robust => match self.robust.step(&robust_match, allowed, &self.cfg) {
-                Decision::None => {
-                    self.pending = None;
-                    None
-                }
-                Decision::Pending(m) => {
-                    let d = self.robust_increment(m.dof, &inc);
-                    self.pending = match self.pending {
-                        Some((dof, acc)) if dof == m.dof => Some((dof, acc + d)),
-                        _ => Some((m.dof, d)),
-                    };
-                    None
-                }
-                Decision::Emit { manip, newly } => {
-                    let mut d = self.robust_increment(manip.dof, &inc);
-                    if newly
-                        && let Some((dof, acc)) = self.pending.take()
-                        && dof == manip.dof
-                    {
-                        d += acc;
+            RecognizerKind::Robust => {
+                let incs: [f32; 6] = Dof::ALL.map(|d| self.robust_increment(d, &inc));
+                let shaped = robust::dead_band(&rates, self.cfg.zero_band);
+                let moving = shaped.iter().map(|x| x * x).sum::<f32>().sqrt()
+                    > 0.5 * self.cfg.rate_threshold;
+                match self.robust.step(&robust_match, allowed, &self.cfg) {
+                    Decision::None | Decision::Pending(_) => {
+                        // Motion not (yet) classified: remember how far it went along every
+                        // DoF, so the DoF it turns out to be gets the whole stroke.
+                        if moving {
+                            for (o, i) in self.onset.iter_mut().zip(incs) {
+                                *o += i;
+                            }
+                        } else {
+                            self.onset = [0.0; 6];
+                        }
+                        None
                     }
-                    self.add(manip.dof, d);
-                    Some(manip)
+                    Decision::Emit { manip, newly } => {
+                        let k = manip.dof.index();
+                        let mut d = incs[k];
+                        if newly {
+                            d += self.onset[k];
+                            self.onset = [0.0; 6];
+                        }
+                        self.add(manip.dof, d);
+                        Some(manip)
+                    }
                 }
-            },
+            }
         };
         if let Some(m) = manip {
             out.gesture = Some(Gesture::Manipulate { mode, manip: m });

@@ -8,8 +8,9 @@ use tasklib::handyman::{HandymanConfig, Pipeline, RecognizerKind};
 use tasklib::operator::SyntheticOperator;
 use tasklib::{Dof, Gesture};
 
-/// Largest |Y-rotate command| and final X-translate command over 10 full-range XT cycles.
-fn run(kind: RecognizerKind, seed: u64) -> (f32, f32, f32) {
+/// Over 10 full-range XT cycles: largest |Y-rotate command|, the Y-rotate range, largest
+/// |X-translate command| and the X-translate command at the end.
+fn run(kind: RecognizerKind, seed: u64) -> (f32, f32, f32, f32) {
     let cfg = HandymanConfig {
         recognizer: kind,
         ..HandymanConfig::default()
@@ -29,18 +30,23 @@ fn run(kind: RecognizerKind, seed: u64) -> (f32, f32, f32) {
         .iter()
         .map(|r| r.output.dx[Dof::XT.index()].abs())
         .fold(0.0, f32::max);
-    (yr, range, xt)
+    let end = reports.last().map_or(0.0, |r| r.output.dx[Dof::XT.index()]);
+    (yr, range, xt, end)
 }
 
 #[test]
 fn robust_mode_keeps_y_rotate_still_during_x_translate_cycles() {
     for seed in 1..=10 {
-        let (paper_yr, range, _) = run(RecognizerKind::Paper, seed);
-        let (robust_yr, _, robust_xt) = run(RecognizerKind::Robust, seed);
+        let (paper_yr, range, _, paper_end) = run(RecognizerKind::Paper, seed);
+        let (robust_yr, _, robust_xt, robust_end) = run(RecognizerKind::Robust, seed);
         println!(
-            "operator {seed}: max |YR| paper {paper_yr:.2}° ({:.1} % of ±{range}°), robust {robust_yr:.2}° ({:.2} %); XT reached {robust_xt:.1} mm",
+            "operator {seed}: max |YR| paper {paper_yr:.2}° ({:.1} % of ±{range}°), robust {robust_yr:.2}° ({:.2} %); XT reached {robust_xt:.1} mm, back to {robust_end:.1} mm (paper {paper_end:.1} mm)",
             100.0 * paper_yr / range,
             100.0 * robust_yr / range
+        );
+        assert!(
+            robust_end.abs() <= 10.0,
+            "robust X-translate ends {robust_end} mm from the start after 10 out-and-back cycles"
         );
         assert!(
             robust_yr < 0.02 * range,
@@ -57,7 +63,7 @@ fn robust_mode_keeps_y_rotate_still_during_x_translate_cycles() {
 fn paper_mode_drifts_in_y_rotate() {
     let drifted = (1..=10)
         .filter(|seed| {
-            let (yr, range, _) = run(RecognizerKind::Paper, *seed);
+            let (yr, range, _, _) = run(RecognizerKind::Paper, *seed);
             yr > 0.2 * range
         })
         .count();
