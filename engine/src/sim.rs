@@ -27,6 +27,10 @@ pub struct SimConfig {
     /// Rapier's length unit (m): scales slop, prediction distance and contact recycling. Hands
     /// are ~0.1 m, so 0.1 keeps speculative contacts within 2 mm instead of 2 cm.
     pub length_unit: f32,
+    /// Continuous collision detection. Off by default: at 1 ms steps fingers and hand-held
+    /// objects move far less than their own size per step, and Rapier's fast-body checks cost
+    /// ~2 % of a step.
+    pub ccd: bool,
 }
 
 impl Default for SimConfig {
@@ -38,6 +42,7 @@ impl Default for SimConfig {
             pgs_iterations: 4,
             table: None,
             length_unit: 0.1,
+            ccd: false,
         }
     }
 }
@@ -102,6 +107,7 @@ impl Sim {
         let mut params = IntegrationParameters {
             num_solver_iterations: config.solver_iterations.max(1),
             num_internal_pgs_iterations: config.pgs_iterations.max(1),
+            max_ccd_substeps: usize::from(config.ccd),
             ..IntegrationParameters::default()
         };
         if config.length_unit.is_finite() && config.length_unit > 0.0 {

@@ -168,6 +168,38 @@ mod tests {
     }
 
     #[test]
+    fn collada_triangle() -> std::io::Result<()> {
+        let tmp = tempfile::tempdir()?;
+        let p = tmp.path().join("t.dae");
+        std::fs::write(&p, DAE)?;
+        let m = load_mesh(&p, Vec3::splat(2.0)).map_err(std::io::Error::other)?;
+        assert_eq!(m.format, "dae");
+        assert_eq!(m.parts.iter().map(|p| p.triangles.len()).sum::<usize>(), 1);
+        let max = m.all_vertices().fold(0.0f32, |a, v| a.max(v.y));
+        assert!((max - 2.0).abs() < 1e-6, "scale applied: {max}");
+        Ok(())
+    }
+
+    const DAE: &str = r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><up_axis>Z_UP</up_axis></asset>
+  <library_geometries>
+    <geometry id="g"><mesh>
+      <source id="p"><float_array id="pa" count="9">0 0 0 1 0 0 0 1 0</float_array>
+        <technique_common><accessor source="#pa" count="3" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common></source>
+      <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+      <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n">
+    <instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+"##;
+
+    #[test]
     fn garbage_is_an_error() -> std::io::Result<()> {
         let tmp = tempfile::tempdir()?;
         let p = tmp.path().join("bad.glb");

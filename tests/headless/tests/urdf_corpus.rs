@@ -189,3 +189,69 @@ fn hold_pose(rel: &str, model: &engine::HandModel) -> (f32, f32) {
     );
     (worst_hold, worst_mimic)
 }
+
+/// World-frame bounding box of every link's visual meshes.
+fn visual_boxes(model: &engine::HandModel) -> Vec<(String, [f32; 6])> {
+    let mut out = Vec::new();
+    for l in &model.links {
+        let mut lo = [f32::MAX; 3];
+        let mut hi = [f32::MIN; 3];
+        for s in &l.visuals {
+            if let engine::model::Geometry::Mesh(m) = &s.geometry {
+                for v in m.all_vertices() {
+                    let p = s.origin.transform_point(v);
+                    for k in 0..3 {
+                        lo[k] = lo[k].min(p[k]);
+                        hi[k] = hi[k].max(p[k]);
+                    }
+                }
+            }
+        }
+        if lo[0] <= hi[0] {
+            out.push((l.name.clone(), [lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]]));
+        }
+    }
+    out
+}
+
+/// The `_glb` variants of a hand place their visual meshes where the OBJ variants do: GLB node
+/// transforms and URDF `scale` are applied.
+#[test]
+fn glb_visuals_match_obj_visuals() {
+    let Some(dir) = corpus_dir() else {
+        println!("skipped: TASKMAN_HAND_CORPUS is not set (CI sets it to ../shared/hands)");
+        return;
+    };
+    let mut pairs = 0;
+    for e in manifest(&dir) {
+        let rel = e["urdf"].as_str().unwrap_or("");
+        let Some(stem) = rel.strip_suffix("_glb.urdf") else {
+            continue;
+        };
+        let obj = dir.join(format!("{stem}.urdf"));
+        if !obj.is_file() {
+            continue;
+        }
+        let a = load_file(&obj, &LoadOptions::default()).expect("obj variant");
+        let b = load_file(&dir.join(rel), &LoadOptions::default()).expect("glb variant");
+        let (ba, bb) = (visual_boxes(&a), visual_boxes(&b));
+        assert_eq!(ba.len(), bb.len(), "{rel}: meshed links");
+        let mut worst = 0.0f32;
+        for ((na, xa), (nb, xb)) in ba.iter().zip(&bb) {
+            assert_eq!(na, nb);
+            for k in 0..6 {
+                worst = worst.max((xa[k] - xb[k]).abs());
+            }
+        }
+        println!(
+            "{rel}: {} meshed links, worst bounding-box difference {worst:.2e} m",
+            ba.len()
+        );
+        assert!(
+            worst < 1e-3,
+            "{rel}: GLB visuals differ from OBJ visuals by {worst} m"
+        );
+        pairs += 1;
+    }
+    assert!(pairs > 0, "no OBJ/GLB pairs in the corpus");
+}
