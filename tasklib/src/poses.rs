@@ -143,16 +143,21 @@ pub fn features(v: &[f32; SENSORS]) -> [f32; FEATURES] {
     ]
 }
 
+/// Euclidean distance between two feature vectors (rad).
+pub fn feature_distance(a: &[f32; FEATURES], b: &[f32; FEATURES]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f32>()
+        .sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn dist(a: &[f32; FEATURES], b: &[f32; FEATURES]) -> f32 {
-        a.iter()
-            .zip(b)
-            .map(|(x, y)| (x - y).powi(2))
-            .sum::<f32>()
-            .sqrt()
+        feature_distance(a, b)
     }
 
     #[test]

@@ -387,7 +387,7 @@ fn parse_two_point_line(line: &str, line_no: usize, origin: &Path) -> Result<[(f
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
-    use crate::glove::shared_glove_dir;
+    use crate::glove::{expect_format, shared_glove_dir};
 
     fn mem() -> &'static Path {
         Path::new("<memory>")
@@ -402,21 +402,6 @@ mod tests {
             })
             .collect::<Vec<_>>()
             .join("\n")
-    }
-
-    fn expect_format<T: std::fmt::Debug>(r: Result<T>, line: usize, column: usize, needle: &str) {
-        match r {
-            Err(Error::Format {
-                line: l,
-                column: c,
-                message,
-                ..
-            }) => {
-                assert_eq!((l, c), (line, column), "{message}");
-                assert!(message.contains(needle), "`{message}` lacks `{needle}`");
-            }
-            other => panic!("expected a format error, got {other:?}"),
-        }
     }
 
     #[test]

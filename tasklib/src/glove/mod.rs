@@ -155,6 +155,30 @@ pub(crate) fn shared_glove_dir() -> Option<std::path::PathBuf> {
     .find(|p| p.is_dir())
 }
 
+/// Asserts that `r` is a format error at `line`:`column` whose message contains `needle`
+/// (tests only; shared by the format readers' tests).
+#[cfg(test)]
+#[track_caller]
+pub(crate) fn expect_format<T: std::fmt::Debug>(
+    r: Result<T>,
+    line: usize,
+    column: usize,
+    needle: &str,
+) {
+    match r {
+        Err(Error::Format {
+            line: l,
+            column: c,
+            message,
+            ..
+        }) => {
+            assert_eq!((l, c), (line, column), "{message}");
+            assert!(message.contains(needle), "`{message}` lacks `{needle}`");
+        }
+        other => panic!("expected a format error, got {other:?}"),
+    }
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {

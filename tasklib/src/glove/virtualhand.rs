@@ -179,7 +179,7 @@ fn parse_value(field: &str, origin: &Path, line: usize, column: usize) -> Result
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
-    use crate::glove::shared_glove_dir;
+    use crate::glove::{expect_format, shared_glove_dir};
 
     fn mem() -> &'static Path {
         Path::new("<memory>")
@@ -192,21 +192,6 @@ mod tests {
     fn frame(v: f32) -> String {
         let s = format!("{v}").replace('.', ",");
         line(&[s.as_str(); SENSORS])
-    }
-
-    fn expect_format(r: Result<Vec<GloveSample>>, line: usize, column: usize, needle: &str) {
-        match r {
-            Err(Error::Format {
-                line: l,
-                column: c,
-                message,
-                ..
-            }) => {
-                assert_eq!((l, c), (line, column), "{message}");
-                assert!(message.contains(needle), "`{message}` lacks `{needle}`");
-            }
-            other => panic!("expected a format error, got {other:?}"),
-        }
     }
 
     #[test]

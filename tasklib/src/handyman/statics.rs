@@ -5,7 +5,7 @@
 use crate::gesture::{Formation, Gesture, GraspKind, Trigger};
 use crate::glove::sample::{PaperSensor, SENSORS, Sensor};
 use crate::handyman::config::HandymanConfig;
-use crate::poses::{self, FEATURES};
+use crate::poses;
 use crate::state::{MasterState, TriggerState};
 
 /// Static gestures that may follow a master state (the state machine's legal targets).
@@ -37,14 +37,6 @@ pub fn candidates(state: MasterState) -> &'static [Gesture] {
     }
 }
 
-fn distance(a: &[f32; FEATURES], b: &[f32; FEATURES]) -> f32 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f32>()
-        .sqrt()
-}
-
 /// Stateful static-gesture trigger (dwell counting).
 #[derive(Debug, Clone, Default)]
 pub struct StaticTrigger {
@@ -60,11 +52,11 @@ impl StaticTrigger {
     /// Distance of the current pose to each candidate and to the current state's own pose.
     pub fn nearest(state: MasterState, pos: &[f32; SENSORS]) -> (Option<Gesture>, f32) {
         let f = poses::features(pos);
-        let stay = distance(&f, &poses::features(&poses::pose_of_state(state)));
+        let stay = poses::feature_distance(&f, &poses::features(&poses::pose_of_state(state)));
         let mut best = (None, stay);
         for g in candidates(state) {
             if let Some(p) = poses::pose_of(*g) {
-                let d = distance(&f, &poses::features(&p));
+                let d = poses::feature_distance(&f, &poses::features(&p));
                 if d < best.1 {
                     best = (Some(*g), d);
                 }

@@ -35,8 +35,9 @@ pub struct OperatorProfile {
     /// Probability per sample of a one-sample spike on one sensor.
     pub spike_probability: f32,
     /// Fraction of a positive stroke by which the thumb starts before the fingers (both finish
-    /// together): an operator habit that makes XT strokes start thumb-only, which Eq. 1 reads
-    /// as Y-rotate — the paper's XT→YR drift.
+    /// together): an operator habit that makes XT strokes start thumb-only. When the
+    /// thumb–index abduction sensor barely moves, Eq. 1 scores that phase as YRN as high as
+    /// XTP and the paper's recognizer integrates it into Y-rotate — the drift of Fig. 12.
     pub thumb_lead: f32,
     /// Timing jitter of samples as a fraction of the sample period.
     pub jitter: f32,
