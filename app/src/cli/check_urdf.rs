@@ -39,8 +39,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     println!("{}: robot \"{}\"", r.file, r.robot);
     println!(
-        "  links: {}   joints: {}   independent DoF: {}",
-        r.links, r.joints, r.dof
+        "  links: {}   joints: {}   independent DoF: {} ({} free, {} locked)",
+        r.links,
+        r.joints,
+        r.dof,
+        r.free_dof,
+        r.locked.len()
     );
     let types: Vec<String> = r
         .joint_types
