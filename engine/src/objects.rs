@@ -418,3 +418,53 @@ impl Sim {
         Some([t.x, t.y, t.z, r.x, r.y, r.z])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::SimConfig;
+
+    #[test]
+    fn squeezed_trigger_travels_against_its_spring() -> Result<()> {
+        let m = crate::builtin::dlr_hit_hand()?;
+        let mut sim = Sim::new(
+            &m,
+            &SimConfig {
+                gravity: Vec3::ZERO,
+                ..SimConfig::default()
+            },
+        )?;
+        let pose = Pose::from_translation(Vec3::new(0.4, 0.0, 0.0));
+        let id = sim.add_pistol(&PistolSpec {
+            pose,
+            ..PistolSpec::default()
+        })?;
+        let (handle, trigger) = match sim.objects[id.0].kind {
+            ObjectKind::Pistol { trigger } => {
+                let (mb, lid) = sim
+                    .world
+                    .multibody_joints
+                    .get(trigger)
+                    .ok_or(Error::Invalid("mb".into()))?;
+                let link = mb.link(lid).ok_or(Error::Invalid("link".into()))?;
+                (sim.objects[id.0].body, link.rigid_body_handle())
+            }
+            _ => return Err(Error::Invalid("not a pistol".into())),
+        };
+        // Squeeze with 3 N (the grip takes the reaction): (3 − 1 N preload) / 500 N/m = 4 mm.
+        for _ in 0..1500 {
+            for (h, f) in [(trigger, -3.0f32), (handle, 3.0)] {
+                if let Some(b) = sim.world.bodies.get_mut(h) {
+                    b.reset_forces(false);
+                    b.add_force(Vec3::X * f, true);
+                }
+            }
+            sim.step(0.001);
+        }
+        let t = sim
+            .trigger_travel(id)
+            .ok_or(Error::Invalid("travel".into()))?;
+        assert!((t - 0.004).abs() < 1e-3, "travel {t}");
+        Ok(())
+    }
+}
