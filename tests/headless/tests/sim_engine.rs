@@ -2,6 +2,8 @@
 //! deterministic, snapshots restore exactly, objects (pistol trigger, 6-DoF puck) read out,
 //! and the hand works through tasklib's `EndEffector` trait.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
+
 use engine::scenes::{GravityDir, Scene, SceneParams, run_scene};
 use engine::{Impedance, ObjectSpec, PistolSpec, Pose, PuckSpec, Sim, SimConfig, TableSpec, Vec3};
 use tasklib::effector::{EndEffector, JointCommand, JointState};

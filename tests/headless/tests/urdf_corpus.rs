@@ -5,6 +5,8 @@
 //! CI sets `TASKMAN_HAND_CORPUS=../shared/hands` (relative to the workspace root). Unset, the
 //! test says so and passes: the corpus is third-party test data that is never copied here.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 

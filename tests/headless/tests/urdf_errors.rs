@@ -1,5 +1,7 @@
 //! Malformed URDFs give one clear error naming the file and the element, never a panic.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
+
 use std::path::{Path, PathBuf};
 
 use engine::Error;
