@@ -2,11 +2,18 @@
 //!
 //! Modelled on openrr's `arci` capability traits: one small trait, `Send`, no physics or
 //! driver types in its signature, so the same adapter drives a Rapier hand or a real hand's
-//! driver. Limit enforcement wraps any implementation (see the adapters issue).
+//! driver. Limit enforcement wraps any implementation ([`LimitedEffector`]); [`DummyEffector`]
+//! stands in for a hand in unit tests.
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
+
+pub mod dummy;
+pub mod limited;
+
+pub use dummy::{DummyEffector, ScriptedContact};
+pub use limited::{EffectorLimits, LimitedEffector};
 
 /// Static description of one independently commanded joint.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -67,6 +67,22 @@ pub enum Error {
     /// An argument is outside what the operation accepts.
     #[error("invalid argument: {0}")]
     Invalid(String),
+    /// A joint command held NaN or an infinity; nothing was sent to the hand.
+    #[error("joint `{joint}`: {field} is not finite")]
+    NonFinite {
+        /// The joint's name.
+        joint: String,
+        /// Which value (`position`, `stiffness`, `damping`).
+        field: &'static str,
+    },
+    /// An adapter cannot perform a task on its hand.
+    #[error("{task} not supported: {reason}")]
+    Unsupported {
+        /// The task code (`3:ZRP`, `GRASPPISTOL`, …).
+        task: String,
+        /// Why not.
+        reason: String,
+    },
 }
 
 /// Result alias for the task library.

@@ -4,11 +4,13 @@
 //! single-channel wire codec ([`wire`]), the symbiotic master and slave TaskMan state machines
 //! ([`master`], [`slave`]), glove samples, calibration, file formats and sources ([`glove`]),
 //! the HandyMan recognizer ([`handyman`]), the synthetic operator ([`operator`]) and the
-//! end-effector trait adapters drive ([`effector`]).
+//! end-effector trait adapters drive ([`effector`]) and the adapter trait hands implement
+//! ([`adapter`]).
 //!
 //! Data flow: `GloveSource` → [`handyman::Recognizer`] → [`master::Master`] → [`wire`] →
-//! [`slave::Slave`] → adapter → [`effector::EndEffector`].
+//! [`slave::Slave`] → [`adapter::Adapter`] → [`effector::EndEffector`].
 
+pub mod adapter;
 pub mod effector;
 pub mod error;
 pub mod gesture;
