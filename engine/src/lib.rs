@@ -25,6 +25,7 @@ pub mod report;
 pub mod scenes;
 mod sensing;
 pub mod sim;
+pub mod taskspace;
 pub mod urdf;
 mod world;
 

@@ -1,0 +1,261 @@
+//! The manipulation task frame (paper Fig. 10) and the rigid-grasp model.
+//!
+//! The frame is fixed to the hand (expressed in the root/palm frame) and latched once, at
+//! grasp completion:
+//! - origin: the centroid of the initial grasp contacts;
+//! - X: the bisector of the angle between the thumb and the opposing finger, each finger's
+//!   direction taken from its base to its contact (with several opposing fingers, their mean);
+//! - Z: the palm normal made orthogonal to X (the grasp approach direction);
+//! - Y = Z × X (right-handed).
+//!
+//! A commanded displacement `d` (the slave's six targets: XR, XT, YR, YT, ZR, ZT in degrees and
+//! millimetres, [`tasklib::gesture::Dof::index`] order) is the object's motion in the task
+//! frame: `D = translate(t) · rotate(r)`, rotation about the frame origin. Under a rigid grasp
+//! every contact moves with the object: `p' = F·D·F⁻¹·p`.
+
+use rapier3d::math::{Pose, Rotation, Vec3};
+use tasklib::gesture::Axis;
+
+use crate::error::{Error, Result};
+
+/// A finger's base (first moving joint) and contact point, in the root frame (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FingerPoint {
+    /// The finger's base.
+    pub base: Vec3,
+    /// Where it touches the object.
+    pub contact: Vec3,
+}
+
+/// The task frame: fixed to the hand, latched at grasp completion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TaskFrame {
+    pose: Pose,
+}
+
+/// Smallest length treated as a direction (m or unitless).
+const EPS: f32 = 1e-6;
+
+fn unit(v: Vec3) -> Option<Vec3> {
+    let l = v.length();
+    (l.is_finite() && l > EPS).then(|| v / l)
+}
+
+/// The unit vector of `v` orthogonal to `x` (unit), if `v` is not (nearly) parallel to it.
+fn orthogonal(v: Vec3, x: Vec3) -> Option<Vec3> {
+    unit(v - x * v.dot(x)).filter(|_| v.length() > EPS)
+}
+
+impl TaskFrame {
+    /// The frame of a grasp by `thumb` against `opposing` fingers; `palm_normal` (root frame,
+    /// pointing out of the palm) fixes Z. Errors on no opposing finger or non-finite input;
+    /// degenerate directions fall back to the finger bases' direction towards the centroid
+    /// (for X) and the thumb–finger grasp axis (for Z).
+    pub fn from_grasp(
+        thumb: FingerPoint,
+        opposing: &[FingerPoint],
+        palm_normal: Vec3,
+    ) -> Result<Self> {
+        if opposing.is_empty() {
+            return Err(Error::Invalid(
+                "a task frame needs a finger opposing the thumb".into(),
+            ));
+        }
+        let all = || std::iter::once(&thumb).chain(opposing);
+        if all().any(|f| !f.base.is_finite() || !f.contact.is_finite()) || !palm_normal.is_finite()
+        {
+            return Err(Error::Invalid("non-finite grasp contact".into()));
+        }
+        let n = (opposing.len() + 1) as f32;
+        let origin = all().fold(Vec3::ZERO, |s, f| s + f.contact) / n;
+        let bases = all().fold(Vec3::ZERO, |s, f| s + f.base) / n;
+        let opp_contact = opposing.iter().fold(Vec3::ZERO, |s, f| s + f.contact) / (n - 1.0);
+        let d_thumb = unit(thumb.contact - thumb.base);
+        let d_opp = opposing
+            .iter()
+            .filter_map(|f| unit(f.contact - f.base))
+            .fold(Vec3::ZERO, |s, d| s + d);
+        let x = match (d_thumb, unit(d_opp)) {
+            (Some(t), Some(o)) => unit(t + o),
+            _ => None,
+        }
+        .or_else(|| unit(origin - bases))
+        .unwrap_or(Vec3::Z);
+        let grasp_axis = opp_contact - thumb.contact;
+        let z = orthogonal(palm_normal, x)
+            .or_else(|| orthogonal(grasp_axis, x))
+            .or_else(|| orthogonal(Vec3::X, x))
+            .unwrap_or(Vec3::Y);
+        let y = z.cross(x);
+        let rotation = Rotation::from_mat3(&rapier3d::math::Matrix3::from_cols(x, y, z));
+        Ok(Self {
+            pose: Pose::from_parts(origin, rotation.normalize()),
+        })
+    }
+
+    /// A frame with a given pose in the root frame.
+    pub fn from_pose(pose: Pose) -> Self {
+        Self { pose }
+    }
+
+    /// The frame's pose in the root frame.
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    /// The frame's origin in the root frame (m).
+    pub fn origin(&self) -> Vec3 {
+        self.pose.translation
+    }
+
+    /// One of the frame's unit axes in the root frame.
+    pub fn axis(&self, axis: Axis) -> Vec3 {
+        let local = match axis {
+            Axis::X => Vec3::X,
+            Axis::Y => Vec3::Y,
+            Axis::Z => Vec3::Z,
+        };
+        self.pose.rotation * local
+    }
+
+    /// The object's motion in the root frame for slave targets `targets` (degrees and
+    /// millimetres, Dof order): `F·D·F⁻¹`. Non-finite targets count as 0.
+    pub fn object_motion(&self, targets: &[f32; 6]) -> Pose {
+        let g = |i: usize| {
+            let v = targets[i];
+            if v.is_finite() { v } else { 0.0 }
+        };
+        let r = Vec3::new(g(0), g(2), g(4)) * (std::f32::consts::PI / 180.0);
+        let t = Vec3::new(g(1), g(3), g(5)) * 1e-3;
+        let d = Pose::from_parts(t, Rotation::from_scaled_axis(r));
+        self.pose * d * self.pose.inverse()
+    }
+
+    /// The inverse of [`TaskFrame::object_motion`]: the six displacements (degrees and
+    /// millimetres, Dof order) of a root-frame motion, e.g. an object's measured pose change.
+    pub fn displacement_of(&self, motion: Pose) -> [f32; 6] {
+        let d = self.pose.inverse() * motion * self.pose;
+        let r = d.rotation.to_scaled_axis() * (180.0 / std::f32::consts::PI);
+        let t = d.translation * 1e3;
+        [r.x, t.x, r.y, t.y, r.z, t.z]
+    }
+}
+
+/// The rigid-grasp model: initial contacts that move with the object.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigidGrasp {
+    frame: TaskFrame,
+    contacts: Vec<Vec3>,
+}
+
+impl RigidGrasp {
+    /// A grasp with task frame `frame` and initial contacts (root frame, m).
+    pub fn new(frame: TaskFrame, contacts: Vec<Vec3>) -> Self {
+        Self { frame, contacts }
+    }
+
+    /// The task frame.
+    pub fn frame(&self) -> &TaskFrame {
+        &self.frame
+    }
+
+    /// The initial contacts.
+    pub fn contacts(&self) -> &[Vec3] {
+        &self.contacts
+    }
+
+    /// Where each contact must go for displacement `targets`; writes one point per contact
+    /// into `out` (extra entries of `out` are left alone).
+    pub fn contact_targets(&self, targets: &[f32; 6], out: &mut [Vec3]) {
+        let m = self.frame.object_motion(targets);
+        for (o, p) in out.iter_mut().zip(&self.contacts) {
+            *o = m.transform_point(*p);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: Vec3, b: Vec3) -> bool {
+        (a - b).length() < 1e-5
+    }
+
+    #[test]
+    fn frame_axes_follow_the_bisector_and_palm_normal() {
+        // Thumb and finger both pointing up (+z) and towards each other along x.
+        let thumb = FingerPoint {
+            base: Vec3::new(0.06, 0.0, 0.0),
+            contact: Vec3::new(0.02, 0.0, 0.1),
+        };
+        let finger = FingerPoint {
+            base: Vec3::new(-0.06, 0.0, 0.0),
+            contact: Vec3::new(-0.02, 0.0, 0.1),
+        };
+        let f = TaskFrame::from_grasp(thumb, &[finger], Vec3::X).unwrap();
+        assert!(
+            close(f.origin(), Vec3::new(0.0, 0.0, 0.1)),
+            "{:?}",
+            f.origin()
+        );
+        let x = f.axis(Axis::X);
+        assert!(
+            close(x, Vec3::Z),
+            "symmetric pinch: X is the bisector: {x:?}"
+        );
+        assert!(f.axis(Axis::Z).dot(x).abs() < 1e-6);
+        assert!(f.axis(Axis::Z).dot(Vec3::X) > 0.9);
+        assert!(close(
+            f.axis(Axis::X).cross(f.axis(Axis::Y)),
+            f.axis(Axis::Z)
+        ));
+        assert!(TaskFrame::from_grasp(thumb, &[], Vec3::X).is_err());
+        let bad = FingerPoint {
+            base: Vec3::NAN,
+            contact: Vec3::ZERO,
+        };
+        assert!(TaskFrame::from_grasp(bad, &[finger], Vec3::X).is_err());
+    }
+
+    #[test]
+    fn degenerate_directions_still_give_an_orthonormal_frame() {
+        let p = FingerPoint {
+            base: Vec3::ZERO,
+            contact: Vec3::ZERO,
+        };
+        let f = TaskFrame::from_grasp(p, &[p], Vec3::ZERO).unwrap();
+        let (x, y, z) = (f.axis(Axis::X), f.axis(Axis::Y), f.axis(Axis::Z));
+        assert!((x.length() - 1.0).abs() < 1e-5 && x.dot(y).abs() < 1e-5 && z.dot(x).abs() < 1e-5);
+    }
+
+    #[test]
+    fn motion_round_trips_and_moves_contacts_rigidly() {
+        let pose = Pose::from_parts(
+            Vec3::new(0.03, 0.02, 0.18),
+            Rotation::from_scaled_axis(Vec3::new(0.3, -0.2, 0.5)),
+        );
+        let f = TaskFrame::from_pose(pose);
+        let targets = [5.0, 10.0, -3.0, 2.0, 8.0, -4.0];
+        let m = f.object_motion(&targets);
+        let back = f.displacement_of(m);
+        for (a, b) in targets.iter().zip(back) {
+            assert!((a - b).abs() < 1e-3, "{targets:?} vs {back:?}");
+        }
+        // Pure XT moves every contact by 10 mm along the frame's X.
+        let g = RigidGrasp::new(
+            f,
+            vec![Vec3::new(0.05, 0.0, 0.2), Vec3::new(0.0, 0.03, 0.17)],
+        );
+        let mut out = [Vec3::ZERO; 2];
+        g.contact_targets(&[0.0, 10.0, 0.0, 0.0, 0.0, 0.0], &mut out);
+        for (o, c) in out.iter().zip(g.contacts()) {
+            assert!(close(*o - *c, f.axis(Axis::X) * 0.01), "{o:?}");
+        }
+        // Rotation about Z keeps distances to the origin and between contacts.
+        g.contact_targets(&[0.0, 0.0, 0.0, 0.0, 30.0, 0.0], &mut out);
+        let c = g.contacts();
+        assert!(((out[0] - out[1]).length() - (c[0] - c[1]).length()).abs() < 1e-6);
+        assert!(((out[0] - f.origin()).length() - (c[0] - f.origin()).length()).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,227 @@
+//! Task-space core on the built-in DLR/HIT Hand II model.
+
+use rapier3d::math::{Pose, Vec3};
+use tasklib::gesture::Axis;
+
+use super::*;
+use crate::kinematics::{expand_dofs, forward_kinematics, point_jacobian};
+
+/// xorshift64*: deterministic test randomness without extra dependencies.
+struct Rng(u64);
+
+impl Rng {
+    fn unit(&mut self) -> f32 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let v = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
+        (v >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    fn range(&mut self, lo: f32, hi: f32) -> f32 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+const FINGERS: [&str; 5] = ["thumb", "index", "middle", "ring", "little"];
+
+fn hand() -> (HandModel, HandChains) {
+    let model = crate::builtin::dlr_hit_hand().unwrap();
+    let specs: Vec<FingerSpec> = FINGERS
+        .iter()
+        .map(|f| FingerSpec {
+            name: (*f).into(),
+            tip_link: format!("{f}_tip"),
+            tip_offset: Vec3::ZERO,
+            thumb: *f == "thumb",
+        })
+        .collect();
+    let chains = HandChains::new(&model, &specs).unwrap();
+    (model, chains)
+}
+
+fn limits(model: &HandModel) -> Vec<(f32, f32)> {
+    model
+        .dof_joints()
+        .iter()
+        .map(|&j| (model.joints[j].lower, model.joints[j].upper))
+        .collect()
+}
+
+fn random_q(rng: &mut Rng, lim: &[(f32, f32)]) -> Vec<f32> {
+    lim.iter().map(|&(lo, hi)| rng.range(lo, hi)).collect()
+}
+
+#[test]
+fn chains_match_the_model_fk_and_jacobian() {
+    let (model, chains) = hand();
+    assert_eq!(chains.num_dofs(), 15);
+    let lim = limits(&model);
+    let mut rng = Rng(7);
+    for _ in 0..20 {
+        let q = random_q(&mut rng, &lim);
+        let poses = forward_kinematics(&model, &expand_dofs(&model, &q), Pose::IDENTITY);
+        for f in chains.fingers() {
+            assert_eq!(
+                f.chain.dofs().len(),
+                3,
+                "{}: abd, mcp, pip(+dip)",
+                f.spec.name
+            );
+            let tip = model.link_index(&f.spec.tip_link).unwrap();
+            let mut cols = [Vec3::ZERO; MAX_CHAIN_DOF];
+            let p = f.chain.tip(&q, Some(&mut cols));
+            assert!(
+                (p - poses[tip].translation).length() < 1e-6,
+                "{}",
+                f.spec.name
+            );
+            let full = point_jacobian(&model, &q, Pose::IDENTITY, tip, Vec3::ZERO);
+            for (i, &k) in f.chain.dofs().iter().enumerate() {
+                assert!(
+                    (cols[i] - full[k]).length() < 1e-5,
+                    "{} dof {k}",
+                    f.spec.name
+                );
+            }
+        }
+    }
+}
+
+/// Solves every finger towards tips of random reachable poses; returns the worst error (m).
+fn worst_ik_error(seed: u64, perturbation: Option<f32>, trials: usize) -> f32 {
+    let (model, chains) = hand();
+    let lim = limits(&model);
+    let mut rng = Rng(seed);
+    let mut worst = 0.0f32;
+    for _ in 0..trials {
+        let truth = random_q(&mut rng, &lim);
+        let mut q: Vec<f32> = match perturbation {
+            Some(p) => truth.iter().map(|v| v + rng.range(-p, p)).collect(),
+            None => lim.iter().map(|&(lo, hi)| 0.5 * (lo + hi)).collect(),
+        };
+        for f in chains.fingers() {
+            let target = f.chain.tip(&truth, None);
+            let s = f.chain.solve(target, &mut q, &IkParams::default()).unwrap();
+            let reached = f.chain.tip(&q, None);
+            assert!((reached - target).length() - s.error < 1e-6);
+            worst = worst.max(s.error);
+        }
+        for (v, &(lo, hi)) in q.iter().zip(&lim) {
+            assert!(
+                *v >= lo && *v <= hi,
+                "limit violated: {v} not in [{lo}, {hi}]"
+            );
+        }
+    }
+    worst
+}
+
+#[test]
+fn ik_reaches_reachable_targets_within_a_millimetre() {
+    let warm = worst_ik_error(11, Some(0.3), 200);
+    assert!(warm < 1e-3, "warm start: worst {:.3} mm", warm * 1e3);
+    let cold = worst_ik_error(12, None, 200);
+    assert!(cold < 1e-3, "from mid-range: worst {:.3} mm", cold * 1e3);
+}
+
+#[test]
+fn unreachable_targets_stay_within_limits() {
+    let (model, chains) = hand();
+    let lim = limits(&model);
+    let mut q: Vec<f32> = lim.iter().map(|&(lo, hi)| 0.5 * (lo + hi)).collect();
+    let f = &chains.fingers()[1];
+    let far = Vec3::new(0.0, 0.0, 1.0);
+    let s = f.chain.solve(far, &mut q, &IkParams::default()).unwrap();
+    assert!(s.error > 0.5 && s.error.is_finite(), "{s:?}");
+    for (v, &(lo, hi)) in q.iter().zip(&lim) {
+        assert!(*v >= lo && *v <= hi);
+    }
+    assert!(
+        f.chain
+            .solve(Vec3::NAN, &mut q, &IkParams::default())
+            .is_err()
+    );
+    assert!(
+        f.chain
+            .solve(far, &mut q[..2], &IkParams::default())
+            .is_err()
+    );
+}
+
+/// A three-finger grasp pose of the built-in hand (thumb, index, middle flexed).
+fn grasp_q(model: &HandModel) -> Vec<f32> {
+    model
+        .dof_joints()
+        .iter()
+        .map(|&j| {
+            let n = &model.joints[j].name;
+            match n.as_str() {
+                "thumb_mcp" => 0.4,
+                "thumb_pip" => 0.8,
+                _ if n.ends_with("_mcp") => 0.3,
+                _ if n.ends_with("_pip") => 0.7,
+                _ => 0.0,
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn task_space_moves_fingertips_rigidly_with_the_object() {
+    let (model, chains) = hand();
+    let mut ts = TaskSpace::new(chains, Vec3::X);
+    let q0 = grasp_q(&model);
+    assert!(
+        ts.solve(&[0.0; 6], &mut q0.clone()).is_err(),
+        "no grasp yet"
+    );
+    let fingers = [0, 1, 2];
+    ts.latch(&fingers, &q0).unwrap();
+    let frame = *ts.frame().unwrap();
+    let x = frame.axis(Axis::X);
+    assert!(x.z > 0.7, "X points out along the fingers: {x:?}");
+    let tips0: Vec<Vec3> = fingers
+        .iter()
+        .map(|&f| ts.chains().tip(f, &q0).unwrap())
+        .collect();
+    let centroid = tips0.iter().fold(Vec3::ZERO, |s, p| s + *p) / 3.0;
+    assert!((frame.origin() - centroid).length() < 1e-6);
+    let mut q = q0.clone();
+    for step in 1..=10 {
+        let targets = [0.0, step as f32, 0.0, 0.0, 0.0, 0.0];
+        let r = ts.solve(&targets, &mut q).unwrap();
+        assert!(r.max_error < 1e-3, "XT {step} mm: {r:?}");
+    }
+    for (&f, p0) in fingers.iter().zip(&tips0) {
+        let moved = ts.chains().tip(f, &q).unwrap() - *p0;
+        assert!((moved - x * 0.01).length() < 1e-3, "finger {f}: {moved:?}");
+    }
+    assert_eq!(q[9..], q0[9..], "ring and little untouched");
+    // Rotation about Z by 10° keeps the contact triangle's shape.
+    let mut q = q0.clone();
+    for step in 1..=10 {
+        ts.solve(&[0.0, 0.0, 0.0, 0.0, step as f32, 0.0], &mut q)
+            .unwrap();
+    }
+    let tips: Vec<Vec3> = fingers
+        .iter()
+        .map(|&f| ts.chains().tip(f, &q).unwrap())
+        .collect();
+    let d = |a: &[Vec3], i: usize, j: usize| (a[i] - a[j]).length();
+    for (i, j) in [(0, 1), (1, 2), (0, 2)] {
+        assert!((d(&tips, i, j) - d(&tips0, i, j)).abs() < 1e-3);
+    }
+    ts.release();
+    assert!(ts.grasp().is_none());
+}
+
+#[test]
+fn latch_needs_one_thumb() {
+    let (model, chains) = hand();
+    let mut ts = TaskSpace::new(chains, Vec3::X);
+    let q = grasp_q(&model);
+    assert!(ts.latch(&[1, 2], &q).is_err(), "no thumb");
+    assert!(ts.latch(&[0, 7], &q).is_err(), "no finger 7");
+    assert!(ts.latch(&[0, 1], &q).is_ok());
+}
