@@ -4,7 +4,9 @@
 use rapier3d::math::{Pose, Vec3};
 
 use crate::model::Shape;
+use crate::objects::ObjectShape;
 use crate::sim::Sim;
+use crate::world::TAG_OBJECT;
 
 /// Something that can draw the simulation.
 pub trait DebugDraw {
@@ -12,7 +14,15 @@ pub trait DebugDraw {
     fn shape(&mut self, link: &str, pose: Pose, shape: &Shape, color: [f32; 4]);
     /// Draws a line segment (e.g. contact normals, frames).
     fn line(&mut self, a: Vec3, b: Vec3, color: [f32; 4]);
+    /// Draws one collision shape of object `object` at `pose` (world). Cylinders run along the
+    /// pose's z axis. The default draws nothing.
+    fn object(&mut self, object: &str, pose: Pose, shape: &ObjectShape, color: [f32; 4]) {
+        let _ = (object, pose, shape, color);
+    }
 }
+
+/// Colour of objects.
+pub const OBJECT_COLOR: [f32; 4] = [0.85, 0.75, 0.3, 1.0];
 
 /// Default colour of shapes without a material.
 pub const DEFAULT_COLOR: [f32; 4] = [0.7, 0.7, 0.72, 1.0];
@@ -37,5 +47,101 @@ impl Sim {
             d.line(o, p.transform_point(Vec3::Y * k), [0.0, 1.0, 0.0, 1.0]);
             d.line(o, p.transform_point(Vec3::Z * k), [0.0, 0.0, 1.0, 1.0]);
         }
+        for (name, pose, shape) in self.object_shapes() {
+            d.object(&name, pose, &shape, OBJECT_COLOR);
+        }
+    }
+
+    /// Every object collider as `(object name, world pose, shape)` (pistol parts and the
+    /// trigger included); cylinders run along the returned pose's z axis.
+    pub fn object_shapes(&self) -> Vec<(String, Pose, ObjectShape)> {
+        let mut out = Vec::new();
+        for (_, c) in self.world.colliders.iter() {
+            if c.user_data & !0xffff_ffff != TAG_OBJECT {
+                continue;
+            }
+            let Some(name) = self
+                .objects
+                .get((c.user_data & 0xffff_ffff) as usize)
+                .map(|o| o.name.clone())
+            else {
+                continue;
+            };
+            let pose = *c.position();
+            let sh = c.shape();
+            let item = if let Some(b) = sh.as_cuboid() {
+                (
+                    pose,
+                    ObjectShape::Box {
+                        size: b.half_extents * 2.0,
+                    },
+                )
+            } else if let Some(b) = sh.as_ball() {
+                (pose, ObjectShape::Sphere { radius: b.radius })
+            } else if let Some(cy) = sh.as_cylinder() {
+                // Parry's cylinder runs along y; report it along z.
+                let to_z = Pose::from_rotation(rapier3d::math::Rotation::from_rotation_x(
+                    -std::f32::consts::FRAC_PI_2,
+                ));
+                (
+                    pose * to_z,
+                    ObjectShape::Cylinder {
+                        radius: cy.radius,
+                        length: cy.half_height * 2.0,
+                    },
+                )
+            } else {
+                continue;
+            };
+            out.push((name, item.0, item.1));
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::objects::{ObjectSpec, PistolSpec};
+    use crate::sim::SimConfig;
+
+    #[derive(Default)]
+    struct Count {
+        shapes: usize,
+        lines: usize,
+        objects: usize,
+    }
+
+    impl DebugDraw for Count {
+        fn shape(&mut self, _: &str, _: Pose, _: &Shape, _: [f32; 4]) {
+            self.shapes += 1;
+        }
+        fn line(&mut self, _: Vec3, _: Vec3, _: [f32; 4]) {
+            self.lines += 1;
+        }
+        fn object(&mut self, _: &str, _: Pose, _: &ObjectShape, _: [f32; 4]) {
+            self.objects += 1;
+        }
+    }
+
+    #[test]
+    fn draws_hand_and_objects() -> crate::Result<()> {
+        let m = crate::builtin::dlr_hit_hand()?;
+        let mut sim = Sim::new(&m, &SimConfig::default())?;
+        sim.add_object(&ObjectSpec::cube(
+            "c",
+            0.05,
+            0.1,
+            Pose::from_translation(Vec3::X),
+        ));
+        sim.add_pistol(&PistolSpec {
+            pose: Pose::from_translation(-Vec3::X),
+            ..Default::default()
+        })?;
+        let mut d = Count::default();
+        sim.debug_draw(&mut d);
+        assert!(d.shapes > 20 && d.lines == 3 * m.links.len());
+        assert_eq!(d.objects, 4, "cube + grip + barrel + trigger");
+        Ok(())
     }
 }

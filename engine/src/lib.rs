@@ -6,11 +6,26 @@
 //! never depends on a renderer: the app draws through [`debug_draw::DebugDraw`].
 //!
 //! ```no_run
-//! let model = engine::builtin::dlr_hit_hand()?;
+//! let model = engine::builtin::load_hand("builtin:dlr_hit_hand", &Default::default())?;
 //! let mut sim = engine::Sim::new(&model, &engine::SimConfig::default())?;
+//! let i = sim.dof_index("index_mcp")?;
+//! let command = engine::Impedance { target: 0.5, stiffness: 2.0, damping: 0.05, max_effort: 0.6 };
+//! sim.set_impedance(i, command)?;
 //! sim.step(0.001);
+//! let _state = sim.joint_state(i); // position, velocity, estimated torque
+//! let _contacts = sim.link_contacts(); // per-link contact flag and normal force
 //! # Ok::<(), engine::Error>(())
 //! ```
+//!
+//! ## Speed
+//!
+//! `taskman bench sim --scene grasp3` (15-DoF hand, 5 cm box, 1 ms steps) gets its speed from:
+//! one multibody per finger chain (DESIGN.md: 3–4× over one multibody for the hand); the
+//! measured solver settings (1 solver iteration × 4 PGS); capsule phalanges (2 contact points
+//! per finger–box pair instead of 4 for boxes); Rapier's length unit set to hand scale (0.1 m:
+//! 2 mm of speculative contacts instead of 2 cm); fingers that are at rest and touch nothing
+//! may sleep (objects never do, so a holding finger is always simulated); no CCD; the joint
+//! controller lives in the multibody's implicit springs and dampers, not in constraint motors.
 
 pub mod builtin;
 pub mod control;
