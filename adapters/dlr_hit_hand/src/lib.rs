@@ -1,4 +1,46 @@
 //! # dlr_hit_hand — the DLR/HIT Hand II adapter
 //!
-//! Will own the hand's preshapes and task tables: 2-, 3- and 5-finger grasp and manipulation
-//! and the pistol grip, executed through [`tasklib::effector::EndEffector`].
+//! Executes the slave TaskMan's tasks on the 15-DoF DLR/HIT Hand II (five identical fingers:
+//! abduction, MCP flexion, PIP flexion with the DIP coupled 1:1) through any
+//! [`tasklib::effector::EndEffector`] — the simulated hand or a real one.
+//!
+//! - **Preshape**: the assigned fingers move to the object's pre-programmed approach pose;
+//!   unused fingers stay out of the way, not retracted ([`config::ApproachPlan`]).
+//! - **Grasp**: the assigned fingers close at low stiffness; each finger's contact is detected
+//!   from its contact readout, position lag or torque estimate; a touching finger is lowered
+//!   further in stiffness; once every assigned finger touches, stiffness rises to hold with a
+//!   capped squeeze ([`grasp`], [`config::GraspConfig`]).
+//! - **Manipulation**: after the hold settles, the task frame is latched from the contacts and
+//!   the slave's six displacement targets drive the fingertips through the shared task-space
+//!   core ([`engine::taskspace`]).
+//!
+//! Implemented so far: 3-finger grasp and manipulation; the other modes and the pistol grip
+//! are refused with a reason ([`tasklib::adapter::Adapter::supported_tasks`]).
+
+pub mod config;
+pub mod grasp;
+pub mod hand;
+
+pub use config::{ApproachPlan, GraspConfig};
+pub use hand::DlrHitHand;
+
+/// Errors of the DLR/HIT Hand II adapter.
+pub mod error {
+    use thiserror::Error;
+
+    /// Everything that can go wrong building the adapter.
+    #[derive(Debug, Error)]
+    pub enum Error {
+        /// The hand model could not be loaded or its kinematics built.
+        #[error(transparent)]
+        Engine(#[from] engine::Error),
+        /// The model lacks a joint the adapter needs.
+        #[error("the hand model has no joint `{0}`")]
+        MissingJoint(String),
+    }
+
+    /// Result alias of the adapter.
+    pub type Result<T, E = Error> = std::result::Result<T, E>;
+}
+
+pub use error::{Error, Result};

@@ -1,0 +1,391 @@
+//! [`DlrHitHand`]: the [`Adapter`] of the DLR/HIT Hand II.
+
+use engine::Vec3;
+use engine::taskspace::{FingerSpec, HandChains, TaskFrame, TaskSpace};
+use tasklib::adapter::slave_tasks;
+use tasklib::adapter::{Adapter, CycleReport, Phase, TaskInput, TaskSupport, check_support};
+use tasklib::effector::{EndEffector, JointCommand, JointState, LinkContact};
+use tasklib::gesture::{FingerMode, Gesture};
+
+use crate::config::{ApproachPlan, FINGERS, FingerPose, GraspConfig, JOINTS, assigned_fingers};
+use crate::error::{Error, Result};
+use crate::grasp::{FingerApproach, FingerReading};
+
+/// The fingertip contact point in each `*_tip` link frame (m): the distal pad, 15 mm back from
+/// the tip, on the palmar side of the 9 mm capsule.
+pub const TIP_CONTACT: [f32; 3] = [0.009, 0.0, -0.015];
+
+/// The palm normal in the palm frame (palmar side is +x in the built-in model).
+pub const PALM_NORMAL: [f32; 3] = [1.0, 0.0, 0.0];
+
+/// The grasp in progress.
+#[derive(Debug, Clone)]
+struct Active {
+    mode: FingerMode,
+    phase: Phase,
+    since: f64,
+    approach: [FingerApproach; 5],
+    hold: [FingerPose; 5],
+    held_since: Option<f64>,
+    /// Joint-space squeeze `hold target − measured` at latch, per hand DoF (model order).
+    offset: Vec<f32>,
+    /// IK warm start / last solution, per hand DoF (model order).
+    q_ik: Vec<f32>,
+    /// The solution before this cycle's (restored when the target is out of reach).
+    q_prev: Vec<f32>,
+    /// Whether the last target was out of reach.
+    saturated: bool,
+    latched: bool,
+}
+
+/// The DLR/HIT Hand II adapter: preshape, contact-aware grasp and task-space manipulation.
+#[derive(Debug, Clone)]
+pub struct DlrHitHand {
+    config: GraspConfig,
+    plan: ApproachPlan,
+    space: TaskSpace,
+    /// Model DoF index of each finger joint, `[finger][joint]`.
+    dof: [[usize; 3]; 5],
+    /// Model DoF names (model order), to map the effector's joints by name.
+    dof_names: Vec<String>,
+    /// Effector joint index of each model DoF, resolved on the first cycle.
+    map: Vec<usize>,
+    active: Option<Active>,
+    last_time: Option<f64>,
+    state: Vec<JointState>,
+    q: Vec<f32>,
+    commands: Vec<JointCommand>,
+    last_ik_error: f32,
+}
+
+impl DlrHitHand {
+    /// The adapter for the built-in model with default gains.
+    pub fn new() -> Result<Self> {
+        Self::with_config(GraspConfig::default(), ApproachPlan::BOX_3)
+    }
+
+    /// The adapter with the given gains and approach plan.
+    pub fn with_config(config: GraspConfig, plan: ApproachPlan) -> Result<Self> {
+        let model = engine::builtin::dlr_hit_hand()?;
+        let specs: Vec<FingerSpec> = FINGERS
+            .iter()
+            .map(|f| FingerSpec {
+                name: (*f).into(),
+                tip_link: format!("{f}_tip"),
+                tip_offset: Vec3::from_array(TIP_CONTACT),
+                thumb: *f == "thumb",
+            })
+            .collect();
+        let chains = HandChains::new(&model, &specs)?;
+        let dof_names: Vec<String> = model
+            .dof_joints()
+            .iter()
+            .map(|&j| model.joints[j].name.clone())
+            .collect();
+        let mut dof = [[0usize; 3]; 5];
+        for (f, finger) in FINGERS.iter().enumerate() {
+            for (j, joint) in JOINTS.iter().enumerate() {
+                let name = format!("{finger}_{joint}");
+                dof[f][j] = dof_names
+                    .iter()
+                    .position(|n| *n == name)
+                    .ok_or(Error::MissingJoint(name))?;
+            }
+        }
+        let n = dof_names.len();
+        Ok(Self {
+            config,
+            plan,
+            space: TaskSpace::new(chains, Vec3::from_array(PALM_NORMAL)),
+            dof,
+            dof_names,
+            map: Vec::new(),
+            active: None,
+            last_time: None,
+            state: vec![JointState::default(); n],
+            q: vec![0.0; n],
+            commands: Vec::with_capacity(n),
+            last_ik_error: 0.0,
+        })
+    }
+
+    /// The gains in use.
+    pub fn config(&self) -> &GraspConfig {
+        &self.config
+    }
+
+    /// The task frame of the current grasp (palm frame), once latched.
+    pub fn task_frame(&self) -> Option<TaskFrame> {
+        self.space.frame().copied()
+    }
+
+    /// Whether the last displacement target was out of the grasp's reach (the fingers hold
+    /// the last reachable pose).
+    pub fn saturated(&self) -> bool {
+        self.active.as_ref().is_some_and(|a| a.saturated)
+    }
+
+    /// The current phase.
+    pub fn phase(&self) -> Phase {
+        self.active.as_ref().map_or(Phase::Idle, |a| a.phase)
+    }
+
+    /// The task-space core (finger chains, IK settings).
+    pub fn task_space(&self) -> &TaskSpace {
+        &self.space
+    }
+
+    /// Maps the effector's joints to the model's DoF by name (once).
+    fn resolve(&mut self, effector: &dyn EndEffector) -> tasklib::Result<()> {
+        if self.map.len() == self.dof_names.len() {
+            return Ok(());
+        }
+        let joints = effector.joints();
+        let mut map = Vec::with_capacity(self.dof_names.len());
+        for name in &self.dof_names {
+            let i = joints.iter().position(|j| j.name == *name).ok_or_else(|| {
+                tasklib::Error::Invalid(format!("the end effector has no joint `{name}`"))
+            })?;
+            map.push(i);
+        }
+        self.map = map;
+        let n = joints.len();
+        self.state.resize(n, JointState::default());
+        Ok(())
+    }
+
+    fn reading(&self, finger: usize, contacts: &[LinkContact]) -> FingerReading {
+        let prefix = format!("{}_", FINGERS[finger]);
+        let (mut touching, mut force) = (false, 0.0f32);
+        for c in contacts.iter().filter(|c| c.link.starts_with(&prefix)) {
+            touching |= c.in_contact;
+            force = force.max(c.normal_force);
+        }
+        FingerReading {
+            joints: self.dof[finger].map(|k| self.state[self.map[k]]),
+            link_force: force,
+            link_contact: touching,
+        }
+    }
+
+    /// Fills `self.commands` (effector order) from per-finger targets and stiffness.
+    fn send(
+        &mut self,
+        targets: &[FingerPose; 5],
+        stiffness: &[f32; 5],
+        effector: &mut dyn EndEffector,
+    ) -> tasklib::Result<()> {
+        let n = self.state.len();
+        self.commands.clear();
+        self.commands.resize(
+            n,
+            JointCommand {
+                position: 0.0,
+                stiffness: self.config.free_stiffness,
+                damping: self.config.damping,
+            },
+        );
+        for ((dofs, pose), &k) in self.dof.iter().zip(targets).zip(stiffness) {
+            for (&dof, &position) in dofs.iter().zip(pose) {
+                self.commands[self.map[dof]] = JointCommand {
+                    position,
+                    stiffness: k,
+                    damping: self.config.damping,
+                };
+            }
+        }
+        effector.command(&self.commands)
+    }
+
+    fn start(&self, mode: FingerMode, now: f64) -> Active {
+        Active {
+            mode,
+            phase: Phase::Preshape,
+            since: now,
+            approach: self.plan.preshape.map(FingerApproach::start),
+            hold: self.plan.preshape,
+            held_since: None,
+            offset: vec![0.0; self.dof_names.len()],
+            q_ik: vec![0.0; self.dof_names.len()],
+            q_prev: vec![0.0; self.dof_names.len()],
+            saturated: false,
+            latched: false,
+        }
+    }
+
+    /// One grasp/manipulation cycle for an active grasp; returns targets and stiffness.
+    fn grasp_cycle(
+        &mut self,
+        input: &TaskInput,
+        now: f64,
+        dt: f32,
+        contacts: &[LinkContact],
+    ) -> tasklib::Result<([FingerPose; 5], [f32; 5], u8, u8)> {
+        let cfg = self.config;
+        let plan = self.plan;
+        let readings: [FingerReading; 5] = [0, 1, 2, 3, 4].map(|f| self.reading(f, contacts));
+        let Some(a) = self.active.as_mut() else {
+            return Err(tasklib::Error::Invalid("no grasp in progress".into()));
+        };
+        let assigned = assigned_fingers(a.mode);
+        let mut targets = plan.preshape;
+        let mut stiffness = [cfg.free_stiffness; 5];
+        if a.phase == Phase::Preshape {
+            let done = assigned.iter().all(|&f| {
+                readings[f]
+                    .positions()
+                    .iter()
+                    .zip(&plan.preshape[f])
+                    .all(|(q, t)| (q - t).abs() <= cfg.preshape_tolerance)
+            });
+            if done || now - a.since >= cfg.preshape_timeout {
+                a.phase = Phase::Approach;
+                a.since = now;
+            }
+        }
+        if a.phase == Phase::Approach {
+            for &f in assigned {
+                let (t, k) = a.approach[f].update(&readings[f], &plan.close[f], dt, &cfg);
+                targets[f] = t;
+                stiffness[f] = k;
+            }
+            if assigned.iter().all(|&f| a.approach[f].is_touching()) {
+                for &f in assigned {
+                    if let Some(h) = a.approach[f].hold_targets(&cfg) {
+                        a.hold[f] = h;
+                    }
+                }
+                a.phase = Phase::Hold;
+                a.held_since = Some(now);
+            }
+        }
+        if matches!(a.phase, Phase::Hold | Phase::Manipulate) {
+            for &f in assigned {
+                targets[f] = a.hold[f];
+                stiffness[f] = cfg.hold_stiffness;
+            }
+            let settled = a.held_since.is_some_and(|t| now - t >= cfg.settle_time);
+            if settled && !a.latched {
+                for (k, q) in self.q.iter_mut().enumerate() {
+                    *q = self.state[self.map[k]].position;
+                }
+                let fingers = assigned.to_vec();
+                self.space
+                    .latch(&fingers, &self.q)
+                    .map_err(|e| tasklib::Error::Effector(e.to_string()))?;
+                a.q_ik.copy_from_slice(&self.q);
+                a.offset.iter_mut().for_each(|o| *o = 0.0);
+                for &f in assigned {
+                    for j in 0..3 {
+                        let k = self.dof[f][j];
+                        a.offset[k] = a.hold[f][j] - self.q[k];
+                    }
+                }
+                a.latched = true;
+            }
+            if a.latched {
+                a.q_prev.copy_from_slice(&a.q_ik);
+                let r = self
+                    .space
+                    .solve(&input.targets, &mut a.q_ik)
+                    .map_err(|e| tasklib::Error::Effector(e.to_string()))?;
+                self.last_ik_error = r.max_error;
+                if r.max_error > cfg.ik_tolerance {
+                    // Outside the grasp's workspace: stay at the last reachable pose.
+                    a.q_ik.copy_from_slice(&a.q_prev);
+                    a.saturated = true;
+                } else {
+                    a.saturated = false;
+                }
+                for &f in assigned {
+                    targets[f] = self.dof[f].map(|k| a.q_ik[k] + a.offset[k]);
+                }
+            }
+            a.phase = if matches!(input.state, tasklib::state::SlaveState::Manipulate { .. }) {
+                Phase::Manipulate
+            } else {
+                Phase::Hold
+            };
+        }
+        let touching = assigned
+            .iter()
+            .filter(|&&f| {
+                a.approach[f].is_touching()
+                    || (a.phase != Phase::Approach && readings[f].link_contact)
+            })
+            .count();
+        Ok((targets, stiffness, assigned.len() as u8, touching as u8))
+    }
+}
+
+impl Adapter for DlrHitHand {
+    fn name(&self) -> &str {
+        "dlr_hit_hand"
+    }
+
+    fn supported_tasks(&self) -> Vec<TaskSupport> {
+        slave_tasks()
+            .map(|t| match t {
+                Gesture::Grasp(k) if k.mode() == Some(FingerMode::Three) => {
+                    TaskSupport::supported(t)
+                }
+                Gesture::Manipulate {
+                    mode: FingerMode::Three,
+                    ..
+                } => TaskSupport::supported(t),
+                _ => TaskSupport::refused(
+                    t,
+                    "not implemented yet in the DLR/HIT Hand II adapter (3-finger mode only)",
+                ),
+            })
+            .collect()
+    }
+
+    fn cycle(
+        &mut self,
+        input: &TaskInput,
+        effector: &mut dyn EndEffector,
+    ) -> tasklib::Result<CycleReport> {
+        self.resolve(effector)?;
+        effector.read_state(&mut self.state)?;
+        let now = effector.time();
+        let dt = self.last_time.map_or(0.0, |t| (now - t).max(0.0)) as f32;
+        self.last_time = Some(now);
+        self.last_ik_error = 0.0;
+        if let Err(e) = check_support(&self.supported_tasks(), input.state) {
+            // Hold still: keep the last commands.
+            if self.commands.len() == self.state.len() {
+                effector.command(&self.commands)?;
+            }
+            return Err(e);
+        }
+        let Some(mode) = input.state.grasp_mode() else {
+            if self.active.take().is_some() {
+                self.space.release();
+            }
+            let rest = [[0.0; 3]; 5];
+            self.send(&rest, &[self.config.free_stiffness; 5], effector)?;
+            return Ok(CycleReport::new(Phase::Idle));
+        };
+        if self.active.as_ref().is_none_or(|a| a.mode != mode) {
+            self.space.release();
+            self.active = Some(self.start(mode, now));
+        }
+        let contacts = effector.contacts();
+        let (targets, stiffness, assigned, in_contact) =
+            self.grasp_cycle(input, now, dt, &contacts)?;
+        self.send(&targets, &stiffness, effector)?;
+        Ok(CycleReport {
+            phase: self.phase(),
+            assigned,
+            in_contact,
+            ik_error_mm: self.last_ik_error * 1e3,
+        })
+    }
+
+    fn reset(&mut self) {
+        self.active = None;
+        self.space.release();
+        self.last_time = None;
+    }
+}

@@ -1,0 +1,168 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+//! The DLR/HIT Hand II adapter on the simulated hand: slave commands → adapter → limited
+//! end effector → Rapier. Grasps the 5 cm box in 3-finger mode and moves it in task space.
+
+use dlr_hit_hand::DlrHitHand;
+use engine::{ObjectId, ObjectSpec, Pose, Sim, SimConfig, Vec3};
+use tasklib::adapter::{Adapter, Phase, TaskInput};
+use tasklib::effector::{EffectorLimits, LimitedEffector};
+use tasklib::gesture::{Dof, FingerMode, Manipulation};
+use tasklib::slave::Slave;
+use tasklib::state::SlaveState;
+use tasklib::wire::TaskCommand;
+
+/// Control cycle (s) and physics steps per cycle.
+const CYCLE: f32 = 0.01;
+const STEPS: usize = 10;
+
+/// Where the 5 cm box sits between the open thumb and the index/middle pads.
+const BOX: [f32; 3] = [0.051, 0.022, 0.185];
+
+struct Rig {
+    hand: LimitedEffector<Sim>,
+    adapter: DlrHitHand,
+    slave: Slave,
+    object: ObjectId,
+}
+
+impl Rig {
+    fn new() -> Self {
+        let model = engine::builtin::dlr_hit_hand().unwrap();
+        let config = SimConfig {
+            gravity: Vec3::ZERO,
+            ..SimConfig::default()
+        };
+        let mut sim = Sim::new(&model, &config).unwrap();
+        let object = sim.add_object(&ObjectSpec::cube(
+            "box",
+            0.05,
+            0.1,
+            Pose::from_translation(Vec3::from_array(BOX)),
+        ));
+        Self {
+            hand: LimitedEffector::new(sim, EffectorLimits::default()),
+            adapter: DlrHitHand::new().unwrap(),
+            slave: Slave::new(),
+            object,
+        }
+    }
+
+    fn cycle(&mut self, cmd: TaskCommand) -> tasklib::adapter::CycleReport {
+        self.slave.receive(cmd).unwrap();
+        let r = self
+            .adapter
+            .cycle(&TaskInput::from_slave(&self.slave), &mut self.hand)
+            .unwrap();
+        self.hand.inner_mut().step_n(STEPS, CYCLE / STEPS as f32);
+        r
+    }
+
+    fn box_pose(&self) -> Pose {
+        self.hand.inner().object_pose(self.object).unwrap()
+    }
+}
+
+/// Grasps the box (gravity on once held); returns the box pose when the task frame latched.
+fn grasp(rig: &mut Rig) -> Pose {
+    let g = TaskCommand::new(SlaveState::Grasp(FingerMode::Three));
+    for i in 0..300 {
+        let r = rig.cycle(g);
+        if r.phase == Phase::Hold {
+            rig.hand.inner_mut().set_gravity(Vec3::new(0.0, 0.0, -9.81));
+        }
+        if rig.adapter.task_frame().is_some() {
+            println!("grasped after {} cycles: {r:?}", i + 1);
+            return rig.box_pose();
+        }
+    }
+    panic!("no grasp after 3 s: phase {:?}", rig.adapter.phase());
+}
+
+/// Ramps `manip` to `amount` (mm or deg) at 10 units/s, holds 0.5 s; returns the displacement
+/// achieved in the task frame (all six DoF) and whether the box is still held.
+fn manipulate(rig: &mut Rig, manip: Manipulation, amount: f32) -> ([f32; 6], bool) {
+    let start = grasp(rig);
+    let frame = rig.adapter.task_frame().unwrap();
+    let state = SlaveState::Manipulate {
+        mode: FingerMode::Three,
+        manip,
+    };
+    let n = (amount / (10.0 * CYCLE)).ceil() as usize;
+    let mut last = None;
+    for i in 1..=n + 50 {
+        let dx = manip.dir.sign() * amount * (i.min(n) as f32 / n as f32);
+        last = Some(rig.cycle(TaskCommand { state, dx }));
+    }
+    let motion = rig.box_pose() * start.inverse();
+    let achieved = frame.displacement_of(motion);
+    let r = last.unwrap();
+    let held = r.in_contact >= 2 && (motion.translation.length() < 0.05);
+    println!("{manip}: achieved {achieved:.2?} report {r:?}");
+    (achieved, held)
+}
+
+#[test]
+fn grasp3_holds_the_box_under_gravity() {
+    let mut rig = Rig::new();
+    let start = grasp(&mut rig);
+    let hold = TaskCommand::new(SlaveState::Grasp(FingerMode::Three));
+    let mut r = rig.cycle(hold);
+    for _ in 0..100 {
+        r = rig.cycle(hold);
+    }
+    let sag = (rig.box_pose().translation - start.translation).length() * 1e3;
+    println!("hold 1 s: sag {sag:.2} mm, {r:?}");
+    assert_eq!(r.phase, Phase::Hold);
+    assert_eq!((r.assigned, r.in_contact), (3, 3), "{r:?}");
+    assert!(sag < 2.0, "box sagged {sag:.2} mm under gravity");
+    // Release opens the hand.
+    let r = rig.cycle(TaskCommand::new(SlaveState::Standby));
+    assert_eq!(r.phase, Phase::Idle);
+    assert!(rig.adapter.task_frame().is_none());
+}
+
+#[test]
+fn grasp3_translates_the_box_along_y_and_z() {
+    for (code, sign) in [("YTP", 1.0), ("ZTN", -1.0)] {
+        let mut rig = Rig::new();
+        let m: Manipulation = code.parse().unwrap();
+        let (achieved, held) = manipulate(&mut rig, m, 12.0);
+        assert!(held, "{code}: dropped: {achieved:?}");
+        let along = sign * achieved[m.dof.index()];
+        assert!(along >= 10.0, "{code}: {along:.2} mm, {achieved:?}");
+    }
+}
+
+#[test]
+#[ignore = "out of reach for this grasp: +XT saturates at 2.2 mm (IK misses the 12 mm target by \
+            9 mm; unintended YR 4.9 deg); a kinematic search over 5 cm box grasps of the built-in \
+            model finds at most ~4 mm of +XT, since the thumb is nearly straight at contact"]
+fn grasp3_moves_the_box_along_plus_x() {
+    let mut rig = Rig::new();
+    let xtp: Manipulation = "XTP".parse().unwrap();
+    let (achieved, held) = manipulate(&mut rig, xtp, 12.0);
+    assert!(held, "dropped: {achieved:?}");
+    assert!(achieved[Dof::XT.index()] >= 10.0, "XT {achieved:?}");
+}
+
+#[test]
+#[ignore = "survey printout"]
+fn survey_all_directions() {
+    for m in Manipulation::ALL {
+        let mut rig = Rig::new();
+        let amount = if m.dof.is_rotation() { 15.0 } else { 12.0 };
+        let (a, held) = manipulate(&mut rig, m, amount);
+        let i = m.dof.index();
+        let unintended = a
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| *k != i)
+            .fold(0.0f32, |u, (_, v)| u.max(v.abs()));
+        println!(
+            "SURVEY {m}: achieved {:.2} {} unintended {unintended:.2} held {held} saturated {}",
+            a[i],
+            m.dof.unit(),
+            rig.adapter.saturated()
+        );
+    }
+}
