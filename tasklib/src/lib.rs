@@ -3,7 +3,8 @@
 //! Everything that is neither physics nor GUI: the paper's 43 task gestures ([`gesture`]), the
 //! single-channel wire codec ([`wire`]), the symbiotic master and slave TaskMan state machines
 //! ([`master`], [`slave`]), glove samples, calibration, file formats and sources ([`glove`]),
-//! the HandyMan recognizer ([`handyman`]), the synthetic operator ([`operator`]) and the
+//! the HandyMan recognizer ([`handyman`]), the sans-IO master ⇄ slave datagram link
+//! ([`link`]), the synthetic operator ([`operator`]) and the
 //! end-effector trait adapters drive ([`effector`]) and the adapter trait hands implement
 //! ([`adapter`]).
 //!
@@ -16,6 +17,7 @@ pub mod error;
 pub mod gesture;
 pub mod glove;
 pub mod handyman;
+pub mod link;
 pub mod master;
 pub mod operator;
 pub mod poses;

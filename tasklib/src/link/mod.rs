@@ -1,0 +1,37 @@
+//! The master ⇄ slave link over datagrams (UDP in the paper, Sec. II): sans-IO endpoints.
+//!
+//! Per cycle the master sends **one command datagram**: a header byte, a sequence number,
+//! the 3-byte task frame of [`crate::wire`] and an integrity trailer — a CRC-16 (8 bytes in
+//! all) or, when the two sides share a [`LinkKey`], a truncated HMAC-SHA256 tag (16 bytes).
+//! The slave answers each intact datagram with an **ack**: its state, whether it holds, the
+//! last sequence number it accepted and its clock, from which the master measures round
+//! trip, loss and clock offset. Layouts: [`datagram`] and `docs/protocol.md`.
+//!
+//! Nothing here touches a socket or a clock: [`MasterLink`] turns a cycle into bytes and
+//! consumes ack bytes, [`SlaveLink`] consumes command bytes and produces ack bytes, and the
+//! caller passes the time (`now`, seconds on its own clock) in. So the endpoints are tested
+//! with simulated time, and the same code runs over real sockets.
+//!
+//! Guarantees (tested here and over loopback UDP through a fault-injecting proxy in
+//! `tests/headless/tests/link_loopback.rs`):
+//! - a datagram is applied only if intact, authentic (when keyed) and newer than every one
+//!   accepted before: duplicates, reordered, replayed, truncated, oversize, corrupt and
+//!   foreign datagrams are dropped and counted by [`DropReason`], never a panic;
+//! - after [`HOLD_AFTER`] (100 ms) without a fresh datagram the slave enters a **fail-safe
+//!   hold**: it keeps its state and targets and reports `hold`; only a fresh command the
+//!   master flagged RESUME (after seeing the hold) resumes it; nothing releases by itself.
+
+pub mod datagram;
+pub mod key;
+mod master_link;
+mod slave_link;
+mod stats;
+
+pub use datagram::{
+    ACK_AUTH_LEN, ACK_LEN, AckDatagram, COMMAND_AUTH_LEN, COMMAND_LEN, CommandDatagram, Datagram,
+    DropReason, MAX_DATAGRAM, decode_ack, decode_command, encode_ack, encode_command,
+};
+pub use key::{LinkKey, TAG_LEN};
+pub use master_link::{MasterLink, MasterLinkConfig, MasterLinkStats};
+pub use slave_link::{HOLD_AFTER, Receipt, SlaveCounters, SlaveEvent, SlaveLink, SlaveLinkConfig};
+pub use stats::{DropCounts, RttStats};
