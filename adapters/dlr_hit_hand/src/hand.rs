@@ -56,6 +56,7 @@ pub struct DlrHitHand {
     q: Vec<f32>,
     commands: Vec<JointCommand>,
     last_ik_error: f32,
+    support: Vec<TaskSupport>,
 }
 
 impl DlrHitHand {
@@ -106,6 +107,7 @@ impl DlrHitHand {
             q: vec![0.0; n],
             commands: Vec::with_capacity(n),
             last_ik_error: 0.0,
+            support: support(),
         })
     }
 
@@ -155,9 +157,10 @@ impl DlrHitHand {
     }
 
     fn reading(&self, finger: usize, contacts: &[LinkContact]) -> FingerReading {
-        let prefix = format!("{}_", FINGERS[finger]);
+        let name = FINGERS[finger];
         let (mut touching, mut force) = (false, 0.0f32);
-        for c in contacts.iter().filter(|c| c.link.starts_with(&prefix)) {
+        let mine = |link: &str| link.strip_prefix(name).is_some_and(|r| r.starts_with('_'));
+        for c in contacts.iter().filter(|c| mine(&c.link)) {
             touching |= c.in_contact;
             force = force.max(c.normal_force);
         }
@@ -307,15 +310,38 @@ impl DlrHitHand {
                 Phase::Hold
             };
         }
+        // While closing, the detector's verdict; once holding, the live contact readout (so a
+        // dropped object shows).
+        let approaching = matches!(a.phase, Phase::Preshape | Phase::Approach);
         let touching = assigned
             .iter()
             .filter(|&&f| {
-                a.approach[f].is_touching()
-                    || (a.phase != Phase::Approach && readings[f].link_contact)
+                if approaching {
+                    a.approach[f].is_touching()
+                } else {
+                    readings[f].link_contact
+                }
             })
             .count();
         Ok((targets, stiffness, assigned.len() as u8, touching as u8))
     }
+}
+
+/// What this adapter can do: the 3-finger grasp and its 12 manipulations so far.
+fn support() -> Vec<TaskSupport> {
+    slave_tasks()
+        .map(|t| match t {
+            Gesture::Grasp(k) if k.mode() == Some(FingerMode::Three) => TaskSupport::supported(t),
+            Gesture::Manipulate {
+                mode: FingerMode::Three,
+                ..
+            } => TaskSupport::supported(t),
+            _ => TaskSupport::refused(
+                t,
+                "not implemented yet in the DLR/HIT Hand II adapter (3-finger mode only)",
+            ),
+        })
+        .collect()
 }
 
 impl Adapter for DlrHitHand {
@@ -324,21 +350,7 @@ impl Adapter for DlrHitHand {
     }
 
     fn supported_tasks(&self) -> Vec<TaskSupport> {
-        slave_tasks()
-            .map(|t| match t {
-                Gesture::Grasp(k) if k.mode() == Some(FingerMode::Three) => {
-                    TaskSupport::supported(t)
-                }
-                Gesture::Manipulate {
-                    mode: FingerMode::Three,
-                    ..
-                } => TaskSupport::supported(t),
-                _ => TaskSupport::refused(
-                    t,
-                    "not implemented yet in the DLR/HIT Hand II adapter (3-finger mode only)",
-                ),
-            })
-            .collect()
+        self.support.clone()
     }
 
     fn cycle(
@@ -352,7 +364,7 @@ impl Adapter for DlrHitHand {
         let dt = self.last_time.map_or(0.0, |t| (now - t).max(0.0)) as f32;
         self.last_time = Some(now);
         self.last_ik_error = 0.0;
-        if let Err(e) = check_support(&self.supported_tasks(), input.state) {
+        if let Err(e) = check_support(&self.support, input.state) {
             // Hold still: keep the last commands.
             if self.commands.len() == self.state.len() {
                 effector.command(&self.commands)?;
@@ -387,5 +399,118 @@ impl Adapter for DlrHitHand {
         self.active = None;
         self.space.release();
         self.last_time = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tasklib::gesture::Manipulation;
+    use tasklib::state::SlaveState;
+
+    fn run(
+        a: &mut DlrHitHand,
+        hand: &mut tasklib::effector::DummyEffector,
+        input: &TaskInput,
+        cycles: usize,
+    ) -> CycleReport {
+        let mut r = CycleReport::new(Phase::Idle);
+        for _ in 0..cycles {
+            r = a.cycle(input, hand).unwrap();
+            hand.step(0.01);
+        }
+        r
+    }
+
+    #[test]
+    fn grasps_and_manipulates_a_dummy_hand() {
+        let mut hand = crate::dummy::hand_with_box();
+        let mut a = DlrHitHand::new().unwrap();
+        let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 5);
+        assert_eq!(r.phase, Phase::Idle);
+        let grasp = TaskInput {
+            state: SlaveState::Grasp(FingerMode::Three),
+            targets: [0.0; 6],
+        };
+        let r = run(&mut a, &mut hand, &grasp, 1);
+        assert_eq!(
+            r.phase,
+            Phase::Approach,
+            "the open hand is already preshaped"
+        );
+        let r = run(&mut a, &mut hand, &grasp, 150);
+        assert_eq!(
+            (r.phase, r.assigned, r.in_contact),
+            (Phase::Hold, 3, 3),
+            "{r:?}"
+        );
+        assert!(a.task_frame().is_some(), "latched after settling");
+        let cfg = *a.config();
+        let thumb_mcp = hand.commands()[1];
+        assert!(
+            (thumb_mcp.position - (0.1 + cfg.squeeze())).abs() < 0.02,
+            "{thumb_mcp:?}"
+        );
+        assert_eq!(thumb_mcp.stiffness, cfg.hold_stiffness);
+        assert_eq!(hand.commands()[10].position, 0.0, "ring stays extended");
+        // A small Z-translation moves the commands, within reach.
+        let before: Vec<f32> = hand.commands().iter().map(|c| c.position).collect();
+        let manip = TaskInput {
+            state: SlaveState::Manipulate {
+                mode: FingerMode::Three,
+                manip: "ZTN".parse::<Manipulation>().unwrap(),
+            },
+            targets: [0.0, 0.0, 0.0, 0.0, 0.0, -3.0],
+        };
+        let r = run(&mut a, &mut hand, &manip, 1);
+        assert_eq!(r.phase, Phase::Manipulate);
+        assert!(r.ik_error_mm < 1.0 && !a.saturated(), "{r:?}");
+        let moved = hand
+            .commands()
+            .iter()
+            .zip(&before)
+            .any(|(c, b)| (c.position - b).abs() > 1e-3);
+        assert!(moved);
+        // Standby releases.
+        let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 1);
+        assert_eq!(r.phase, Phase::Idle);
+        assert!(a.task_frame().is_none());
+        assert!(hand.commands().iter().all(|c| c.position == 0.0));
+    }
+
+    #[test]
+    fn unsupported_tasks_are_refused_and_the_hand_holds_still() {
+        let mut hand = crate::dummy::hand_with_box();
+        let mut a = DlrHitHand::new().unwrap();
+        run(&mut a, &mut hand, &TaskInput::STANDBY, 2);
+        let before = hand.commands().to_vec();
+        let pistol = TaskInput {
+            state: SlaveState::Pistol(tasklib::state::TriggerState::Released),
+            targets: [0.0; 6],
+        };
+        let e = a.cycle(&pistol, &mut hand).unwrap_err();
+        assert!(e.to_string().contains("GRASPPISTOL"), "{e}");
+        assert_eq!(hand.commands(), &before[..]);
+        let supported = tasklib::adapter::supported_codes(&a.supported_tasks());
+        assert_eq!(
+            supported.len(),
+            13,
+            "GRASP3 and the 12 3-finger manipulations"
+        );
+    }
+
+    #[test]
+    fn an_effector_without_the_hands_joints_is_an_error() {
+        let joint = tasklib::effector::JointInfo {
+            name: "gripper".into(),
+            lower: 0.0,
+            upper: 1.0,
+            max_effort: 1.0,
+            max_velocity: 1.0,
+        };
+        let mut other = tasklib::effector::DummyEffector::new(vec![joint]);
+        let mut a = DlrHitHand::new().unwrap();
+        let e = a.cycle(&TaskInput::STANDBY, &mut other).unwrap_err();
+        assert!(e.to_string().contains("thumb_abd"), "{e}");
     }
 }

@@ -18,6 +18,7 @@
 //! are refused with a reason ([`tasklib::adapter::Adapter::supported_tasks`]).
 
 pub mod config;
+pub mod dummy;
 pub mod grasp;
 pub mod hand;
 
