@@ -44,14 +44,55 @@ impl ApproachPlan {
             [0.26, 0.0, 0.0],
         ],
     };
+
+    /// The plan for the 5 cm box in 2-finger mode: thumb and index close; the others stay
+    /// extended (the middle finger clear of the box, ring and little spread).
+    pub const BOX_2: ApproachPlan = ApproachPlan {
+        preshape: Self::BOX_3.preshape,
+        close: [
+            [0.0, 0.45, 0.9],
+            [0.0, 0.4, 1.0],
+            [0.0, 0.0, 0.0],
+            [0.2, 0.0, 0.0],
+            [0.26, 0.0, 0.0],
+        ],
+    };
+
+    /// The plan for the 5 cm box in 5-finger mode: as in 3-finger mode, with ring and little
+    /// following the middle finger's flexion ([`FOLLOWERS`]).
+    pub const BOX_5: ApproachPlan = ApproachPlan {
+        preshape: Self::BOX_3.preshape,
+        close: [
+            [0.0, 0.45, 0.9],
+            [0.0, 0.4, 1.0],
+            [0.0, 0.4, 1.0],
+            [0.2, 0.4, 1.0],
+            [0.26, 0.4, 1.0],
+        ],
+    };
+
+    /// The box plan of a finger mode.
+    pub const fn box_for(mode: FingerMode) -> ApproachPlan {
+        match mode {
+            FingerMode::Two => Self::BOX_2,
+            FingerMode::Three => Self::BOX_3,
+            FingerMode::Five => Self::BOX_5,
+        }
+    }
 }
 
-/// Indices (as [`FINGERS`]) of the fingers a mode grasps with.
+/// Fingers (as [`FINGERS`]) that in 5-finger mode copy the middle finger's flexion targets
+/// instead of closing on their own: ring and little.
+pub const FOLLOWERS: [usize; 2] = [3, 4];
+/// The finger the [`FOLLOWERS`] follow: the middle finger.
+pub const LEADER: usize = 2;
+
+/// Indices (as [`FINGERS`]) of the fingers a mode closes, detects contact with and moves in
+/// task space; in 5-finger mode ring and little follow the middle finger ([`FOLLOWERS`]).
 pub fn assigned_fingers(mode: FingerMode) -> &'static [usize] {
     match mode {
         FingerMode::Two => &[0, 1],
-        FingerMode::Three => &[0, 1, 2],
-        FingerMode::Five => &[0, 1, 2, 3, 4],
+        FingerMode::Three | FingerMode::Five => &[0, 1, 2],
     }
 }
 

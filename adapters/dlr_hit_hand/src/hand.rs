@@ -7,7 +7,9 @@ use tasklib::adapter::{Adapter, CycleReport, Phase, TaskInput, TaskSupport, chec
 use tasklib::effector::{EndEffector, JointCommand, JointState, LinkContact};
 use tasklib::gesture::{FingerMode, Gesture};
 
-use crate::config::{ApproachPlan, FINGERS, FingerPose, GraspConfig, JOINTS, assigned_fingers};
+use crate::config::{
+    ApproachPlan, FINGERS, FOLLOWERS, FingerPose, GraspConfig, JOINTS, LEADER, assigned_fingers,
+};
 use crate::error::{Error, Result};
 use crate::grasp::{FingerApproach, FingerReading};
 
@@ -42,7 +44,7 @@ struct Active {
 #[derive(Debug, Clone)]
 pub struct DlrHitHand {
     config: GraspConfig,
-    plan: ApproachPlan,
+    plans: [ApproachPlan; 3],
     space: TaskSpace,
     /// Model DoF index of each finger joint, `[finger][joint]`.
     dof: [[usize; 3]; 5],
@@ -62,11 +64,15 @@ pub struct DlrHitHand {
 impl DlrHitHand {
     /// The adapter for the built-in model with default gains.
     pub fn new() -> Result<Self> {
-        Self::with_config(GraspConfig::default(), ApproachPlan::BOX_3)
+        Self::with_config(
+            GraspConfig::default(),
+            FingerMode::ALL.map(ApproachPlan::box_for),
+        )
     }
 
-    /// The adapter with the given gains and approach plan.
-    pub fn with_config(config: GraspConfig, plan: ApproachPlan) -> Result<Self> {
+    /// The adapter with the given gains and approach plans (one per finger mode, in
+    /// [`FingerMode::ALL`] order: 2, 3, 5).
+    pub fn with_config(config: GraspConfig, plans: [ApproachPlan; 3]) -> Result<Self> {
         let model = engine::builtin::dlr_hit_hand()?;
         let specs: Vec<FingerSpec> = FINGERS
             .iter()
@@ -96,7 +102,7 @@ impl DlrHitHand {
         let n = dof_names.len();
         Ok(Self {
             config,
-            plan,
+            plans,
             space: TaskSpace::new(chains, Vec3::from_array(PALM_NORMAL)),
             dof,
             dof_names,
@@ -200,13 +206,18 @@ impl DlrHitHand {
         effector.command(&self.commands)
     }
 
+    fn plan(&self, mode: FingerMode) -> ApproachPlan {
+        let i = FingerMode::ALL.iter().position(|m| *m == mode).unwrap_or(1);
+        self.plans[i]
+    }
+
     fn start(&self, mode: FingerMode, now: f64) -> Active {
         Active {
             mode,
             phase: Phase::Preshape,
             since: now,
-            approach: self.plan.preshape.map(FingerApproach::start),
-            hold: self.plan.preshape,
+            approach: self.plan(mode).preshape.map(FingerApproach::start),
+            hold: self.plan(mode).preshape,
             held_since: None,
             offset: vec![0.0; self.dof_names.len()],
             q_ik: vec![0.0; self.dof_names.len()],
@@ -225,7 +236,10 @@ impl DlrHitHand {
         contacts: &[LinkContact],
     ) -> tasklib::Result<([FingerPose; 5], [f32; 5], u8, u8)> {
         let cfg = self.config;
-        let plan = self.plan;
+        let plan = match self.active.as_ref() {
+            Some(a) => self.plan(a.mode),
+            None => return Err(tasklib::Error::Invalid("no grasp in progress".into())),
+        };
         let readings: [FingerReading; 5] = [0, 1, 2, 3, 4].map(|f| self.reading(f, contacts));
         let Some(a) = self.active.as_mut() else {
             return Err(tasklib::Error::Invalid("no grasp in progress".into()));
@@ -310,6 +324,12 @@ impl DlrHitHand {
                 Phase::Hold
             };
         }
+        if a.mode == FingerMode::Five {
+            for f in FOLLOWERS {
+                targets[f] = [plan.preshape[f][0], targets[LEADER][1], targets[LEADER][2]];
+                stiffness[f] = stiffness[LEADER];
+            }
+        }
         // While closing, the detector's verdict; once holding, the live contact readout (so a
         // dropped object shows).
         let approaching = matches!(a.phase, Phase::Preshape | Phase::Approach);
@@ -327,18 +347,16 @@ impl DlrHitHand {
     }
 }
 
-/// What this adapter can do: the 3-finger grasp and its 12 manipulations so far.
+/// What this adapter can do: the 2-, 3- and 5-finger grasps and their manipulations (the
+/// slave never sends a 2-finger Z-rotation); the pistol grip is not implemented yet.
 fn support() -> Vec<TaskSupport> {
     slave_tasks()
         .map(|t| match t {
-            Gesture::Grasp(k) if k.mode() == Some(FingerMode::Three) => TaskSupport::supported(t),
-            Gesture::Manipulate {
-                mode: FingerMode::Three,
-                ..
-            } => TaskSupport::supported(t),
+            Gesture::Grasp(k) if k.mode().is_some() => TaskSupport::supported(t),
+            Gesture::Manipulate { .. } => TaskSupport::supported(t),
             _ => TaskSupport::refused(
                 t,
-                "not implemented yet in the DLR/HIT Hand II adapter (3-finger mode only)",
+                "the pistol grip is not implemented yet in the DLR/HIT Hand II adapter",
             ),
         })
         .collect()
@@ -492,11 +510,7 @@ mod tests {
         assert!(e.to_string().contains("GRASPPISTOL"), "{e}");
         assert_eq!(hand.commands(), &before[..]);
         let supported = tasklib::adapter::supported_codes(&a.supported_tasks());
-        assert_eq!(
-            supported.len(),
-            13,
-            "GRASP3 and the 12 3-finger manipulations"
-        );
+        assert_eq!(supported.len(), 37, "3 grasps and 34 manipulations");
     }
 
     #[test]

@@ -14,8 +14,9 @@
 //!   the slave's six displacement targets drive the fingertips through the shared task-space
 //!   core ([`engine::taskspace`]).
 //!
-//! Implemented so far: 3-finger grasp and manipulation; the other modes and the pistol grip
-//! are refused with a reason ([`tasklib::adapter::Adapter::supported_tasks`]).
+//! Implemented so far: 2-, 3- and 5-finger grasp and manipulation (in 5-finger mode ring and
+//! little follow the middle finger); the pistol grip is refused with a reason
+//! ([`tasklib::adapter::Adapter::supported_tasks`]).
 
 pub mod config;
 pub mod dummy;

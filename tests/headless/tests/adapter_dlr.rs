@@ -1,6 +1,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 //! The DLR/HIT Hand II adapter on the simulated hand: slave commands → adapter → limited
-//! end effector → Rapier. Grasps the 5 cm box in 3-finger mode and moves it in task space.
+//! end effector → Rapier. Grasps the 5 cm box in 2-, 3- and 5-finger mode and moves it in task
+//! space. `survey_all_directions` (ignored; `MODE=2|3|5`) prints every direction's range.
 
 use dlr_hit_hand::DlrHitHand;
 use engine::{ObjectId, ObjectSpec, Pose, Sim, SimConfig, Vec3};
@@ -19,6 +20,7 @@ const STEPS: usize = 10;
 const BOX: [f32; 3] = [0.051, 0.022, 0.185];
 
 struct Rig {
+    mode: FingerMode,
     hand: LimitedEffector<Sim>,
     adapter: DlrHitHand,
     slave: Slave,
@@ -27,6 +29,10 @@ struct Rig {
 
 impl Rig {
     fn new() -> Self {
+        Self::with_mode(FingerMode::Three)
+    }
+
+    fn with_mode(mode: FingerMode) -> Self {
         let model = engine::builtin::dlr_hit_hand().unwrap();
         let config = SimConfig {
             gravity: Vec3::ZERO,
@@ -40,6 +46,7 @@ impl Rig {
             Pose::from_translation(Vec3::from_array(BOX)),
         ));
         Self {
+            mode,
             hand: LimitedEffector::new(sim, EffectorLimits::default()),
             adapter: DlrHitHand::new().unwrap(),
             slave: Slave::new(),
@@ -64,7 +71,7 @@ impl Rig {
 
 /// Grasps the box (gravity on once held); returns the box pose when the task frame latched.
 fn grasp(rig: &mut Rig) -> Pose {
-    let g = TaskCommand::new(SlaveState::Grasp(FingerMode::Three));
+    let g = TaskCommand::new(SlaveState::Grasp(rig.mode));
     for i in 0..300 {
         let r = rig.cycle(g);
         if r.phase == Phase::Hold {
@@ -84,7 +91,7 @@ fn manipulate(rig: &mut Rig, manip: Manipulation, amount: f32) -> ([f32; 6], boo
     let start = grasp(rig);
     let frame = rig.adapter.task_frame().unwrap();
     let state = SlaveState::Manipulate {
-        mode: FingerMode::Three,
+        mode: rig.mode,
         manip,
     };
     let n = (amount / (10.0 * CYCLE)).ceil() as usize;
@@ -102,34 +109,44 @@ fn manipulate(rig: &mut Rig, manip: Manipulation, amount: f32) -> ([f32; 6], boo
 }
 
 #[test]
-fn grasp3_holds_the_box_under_gravity() {
-    let mut rig = Rig::new();
-    let start = grasp(&mut rig);
-    let hold = TaskCommand::new(SlaveState::Grasp(FingerMode::Three));
-    let mut r = rig.cycle(hold);
-    for _ in 0..100 {
-        r = rig.cycle(hold);
+fn every_mode_grasps_and_holds_the_box_under_gravity() {
+    for mode in FingerMode::ALL {
+        let mut rig = Rig::with_mode(mode);
+        let start = grasp(&mut rig);
+        let hold = TaskCommand::new(SlaveState::Grasp(mode));
+        let mut r = rig.cycle(hold);
+        for _ in 0..100 {
+            r = rig.cycle(hold);
+        }
+        let sag = (rig.box_pose().translation - start.translation).length() * 1e3;
+        println!("mode {mode}: hold 1 s: sag {sag:.2} mm, {r:?}");
+        assert_eq!(r.phase, Phase::Hold);
+        assert_eq!(r.in_contact, r.assigned, "mode {mode}: {r:?}");
+        assert!(
+            sag < 2.0,
+            "mode {mode}: box sagged {sag:.2} mm under gravity"
+        );
+        // Release opens the hand.
+        let r = rig.cycle(TaskCommand::new(SlaveState::Standby));
+        assert_eq!(r.phase, Phase::Idle);
+        assert!(rig.adapter.task_frame().is_none());
     }
-    let sag = (rig.box_pose().translation - start.translation).length() * 1e3;
-    println!("hold 1 s: sag {sag:.2} mm, {r:?}");
-    assert_eq!(r.phase, Phase::Hold);
-    assert_eq!((r.assigned, r.in_contact), (3, 3), "{r:?}");
-    assert!(sag < 2.0, "box sagged {sag:.2} mm under gravity");
-    // Release opens the hand.
-    let r = rig.cycle(TaskCommand::new(SlaveState::Standby));
-    assert_eq!(r.phase, Phase::Idle);
-    assert!(rig.adapter.task_frame().is_none());
 }
 
 #[test]
-fn grasp3_translates_the_box_along_y_and_z() {
-    for (code, sign) in [("YTP", 1.0), ("ZTN", -1.0)] {
-        let mut rig = Rig::new();
+fn grasp3_and_grasp5_translate_the_box_along_y_and_z() {
+    let cases = [
+        (FingerMode::Three, "YTP", 1.0),
+        (FingerMode::Three, "ZTN", -1.0),
+        (FingerMode::Five, "YTP", 1.0),
+    ];
+    for (mode, code, sign) in cases {
+        let mut rig = Rig::with_mode(mode);
         let m: Manipulation = code.parse().unwrap();
         let (achieved, held) = manipulate(&mut rig, m, 12.0);
-        assert!(held, "{code}: dropped: {achieved:?}");
+        assert!(held, "{mode}:{code}: dropped: {achieved:?}");
         let along = sign * achieved[m.dof.index()];
-        assert!(along >= 10.0, "{code}: {along:.2} mm, {achieved:?}");
+        assert!(along >= 10.0, "{mode}:{code}: {along:.2} mm, {achieved:?}");
     }
 }
 
@@ -148,8 +165,9 @@ fn grasp3_moves_the_box_along_plus_x() {
 #[test]
 #[ignore = "survey printout"]
 fn survey_all_directions() {
-    for m in Manipulation::ALL {
-        let mut rig = Rig::new();
+    let mode: FingerMode = std::env::var("MODE").map_or(FingerMode::Three, |m| m.parse().unwrap());
+    for m in Manipulation::ALL.into_iter().filter(|m| mode.allows(m.dof)) {
+        let mut rig = Rig::with_mode(mode);
         let amount = if m.dof.is_rotation() { 15.0 } else { 12.0 };
         let (a, held) = manipulate(&mut rig, m, amount);
         let i = m.dof.index();
