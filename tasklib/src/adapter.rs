@@ -149,6 +149,8 @@ pub enum Phase {
     Pistol,
     /// The task is not supported; the hand holds still.
     Refused,
+    /// Following the operator's joint angles directly (the joint-space baseline).
+    JointSpace,
 }
 
 impl fmt::Display for Phase {
@@ -161,6 +163,7 @@ impl fmt::Display for Phase {
             Phase::Manipulate => "manipulate",
             Phase::Pistol => "pistol",
             Phase::Refused => "refused",
+            Phase::JointSpace => "joint-space",
         };
         f.write_str(s)
     }

@@ -12,6 +12,7 @@ use crate::config::{
 };
 use crate::error::{Error, Result};
 use crate::grasp::{FingerApproach, FingerReading};
+use crate::joint_space::JointMap;
 
 /// The fingertip contact point in each `*_tip` link frame (m): the distal pad, 15 mm back from
 /// the tip, on the palmar side of the 9 mm capsule.
@@ -59,6 +60,8 @@ pub struct DlrHitHand {
     commands: Vec<JointCommand>,
     last_ik_error: f32,
     support: Vec<TaskSupport>,
+    /// Glove-to-robot map of the joint-space baseline.
+    pub joint_map: JointMap,
 }
 
 impl DlrHitHand {
@@ -114,6 +117,7 @@ impl DlrHitHand {
             commands: Vec::with_capacity(n),
             last_ik_error: 0.0,
             support: support(),
+            joint_map: JointMap::default(),
         })
     }
 
@@ -141,6 +145,25 @@ impl DlrHitHand {
     /// The task-space core (finger chains, IK settings).
     pub fn task_space(&self) -> &TaskSpace {
         &self.space
+    }
+
+    /// One cycle of the joint-space baseline: the glove's joint angles, mapped by
+    /// [`DlrHitHand::joint_map`], drive the robot joints directly at free-motion stiffness.
+    /// Any task-space grasp is forgotten; the next task-space command starts afresh.
+    pub fn joint_space_cycle(
+        &mut self,
+        sample: &tasklib::GloveSample,
+        effector: &mut dyn EndEffector,
+    ) -> tasklib::Result<CycleReport> {
+        self.resolve(effector)?;
+        effector.read_state(&mut self.state)?;
+        self.last_time = Some(effector.time());
+        if self.active.take().is_some() {
+            self.space.release();
+        }
+        let targets = self.joint_map.targets(sample);
+        self.send(&targets, &[self.config.free_stiffness; 5], effector)?;
+        Ok(CycleReport::new(Phase::JointSpace))
     }
 
     /// Maps the effector's joints to the model's DoF by name (once).
@@ -421,110 +444,4 @@ impl Adapter for DlrHitHand {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use tasklib::gesture::Manipulation;
-    use tasklib::state::SlaveState;
-
-    fn run(
-        a: &mut DlrHitHand,
-        hand: &mut tasklib::effector::DummyEffector,
-        input: &TaskInput,
-        cycles: usize,
-    ) -> CycleReport {
-        let mut r = CycleReport::new(Phase::Idle);
-        for _ in 0..cycles {
-            r = a.cycle(input, hand).unwrap();
-            hand.step(0.01);
-        }
-        r
-    }
-
-    #[test]
-    fn grasps_and_manipulates_a_dummy_hand() {
-        let mut hand = crate::dummy::hand_with_box();
-        let mut a = DlrHitHand::new().unwrap();
-        let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 5);
-        assert_eq!(r.phase, Phase::Idle);
-        let grasp = TaskInput {
-            state: SlaveState::Grasp(FingerMode::Three),
-            targets: [0.0; 6],
-        };
-        let r = run(&mut a, &mut hand, &grasp, 1);
-        assert_eq!(
-            r.phase,
-            Phase::Approach,
-            "the open hand is already preshaped"
-        );
-        let r = run(&mut a, &mut hand, &grasp, 150);
-        assert_eq!(
-            (r.phase, r.assigned, r.in_contact),
-            (Phase::Hold, 3, 3),
-            "{r:?}"
-        );
-        assert!(a.task_frame().is_some(), "latched after settling");
-        let cfg = *a.config();
-        let thumb_mcp = hand.commands()[1];
-        assert!(
-            (thumb_mcp.position - (0.1 + cfg.squeeze())).abs() < 0.02,
-            "{thumb_mcp:?}"
-        );
-        assert_eq!(thumb_mcp.stiffness, cfg.hold_stiffness);
-        assert_eq!(hand.commands()[10].position, 0.0, "ring stays extended");
-        // A small Z-translation moves the commands, within reach.
-        let before: Vec<f32> = hand.commands().iter().map(|c| c.position).collect();
-        let manip = TaskInput {
-            state: SlaveState::Manipulate {
-                mode: FingerMode::Three,
-                manip: "ZTN".parse::<Manipulation>().unwrap(),
-            },
-            targets: [0.0, 0.0, 0.0, 0.0, 0.0, -3.0],
-        };
-        let r = run(&mut a, &mut hand, &manip, 1);
-        assert_eq!(r.phase, Phase::Manipulate);
-        assert!(r.ik_error_mm < 1.0 && !a.saturated(), "{r:?}");
-        let moved = hand
-            .commands()
-            .iter()
-            .zip(&before)
-            .any(|(c, b)| (c.position - b).abs() > 1e-3);
-        assert!(moved);
-        // Standby releases.
-        let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 1);
-        assert_eq!(r.phase, Phase::Idle);
-        assert!(a.task_frame().is_none());
-        assert!(hand.commands().iter().all(|c| c.position == 0.0));
-    }
-
-    #[test]
-    fn unsupported_tasks_are_refused_and_the_hand_holds_still() {
-        let mut hand = crate::dummy::hand_with_box();
-        let mut a = DlrHitHand::new().unwrap();
-        run(&mut a, &mut hand, &TaskInput::STANDBY, 2);
-        let before = hand.commands().to_vec();
-        let pistol = TaskInput {
-            state: SlaveState::Pistol(tasklib::state::TriggerState::Released),
-            targets: [0.0; 6],
-        };
-        let e = a.cycle(&pistol, &mut hand).unwrap_err();
-        assert!(e.to_string().contains("GRASPPISTOL"), "{e}");
-        assert_eq!(hand.commands(), &before[..]);
-        let supported = tasklib::adapter::supported_codes(&a.supported_tasks());
-        assert_eq!(supported.len(), 37, "3 grasps and 34 manipulations");
-    }
-
-    #[test]
-    fn an_effector_without_the_hands_joints_is_an_error() {
-        let joint = tasklib::effector::JointInfo {
-            name: "gripper".into(),
-            lower: 0.0,
-            upper: 1.0,
-            max_effort: 1.0,
-            max_velocity: 1.0,
-        };
-        let mut other = tasklib::effector::DummyEffector::new(vec![joint]);
-        let mut a = DlrHitHand::new().unwrap();
-        let e = a.cycle(&TaskInput::STANDBY, &mut other).unwrap_err();
-        assert!(e.to_string().contains("thumb_abd"), "{e}");
-    }
-}
+mod tests;

@@ -13,6 +13,9 @@
 //! - **Manipulation**: after the hold settles, the task frame is latched from the contacts and
 //!   the slave's six displacement targets drive the fingertips through the shared task-space
 //!   core ([`engine::taskspace`]).
+//! - **Joint-space baseline**: the conventional direct glove-to-joint mapping the paper
+//!   compares against, switchable at any cycle ([`hand::DlrHitHand::joint_space_cycle`],
+//!   [`joint_space::JointMap`]).
 //!
 //! Implemented so far: 2-, 3- and 5-finger grasp and manipulation (in 5-finger mode ring and
 //! little follow the middle finger); the pistol grip is refused with a reason
@@ -22,6 +25,7 @@ pub mod config;
 pub mod dummy;
 pub mod grasp;
 pub mod hand;
+pub mod joint_space;
 
 pub use config::{ApproachPlan, GraspConfig};
 pub use hand::DlrHitHand;

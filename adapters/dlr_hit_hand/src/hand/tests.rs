@@ -1,0 +1,131 @@
+//! The adapter on the dummy hand: phases, commands, refusals, joint-space baseline.
+use super::*;
+use tasklib::gesture::Manipulation;
+use tasklib::state::SlaveState;
+
+fn run(
+    a: &mut DlrHitHand,
+    hand: &mut tasklib::effector::DummyEffector,
+    input: &TaskInput,
+    cycles: usize,
+) -> CycleReport {
+    let mut r = CycleReport::new(Phase::Idle);
+    for _ in 0..cycles {
+        r = a.cycle(input, hand).unwrap();
+        hand.step(0.01);
+    }
+    r
+}
+
+#[test]
+fn grasps_and_manipulates_a_dummy_hand() {
+    let mut hand = crate::dummy::hand_with_box();
+    let mut a = DlrHitHand::new().unwrap();
+    let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 5);
+    assert_eq!(r.phase, Phase::Idle);
+    let grasp = TaskInput {
+        state: SlaveState::Grasp(FingerMode::Three),
+        targets: [0.0; 6],
+    };
+    let r = run(&mut a, &mut hand, &grasp, 1);
+    assert_eq!(
+        r.phase,
+        Phase::Approach,
+        "the open hand is already preshaped"
+    );
+    let r = run(&mut a, &mut hand, &grasp, 150);
+    assert_eq!(
+        (r.phase, r.assigned, r.in_contact),
+        (Phase::Hold, 3, 3),
+        "{r:?}"
+    );
+    assert!(a.task_frame().is_some(), "latched after settling");
+    let cfg = *a.config();
+    let thumb_mcp = hand.commands()[1];
+    assert!(
+        (thumb_mcp.position - (0.1 + cfg.squeeze())).abs() < 0.02,
+        "{thumb_mcp:?}"
+    );
+    assert_eq!(thumb_mcp.stiffness, cfg.hold_stiffness);
+    assert_eq!(hand.commands()[10].position, 0.0, "ring stays extended");
+    // A small Z-translation moves the commands, within reach.
+    let before: Vec<f32> = hand.commands().iter().map(|c| c.position).collect();
+    let manip = TaskInput {
+        state: SlaveState::Manipulate {
+            mode: FingerMode::Three,
+            manip: "ZTN".parse::<Manipulation>().unwrap(),
+        },
+        targets: [0.0, 0.0, 0.0, 0.0, 0.0, -3.0],
+    };
+    let r = run(&mut a, &mut hand, &manip, 1);
+    assert_eq!(r.phase, Phase::Manipulate);
+    assert!(r.ik_error_mm < 1.0 && !a.saturated(), "{r:?}");
+    let moved = hand
+        .commands()
+        .iter()
+        .zip(&before)
+        .any(|(c, b)| (c.position - b).abs() > 1e-3);
+    assert!(moved);
+    // Standby releases.
+    let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 1);
+    assert_eq!(r.phase, Phase::Idle);
+    assert!(a.task_frame().is_none());
+    assert!(hand.commands().iter().all(|c| c.position == 0.0));
+}
+
+#[test]
+fn unsupported_tasks_are_refused_and_the_hand_holds_still() {
+    let mut hand = crate::dummy::hand_with_box();
+    let mut a = DlrHitHand::new().unwrap();
+    run(&mut a, &mut hand, &TaskInput::STANDBY, 2);
+    let before = hand.commands().to_vec();
+    let pistol = TaskInput {
+        state: SlaveState::Pistol(tasklib::state::TriggerState::Released),
+        targets: [0.0; 6],
+    };
+    let e = a.cycle(&pistol, &mut hand).unwrap_err();
+    assert!(e.to_string().contains("GRASPPISTOL"), "{e}");
+    assert_eq!(hand.commands(), &before[..]);
+    let supported = tasklib::adapter::supported_codes(&a.supported_tasks());
+    assert_eq!(supported.len(), 37, "3 grasps and 34 manipulations");
+}
+
+#[test]
+fn joint_space_baseline_follows_the_glove_and_drops_the_grasp() {
+    let mut hand = crate::dummy::hand_with_box();
+    let mut a = DlrHitHand::new().unwrap();
+    let grasp = TaskInput {
+        state: SlaveState::Grasp(FingerMode::Three),
+        targets: [0.0; 6],
+    };
+    run(&mut a, &mut hand, &grasp, 150);
+    assert!(a.task_frame().is_some());
+    let mut s = tasklib::GloveSample::uniform(0.0, 0.0);
+    s.set(tasklib::Sensor::MiddleMcp, 0.6);
+    let r = a.joint_space_cycle(&s, &mut hand).unwrap();
+    assert_eq!(r.phase, Phase::JointSpace);
+    assert!(a.task_frame().is_none());
+    assert_eq!(hand.commands()[7].position, 0.6, "middle MCP");
+    assert_eq!(
+        hand.commands()[1].position,
+        0.0,
+        "thumb MCP follows the glove's 0"
+    );
+    let r = run(&mut a, &mut hand, &grasp, 1);
+    assert_ne!(r.phase, Phase::Hold, "a new grasp starts from its preshape");
+}
+
+#[test]
+fn an_effector_without_the_hands_joints_is_an_error() {
+    let joint = tasklib::effector::JointInfo {
+        name: "gripper".into(),
+        lower: 0.0,
+        upper: 1.0,
+        max_effort: 1.0,
+        max_velocity: 1.0,
+    };
+    let mut other = tasklib::effector::DummyEffector::new(vec![joint]);
+    let mut a = DlrHitHand::new().unwrap();
+    let e = a.cycle(&TaskInput::STANDBY, &mut other).unwrap_err();
+    assert!(e.to_string().contains("thumb_abd"), "{e}");
+}
