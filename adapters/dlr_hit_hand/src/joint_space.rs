@@ -1,5 +1,5 @@
 //! The joint-space baseline: the conventional direct mapping of glove joint angles to robot
-//! joints that the paper compares TaskMan against (Sec. V-B, its ref. [3]).
+//! joints that the paper compares TaskMan against (Sec. V-B, its ref. \[3\]).
 //!
 //! Each robot joint takes `gain · Σ sensors + offset` from the calibrated glove (radians; 0 is
 //! the flat open hand, flexion and spreading positive), clamped into the joint's limits. The

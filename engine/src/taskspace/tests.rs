@@ -120,8 +120,14 @@ fn worst_ik_error(seed: u64, perturbation: Option<f32>, trials: usize) -> f32 {
 #[test]
 fn ik_reaches_reachable_targets_within_a_millimetre() {
     let warm = worst_ik_error(11, Some(0.3), 200);
-    assert!(warm < 1e-3, "warm start: worst {:.3} mm", warm * 1e3);
     let cold = worst_ik_error(12, None, 200);
+    println!(
+        "IK worst error over 200 random poses x 5 fingers: warm start {:.4} mm, from mid-range \
+         {:.4} mm",
+        warm * 1e3,
+        cold * 1e3
+    );
+    assert!(warm < 1e-3, "warm start: worst {:.3} mm", warm * 1e3);
     assert!(cold < 1e-3, "from mid-range: worst {:.3} mm", cold * 1e3);
 }
 
