@@ -1,0 +1,644 @@
+//! The link over real loopback UDP sockets (issue 6, section 3).
+//!
+//! Master and slave endpoints ([`tasklib::link`]) exchange datagrams through a
+//! fault-injecting UDP proxy on 127.0.0.1 (ephemeral ports) that drops 30 %, duplicates,
+//! reorders and delays (up to 200 ms), corrupts, truncates, pads and injects random
+//! datagrams, seeded. One thread drives everything on a simulated clock; every receive is
+//! a blocking read with a timeout for a datagram known to be on its way (readiness, never a
+//! sleep). A second test runs the slave in its own thread on the real clock to measure
+//! loopback round trips and the hold's reaction time.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
+
+use std::collections::HashMap;
+use std::net::{SocketAddr, UdpSocket};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use tasklib::Gesture;
+use tasklib::link::{
+    DropReason, LinkKey, MasterLink, MasterLinkConfig, SlaveEvent, SlaveLink, SlaveLinkConfig,
+    decode_ack,
+};
+use tasklib::state::SlaveState;
+use tasklib::wire::TaskCommand;
+
+/// Simulated cycle (10 ms; the paper's 40 ms works the same, only slower to test).
+const DT: f64 = 0.010;
+/// Simulated one-way latency of the proxy.
+const LATENCY: f64 = 0.001;
+/// How long a read waits for a datagram that was sent (a lost one fails the test).
+const READ_TIMEOUT: Duration = Duration::from_secs(2);
+
+/// SplitMix64: a small seeded generator for the faults.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn chance(&mut self, p: f64) -> bool {
+        ((self.next() >> 11) as f64 / (1u64 << 53) as f64) < p
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+}
+
+/// Fault probabilities of one direction of the proxy.
+#[derive(Clone, Copy, Default)]
+struct Faults {
+    drop: f64,
+    dup: f64,
+    delay: f64,
+    max_delay: f64,
+    corrupt: f64,
+    truncate: f64,
+    pad: f64,
+    garbage: f64,
+}
+
+const HARSH: Faults = Faults {
+    drop: 0.30,
+    dup: 0.10,
+    delay: 0.20,
+    max_delay: 0.200,
+    corrupt: 0.05,
+    truncate: 0.05,
+    pad: 0.03,
+    garbage: 0.03,
+};
+
+/// One direction of the proxy: faults, then a queue released by (simulated) time.
+struct Pipe {
+    faults: Faults,
+    outage: bool,
+    rng: Rng,
+    queue: Vec<(f64, u64, Vec<u8>)>,
+    order: u64,
+    injected: [u64; 7],
+}
+
+impl Pipe {
+    fn new(seed: u64) -> Self {
+        Self {
+            faults: Faults::default(),
+            outage: false,
+            rng: Rng(seed),
+            queue: Vec::new(),
+            order: 0,
+            injected: [0; 7],
+        }
+    }
+
+    fn push(&mut self, bytes: Vec<u8>, t: f64) {
+        let f = self.faults;
+        if self.outage || self.rng.chance(f.drop) {
+            self.injected[0] += 1;
+            return;
+        }
+        let copies = if self.rng.chance(f.dup) { 2 } else { 1 };
+        self.injected[1] += copies - 1;
+        for _ in 0..copies {
+            let mut b = bytes.clone();
+            if self.rng.chance(f.corrupt) {
+                // One byte changed: a burst of ≤ 8 bits, always caught by CRC-16 or tag.
+                let i = self.rng.below(b.len());
+                b[i] ^= 1 + self.rng.below(255) as u8;
+                self.injected[2] += 1;
+            }
+            if self.rng.chance(f.truncate) {
+                b.truncate(self.rng.below(b.len()));
+                self.injected[3] += 1;
+            }
+            if self.rng.chance(f.pad) {
+                b.extend((0..1 + self.rng.below(8)).map(|_| self.rng.next() as u8));
+                self.injected[4] += 1;
+            }
+            let mut at = t;
+            if self.rng.chance(f.delay) {
+                at += f.max_delay * self.rng.below(1001) as f64 / 1000.0;
+                self.injected[5] += 1;
+            }
+            self.order += 1;
+            self.queue.push((at, self.order, b));
+        }
+        if self.rng.chance(f.garbage) {
+            let n = self.rng.below(40);
+            let g = (0..n).map(|_| self.rng.next() as u8).collect();
+            self.order += 1;
+            self.queue.push((t, self.order, g));
+            self.injected[6] += 1;
+        }
+    }
+
+    /// Everything due by `t`, in release order.
+    fn due(&mut self, t: f64) -> Vec<Vec<u8>> {
+        let (mut out, keep): (Vec<_>, Vec<_>) = self.queue.drain(..).partition(|q| q.0 <= t);
+        self.queue = keep;
+        out.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        out.into_iter().map(|q| q.2).collect()
+    }
+}
+
+fn bind() -> UdpSocket {
+    let s = UdpSocket::bind("127.0.0.1:0").unwrap();
+    s.set_read_timeout(Some(READ_TIMEOUT)).unwrap();
+    s
+}
+
+fn recv(s: &UdpSocket) -> (Vec<u8>, SocketAddr) {
+    let mut buf = [0u8; 512];
+    let (n, from) = s.recv_from(&mut buf).expect("a datagram that was sent");
+    (buf[..n].to_vec(), from)
+}
+
+fn addr(s: &UdpSocket) -> SocketAddr {
+    s.local_addr().unwrap()
+}
+
+fn g(code: &str) -> Gesture {
+    code.parse().unwrap()
+}
+
+/// The operator: a repeating session (3-finger grasp, two DoF, release through the
+/// formation, re-grasp, a third DoF, 5-finger Z-rotate, pistol) with absolute Eq. 2
+/// displacements.
+fn script(k: u64) -> (Option<Gesture>, f32) {
+    let c = k % 300;
+    let ramp = |from: u64, step: f32| (c - from) as f32 * step;
+    match c {
+        0 => (Some(g("STANDBY")), 0.0),
+        2 => (Some(g("FORM3")), 0.0),
+        5 => (Some(g("GRASP3")), 0.0),
+        10..70 => (Some(g("3:XTP")), ramp(10, 0.25)),
+        75..130 => (Some(g("3:YRN")), ramp(75, 0.2)),
+        130 => (Some(g("FORM3")), 0.0),
+        135 => (Some(g("GRASP3")), 0.0),
+        140..200 => (Some(g("3:ZTP")), ramp(140, 0.3)),
+        200 => (Some(g("STANDBY")), 0.0),
+        205 => (Some(g("GRASP5")), 0.0),
+        210..250 => (Some(g("5:ZRP")), ramp(210, 0.5)),
+        250 => (Some(g("STANDBY")), 0.0),
+        255 => (Some(g("GRASPPISTOL")), 0.0),
+        260..270 => (Some(g("TRIGSQ")), 1.0),
+        270 => (Some(g("TRIGREL")), 0.0),
+        280 => (Some(g("STANDBY")), 0.0),
+        _ => (None, 0.0),
+    }
+}
+
+/// Master, proxy and slave on four loopback sockets, with the checks of every receipt.
+struct Sim {
+    master_sock: UdpSocket,
+    proxy_m: UdpSocket,
+    proxy_s: UdpSocket,
+    slave_sock: UdpSocket,
+    fwd: Pipe,
+    back: Pipe,
+    m: MasterLink,
+    s: SlaveLink,
+    t: f64,
+    k: u64,
+    sent: HashMap<u64, (TaskCommand, bool)>,
+    last_seq: u64,
+    hold_engaged: Vec<(f64, f64)>,
+    command_bytes: u64,
+    ack_bytes: u64,
+    genuine: Vec<Vec<u8>>,
+}
+
+impl Sim {
+    fn new(key: Option<LinkKey>, seed: u64) -> Self {
+        Self {
+            master_sock: bind(),
+            proxy_m: bind(),
+            proxy_s: bind(),
+            slave_sock: bind(),
+            fwd: Pipe::new(seed),
+            back: Pipe::new(seed ^ 0xABCD),
+            m: MasterLink::new(MasterLinkConfig {
+                key: key.clone(),
+                first_seq: 1,
+            }),
+            s: SlaveLink::new(SlaveLinkConfig {
+                key,
+                ..SlaveLinkConfig::default()
+            }),
+            t: 0.0,
+            k: 0,
+            sent: HashMap::new(),
+            last_seq: 0,
+            hold_engaged: Vec::new(),
+            command_bytes: 0,
+            ack_bytes: 0,
+            genuine: Vec::new(),
+        }
+    }
+
+    fn poll(&mut self, now: f64) {
+        let was = self.s.hold();
+        if self.s.poll(now) && !was {
+            let heard = self.s.last_heard().unwrap();
+            self.hold_engaged.push((now, heard));
+        }
+    }
+
+    /// Hands one datagram to the slave and checks what it did; returns whether to reply.
+    fn slave_receive(&mut self, bytes: &[u8], now: f64) -> bool {
+        self.poll(now);
+        let (state, targets, hold) = (self.s.state(), self.s.targets(), self.s.hold());
+        let r = self.s.receive(bytes, now);
+        let unchanged = |s: &SlaveLink| {
+            assert_eq!(s.state(), state, "uncommanded state change: {r:?}");
+            assert_eq!(s.targets(), targets, "uncommanded motion: {r:?}");
+        };
+        match r.event {
+            SlaveEvent::Applied {
+                seq,
+                command,
+                transition,
+            } => {
+                assert!(
+                    seq > self.last_seq,
+                    "applied out of order: {seq} after {}",
+                    self.last_seq
+                );
+                self.last_seq = seq;
+                let (sent, resume) = self.sent[&seq];
+                assert_eq!(command, sent, "applied something the master did not send");
+                assert!(!hold || resume, "resumed without RESUME");
+                let mut want = if transition.released {
+                    [0.0; 6]
+                } else {
+                    targets
+                };
+                if let SlaveState::Manipulate { manip, .. } = command.state {
+                    want[manip.dof.index()] = command.dx;
+                }
+                assert_eq!(self.s.targets(), want, "targets other than commanded");
+            }
+            SlaveEvent::Refused { seq, .. } | SlaveEvent::Held { seq } => {
+                assert!(seq > self.last_seq, "accepted out of order");
+                self.last_seq = seq;
+                assert!(matches!(r.event, SlaveEvent::Refused { .. }) || hold);
+                unchanged(&self.s);
+            }
+            SlaveEvent::Dropped(_) => unchanged(&self.s),
+        }
+        r.reply
+    }
+
+    /// One cycle: master → proxy → slave → proxy → master, all over the sockets.
+    fn cycle(&mut self, gesture: Option<Gesture>, dx: f32) {
+        let _ = self.m.master_mut().step(gesture);
+        let d = self.m.command(dx, self.t);
+        let (seq, cmd) = self.m.last_command().unwrap();
+        self.sent
+            .insert(u64::from(seq), (cmd.quantized(), self.m.resuming()));
+        self.command_bytes += d.len() as u64;
+        if self.genuine.len() < 20 {
+            self.genuine.push(d.to_vec());
+        }
+        self.master_sock.send_to(&d, addr(&self.proxy_m)).unwrap();
+        let (bytes, _) = recv(&self.proxy_m);
+        self.fwd.push(bytes, self.t);
+        let arrive = self.t + LATENCY;
+        let out = self.fwd.due(arrive);
+        for b in &out {
+            self.proxy_s.send_to(b, addr(&self.slave_sock)).unwrap();
+        }
+        let mut replies = 0;
+        for _ in 0..out.len() {
+            let (b, from) = recv(&self.slave_sock);
+            if self.slave_receive(&b, arrive) {
+                let ack = self.s.ack(arrive);
+                self.ack_bytes += ack.len() as u64;
+                self.slave_sock.send_to(&ack, from).unwrap();
+                replies += 1;
+            }
+        }
+        self.poll(arrive);
+        for _ in 0..replies {
+            let (b, _) = recv(&self.proxy_s);
+            self.back.push(b, arrive);
+        }
+        let back = self.back.due(arrive + LATENCY);
+        for b in &back {
+            self.proxy_m.send_to(b, addr(&self.master_sock)).unwrap();
+        }
+        for _ in 0..back.len() {
+            let (b, _) = recv(&self.master_sock);
+            let _ = self.m.receive_ack(&b, arrive + LATENCY);
+        }
+        self.t += DT;
+        self.k += 1;
+    }
+
+    fn scripted(&mut self, n: u64) {
+        for _ in 0..n {
+            let (gesture, dx) = script(self.k);
+            self.cycle(gesture, dx);
+        }
+    }
+
+    fn converged(&self) -> bool {
+        let mut ok = self.m.stats().sync.is_in_sync()
+            && self.s.state() == self.m.master().slave_projection()
+            && !self.s.hold();
+        if let (SlaveState::Manipulate { manip, .. }, Some((_, cmd))) =
+            (self.s.state(), self.m.last_command())
+        {
+            ok &= self.s.targets()[manip.dof.index()] == cmd.quantized().dx;
+        }
+        ok
+    }
+
+    fn set_faults(&mut self, f: Faults) {
+        self.fwd.faults = f;
+        self.back.faults = f;
+    }
+}
+
+fn run_scenario(key: Option<LinkKey>, seed: u64) {
+    let keyed = key.is_some();
+    let label = if keyed { "keyed" } else { "unkeyed" };
+    let mut sim = Sim::new(key, seed);
+
+    // A. Clean: lossless, the slave follows every cycle.
+    sim.scripted(300);
+    assert!(sim.converged(), "clean link in sync");
+    assert_eq!(sim.s.counters().dropped.total(), 0);
+    let per_cycle = sim.command_bytes as f64 / sim.k as f64;
+    let ack_per_cycle = sim.ack_bytes as f64 / sim.k as f64;
+    assert_eq!(per_cycle, if keyed { 16.0 } else { 8.0 });
+
+    // B. Harsh faults both ways for 3000 cycles (every receipt is checked in `Sim`).
+    sim.set_faults(HARSH);
+    sim.scripted(3000);
+    let holds_under_faults = sim.s.counters().holds;
+
+    // C. Clean again: re-converges within a few cycles and stays converged.
+    sim.set_faults(Faults::default());
+    let mut settle = None;
+    for i in 0..400 {
+        sim.scripted(1);
+        if settle.is_none() && sim.converged() {
+            settle = Some(i + 1);
+        } else if settle.is_some() {
+            assert!(sim.converged(), "diverged again at clean cycle {i}");
+        }
+    }
+    let settle = settle.expect("re-converges after the faults");
+    assert!(settle <= 30, "re-converged after {settle} cycles");
+
+    // D. Outage while manipulating; the operator releases during it.
+    while !matches!(sim.s.state(), SlaveState::Manipulate { .. }) {
+        sim.scripted(1);
+    }
+    let (held_state, held_targets) = (sim.s.state(), sim.s.targets());
+    let holds_before = sim.s.counters().holds;
+    let resumes_before = sim.s.counters().resumes;
+    sim.fwd.outage = true;
+    sim.back.outage = true;
+    for i in 0..35 {
+        let gesture = if i == 5 { Some(g("STANDBY")) } else { None };
+        sim.cycle(gesture, 0.0);
+        assert_eq!((sim.s.state(), sim.s.targets()), (held_state, held_targets));
+    }
+    assert!(sim.s.hold(), "hold engaged during the outage");
+    assert_eq!(sim.s.counters().holds, holds_before + 1);
+    let &(at, heard) = sim.hold_engaged.last().unwrap();
+    let reaction = at - heard;
+    assert!(
+        (0.1 - 1e-9..=0.1 + DT + 1e-9).contains(&reaction),
+        "hold after {reaction} s of silence"
+    );
+    sim.fwd.outage = false;
+    sim.back.outage = false;
+    let mut cycles_to_release = 0;
+    while sim.s.state() != SlaveState::Standby {
+        assert_eq!(
+            sim.s.targets(),
+            held_targets,
+            "the pose is kept until the release"
+        );
+        sim.cycle(None, 0.0);
+        cycles_to_release += 1;
+        assert!(cycles_to_release <= 5, "resumes within a few cycles");
+    }
+    assert!(!sim.s.hold());
+    assert_eq!(sim.s.counters().resumes, resumes_before + 1);
+    assert_eq!(
+        sim.s.targets(),
+        [0.0; 6],
+        "released by the master's explicit standby"
+    );
+    assert!(
+        cycles_to_release >= 2,
+        "the first datagram after the outage is held"
+    );
+
+    // E. Strangers and replays.
+    let before = (sim.s.state(), sim.s.targets(), sim.s.counters().applied);
+    let rogue_key = LinkKey::from_bytes(&[0x5A; 32]).unwrap();
+    let mut rogue = MasterLink::new(MasterLinkConfig {
+        key: Some(rogue_key),
+        first_seq: 1_000_000,
+    });
+    rogue.master_mut().apply(g("GRASP5")).unwrap();
+    let rogue_sock = bind();
+    let n_rogue = 50;
+    for _ in 0..n_rogue {
+        let d = rogue.command(0.0, sim.t);
+        rogue_sock.send_to(&d, addr(&sim.slave_sock)).unwrap();
+        let (b, _) = recv(&sim.slave_sock);
+        assert!(
+            !sim.slave_receive(&b, sim.t + LATENCY),
+            "no reply to a stranger"
+        );
+    }
+    for old in sim.genuine.clone() {
+        rogue_sock.send_to(&old, addr(&sim.slave_sock)).unwrap();
+        let (b, _) = recv(&sim.slave_sock);
+        let _ = sim.slave_receive(&b, sim.t + LATENCY);
+    }
+    assert_eq!(
+        (sim.s.state(), sim.s.targets(), sim.s.counters().applied),
+        before
+    );
+    let c = sim.s.counters().clone();
+    let foreign = if keyed {
+        DropReason::BadTag
+    } else {
+        DropReason::UnexpectedTag
+    };
+    assert!(
+        c.dropped.get(foreign) >= n_rogue,
+        "{:?}",
+        c.dropped.by_name()
+    );
+    assert!(c.dropped.get(DropReason::Stale) >= 20, "replays are stale");
+
+    // The faults were all seen, and all counted.
+    let integrity = if keyed {
+        DropReason::BadTag
+    } else {
+        DropReason::BadCrc
+    };
+    for r in [
+        DropReason::Truncated,
+        DropReason::Oversize,
+        DropReason::Duplicate,
+        DropReason::Stale,
+        integrity,
+    ] {
+        assert!(
+            c.dropped.get(r) > 0,
+            "{label}: no {r} counted: {:?}",
+            c.dropped.by_name()
+        );
+    }
+    let st = sim.m.stats();
+    let bytes_per_s = per_cycle / DT;
+    println!(
+        "{label}: command payload {per_cycle} B/cycle = {bytes_per_s:.0} B/s at {:.0} Hz \
+         ({:.0} B/s at the paper's 25 Hz; 15 joint angles as f32: 60 B/cycle = 1500 B/s); \
+         ack {ack_per_cycle:.1} B/cycle",
+        1.0 / DT,
+        per_cycle * 25.0,
+    );
+    println!(
+        "{label}: proxy fwd [drop dup corrupt trunc pad delay garbage] = {:?}, back = {:?}",
+        sim.fwd.injected, sim.back.injected
+    );
+    println!(
+        "{label}: slave received {} accepted {} applied {} refused {} held {} holds {} \
+         (under faults {holds_under_faults}) resumes {}; dropped {:?}",
+        c.received,
+        c.accepted,
+        c.applied,
+        c.refused,
+        c.held,
+        c.holds,
+        c.resumes,
+        c.dropped.by_name()
+    );
+    println!(
+        "{label}: master sent {} acks {} loss {:.1} % rtt p50 {:.1} ms p99 {:.1} ms (simulated \
+         clock) resyncs {}; re-converged {settle} cycles after the faults; hold after \
+         {:.0} ms of silence; released {cycles_to_release} cycles after the outage",
+        st.sent,
+        st.acks,
+        st.loss * 100.0,
+        st.rtt_p50.unwrap() * 1e3,
+        st.rtt_p99.unwrap() * 1e3,
+        st.resyncs,
+        reaction * 1e3,
+    );
+}
+
+#[test]
+fn faults_on_loopback_unkeyed() {
+    run_scenario(None, 0x1234_5678);
+}
+
+#[test]
+fn faults_on_loopback_keyed() {
+    run_scenario(Some(LinkKey::from_bytes(&[0x42; 32]).unwrap()), 0x8765_4321);
+}
+
+/// The slave in its own thread on the real clock: a read timeout of 2 ms is its poll, and
+/// when the hold engages it sends a heartbeat ack to its peer.
+#[test]
+fn real_time_round_trips_and_hold_reaction() {
+    let key = LinkKey::from_bytes(&[0x17; 32]).unwrap();
+    let epoch = Instant::now();
+    let slave_sock = UdpSocket::bind("127.0.0.1:0").unwrap();
+    slave_sock
+        .set_read_timeout(Some(Duration::from_millis(2)))
+        .unwrap();
+    let slave_addr = addr(&slave_sock);
+    let stop = Arc::new(AtomicBool::new(false));
+    let slave_thread = {
+        let stop = Arc::clone(&stop);
+        let key = key.clone();
+        std::thread::spawn(move || {
+            let mut s = SlaveLink::new(SlaveLinkConfig::keyed(key));
+            let mut peer = None;
+            let mut buf = [0u8; 512];
+            while !stop.load(Ordering::Relaxed) {
+                let got = slave_sock.recv_from(&mut buf);
+                let now = epoch.elapsed().as_secs_f64();
+                match got {
+                    Ok((n, from)) => {
+                        if s.receive(&buf[..n], now).reply {
+                            peer = Some(from);
+                            let _ = slave_sock.send_to(&s.ack(now), from);
+                        }
+                    }
+                    Err(_) => {
+                        let was = s.hold();
+                        if s.poll(now)
+                            && !was
+                            && let Some(p) = peer
+                        {
+                            let _ = slave_sock.send_to(&s.ack(now), p);
+                        }
+                    }
+                }
+            }
+            s
+        })
+    };
+    let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
+    sock.set_read_timeout(Some(Duration::from_millis(500)))
+        .unwrap();
+    let mut m = MasterLink::new(MasterLinkConfig::keyed(key.clone()));
+    m.master_mut().apply(g("GRASP5")).unwrap();
+    let mut buf = [0u8; 512];
+    let n = 3000;
+    for i in 0..n {
+        if i >= 10 {
+            m.master_mut().apply(g("5:XTP")).unwrap();
+        }
+        let d = m.command(i as f32 * 0.01, epoch.elapsed().as_secs_f64());
+        sock.send_to(&d, slave_addr).unwrap();
+        let (len, _) = sock.recv_from(&mut buf).expect("ack");
+        m.receive_ack(&buf[..len], epoch.elapsed().as_secs_f64())
+            .unwrap();
+    }
+    let st = m.stats();
+    assert!(st.sync.is_in_sync());
+    assert_eq!(st.confirmed, n);
+    let offset = st.clock_offset.unwrap();
+    assert!(offset.abs() < 1e-3, "one clock: offset {offset}");
+    // Outage: the master goes silent; the slave's heartbeat reports the hold.
+    let silent_from = epoch.elapsed().as_secs_f64();
+    let (len, _) = sock.recv_from(&mut buf).expect("hold heartbeat");
+    let reported = epoch.elapsed().as_secs_f64() - silent_from;
+    let ack = decode_ack(&buf[..len], Some(&key)).unwrap();
+    assert!(ack.hold, "{ack:?}");
+    assert!(
+        (0.095..0.250).contains(&reported),
+        "hold reported {reported} s after the last command"
+    );
+    stop.store(true, Ordering::Relaxed);
+    let s = slave_thread.join().unwrap();
+    assert_eq!(s.counters().applied, n);
+    assert!(s.hold() && s.state() == m.master().slave_projection());
+    println!(
+        "real time, keyed, loopback: {n} ping-pong cycles; rtt p50 {:.1} µs p99 {:.1} µs; \
+         clock offset {:.1} µs ± {:.1} µs; hold reported {:.1} ms after the last command",
+        st.rtt_p50.unwrap() * 1e6,
+        st.rtt_p99.unwrap() * 1e6,
+        offset * 1e6,
+        st.clock_offset_error.unwrap() * 1e6,
+        reported * 1e3
+    );
+}
