@@ -1,8 +1,8 @@
-//! `taskman`: the trainer and its command-line tools. Thin: parsing here, work in `cli/`.
-
-mod cli;
+//! `taskman`: the trainer and its command-line tools. Thin: parsing here, work in the
+//! `taskman` library (`cli`, `trainer`, `render`, `ui`).
 
 use clap::Parser;
+use taskman::cli;
 
 fn main() -> std::process::ExitCode {
     let args = cli::Cli::parse();

@@ -32,7 +32,15 @@ fn help_lists_the_subcommands() {
     let out = taskman(&["--help"]);
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
-    for cmd in ["synth", "recognize", "check-urdf", "bench"] {
+    for cmd in [
+        "synth",
+        "recognize",
+        "check-urdf",
+        "bench",
+        "render",
+        "window",
+        "demo",
+    ] {
         assert!(text.contains(cmd), "--help lacks {cmd}:\n{text}");
     }
 }
@@ -167,4 +175,49 @@ fn bad_input_names_file_line_and_column() {
         cfg.to_str().expect("utf-8"),
     ]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("margin"));
+}
+
+#[test]
+fn no_display_means_a_clear_error_pointing_at_the_demo() {
+    let out = Command::new(env!("CARGO_BIN_EXE_taskman"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("run taskman");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("display") && err.contains("taskman demo"),
+        "{err}"
+    );
+}
+
+#[test]
+fn render_writes_a_png_or_says_why_not() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("scene.png");
+    let out = taskman(&[
+        "render",
+        "--width",
+        "96",
+        "--height",
+        "64",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    if !out.status.success() && err.contains("no wgpu adapter") {
+        assert!(
+            std::env::var("TASKMAN_REQUIRE_GPU").is_err(),
+            "TASKMAN_REQUIRE_GPU is set: {err}"
+        );
+        println!("skipped: {err}");
+        return;
+    }
+    assert!(out.status.success(), "{err}");
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..4], b"\x89PNG");
+    let bad = taskman(&["render", "--object", "teapot", "--out", "x.png"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("teapot"));
 }

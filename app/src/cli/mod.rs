@@ -6,13 +6,15 @@ pub mod bench;
 pub mod check_urdf;
 pub mod demo;
 pub mod recognize;
+pub mod render;
 pub mod synth;
+pub mod window;
 
 /// TaskMan Studio: gesture-commanded task-space telemanipulation of robot hands.
 #[derive(Debug, Parser)]
 #[command(name = "taskman", version, about, long_about = None)]
 pub struct Cli {
-    /// Subcommand; none runs the trainer (for now the terminal demo).
+    /// Subcommand; none opens the trainer window (`taskman window` with its defaults).
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -30,6 +32,10 @@ pub enum Command {
     CheckUrdf(check_urdf::Args),
     /// Benchmarks (`taskman bench sim`, …).
     Bench(bench::Args),
+    /// Render the 3D scene off-screen (no window) to a PNG.
+    Render(render::Args),
+    /// Open the trainer window (what `taskman` with no arguments does).
+    Window(window::Args),
 }
 
 /// Runs the parsed command line.
@@ -40,10 +46,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Recognize(a)) => recognize::run(&a),
         Some(Command::CheckUrdf(a)) => check_urdf::run(&a),
         Some(Command::Bench(a)) => bench::run(&a),
-        // Until the windowed trainer lands, the default is the terminal demo of the chain.
-        None => demo::run(&demo::Args {
-            seed: 1,
-            rate: 100.0,
-        }),
+        Some(Command::Render(a)) => render::run(&a),
+        Some(Command::Window(a)) => window::run(&a),
+        None => window::run(&window::Args::default()),
     }
 }

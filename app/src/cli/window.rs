@@ -1,0 +1,109 @@
+//! `taskman` / `taskman window`: the trainer window on the built-in DLR/HIT Hand II with the
+//! synthetic operator as input and the simulated hand as output.
+
+use anyhow::Context;
+
+use crate::trainer::{ObjectKind, Trainer, TrainerConfig};
+use crate::ui::TrainerApp;
+
+/// Arguments of `taskman window`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct Args {
+    /// Synthetic operator seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// The object in front of the hand: box, sphere, cylinder or none.
+    #[arg(long, default_value = "box")]
+    pub object: String,
+    /// Window width (logical pixels).
+    #[arg(long, default_value_t = 1280.0)]
+    pub width: f32,
+    /// Window height (logical pixels).
+    #[arg(long, default_value_t = 720.0)]
+    pub height: f32,
+    /// Close after this many frames and print the frame time (mean, median, p95); runs
+    /// without vsync so the number is the renderer's, not the display's.
+    #[arg(long)]
+    pub frames: Option<usize>,
+    /// Save a screenshot of the window to this PNG after `--frames` frames (default 90),
+    /// then close.
+    #[arg(long)]
+    pub screenshot: Option<std::path::PathBuf>,
+}
+
+impl Default for Args {
+    fn default() -> Self {
+        Self {
+            seed: 1,
+            object: "box".into(),
+            width: 1280.0,
+            height: 720.0,
+            frames: None,
+            screenshot: None,
+        }
+    }
+}
+
+/// Whether a display server is reachable through the environment (X11 or Wayland).
+fn display_available() -> bool {
+    ["DISPLAY", "WAYLAND_DISPLAY"]
+        .iter()
+        .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()))
+}
+
+const NO_DISPLAY_HINT: &str = "the trainer window needs a display (DISPLAY or WAYLAND_DISPLAY \
+    is unset); run `taskman demo` for the terminal demo, or `taskman render --out scene.png` \
+    for an off-screen image";
+
+/// Runs the subcommand.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    if !display_available() {
+        anyhow::bail!(NO_DISPLAY_HINT);
+    }
+    let object: ObjectKind = args.object.parse()?;
+    if !(args.width.is_finite()
+        && args.height.is_finite()
+        && args.width >= 320.0
+        && args.height >= 240.0)
+    {
+        anyhow::bail!("window size {}×{} below 320×240", args.width, args.height);
+    }
+    let trainer = Trainer::new(TrainerConfig {
+        seed: args.seed,
+        object,
+        ..TrainerConfig::default()
+    })
+    .context("starting the trainer")?;
+    let mut options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("TaskMan Studio — trainer")
+            .with_inner_size([args.width, args.height]),
+        renderer: eframe::Renderer::Wgpu,
+        ..Default::default()
+    };
+    if args.frames.is_some() {
+        options.wgpu_options.surface.present_mode = wgpu::PresentMode::AutoNoVsync;
+    }
+    let frames = args.frames;
+    let screenshot = args.screenshot.clone();
+    eframe::run_native(
+        "taskman",
+        options,
+        Box::new(move |cc| {
+            let has_gpu = match cc.wgpu_render_state.as_ref() {
+                Some(rs) => {
+                    TrainerApp::install_gpu(rs);
+                    true
+                }
+                None => false,
+            };
+            let mut app = TrainerApp::new(trainer, has_gpu).exit_after(frames);
+            if let Some(path) = screenshot {
+                app = app.screenshot(path, frames.unwrap_or(90));
+            }
+            Ok(Box::new(app))
+        }),
+    )
+    .map_err(|e| anyhow::anyhow!("{e}"))
+    .context("opening the trainer window (try `taskman demo` for the terminal demo)")
+}

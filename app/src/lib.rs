@@ -1,0 +1,15 @@
+//! TaskMan Studio's application library: the command line (`cli`), the trainer's logic
+//! (`trainer`: operator → HandyMan → master → wire → slave → simulated hand, in simulated time),
+//! the wgpu scene renderer (`render`: off-screen or inside egui) and the window (`ui`).
+//!
+//! The binary `taskman` (`main.rs`) only parses arguments and calls [`cli::run`]. Keeping the
+//! rest here lets `tests/headless/` drive the trainer, the renderer and the panels without a
+//! window.
+
+pub mod cli;
+pub mod error;
+pub mod render;
+pub mod trainer;
+pub mod ui;
+
+pub use error::{Error, Result};

@@ -1,0 +1,422 @@
+//! The trainer's logic, with no drawing: a seeded synthetic operator streams its session in
+//! simulated time into HandyMan + the master TaskMan; each cycle's 3-byte frame goes through the
+//! wire codec to a slave TaskMan, whose acknowledgement returns to the master; an engine
+//! simulation of the built-in DLR/HIT Hand II with a 5 cm box advances in step.
+//!
+//! Until the adapters land, slave tasks are not executed: the hand holds its default pose under
+//! the engine's joint impedance control ([`Trainer::ADAPTER_NOTE`]).
+//!
+//! [`Trainer::step`] is the only thing that advances anything; the window calls it from its
+//! logic step (never from drawing code), tests call it with fixed `dt`.
+
+mod history;
+
+use std::time::Instant;
+
+use engine::debug_draw::DebugDraw;
+use engine::{HandModel, ObjectId, ObjectSpec, Pose, Sim, SimConfig, Vec3};
+use tasklib::GloveSample;
+use tasklib::handyman::{CycleReport, HandymanConfig, Pipeline};
+use tasklib::master::SyncStatus;
+use tasklib::operator::SyntheticOperator;
+use tasklib::slave::Slave;
+use tasklib::state::{MasterState, SlaveState};
+use tasklib::wire::TaskCommand;
+
+pub use history::{CyclePoint, History, LinkStats};
+
+use crate::error::{Error, Result};
+
+/// The object placed in front of the hand.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ObjectKind {
+    /// No object.
+    None,
+    /// A 5 cm box.
+    Box,
+    /// A 5 cm sphere.
+    Sphere,
+    /// A cylinder of 5 cm diameter, 8 cm long.
+    Cylinder,
+}
+
+impl std::str::FromStr for ObjectKind {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "none" => Ok(Self::None),
+            "box" => Ok(Self::Box),
+            "sphere" => Ok(Self::Sphere),
+            "cylinder" => Ok(Self::Cylinder),
+            other => Err(Error::Invalid(format!(
+                "unknown object {other:?} (expected box, sphere, cylinder or none)"
+            ))),
+        }
+    }
+}
+
+/// Box centre in the palm frame (m): between the thumb and the index/middle pads of the open
+/// hand (the engine's `grasp3` scene puts it there).
+pub const OBJECT_POSITION: [f32; 3] = engine::scenes::GRASP3_BOX;
+
+/// Settings of a [`Trainer`].
+#[derive(Debug, Clone)]
+pub struct TrainerConfig {
+    /// Synthetic operator seed.
+    pub seed: u64,
+    /// Glove sample rate (Hz).
+    pub rate_hz: f64,
+    /// Physics time step (s).
+    pub sim_dt: f32,
+    /// Seconds of recognition history kept for the traces.
+    pub history_s: f64,
+    /// The object in front of the hand.
+    pub object: ObjectKind,
+    /// Most physics steps one [`Trainer::step`] runs; simulated time beyond is skipped (so a
+    /// stalled window cannot make the simulation spiral behind).
+    pub max_sim_steps: usize,
+}
+
+impl Default for TrainerConfig {
+    fn default() -> Self {
+        Self {
+            seed: 1,
+            rate_hz: 100.0,
+            sim_dt: 0.001,
+            history_s: 10.0,
+            object: ObjectKind::Box,
+            max_sim_steps: 200,
+        }
+    }
+}
+
+/// The object's engine spec for `kind`, or `None`.
+pub fn object_spec(kind: ObjectKind) -> Option<ObjectSpec> {
+    let pose = Pose::from_translation(Vec3::from_array(OBJECT_POSITION));
+    let mut spec = ObjectSpec::cube("box", 0.05, 0.1, pose);
+    spec.shape = match kind {
+        ObjectKind::None => return None,
+        ObjectKind::Box => spec.shape,
+        ObjectKind::Sphere => engine::ObjectShape::Sphere { radius: 0.025 },
+        ObjectKind::Cylinder => engine::ObjectShape::Cylinder {
+            radius: 0.025,
+            length: 0.08,
+        },
+    };
+    spec.name = match kind {
+        ObjectKind::Sphere => "sphere",
+        ObjectKind::Cylinder => "cylinder",
+        _ => "box",
+    }
+    .into();
+    Some(spec)
+}
+
+/// A simulation of `model` with the object of `kind`, in zero gravity (nothing holds the
+/// object until the adapters grasp it).
+pub fn build_sim(model: &HandModel, kind: ObjectKind) -> Result<(Sim, Option<ObjectId>)> {
+    let mut sim = Sim::new(
+        model,
+        &SimConfig {
+            gravity: Vec3::ZERO,
+            ..SimConfig::default()
+        },
+    )?;
+    let id = object_spec(kind).map(|s| sim.add_object(&s));
+    Ok((sim, id))
+}
+
+/// The trainer: operator → HandyMan → master → wire → slave, plus the simulated hand.
+pub struct Trainer {
+    cfg: TrainerConfig,
+    operator: SyntheticOperator,
+    samples: Vec<GloveSample>,
+    labels: Vec<String>,
+    next: usize,
+    /// Simulated time at which the current session started.
+    session_start: f64,
+    sessions: u32,
+    pipeline: Pipeline,
+    slave: Slave,
+    sim: Sim,
+    object: Option<ObjectId>,
+    time: f64,
+    sim_skipped: f64,
+    reports: Vec<CycleReport>,
+    last: Option<CycleReport>,
+    sync: SyncStatus,
+    history: History,
+    link: LinkStats,
+    truth: String,
+    cycles: u64,
+    visited: Vec<MasterState>,
+}
+
+impl std::fmt::Debug for Trainer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Trainer")
+            .field("time", &self.time)
+            .field("state", &self.master_state())
+            .field("cycles", &self.cycles)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Trainer {
+    /// What the window says about the hand until the adapters are wired in.
+    pub const ADAPTER_NOTE: &'static str = "Adapters not wired in yet: slave tasks are not \
+        executed; the hand holds its default pose under the engine's joint impedance control \
+        and the box floats in zero gravity.";
+
+    /// A trainer on the built-in DLR/HIT Hand II.
+    pub fn new(cfg: TrainerConfig) -> Result<Self> {
+        let model = engine::builtin::dlr_hit_hand()?;
+        Self::with_model(&model, cfg)
+    }
+
+    /// A trainer on `model`.
+    pub fn with_model(model: &HandModel, cfg: TrainerConfig) -> Result<Self> {
+        if !(cfg.sim_dt.is_finite() && cfg.sim_dt > 0.0 && cfg.sim_dt <= 0.01) {
+            return Err(Error::Invalid(format!(
+                "physics step {} s outside (0, 0.01]",
+                cfg.sim_dt
+            )));
+        }
+        let hcfg = HandymanConfig::default();
+        let capacity = (cfg.history_s.max(0.04) / hcfg.cycle_s).ceil() as usize;
+        let pipeline = Pipeline::new(hcfg, MasterState::Standby)?;
+        let (sim, object) = build_sim(model, cfg.object)?;
+        let mut operator = SyntheticOperator::new(cfg.seed);
+        let (samples, labels) = render_session(&mut operator, cfg.rate_hz, 0.0)?;
+        Ok(Self {
+            cfg,
+            operator,
+            samples,
+            labels,
+            next: 0,
+            session_start: 0.0,
+            sessions: 1,
+            pipeline,
+            slave: Slave::new(),
+            sim,
+            object,
+            time: 0.0,
+            sim_skipped: 0.0,
+            reports: Vec::new(),
+            last: None,
+            sync: SyncStatus::InSync,
+            history: History::new(capacity),
+            link: LinkStats::default(),
+            truth: String::new(),
+            cycles: 0,
+            visited: vec![MasterState::Standby],
+        })
+    }
+
+    /// Advances simulated time by `dt` seconds: feeds the glove samples up to the new time,
+    /// runs every completed recognition cycle through master, wire and slave, and steps the
+    /// physics. `dt` must be finite and in `[0, 1]`.
+    pub fn step(&mut self, dt: f64) -> Result<()> {
+        if !(dt.is_finite() && (0.0..=1.0).contains(&dt)) {
+            return Err(Error::Invalid(format!("step of {dt} s outside [0, 1]")));
+        }
+        self.time += dt;
+        loop {
+            if self.next >= self.samples.len() {
+                self.start_next_session()?;
+            }
+            let Some(s) = self.samples.get(self.next).copied() else {
+                break;
+            };
+            if s.t > self.time {
+                break;
+            }
+            self.next += 1;
+            if let Some(l) = self.labels.get(self.next - 1) {
+                self.truth.clone_from(l);
+            }
+            self.feed(&s)?;
+        }
+        self.step_sim();
+        Ok(())
+    }
+
+    fn feed(&mut self, s: &GloveSample) -> Result<()> {
+        let started = Instant::now();
+        self.reports.clear();
+        self.pipeline.push(s, &mut self.reports)?;
+        for r in std::mem::take(&mut self.reports) {
+            let cmd = self.pipeline.master_mut().command(r.output.active_dx());
+            let frame = cmd.encode();
+            match TaskCommand::decode(&frame) {
+                Ok(decoded) => {
+                    if self.slave.receive(decoded).is_err() {
+                        self.link.slave_rejections += 1;
+                    }
+                }
+                Err(_) => self.link.decode_errors += 1,
+            }
+            self.sync = self.pipeline.master_mut().on_ack(self.slave.ack());
+            self.link.record(r.output.t, frame);
+            self.link.cycle_compute_s = started.elapsed().as_secs_f64();
+            self.history.push(CyclePoint::from(&r));
+            if !self.visited.contains(&r.state) {
+                self.visited.push(r.state);
+            }
+            self.cycles += 1;
+            self.last = Some(r);
+        }
+        Ok(())
+    }
+
+    fn start_next_session(&mut self) -> Result<()> {
+        let end = self.samples.last().map_or(self.time, |s| s.t);
+        let start = end + 1.0 / self.cfg.rate_hz;
+        let (samples, labels) = render_session(&mut self.operator, self.cfg.rate_hz, start)?;
+        self.samples = samples;
+        self.labels = labels;
+        self.next = 0;
+        self.session_start = start;
+        self.sessions += 1;
+        Ok(())
+    }
+
+    fn step_sim(&mut self) {
+        let dt = f64::from(self.cfg.sim_dt);
+        let behind = self.time - self.sim_skipped - self.sim.time();
+        let needed = (behind / dt).floor().max(0.0) as usize;
+        let n = needed.min(self.cfg.max_sim_steps);
+        if needed > n {
+            self.sim_skipped += (needed - n) as f64 * dt;
+        }
+        self.sim.step_n(n, self.cfg.sim_dt);
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Simulated physics time (s); behind [`Self::time`] by at most one physics step plus
+    /// whatever was skipped (see [`TrainerConfig::max_sim_steps`]).
+    pub fn sim_time(&self) -> f64 {
+        self.sim.time()
+    }
+
+    /// Simulated time skipped because a step asked for more than `max_sim_steps` (s).
+    pub fn sim_skipped(&self) -> f64 {
+        self.sim_skipped
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &TrainerConfig {
+        &self.cfg
+    }
+
+    /// The last recognition cycle.
+    pub fn last_cycle(&self) -> Option<&CycleReport> {
+        self.last.as_ref()
+    }
+
+    /// Recognition cycles run so far.
+    pub fn cycles(&self) -> u64 {
+        self.cycles
+    }
+
+    /// Recent recognition cycles (rates, scores, threshold, Δx).
+    pub fn history(&self) -> &History {
+        &self.history
+    }
+
+    /// The recognizer's settings (threshold, zero band).
+    pub fn handyman_config(&self) -> &HandymanConfig {
+        self.pipeline.recognizer().config()
+    }
+
+    /// The master's state.
+    pub fn master_state(&self) -> MasterState {
+        self.pipeline.master().state()
+    }
+
+    /// The slave's state.
+    pub fn slave_state(&self) -> SlaveState {
+        self.slave.state()
+    }
+
+    /// Whether the slave's last acknowledgement matched the master.
+    pub fn sync(&self) -> SyncStatus {
+        self.sync
+    }
+
+    /// Link statistics.
+    pub fn link(&self) -> &LinkStats {
+        &self.link
+    }
+
+    /// What the synthetic operator is doing now (the trace's ground-truth label; empty between
+    /// gestures).
+    pub fn operator_truth(&self) -> &str {
+        &self.truth
+    }
+
+    /// Which session of the operator is playing (1-based; sessions repeat with fresh noise).
+    pub fn session(&self) -> u32 {
+        self.sessions
+    }
+
+    /// Seconds into the current session.
+    pub fn session_time(&self) -> f64 {
+        (self.time - self.session_start).max(0.0)
+    }
+
+    /// Length of the current session (s).
+    pub fn session_length(&self) -> f64 {
+        self.samples.last().map_or(0.0, |s| s.t) - self.session_start
+    }
+
+    /// Every master state reached so far, in order of first visit.
+    pub fn visited_states(&self) -> &[MasterState] {
+        &self.visited
+    }
+
+    /// The simulation.
+    pub fn sim(&self) -> &Sim {
+        &self.sim
+    }
+
+    /// The object, if any.
+    pub fn object(&self) -> Option<ObjectId> {
+        self.object
+    }
+
+    /// The task frame in the world. Placeholder until the adapters provide it: the object's
+    /// initial position, axes of the palm.
+    pub fn task_frame(&self) -> Pose {
+        Pose::from_translation(Vec3::from_array(OBJECT_POSITION))
+    }
+
+    /// Draws the hand and the object (through the engine's drawing interface).
+    pub fn draw(&self, d: &mut dyn DebugDraw) {
+        self.sim.debug_draw(d);
+    }
+}
+
+/// One session of `op` at `rate_hz`, its sample times shifted by `start`.
+fn render_session(
+    op: &mut SyntheticOperator,
+    rate_hz: f64,
+    start: f64,
+) -> Result<(Vec<GloveSample>, Vec<String>)> {
+    let script = op.session_script();
+    let trace = op.render(&script, rate_hz)?;
+    let mut samples = trace.samples;
+    for s in &mut samples {
+        s.t += start;
+    }
+    let labels = trace.labels.unwrap_or_default();
+    Ok((samples, labels))
+}
+
+#[cfg(test)]
+mod tests;

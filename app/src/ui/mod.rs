@@ -1,0 +1,398 @@
+//! The trainer window (eframe with the wgpu renderer): a 3D viewport with run/pause/step and
+//! orbit/pan/zoom, the sensor traces, the score bars, the recognized gesture and Δx, the
+//! master and slave state diagrams with sync status, and link statistics.
+//!
+//! The simulation and recognition advance only in [`TrainerApp::logic_step`] (eframe's
+//! `App::logic`); [`TrainerApp::show`] draws and queues commands, nothing more, so the panels
+//! can be driven headless (egui_kittest) with the same code.
+
+pub mod panels;
+pub mod states;
+pub mod viewport;
+
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use crate::render::{Camera, Frame};
+use crate::trainer::Trainer;
+
+pub use viewport::ViewportResources;
+
+/// Frame-to-frame wall-clock intervals, for the frame time the window reports on exit.
+#[derive(Debug, Clone, Default)]
+pub struct FrameStats {
+    intervals: Vec<f64>,
+    last: Option<Instant>,
+}
+
+impl FrameStats {
+    /// Frames ignored at the start (window creation, shader compilation).
+    pub const WARMUP: usize = 30;
+
+    /// Records that a frame started now.
+    pub fn tick(&mut self) {
+        let now = Instant::now();
+        if let Some(prev) = self.last {
+            self.intervals.push((now - prev).as_secs_f64());
+        }
+        self.last = Some(now);
+    }
+
+    /// Frames recorded.
+    pub fn frames(&self) -> usize {
+        self.intervals.len() + usize::from(self.last.is_some())
+    }
+
+    /// `(mean, median, 95th percentile)` of the frame intervals after the warm-up (s).
+    pub fn summary(&self) -> Option<(f64, f64, f64)> {
+        let mut v: Vec<f64> = self.intervals.iter().skip(Self::WARMUP).copied().collect();
+        if v.is_empty() {
+            return None;
+        }
+        v.sort_by(f64::total_cmp);
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let pick = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
+        Some((mean, pick(0.5), pick(0.95)))
+    }
+}
+
+/// A pending screenshot request.
+struct Screenshot {
+    path: PathBuf,
+    at_frame: usize,
+    requested: bool,
+    done: Arc<Mutex<Option<Result<(), String>>>>,
+}
+
+/// Writes egui's screenshot as a PNG (atomically).
+fn save_screenshot(img: &egui::ColorImage, path: &std::path::Path) -> crate::Result<()> {
+    let [w, h] = img.size;
+    let rgba = crate::render::RgbaImage {
+        width: w as u32,
+        height: h as u32,
+        pixels: img.pixels.iter().flat_map(|c| c.to_array()).collect(),
+    };
+    rgba.write_png(path)
+}
+
+/// The trainer window's state.
+pub struct TrainerApp {
+    trainer: Trainer,
+    camera: Camera,
+    running: bool,
+    speed: f64,
+    pending_steps: u32,
+    has_gpu: bool,
+    error: Option<String>,
+    stats: FrameStats,
+    exit_after: Option<usize>,
+    screenshot: Option<Screenshot>,
+    master_edges: Vec<(usize, usize)>,
+    slave_edges: Vec<(usize, usize)>,
+}
+
+impl TrainerApp {
+    /// One recognition cycle: what "step" advances while paused (s).
+    pub const STEP_S: f64 = 0.04;
+
+    /// A window state around `trainer`; `has_gpu` says whether the wgpu render state (and
+    /// [`ViewportResources`]) exists, else the viewport shows a placeholder.
+    pub fn new(trainer: Trainer, has_gpu: bool) -> Self {
+        Self {
+            trainer,
+            camera: Camera::default(),
+            running: true,
+            speed: 1.0,
+            pending_steps: 0,
+            has_gpu,
+            error: None,
+            stats: FrameStats::default(),
+            exit_after: None,
+            screenshot: None,
+            master_edges: states::master_edges(),
+            slave_edges: states::slave_edges(),
+        }
+    }
+
+    /// Closes the window after `frames` frames (for measuring frame time and screenshots).
+    pub fn exit_after(mut self, frames: Option<usize>) -> Self {
+        self.exit_after = frames;
+        self
+    }
+
+    /// Saves a screenshot of the window to `path` (PNG) at frame `at_frame`, then closes.
+    pub fn screenshot(mut self, path: PathBuf, at_frame: usize) -> Self {
+        self.screenshot = Some(Screenshot {
+            path,
+            at_frame,
+            requested: false,
+            done: Arc::new(Mutex::new(None)),
+        });
+        self
+    }
+
+    /// Installs the viewport's GPU resources into eframe's wgpu render state.
+    pub fn install_gpu(rs: &egui_wgpu::RenderState) {
+        let res = ViewportResources::new(&rs.device, rs.target_format);
+        rs.renderer.write().callback_resources.insert(res);
+    }
+
+    /// The trainer.
+    pub fn trainer(&self) -> &Trainer {
+        &self.trainer
+    }
+
+    /// Whether simulated time runs.
+    pub fn is_running(&self) -> bool {
+        self.running
+    }
+
+    /// Frame timing so far.
+    pub fn frame_stats(&self) -> &FrameStats {
+        &self.stats
+    }
+
+    /// The last error from the trainer (the run pauses on it).
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// Runs or pauses.
+    pub fn set_running(&mut self, on: bool) {
+        self.running = on;
+    }
+
+    /// Queues one cycle step (applied by the next logic step; pauses the run).
+    pub fn request_step(&mut self) {
+        self.running = false;
+        self.pending_steps += 1;
+    }
+
+    /// The logic step: advances the trainer by `wall_dt · speed` while running, or by the
+    /// queued single steps while paused. `wall_dt` is clamped to 0..=0.1 s.
+    pub fn logic_step(&mut self, wall_dt: f64) {
+        let dt = if self.running {
+            wall_dt.clamp(0.0, 0.1) * self.speed
+        } else {
+            let n = std::mem::take(&mut self.pending_steps);
+            f64::from(n) * Self::STEP_S
+        };
+        if dt > 0.0 {
+            // Steps of at most one second each (the trainer's limit).
+            let mut left = dt;
+            while left > 0.0 {
+                let d = left.min(1.0);
+                if let Err(e) = self.trainer.step(d) {
+                    self.error = Some(e.to_string());
+                    self.running = false;
+                    break;
+                }
+                left -= d;
+            }
+        }
+    }
+
+    /// Draws the whole window into `ui` and applies the user's commands (run/pause/step,
+    /// speed, camera); never advances the simulation.
+    pub fn show(&mut self, ui: &mut egui::Ui) {
+        if ui.input(|i| i.key_pressed(egui::Key::Space)) {
+            self.running = !self.running;
+        }
+        if ui.input(|i| i.key_pressed(egui::Key::Period) || i.key_pressed(egui::Key::S)) {
+            self.request_step();
+        }
+        egui::Panel::top("controls").show(ui, |ui| self.controls(ui));
+        egui::Panel::left("input")
+            .default_size(400.0)
+            .resizable(true)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.left_panel(ui));
+            });
+        egui::Panel::right("state")
+            .default_size(340.0)
+            .resizable(true)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.right_panel(ui));
+            });
+        egui::CentralPanel::default().show(ui, |ui| {
+            let frame = Frame::from_sim(self.trainer.sim(), Some(self.trainer.task_frame()));
+            viewport::show(ui, &mut self.camera, frame, self.has_gpu);
+        });
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            let label = if self.running { "Pause" } else { "Run" };
+            if ui.button(label).on_hover_text("Space").clicked() {
+                self.running = !self.running;
+            }
+            if ui
+                .button("Step")
+                .on_hover_text("S: one 40 ms cycle")
+                .clicked()
+            {
+                self.request_step();
+            }
+            ui.add(
+                egui::Slider::new(&mut self.speed, 0.1..=4.0)
+                    .text("speed")
+                    .logarithmic(true),
+            );
+            if ui.button("Reset view").clicked() {
+                self.camera = Camera::default();
+            }
+            ui.separator();
+            ui.monospace(format!(
+                "t = {:7.2} s   physics {:7.2} s",
+                self.trainer.time(),
+                self.trainer.sim_time()
+            ));
+            if let Some(e) = &self.error {
+                ui.colored_label(egui::Color32::from_rgb(240, 90, 80), format!("error: {e}"));
+            }
+        });
+        ui.colored_label(egui::Color32::from_rgb(230, 190, 90), Trainer::ADAPTER_NOTE);
+    }
+
+    fn left_panel(&mut self, ui: &mut egui::Ui) {
+        let tr = &self.trainer;
+        ui.heading("Input");
+        ui.label(format!(
+            "Synthetic operator (seed {}), {} Hz — session {}: {:.0} / {:.0} s",
+            tr.config().seed,
+            tr.config().rate_hz,
+            tr.session(),
+            tr.session_time(),
+            tr.session_length()
+        ));
+        ui.separator();
+        panels::traces(ui, tr);
+        ui.separator();
+        panels::scores(ui, tr);
+    }
+
+    fn right_panel(&mut self, ui: &mut egui::Ui) {
+        let tr = &self.trainer;
+        ui.heading("Recognition");
+        panels::recognition(ui, tr);
+        ui.separator();
+        let master = tr.master_state();
+        ui.heading(format!("Master  {}", master.label()));
+        states::draw(
+            ui,
+            &states::MASTER_NODES,
+            &self.master_edges,
+            states::master_node(master),
+            egui::Color32::from_rgb(250, 200, 60),
+        );
+        let slave = tr.slave_state();
+        ui.heading(format!("Slave  {}", slave.label()));
+        states::draw(
+            ui,
+            &states::SLAVE_NODES,
+            &self.slave_edges,
+            states::slave_node(slave),
+            egui::Color32::from_rgb(120, 200, 250),
+        );
+        let sync = tr.sync();
+        let (text, color) = match sync {
+            tasklib::master::SyncStatus::InSync => ("in sync".to_string(), panels::P_COLOR),
+            tasklib::master::SyncStatus::OutOfSync { cycles } => (
+                format!("out of sync for {cycles} cycle(s)"),
+                panels::N_COLOR,
+            ),
+        };
+        ui.horizontal(|ui| {
+            ui.label("Sync:");
+            ui.colored_label(color, text);
+        });
+        ui.separator();
+        ui.heading("Link");
+        panels::link(ui, tr);
+    }
+}
+
+impl eframe::App for TrainerApp {
+    fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+        self.stats.tick();
+        let dt = ctx.input(|i| f64::from(i.unstable_dt));
+        self.logic_step(dt);
+        let frames = self.stats.frames();
+        if let Some(shot) = &mut self.screenshot {
+            if !shot.requested && frames >= shot.at_frame {
+                shot.requested = true;
+                let (path, done) = (shot.path.clone(), shot.done.clone());
+                ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(
+                    egui::ScreenshotCallback::new(move |img| {
+                        let r = save_screenshot(&img, &path).map_err(|e| e.to_string());
+                        if let Ok(mut d) = done.lock() {
+                            *d = Some(r);
+                        }
+                    }),
+                ));
+            }
+            let finished = shot.done.lock().ok().and_then(|mut d| d.take());
+            if let Some(r) = finished {
+                match r {
+                    Ok(()) => eprintln!("taskman: saved {}", shot.path.display()),
+                    Err(e) => eprintln!("taskman: screenshot failed: {e}"),
+                }
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+        } else if self.exit_after.is_some_and(|n| frames >= n) {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+        // Keep animating: the simulation runs in real time.
+        ctx.request_repaint();
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.show(ui);
+    }
+
+    fn on_exit(&mut self) {
+        if let Some((mean, p50, p95)) = self.stats.summary() {
+            eprintln!(
+                "taskman: {} frames; frame time mean {:.2} ms, median {:.2} ms, p95 {:.2} ms \
+                 (after {} warm-up frames)",
+                self.stats.frames(),
+                mean * 1e3,
+                p50 * 1e3,
+                p95 * 1e3,
+                FrameStats::WARMUP
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_stats_summary() {
+        let mut s = FrameStats::default();
+        assert!(s.summary().is_none());
+        s.intervals = (0..130).map(|i| if i < 30 { 1.0 } else { 0.01 }).collect();
+        let (mean, p50, p95) = s.summary().unwrap_or_default();
+        assert!((mean - 0.01).abs() < 1e-12 && p50 == 0.01 && p95 == 0.01);
+    }
+
+    #[test]
+    fn logic_step_runs_pauses_and_steps() -> crate::Result<()> {
+        let tr = Trainer::new(crate::trainer::TrainerConfig::default())?;
+        let mut app = TrainerApp::new(tr, false);
+        app.logic_step(0.05);
+        assert!((app.trainer().time() - 0.05).abs() < 1e-9);
+        app.logic_step(5.0); // clamped to 0.1 s
+        assert!((app.trainer().time() - 0.15).abs() < 1e-9);
+        app.request_step();
+        assert!(!app.is_running());
+        app.logic_step(0.05);
+        assert!((app.trainer().time() - 0.19).abs() < 1e-9);
+        app.logic_step(0.05); // paused, nothing queued
+        assert!((app.trainer().time() - 0.19).abs() < 1e-9);
+        Ok(())
+    }
+}

@@ -1,0 +1,70 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+//! The trainer window's panels, driven headless with egui_kittest (no GPU: the viewport shows
+//! its placeholder). The simulation advances only through `logic_step`, as in the window.
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use taskman::trainer::{Trainer, TrainerConfig};
+use taskman::ui::TrainerApp;
+
+fn app_after(seconds: f64) -> TrainerApp {
+    let mut app = TrainerApp::new(Trainer::new(TrainerConfig::default()).unwrap(), false);
+    let n = (seconds / 0.05).round() as usize;
+    for _ in 0..n {
+        app.logic_step(0.05);
+    }
+    app
+}
+
+fn harness(app: TrainerApp) -> Harness<'static, TrainerApp> {
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 720.0))
+        .build_ui_state(|ui, app: &mut TrainerApp| app.show(ui), app)
+}
+
+#[test]
+fn main_panels_show_the_chain() {
+    let mut h = harness(app_after(20.0));
+    h.run_steps(3);
+    for label in [
+        "Input",
+        "Recognition",
+        "Recognized",
+        "Δx",
+        "Sync:",
+        "Link",
+        "Payload",
+    ] {
+        h.get_by_label(label);
+    }
+    h.get_by_label_contains("Synthetic operator (seed 1)");
+    h.get_by_label_contains("Sensor rates a–j");
+    h.get_by_label_contains("f_w scores (threshold");
+    h.get_by_label_contains("Master  ");
+    h.get_by_label_contains("Slave  ");
+    h.get_by_label_contains("bytes/s");
+    h.get_by_label_contains("Adapters not wired in yet");
+    assert!(h.state().trainer().cycles() > 400);
+}
+
+#[test]
+fn pause_and_step_drive_simulated_time() {
+    let mut h = harness(app_after(1.0));
+    h.run_steps(2);
+    assert!(h.state().is_running());
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    assert!(!h.state().is_running());
+    let t0 = h.state().trainer().time();
+    // Drawing never advances the simulation.
+    h.run_steps(5);
+    assert_eq!(h.state().trainer().time(), t0);
+    h.get_by_label("Step").click();
+    h.run_steps(2);
+    h.state_mut().logic_step(0.02);
+    let t1 = h.state().trainer().time();
+    assert!((t1 - t0 - TrainerApp::STEP_S).abs() < 1e-9, "{t0} → {t1}");
+    h.get_by_label("Run").click();
+    h.run_steps(2);
+    assert!(h.state().is_running());
+}

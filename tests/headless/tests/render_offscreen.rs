@@ -1,0 +1,143 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+//! Off-screen rendering of the built-in hand with wgpu: the image is not blank, the hand is
+//! where the camera looks, and two renders agree. Without a wgpu adapter the test says it is
+//! skipped and why — unless `TASKMAN_REQUIRE_GPU=1`, then it fails (CI installs Mesa's
+//! software Vulkan and sets it).
+
+use taskman::render::{Camera, Frame, Offscreen, RgbaImage};
+use taskman::trainer::{ObjectKind, build_sim};
+
+const W: u32 = 320;
+const H: u32 = 240;
+
+fn require_gpu() -> bool {
+    std::env::var("TASKMAN_REQUIRE_GPU").is_ok_and(|v| v == "1")
+}
+
+/// The off-screen renderer, or `None` (skip) when there is no adapter and none is required.
+fn offscreen() -> Option<Offscreen> {
+    match Offscreen::new() {
+        Ok(o) => {
+            eprintln!("rendering with {}", o.adapter_description());
+            Some(o)
+        }
+        Err(e) if !require_gpu() => {
+            eprintln!(
+                "skipped: {e} (install a GPU driver or Mesa's software Vulkan, e.g. \
+                 mesa-vulkan-drivers; set TASKMAN_REQUIRE_GPU=1 to make this a failure)"
+            );
+            None
+        }
+        Err(e) => panic!("TASKMAN_REQUIRE_GPU=1 but no wgpu adapter: {e}"),
+    }
+}
+
+fn scene(object: ObjectKind) -> Frame {
+    let model = engine::builtin::dlr_hit_hand().unwrap();
+    let (sim, _) = build_sim(&model, object).unwrap();
+    Frame::from_sim(&sim, None)
+}
+
+fn diff(a: &RgbaImage, b: &RgbaImage) -> (u8, usize) {
+    assert_eq!((a.width, a.height), (b.width, b.height));
+    let mut max = 0u8;
+    let mut differing = 0;
+    for (p, q) in a.pixels.chunks(4).zip(b.pixels.chunks(4)) {
+        let d = p
+            .iter()
+            .zip(q)
+            .map(|(x, y)| x.abs_diff(*y))
+            .max()
+            .unwrap_or(0);
+        max = max.max(d);
+        differing += usize::from(d > 8);
+    }
+    (max, differing)
+}
+
+fn is_background(p: [u8; 4], bg: [u8; 4]) -> bool {
+    p.iter().zip(bg).all(|(a, b)| a.abs_diff(b) <= 3)
+}
+
+#[test]
+fn renders_the_builtin_hand() {
+    let Some(mut gpu) = offscreen() else { return };
+    let frame = scene(ObjectKind::None);
+    let camera = Camera::default();
+    let a = gpu.render(&frame, &camera, W, H).unwrap();
+    assert_eq!(a.pixels.len(), (W * H * 4) as usize);
+
+    // Not blank: the corner is background; a good share of pixels is not.
+    let bg = a.pixel(0, 0).unwrap();
+    let mut empty = Frame::default();
+    empty.background = frame.background;
+    let blank = gpu.render(&empty, &camera, W, H).unwrap();
+    assert_eq!(
+        blank.pixel(W / 2, H / 2),
+        Some(bg),
+        "background colour is uniform"
+    );
+    let covered = a
+        .pixels
+        .chunks(4)
+        .filter(|p| !is_background([p[0], p[1], p[2], p[3]], bg))
+        .count();
+    let share = covered as f64 / f64::from(W * H);
+    assert!(
+        (0.03..0.8).contains(&share),
+        "hand covers {:.1} % of the image",
+        share * 100.0
+    );
+
+    // The hand is where the camera looks: the centre region has hand pixels.
+    let mut centre_hits = 0;
+    for y in H * 3 / 8..H * 5 / 8 {
+        for x in W * 3 / 8..W * 5 / 8 {
+            centre_hits += usize::from(!is_background(a.pixel(x, y).unwrap(), bg));
+        }
+    }
+    let centre_share = centre_hits as f64 / f64::from(W * H / 16);
+    assert!(
+        centre_share > 0.2,
+        "centre region {:.1} % hand",
+        centre_share * 100.0
+    );
+
+    // Stable: a second render agrees within a tolerance.
+    let b = gpu.render(&frame, &camera, W, H).unwrap();
+    let (max, differing) = diff(&a, &b);
+    assert!(
+        differing <= (W * H / 1000) as usize,
+        "{differing} pixels differ (max {max})"
+    );
+
+    // The object adds pixels; turning the camera changes the image.
+    let with_box = gpu.render(&scene(ObjectKind::Box), &camera, W, H).unwrap();
+    assert!(diff(&a, &with_box).1 > 50, "the box is visible");
+    let mut turned = camera;
+    turned.orbit(300.0, 0.0);
+    let c = gpu.render(&frame, &turned, W, H).unwrap();
+    assert!(diff(&a, &c).1 > 500, "orbiting changes the view");
+}
+
+#[test]
+fn writes_a_png_atomically() {
+    let Some(mut gpu) = offscreen() else { return };
+    let img = gpu
+        .render(&scene(ObjectKind::Box), &Camera::default(), 64, 48)
+        .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("hand.png");
+    img.write_png(&path).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 1, "no temporary file left: {names:?}");
+    assert!(
+        gpu.render(&Frame::default(), &Camera::default(), 0, 10)
+            .is_err()
+    );
+}
