@@ -5,21 +5,17 @@
 //! reorders and delays (up to 200 ms), corrupts, truncates, pads and injects random
 //! datagrams, seeded. One thread drives everything on a simulated clock; every receive is
 //! a blocking read with a timeout for a datagram known to be on its way (readiness, never a
-//! sleep). A second test runs the slave in its own thread on the real clock to measure
-//! loopback round trips and the hold's reaction time.
+//! sleep). `link_realtime.rs` runs the slave in its own thread on the real clock.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
 
 use std::collections::HashMap;
 use std::net::{SocketAddr, UdpSocket};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use tasklib::Gesture;
 use tasklib::link::{
     DropReason, LinkKey, MasterLink, MasterLinkConfig, SlaveEvent, SlaveLink, SlaveLinkConfig,
-    decode_ack,
 };
 use tasklib::state::SlaveState;
 use tasklib::wire::TaskCommand;
@@ -96,7 +92,7 @@ impl Pipe {
         }
     }
 
-    fn push(&mut self, bytes: Vec<u8>, t: f64) {
+    fn push(&mut self, bytes: &[u8], t: f64) {
         let f = self.faults;
         if self.outage || self.rng.chance(f.drop) {
             self.injected[0] += 1;
@@ -105,7 +101,7 @@ impl Pipe {
         let copies = if self.rng.chance(f.dup) { 2 } else { 1 };
         self.injected[1] += copies - 1;
         for _ in 0..copies {
-            let mut b = bytes.clone();
+            let mut b = bytes.to_vec();
             if self.rng.chance(f.corrupt) {
                 // One byte changed: a burst of ≤ 8 bits, always caught by CRC-16 or tag.
                 let i = self.rng.below(b.len());
@@ -307,7 +303,7 @@ impl Sim {
         }
         self.master_sock.send_to(&d, addr(&self.proxy_m)).unwrap();
         let (bytes, _) = recv(&self.proxy_m);
-        self.fwd.push(bytes, self.t);
+        self.fwd.push(&bytes, self.t);
         let arrive = self.t + LATENCY;
         let out = self.fwd.due(arrive);
         for b in &out {
@@ -326,7 +322,7 @@ impl Sim {
         self.poll(arrive);
         for _ in 0..replies {
             let (b, _) = recv(&self.proxy_s);
-            self.back.push(b, arrive);
+            self.back.push(&b, arrive);
         }
         let back = self.back.due(arrive + LATENCY);
         for b in &back {
@@ -551,94 +547,4 @@ fn faults_on_loopback_unkeyed() {
 #[test]
 fn faults_on_loopback_keyed() {
     run_scenario(Some(LinkKey::from_bytes(&[0x42; 32]).unwrap()), 0x8765_4321);
-}
-
-/// The slave in its own thread on the real clock: a read timeout of 2 ms is its poll, and
-/// when the hold engages it sends a heartbeat ack to its peer.
-#[test]
-fn real_time_round_trips_and_hold_reaction() {
-    let key = LinkKey::from_bytes(&[0x17; 32]).unwrap();
-    let epoch = Instant::now();
-    let slave_sock = UdpSocket::bind("127.0.0.1:0").unwrap();
-    slave_sock
-        .set_read_timeout(Some(Duration::from_millis(2)))
-        .unwrap();
-    let slave_addr = addr(&slave_sock);
-    let stop = Arc::new(AtomicBool::new(false));
-    let slave_thread = {
-        let stop = Arc::clone(&stop);
-        let key = key.clone();
-        std::thread::spawn(move || {
-            let mut s = SlaveLink::new(SlaveLinkConfig::keyed(key));
-            let mut peer = None;
-            let mut buf = [0u8; 512];
-            while !stop.load(Ordering::Relaxed) {
-                let got = slave_sock.recv_from(&mut buf);
-                let now = epoch.elapsed().as_secs_f64();
-                match got {
-                    Ok((n, from)) => {
-                        if s.receive(&buf[..n], now).reply {
-                            peer = Some(from);
-                            let _ = slave_sock.send_to(&s.ack(now), from);
-                        }
-                    }
-                    Err(_) => {
-                        let was = s.hold();
-                        if s.poll(now)
-                            && !was
-                            && let Some(p) = peer
-                        {
-                            let _ = slave_sock.send_to(&s.ack(now), p);
-                        }
-                    }
-                }
-            }
-            s
-        })
-    };
-    let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
-    sock.set_read_timeout(Some(Duration::from_millis(500)))
-        .unwrap();
-    let mut m = MasterLink::new(MasterLinkConfig::keyed(key.clone()));
-    m.master_mut().apply(g("GRASP5")).unwrap();
-    let mut buf = [0u8; 512];
-    let n = 3000;
-    for i in 0..n {
-        if i >= 10 {
-            m.master_mut().apply(g("5:XTP")).unwrap();
-        }
-        let d = m.command(i as f32 * 0.01, epoch.elapsed().as_secs_f64());
-        sock.send_to(&d, slave_addr).unwrap();
-        let (len, _) = sock.recv_from(&mut buf).expect("ack");
-        m.receive_ack(&buf[..len], epoch.elapsed().as_secs_f64())
-            .unwrap();
-    }
-    let st = m.stats();
-    assert!(st.sync.is_in_sync());
-    assert_eq!(st.confirmed, n);
-    let offset = st.clock_offset.unwrap();
-    assert!(offset.abs() < 1e-3, "one clock: offset {offset}");
-    // Outage: the master goes silent; the slave's heartbeat reports the hold.
-    let silent_from = epoch.elapsed().as_secs_f64();
-    let (len, _) = sock.recv_from(&mut buf).expect("hold heartbeat");
-    let reported = epoch.elapsed().as_secs_f64() - silent_from;
-    let ack = decode_ack(&buf[..len], Some(&key)).unwrap();
-    assert!(ack.hold, "{ack:?}");
-    assert!(
-        (0.095..0.250).contains(&reported),
-        "hold reported {reported} s after the last command"
-    );
-    stop.store(true, Ordering::Relaxed);
-    let s = slave_thread.join().unwrap();
-    assert_eq!(s.counters().applied, n);
-    assert!(s.hold() && s.state() == m.master().slave_projection());
-    println!(
-        "real time, keyed, loopback: {n} ping-pong cycles; rtt p50 {:.1} µs p99 {:.1} µs; \
-         clock offset {:.1} µs ± {:.1} µs; hold reported {:.1} ms after the last command",
-        st.rtt_p50.unwrap() * 1e6,
-        st.rtt_p99.unwrap() * 1e6,
-        offset * 1e6,
-        st.clock_offset_error.unwrap() * 1e6,
-        reported * 1e3
-    );
 }

@@ -1,0 +1,109 @@
+//! The link on the real clock over loopback UDP (issue 6): the slave in its own thread, the
+//! master ping-ponging commands; round-trip times, clock offset and the hold's reaction time.
+//! Readiness is by blocking reads with timeouts — nothing sleeps.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
+
+use std::net::UdpSocket;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use tasklib::Gesture;
+use tasklib::link::{
+    LinkKey, MasterLink, MasterLinkConfig, SlaveLink, SlaveLinkConfig, decode_ack,
+};
+
+fn g(code: &str) -> Gesture {
+    code.parse().unwrap()
+}
+
+/// The slave in its own thread on the real clock: a read timeout of 2 ms is its poll, and
+/// when the hold engages it sends a heartbeat ack to its peer.
+#[test]
+fn real_time_round_trips_and_hold_reaction() {
+    let key = LinkKey::from_bytes(&[0x17; 32]).unwrap();
+    let epoch = Instant::now();
+    let slave_sock = UdpSocket::bind("127.0.0.1:0").unwrap();
+    slave_sock
+        .set_read_timeout(Some(Duration::from_millis(2)))
+        .unwrap();
+    let slave_addr = slave_sock.local_addr().unwrap();
+    let stop = Arc::new(AtomicBool::new(false));
+    let slave_thread = {
+        let stop = Arc::clone(&stop);
+        let key = key.clone();
+        std::thread::spawn(move || {
+            let mut s = SlaveLink::new(SlaveLinkConfig::keyed(key));
+            let mut peer = None;
+            let mut buf = [0u8; 512];
+            while !stop.load(Ordering::Relaxed) {
+                let got = slave_sock.recv_from(&mut buf);
+                let now = epoch.elapsed().as_secs_f64();
+                match got {
+                    Ok((n, from)) => {
+                        if s.receive(&buf[..n], now).reply {
+                            peer = Some(from);
+                            let _ = slave_sock.send_to(&s.ack(now), from);
+                        }
+                    }
+                    Err(_) => {
+                        let was = s.hold();
+                        if s.poll(now)
+                            && !was
+                            && let Some(p) = peer
+                        {
+                            let _ = slave_sock.send_to(&s.ack(now), p);
+                        }
+                    }
+                }
+            }
+            s
+        })
+    };
+    let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
+    sock.set_read_timeout(Some(Duration::from_millis(500)))
+        .unwrap();
+    let mut m = MasterLink::new(MasterLinkConfig::keyed(key.clone()));
+    m.master_mut().apply(g("GRASP5")).unwrap();
+    let mut buf = [0u8; 512];
+    let n = 3000;
+    for i in 0..n {
+        if i >= 10 {
+            m.master_mut().apply(g("5:XTP")).unwrap();
+        }
+        let d = m.command(i as f32 * 0.01, epoch.elapsed().as_secs_f64());
+        sock.send_to(&d, slave_addr).unwrap();
+        let (len, _) = sock.recv_from(&mut buf).expect("ack");
+        m.receive_ack(&buf[..len], epoch.elapsed().as_secs_f64())
+            .unwrap();
+    }
+    let st = m.stats();
+    assert!(st.sync.is_in_sync());
+    assert_eq!(st.confirmed, n);
+    let offset = st.clock_offset.unwrap();
+    assert!(offset.abs() < 1e-3, "one clock: offset {offset}");
+    // Outage: the master goes silent; the slave's heartbeat reports the hold.
+    let silent_from = epoch.elapsed().as_secs_f64();
+    let (len, _) = sock.recv_from(&mut buf).expect("hold heartbeat");
+    let reported = epoch.elapsed().as_secs_f64() - silent_from;
+    let ack = decode_ack(&buf[..len], Some(&key)).unwrap();
+    assert!(ack.hold, "{ack:?}");
+    assert!(
+        (0.095..0.250).contains(&reported),
+        "hold reported {reported} s after the last command"
+    );
+    stop.store(true, Ordering::Relaxed);
+    let s = slave_thread.join().unwrap();
+    assert_eq!(s.counters().applied, n);
+    assert!(s.hold() && s.state() == m.master().slave_projection());
+    println!(
+        "real time, keyed, loopback: {n} ping-pong cycles; rtt p50 {:.1} µs p99 {:.1} µs; \
+         clock offset {:.1} µs ± {:.1} µs; hold reported {:.1} ms after the last command",
+        st.rtt_p50.unwrap() * 1e6,
+        st.rtt_p99.unwrap() * 1e6,
+        offset * 1e6,
+        st.clock_offset_error.unwrap() * 1e6,
+        reported * 1e3
+    );
+}
