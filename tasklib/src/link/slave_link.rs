@@ -1,7 +1,5 @@
 //! The slave's end of the link: datagrams in, freshness, fail-safe hold, acks out.
 
-use std::cmp::Ordering;
-
 use serde::{Deserialize, Serialize};
 
 use super::datagram::{self, AckDatagram, CommandDatagram, Datagram, DropReason};
@@ -184,9 +182,11 @@ impl SlaveLink {
     /// Engages the hold when nothing fresh arrived for the hold time; returns [`Self::hold`].
     /// A non-finite `now` engages it too (fail-safe).
     pub fn poll(&mut self, now: f64) -> bool {
+        // Compared in whole microseconds, so that 100 ms of simulated 10 ms steps is 100 ms.
         if let Some(t) = self.last_heard
             && !self.hold
-            && (now - t).partial_cmp(&self.hold_after) != Some(Ordering::Less)
+            && (!now.is_finite()
+                || time_us(now).saturating_sub(time_us(t)) >= time_us(self.hold_after))
         {
             self.hold = true;
             self.counters.holds = self.counters.holds.saturating_add(1);

@@ -90,7 +90,7 @@ fn hold_engages_after_100_ms_and_resumes_only_on_resume() {
     let mut s = SlaveLink::new(SlaveLinkConfig::default());
     s.receive(&dgram(1, grasp5(), false, None), 0.0);
     s.receive(&dgram(2, ztp(5.0), false, None), 0.040);
-    assert!(!s.poll(0.139), "99 ms of silence: no hold yet");
+    assert!(!s.poll(0.1399), "99.9 ms of silence: no hold yet");
     assert!(s.poll(0.140), "100 ms: hold");
     assert_eq!(s.counters().holds, 1);
     assert!(decode_ack(&s.ack(0.14), None).unwrap().hold);
@@ -191,4 +191,44 @@ fn keyed_link_rejects_foreign_and_replayed_datagrams() {
     );
     // Foreign datagrams keep nothing alive: the hold still engages.
     assert!(s.poll(0.2));
+}
+
+proptest::proptest! {
+    #[test]
+    fn arbitrary_datagrams_never_panic_nor_move_unless_applied(
+        input in proptest::collection::vec(
+            (proptest::collection::vec(proptest::prelude::any::<u8>(), 0..24), 0u32..40, 0u8..4),
+            1..60,
+        ),
+    ) {
+        let mut s = SlaveLink::new(SlaveLinkConfig::default());
+        let mut t = 0.0;
+        let mut last = 0;
+        for (bytes, seq, kind) in input {
+            t += 0.02;
+            let d = match kind {
+                0 => bytes,
+                1 => dgram(seq, grasp5(), false, None).to_vec(),
+                2 => dgram(seq, ztp(f32::from(bytes.first().copied().unwrap_or(0))), seq % 3 == 0, None).to_vec(),
+                _ => dgram(seq, TaskCommand::new(SlaveState::Standby), false, None).to_vec(),
+            };
+            let before = (s.state(), s.targets());
+            let r = s.receive(&d, t);
+            match r.event {
+                SlaveEvent::Applied { seq, .. } => {
+                    proptest::prop_assert!(seq > last);
+                    last = seq;
+                }
+                SlaveEvent::Held { seq } | SlaveEvent::Refused { seq, .. } => {
+                    proptest::prop_assert!(seq > last);
+                    last = seq;
+                    proptest::prop_assert_eq!(before, (s.state(), s.targets()));
+                }
+                SlaveEvent::Dropped(_) => {
+                    proptest::prop_assert_eq!(before, (s.state(), s.targets()));
+                }
+            }
+            s.poll(t + 0.01);
+        }
+    }
 }
