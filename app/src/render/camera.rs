@@ -18,13 +18,13 @@ pub struct Camera {
 }
 
 impl Default for Camera {
-    /// Looks at the hand's fingers and the object from the palm side.
+    /// Looks at the hand's fingers, thumb and the object from the thumb's side.
     fn default() -> Self {
         Self {
-            target: Vec3::new(0.02, 0.0, 0.12),
-            yaw: 0.7,
-            pitch: 0.3,
-            distance: 0.42,
+            target: Vec3::new(0.05, 0.007, 0.12),
+            yaw: 110f32.to_radians(),
+            pitch: 20f32.to_radians(),
+            distance: 0.45,
             fov_y: 40f32.to_radians(),
         }
     }

@@ -24,6 +24,10 @@ pub use viewport::ViewportResources;
 pub struct FrameStats {
     intervals: Vec<f64>,
     last: Option<Instant>,
+    /// eframe's CPU time per frame (app + egui tessellation), s.
+    cpu: Vec<f64>,
+    /// Time in the logic step (trainer), s.
+    logic: Vec<f64>,
 }
 
 impl FrameStats {
@@ -37,6 +41,27 @@ impl FrameStats {
             self.intervals.push((now - prev).as_secs_f64());
         }
         self.last = Some(now);
+    }
+
+    /// Records eframe's CPU time of the previous frame and this frame's logic-step time.
+    pub fn record_cpu(&mut self, cpu_s: Option<f32>, logic_s: f64) {
+        if let Some(c) = cpu_s {
+            self.cpu.push(f64::from(c));
+        }
+        self.logic.push(logic_s);
+    }
+
+    /// Mean eframe CPU time and mean logic-step time per frame after the warm-up (s).
+    pub fn cpu_summary(&self) -> (f64, f64) {
+        let mean = |v: &[f64]| {
+            let v: Vec<f64> = v.iter().skip(Self::WARMUP).copied().collect();
+            if v.is_empty() {
+                0.0
+            } else {
+                v.iter().sum::<f64>() / v.len() as f64
+            }
+        };
+        (mean(&self.cpu), mean(&self.logic))
     }
 
     /// Frames recorded.
@@ -314,10 +339,13 @@ impl TrainerApp {
 }
 
 impl eframe::App for TrainerApp {
-    fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+    fn logic(&mut self, ctx: &egui::Context, frame: &mut eframe::Frame) {
         self.stats.tick();
         let dt = ctx.input(|i| f64::from(i.unstable_dt));
+        let started = Instant::now();
         self.logic_step(dt);
+        self.stats
+            .record_cpu(frame.info().cpu_usage, started.elapsed().as_secs_f64());
         let frames = self.stats.frames();
         if let Some(shot) = &mut self.screenshot {
             if !shot.requested && frames >= shot.at_frame {
@@ -353,14 +381,17 @@ impl eframe::App for TrainerApp {
 
     fn on_exit(&mut self) {
         if let Some((mean, p50, p95)) = self.stats.summary() {
+            let (cpu, logic) = self.stats.cpu_summary();
             eprintln!(
                 "taskman: {} frames; frame time mean {:.2} ms, median {:.2} ms, p95 {:.2} ms \
-                 (after {} warm-up frames)",
+                 (after {} warm-up frames); per frame: UI CPU {:.2} ms, logic step {:.2} ms",
                 self.stats.frames(),
                 mean * 1e3,
                 p50 * 1e3,
                 p95 * 1e3,
-                FrameStats::WARMUP
+                FrameStats::WARMUP,
+                cpu * 1e3,
+                logic * 1e3
             );
         }
     }

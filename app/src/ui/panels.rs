@@ -64,7 +64,7 @@ pub fn traces(ui: &mut egui::Ui, tr: &Trainer) {
             }
         })
         .show(ui, |plot| {
-            for s in 0..10 {
+            for (s, name) in SENSOR_NAMES.iter().enumerate() {
                 let base = (9 - s) as f64;
                 let y = |r: f32| base + f64::from(r.clamp(-1.0, 1.0)) * 0.45;
                 // Split the trace into runs of one class; consecutive runs share an end point.
@@ -77,14 +77,14 @@ pub fn traces(ui: &mut egui::Ui, tr: &Trainer) {
                         let color = class.map_or(Z_COLOR, class_color);
                         let joint = run.last().copied().unwrap_or(xy);
                         let done = std::mem::replace(&mut run, vec![joint]);
-                        plot.line(Line::new(SENSOR_NAMES[s], PlotPoints::from(done)).color(color));
+                        plot.line(Line::new(*name, PlotPoints::from(done)).color(color));
                     }
                     class = Some(c);
                     run.push(xy);
                 }
                 if run.len() > 1 {
                     let color = class.map_or(Z_COLOR, class_color);
-                    plot.line(Line::new(SENSOR_NAMES[s], PlotPoints::from(run)).color(color));
+                    plot.line(Line::new(*name, PlotPoints::from(run)).color(color));
                 }
             }
         });

@@ -69,8 +69,10 @@ fn renders_the_builtin_hand() {
 
     // Not blank: the corner is background; a good share of pixels is not.
     let bg = a.pixel(0, 0).unwrap();
-    let mut empty = Frame::default();
-    empty.background = frame.background;
+    let empty = Frame {
+        background: frame.background,
+        ..Frame::default()
+    };
     let blank = gpu.render(&empty, &camera, W, H).unwrap();
     assert_eq!(
         blank.pixel(W / 2, H / 2),
@@ -89,18 +91,28 @@ fn renders_the_builtin_hand() {
         share * 100.0
     );
 
-    // The hand is where the camera looks: the centre region has hand pixels.
-    let mut centre_hits = 0;
-    for y in H * 3 / 8..H * 5 / 8 {
-        for x in W * 3 / 8..W * 5 / 8 {
-            centre_hits += usize::from(!is_background(a.pixel(x, y).unwrap(), bg));
+    // The hand is where the camera looks: the middle of the image has hand pixels, the
+    // border (an eighth of the size) has almost none.
+    let (mut centre, mut border) = (0, 0);
+    for y in 0..H {
+        for x in 0..W {
+            let hit = usize::from(!is_background(a.pixel(x, y).unwrap(), bg));
+            if (W / 4..W * 3 / 4).contains(&x) && (H / 4..H * 3 / 4).contains(&y) {
+                centre += hit;
+            } else if x < W / 8 || x >= W * 7 / 8 || y < H / 16 || y >= H * 15 / 16 {
+                border += hit;
+            }
         }
     }
-    let centre_share = centre_hits as f64 / f64::from(W * H / 16);
+    let centre_share = centre as f64 / f64::from(W * H / 4);
     assert!(
-        centre_share > 0.2,
-        "centre region {:.1} % hand",
+        centre_share > 0.15,
+        "middle of the image {:.1} % hand",
         centre_share * 100.0
+    );
+    assert!(
+        border < (W * H / 100) as usize,
+        "{border} hand pixels at the border"
     );
 
     // Stable: a second render agrees within a tolerance.
