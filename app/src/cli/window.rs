@@ -29,6 +29,9 @@ pub struct Args {
     /// then close.
     #[arg(long)]
     pub screenshot: Option<std::path::PathBuf>,
+    /// Leave the 3D view out (panels only; for very slow software renderers).
+    #[arg(long)]
+    pub no_3d: bool,
 }
 
 impl Default for Args {
@@ -40,6 +43,7 @@ impl Default for Args {
             height: 720.0,
             frames: None,
             screenshot: None,
+            no_3d: false,
         }
     }
 }
@@ -86,16 +90,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let frames = args.frames;
     let screenshot = args.screenshot.clone();
+    let no_3d = args.no_3d;
     eframe::run_native(
         "taskman",
         options,
         Box::new(move |cc| {
             let has_gpu = match cc.wgpu_render_state.as_ref() {
-                Some(rs) => {
+                Some(rs) if !no_3d => {
                     TrainerApp::install_gpu(rs);
                     true
                 }
-                None => false,
+                _ => false,
             };
             let mut app = TrainerApp::new(trainer, has_gpu).exit_after(frames);
             if let Some(path) = screenshot {

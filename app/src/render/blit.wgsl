@@ -19,7 +19,18 @@ fn vs_main(@builtin(vertex_index) i: u32) -> VertexOut {
     return out;
 }
 
+// The scene texture holds sRGB-encoded values. A non-sRGB framebuffer (what egui prefers)
+// takes them as they are.
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     return textureSample(scene, samp, in.uv);
+}
+
+// An sRGB framebuffer encodes on write: decode first.
+@fragment
+fn fs_main_srgb_target(in: VertexOut) -> @location(0) vec4<f32> {
+    let c = textureSample(scene, samp, in.uv);
+    let lo = c.rgb / 12.92;
+    let hi = pow((c.rgb + 0.055) / 1.055, vec3<f32>(2.4));
+    return vec4<f32>(select(hi, lo, c.rgb <= vec3<f32>(0.04045)), c.a);
 }

@@ -13,10 +13,9 @@ use super::camera::Camera;
 use super::geometry::{self, MeshGeometry, Vertex};
 use super::scene::{Frame, Instance, MeshRef, Prim};
 
-/// Colour format of the scene target (sRGB-encoded 8-bit RGBA).
-pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
-/// The same bytes viewed without sRGB decoding (to copy into a non-sRGB framebuffer).
-pub const COLOR_FORMAT_RAW: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// Colour format of the scene target: 8-bit RGBA holding sRGB-encoded values (the shader
+/// encodes), so no sRGB view formats are needed.
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// Depth format of the scene target.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -59,10 +58,8 @@ impl GpuMesh {
 pub struct RenderTarget {
     /// The colour texture ([`COLOR_FORMAT`], copyable, sampleable).
     pub color: wgpu::Texture,
-    /// sRGB view (render attachment; sampling it yields linear colour).
+    /// The colour view (render attachment; sampling yields sRGB-encoded values).
     pub view: wgpu::TextureView,
-    /// Raw view ([`COLOR_FORMAT_RAW`]: sampling yields the sRGB-encoded values).
-    pub raw_view: wgpu::TextureView,
     depth: wgpu::TextureView,
     /// Size in pixels.
     pub size: (u32, u32),
@@ -87,7 +84,7 @@ impl RenderTarget {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
                 | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[COLOR_FORMAT_RAW],
+            view_formats: &[],
         });
         let depth = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("taskman scene depth"),
@@ -100,14 +97,9 @@ impl RenderTarget {
             view_formats: &[],
         });
         let view = color.create_view(&wgpu::TextureViewDescriptor::default());
-        let raw_view = color.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(COLOR_FORMAT_RAW),
-            ..Default::default()
-        });
         Self {
             color,
             view,
-            raw_view,
             depth: depth.create_view(&wgpu::TextureViewDescriptor::default()),
             size,
         }
@@ -141,15 +133,6 @@ fn key(m: &MeshRef) -> Key {
         MeshRef::Prim(Prim::Cylinder) => Key::Prim(1),
         MeshRef::Prim(Prim::Sphere) => Key::Prim(2),
         MeshRef::Part(mesh, i) => Key::Part(Arc::as_ptr(mesh) as usize, *i),
-    }
-}
-
-fn srgb_to_linear(c: f32) -> f64 {
-    let c = f64::from(c.clamp(0.0, 1.0));
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
     }
 }
 
@@ -351,11 +334,12 @@ impl SceneRenderer {
                 view: &target.view,
                 resolve_target: None,
                 ops: wgpu::Operations {
+                    // Stored as given: the target holds sRGB-encoded values.
                     load: wgpu::LoadOp::Clear(wgpu::Color {
-                        r: srgb_to_linear(bg[0]),
-                        g: srgb_to_linear(bg[1]),
-                        b: srgb_to_linear(bg[2]),
-                        a: f64::from(bg[3]),
+                        r: f64::from(bg[0].clamp(0.0, 1.0)),
+                        g: f64::from(bg[1].clamp(0.0, 1.0)),
+                        b: f64::from(bg[2].clamp(0.0, 1.0)),
+                        a: f64::from(bg[3].clamp(0.0, 1.0)),
                     }),
                     store: wgpu::StoreOp::Store,
                 },

@@ -132,9 +132,10 @@ impl Offscreen {
         width: u32,
         height: u32,
     ) -> Result<RgbaImage> {
-        if !(1..=8192).contains(&width) || !(1..=8192).contains(&height) {
+        let max = self.device.limits().max_texture_dimension_2d.min(8192);
+        if !(1..=max).contains(&width) || !(1..=max).contains(&height) {
             return Err(Error::Invalid(format!(
-                "image size {width}×{height} outside 1..=8192"
+                "image size {width}×{height} outside 1..={max} (this adapter's limit)"
             )));
         }
         let target = RenderTarget::new(&self.device, width, height);

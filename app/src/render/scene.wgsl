@@ -26,6 +26,12 @@ struct VertexOut {
     @location(2) color: vec4<f32>,
 };
 
+fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
+    let lo = c * 12.92;
+    let hi = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(hi, lo, c <= vec3<f32>(0.0031308));
+}
+
 fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
     let lo = c / 12.92;
     let hi = pow((c + 0.055) / 1.055, vec3<f32>(2.4));
@@ -67,5 +73,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let spec = pow(max(dot(n, h), 0.0), 48.0) * 0.25;
     let base = in.color.rgb;
     let lit = base * (0.12 + 0.10 * sky + 0.55 * key + 0.30 * head) + vec3<f32>(spec);
-    return vec4<f32>(lit, in.color.a);
+    // The target is plain Rgba8Unorm holding sRGB-encoded values (no sRGB view formats
+    // needed, which GL-class adapters lack).
+    return vec4<f32>(linear_to_srgb(clamp(lit, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
 }

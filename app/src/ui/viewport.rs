@@ -14,7 +14,6 @@ pub struct ViewportResources {
     blit_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     bind_group: Option<wgpu::BindGroup>,
-    raw: bool,
 }
 
 impl ViewportResources {
@@ -64,7 +63,11 @@ impl ViewportResources {
             multisample: wgpu::MultisampleState::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &module,
-                entry_point: Some("fs_main"),
+                entry_point: Some(if target_format.is_srgb() {
+                    "fs_main_srgb_target"
+                } else {
+                    "fs_main"
+                }),
                 targets: &[Some(wgpu::ColorTargetState {
                     format: target_format,
                     blend: None,
@@ -86,8 +89,6 @@ impl ViewportResources {
             blit_layout,
             sampler,
             bind_group: None,
-            // A non-sRGB framebuffer (what egui prefers) gets the encoded bytes as they are.
-            raw: !target_format.is_srgb(),
         }
     }
 }
@@ -114,10 +115,11 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
         let Some(r) = resources.get_mut::<ViewportResources>() else {
             return Vec::new();
         };
-        let size = (self.size_px.0.clamp(1, 8192), self.size_px.1.clamp(1, 8192));
+        let max = device.limits().max_texture_dimension_2d.clamp(1, 8192);
+        let size = (self.size_px.0.clamp(1, max), self.size_px.1.clamp(1, max));
         if r.target.as_ref().is_none_or(|t| t.size != size) {
             let t = RenderTarget::new(device, size.0, size.1);
-            let view = if r.raw { &t.raw_view } else { &t.view };
+            let view = &t.view;
             r.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("taskman blit bind group"),
                 layout: &r.blit_layout,
