@@ -371,8 +371,11 @@ impl eframe::App for TrainerApp {
         } else if self.exit_after.is_some_and(|n| frames >= n) {
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
-        // Keep animating: the simulation runs in real time.
-        ctx.request_repaint();
+        // Keep animating while the simulation runs (or a measured/screenshot run is pending);
+        // paused, egui repaints on input only.
+        if self.running || self.exit_after.is_some() || self.screenshot.is_some() {
+            ctx.request_repaint();
+        }
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {

@@ -101,6 +101,13 @@ pub fn scores(ui: &mut egui::Ui, tr: &Trainer) {
         .and_then(|r| r.output.gesture)
         .and_then(|g| g.manipulation());
     ui.label(format!("f_w scores (threshold {:.2})", last.threshold));
+    let top = last
+        .scores
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(last.threshold * 1.5, f32::max)
+        .max(0.1) as f64;
     let bars: Vec<Bar> = Manipulation::ALL
         .iter()
         .enumerate()
@@ -126,16 +133,21 @@ pub fn scores(ui: &mut egui::Ui, tr: &Trainer) {
         .allow_scroll(false)
         .include_y(0.0)
         .include_y(f64::from(last.threshold) * 1.5)
-        .x_axis_formatter(|m, _| {
-            let i = m.value.round();
-            if (m.value - i).abs() < 1e-6 && (0.0..12.0).contains(&i) {
-                Manipulation::ALL[i as usize].code().to_string()
-            } else {
-                String::new()
-            }
-        })
+        .show_axes([false, true])
+        .include_y(-0.12 * top)
         .show(ui, |plot| {
             plot.bar_chart(BarChart::new("f_w", bars));
+            // Every bar labelled with its manipulation code, under the axis.
+            for (i, m) in Manipulation::ALL.iter().enumerate() {
+                plot.text(
+                    egui_plot::Text::new(
+                        m.code(),
+                        egui_plot::PlotPoint::new(i as f64, -0.06 * top),
+                        egui::RichText::new(m.code()).monospace().size(9.0),
+                    )
+                    .color(egui::Color32::from_gray(170)),
+                );
+            }
             plot.hline(
                 HLine::new("threshold", f64::from(last.threshold))
                     .color(egui::Color32::from_rgb(250, 120, 40))
