@@ -64,7 +64,7 @@ impl Camera {
         let (dmin, dmax) = Self::DISTANCE_RANGE;
         Self {
             target: (lo + hi) * 0.5,
-            distance: (radius / (self.fov_y * 0.5).sin() * 0.9).clamp(dmin, dmax),
+            distance: (radius / (self.fov_y * 0.5).tan() * 1.05).clamp(dmin, dmax),
             ..*self
         }
     }

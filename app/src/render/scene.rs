@@ -95,6 +95,10 @@ pub const AXIS_COLORS: [[f32; 4]; 3] = [
     [0.25, 0.4, 0.95, 1.0],
 ];
 
+fn col_t(i: &Instance) -> Vec3 {
+    Vec3::new(i.translation[0], i.translation[1], i.translation[2])
+}
+
 impl Frame {
     /// The hand and objects of `sim`, plus the task frame's axes when given.
     pub fn from_sim(sim: &Sim, task_frame: Option<Pose>) -> Self {
@@ -106,25 +110,38 @@ impl Frame {
         f
     }
 
-    /// Axis-aligned bounds of every instance (each taken as a sphere around its centre that
-    /// encloses its scaled unit shape), or `None` for an empty frame.
+    /// Axis-aligned world bounds of every instance: mesh parts from their transformed
+    /// vertices, primitives from the corners of their scaled unit cube; `None` when empty.
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
-        let mut it = self.items.iter().filter_map(|d| {
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        for d in &self.items {
             let i = &d.instance;
-            let c = Vec3::new(i.translation[0], i.translation[1], i.translation[2]);
-            let r = match d.mesh {
-                MeshRef::Prim(_) => 0.5 * Vec3::new(i.scale[0], i.scale[1], i.scale[2]).length(),
-                MeshRef::Part(ref m, k) => m.parts.get(k).map_or(0.0, |p| {
-                    p.vertices
-                        .iter()
-                        .map(|v| Vec3::from_array(*v).length())
-                        .fold(0.0, f32::max)
-                }),
+            let col = |k: usize| Vec3::new(i.rot[k][0], i.rot[k][1], i.rot[k][2]);
+            let (r, t) = (Mat3::from_cols(col(0), col(1), col(2)), col_t(i));
+            let s = Vec3::new(i.scale[0], i.scale[1], i.scale[2]);
+            let mut add = |v: Vec3| {
+                let w = r * (v * s) + t;
+                if w.is_finite() {
+                    lo = lo.min(w);
+                    hi = hi.max(w);
+                }
             };
-            (c.is_finite() && r.is_finite()).then_some((c - Vec3::splat(r), c + Vec3::splat(r)))
-        });
-        let first = it.next()?;
-        Some(it.fold(first, |(lo, hi), (a, b)| (lo.min(a), hi.max(b))))
+            match &d.mesh {
+                MeshRef::Prim(_) => {
+                    for k in 0..8 {
+                        let corner = |b: usize| if k & b == 0 { -0.5 } else { 0.5 };
+                        add(Vec3::new(corner(1), corner(2), corner(4)));
+                    }
+                }
+                MeshRef::Part(m, k) => {
+                    for v in m.parts.get(*k).map_or(&[][..], |p| &p.vertices[..]) {
+                        add(Vec3::from_array(*v));
+                    }
+                }
+            }
+        }
+        (lo.cmple(hi).all()).then_some((lo, hi))
     }
 
     /// Adds an instance.
@@ -255,6 +272,21 @@ mod tests {
             assert!(i.scale[..3].iter().all(|&s| s > 0.0), "{i:?}");
         }
         Ok(())
+    }
+
+    #[test]
+    fn bounds_enclose_the_shapes() {
+        assert!(Frame::default().bounds().is_none());
+        let mut f = Frame::default();
+        f.push(
+            MeshRef::Prim(Prim::Box),
+            Pose::from_translation(Vec3::X),
+            Vec3::new(2.0, 1.0, 1.0),
+            [1.0; 4],
+        );
+        let (lo, hi) = f.bounds().unwrap_or((Vec3::ZERO, Vec3::ZERO));
+        assert!((lo - Vec3::new(0.0, -0.5, -0.5)).length() < 1e-6, "{lo}");
+        assert!((hi - Vec3::new(2.0, 0.5, 0.5)).length() < 1e-6, "{hi}");
     }
 
     #[test]

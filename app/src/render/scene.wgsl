@@ -72,7 +72,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let h = normalize(l + view);
     let spec = pow(max(dot(n, h), 0.0), 48.0) * 0.25;
     let base = in.color.rgb;
-    let lit = base * (0.12 + 0.10 * sky + 0.55 * key + 0.30 * head) + vec3<f32>(spec);
+    // A faint colourless head-light term keeps black materials' shapes readable.
+    let lit = base * (0.12 + 0.10 * sky + 0.55 * key + 0.30 * head) + vec3<f32>(spec + 0.035 * head);
     // The target is plain Rgba8Unorm holding sRGB-encoded values (no sRGB view formats
     // needed, which GL-class adapters lack).
     return vec4<f32>(linear_to_srgb(clamp(lit, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);

@@ -153,3 +153,51 @@ fn writes_a_png_atomically() {
             .is_err()
     );
 }
+
+/// The hand corpus (`$TASKMAN_HAND_CORPUS`, relative to the workspace root), if set.
+fn corpus() -> Option<std::path::PathBuf> {
+    let p = std::path::PathBuf::from(std::env::var_os("TASKMAN_HAND_CORPUS")?);
+    Some(if p.is_absolute() {
+        p
+    } else {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(p)
+    })
+}
+
+#[test]
+fn renders_a_mesh_hand_framed() {
+    let Some(dir) = corpus() else {
+        eprintln!("skipped: TASKMAN_HAND_CORPUS is unset (CI: ../shared/hands)");
+        return;
+    };
+    let Some(mut gpu) = offscreen() else { return };
+    let path = dir.join("schunk_svh_hand/schunk_svh_hand_left.urdf");
+    let model = engine::urdf::load_file(&path, &engine::urdf::LoadOptions::default()).unwrap();
+    let (sim, _) = build_sim(&model, ObjectKind::None).unwrap();
+    let frame = Frame::from_sim(&sim, None);
+    let (lo, hi) = frame.bounds().unwrap();
+    let camera = Camera::default().framing(lo, hi);
+    let img = gpu.render(&frame, &camera, W, H).unwrap();
+    let bg = img.pixel(0, 0).unwrap();
+    let covered = img
+        .pixels
+        .chunks(4)
+        .filter(|p| !is_background([p[0], p[1], p[2], p[3]], bg))
+        .count();
+    let share = covered as f64 / f64::from(W * H);
+    assert!(
+        (0.03..0.9).contains(&share),
+        "mesh hand covers {:.1} %",
+        share * 100.0
+    );
+    let centre = img.pixel(W / 2, H / 2).unwrap();
+    let mid_row_hits = (0..W)
+        .filter(|&x| !is_background(img.pixel(x, H / 2).unwrap(), bg))
+        .count();
+    assert!(
+        mid_row_hits > 5,
+        "centre row empty (centre pixel {centre:?})"
+    );
+}
