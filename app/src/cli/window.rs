@@ -3,12 +3,17 @@
 
 use anyhow::Context;
 
+use crate::render::{Camera, Frame};
 use crate::trainer::{ObjectKind, Trainer, TrainerConfig};
 use crate::ui::TrainerApp;
 
 /// Arguments of `taskman window`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
+    /// The hand: `builtin:dlr_hit_hand` or a URDF file (until the generic adapter is wired in,
+    /// any hand just holds its pose).
+    #[arg(long, default_value = "builtin:dlr_hit_hand")]
+    pub hand: String,
     /// Synthetic operator seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -37,6 +42,7 @@ pub struct Args {
 impl Default for Args {
     fn default() -> Self {
         Self {
+            hand: "builtin:dlr_hit_hand".into(),
             seed: 1,
             object: "box".into(),
             width: 1280.0,
@@ -72,12 +78,27 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     {
         anyhow::bail!("window size {}×{} below 320×240", args.width, args.height);
     }
-    let trainer = Trainer::new(TrainerConfig {
-        seed: args.seed,
-        object,
-        ..TrainerConfig::default()
-    })
+    let model = engine::builtin::load_hand(&args.hand, &engine::urdf::LoadOptions::default())
+        .with_context(|| format!("loading hand {}", args.hand))?;
+    let trainer = Trainer::with_model(
+        &model,
+        TrainerConfig {
+            seed: args.seed,
+            object,
+            ..TrainerConfig::default()
+        },
+    )
     .context("starting the trainer")?;
+    // The default camera suits the built-in hand; frame any other.
+    let camera = if args.hand == "builtin:dlr_hit_hand" {
+        Camera::default()
+    } else {
+        Frame::from_sim(trainer.sim(), None)
+            .bounds()
+            .map_or_else(Camera::default, |(lo, hi)| {
+                Camera::default().framing(lo, hi)
+            })
+    };
     let mut options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("TaskMan Studio — trainer")
@@ -102,7 +123,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 }
                 _ => false,
             };
-            let mut app = TrainerApp::new(trainer, has_gpu).exit_after(frames);
+            let mut app = TrainerApp::new(trainer, has_gpu)
+                .with_camera(camera)
+                .exit_after(frames);
             if let Some(path) = screenshot {
                 app = app.screenshot(path, frames.unwrap_or(90));
             }

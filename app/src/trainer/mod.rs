@@ -390,10 +390,11 @@ impl Trainer {
         self.object
     }
 
-    /// The task frame in the world. Placeholder until the adapters provide it: the object's
-    /// initial position, axes of the palm.
-    pub fn task_frame(&self) -> Pose {
-        Pose::from_translation(Vec3::from_array(OBJECT_POSITION))
+    /// The task frame in the world, when there is an object. Placeholder until the adapters
+    /// provide it: the object's initial position, axes of the palm.
+    pub fn task_frame(&self) -> Option<Pose> {
+        self.object
+            .map(|_| Pose::from_translation(Vec3::from_array(OBJECT_POSITION)))
     }
 
     /// Draws the hand and the object (through the engine's drawing interface).

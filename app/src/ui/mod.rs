@@ -105,6 +105,7 @@ fn save_screenshot(img: &egui::ColorImage, path: &std::path::Path) -> crate::Res
 pub struct TrainerApp {
     trainer: Trainer,
     camera: Camera,
+    home: Camera,
     running: bool,
     speed: f64,
     pending_steps: u32,
@@ -127,6 +128,7 @@ impl TrainerApp {
         Self {
             trainer,
             camera: Camera::default(),
+            home: Camera::default(),
             running: true,
             speed: 1.0,
             pending_steps: 0,
@@ -138,6 +140,13 @@ impl TrainerApp {
             master_edges: states::master_edges(),
             slave_edges: states::slave_edges(),
         }
+    }
+
+    /// Starts with `camera` (also what "Reset view" and a double click return to).
+    pub fn with_camera(mut self, camera: Camera) -> Self {
+        self.camera = camera;
+        self.home = camera;
+        self
     }
 
     /// Closes the window after `frames` frames (for measuring frame time and screenshots).
@@ -241,8 +250,8 @@ impl TrainerApp {
                 egui::ScrollArea::vertical().show(ui, |ui| self.right_panel(ui));
             });
         egui::CentralPanel::default().show(ui, |ui| {
-            let frame = Frame::from_sim(self.trainer.sim(), Some(self.trainer.task_frame()));
-            viewport::show(ui, &mut self.camera, frame, self.has_gpu);
+            let frame = Frame::from_sim(self.trainer.sim(), self.trainer.task_frame());
+            viewport::show(ui, &mut self.camera, self.home, frame, self.has_gpu);
         });
     }
 
@@ -265,7 +274,7 @@ impl TrainerApp {
                     .logarithmic(true),
             );
             if ui.button("Reset view").clicked() {
-                self.camera = Camera::default();
+                self.camera = self.home;
             }
             ui.separator();
             ui.monospace(format!(

@@ -161,7 +161,8 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
 
 /// Shows the 3D view filling `ui`'s available space; handles orbit/pan/zoom on `camera`.
 /// Without a wgpu render state (e.g. in UI tests) it shows a placeholder text instead.
-pub fn show(ui: &mut egui::Ui, camera: &mut Camera, frame: Frame, has_gpu: bool) {
+/// A double click returns the camera to `home`.
+pub fn show(ui: &mut egui::Ui, camera: &mut Camera, home: Camera, frame: Frame, has_gpu: bool) {
     let size = ui.available_size().max(egui::vec2(64.0, 64.0));
     let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
     let shift = ui.input(|i| i.modifiers.shift);
@@ -181,7 +182,7 @@ pub fn show(ui: &mut egui::Ui, camera: &mut Camera, frame: Frame, has_gpu: bool)
         }
     }
     if response.double_clicked() {
-        *camera = Camera::default();
+        *camera = home;
     }
     if !has_gpu {
         ui.painter()
