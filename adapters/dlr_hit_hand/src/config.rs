@@ -96,91 +96,15 @@ pub fn assigned_fingers(mode: FingerMode) -> &'static [usize] {
     }
 }
 
-/// Gains and thresholds of the contact-aware grasp.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GraspConfig {
-    /// Stiffness for free motion: rest pose and preshape (N·m/rad).
-    pub free_stiffness: f32,
-    /// Low stiffness while closing on the object (N·m/rad).
-    pub approach_stiffness: f32,
-    /// Lower still once a finger touches, while the others close (N·m/rad).
-    pub contact_stiffness: f32,
-    /// Raised again to hold once every assigned finger touches (N·m/rad).
-    pub hold_stiffness: f32,
-    /// Joint damping (N·m·s/rad).
-    pub damping: f32,
-    /// Closing speed of the approach targets (rad/s, along the largest joint change).
-    pub approach_speed: f32,
-    /// Preshape is done when every joint is this close to its target (rad)…
-    pub preshape_tolerance: f32,
-    /// …or after this long (s).
-    pub preshape_timeout: f64,
-    /// A flexion joint lagging its target by more than this counts as contact (rad).
-    pub contact_lag: f32,
-    /// A flexion torque estimate above this counts as contact (N·m).
-    pub contact_torque: f32,
-    /// A link normal force above this counts as contact (N).
-    pub contact_force: f32,
-    /// How far beyond the contact pose the flexion joints are commanded to hold (rad)…
-    pub hold_squeeze: f32,
-    /// …capped so `hold_stiffness · squeeze` never exceeds this torque (N·m): grip force cap.
-    pub max_grip_torque: f32,
-    /// Time holding before the task frame is latched (s).
-    pub settle_time: f64,
-    /// A fingertip target the IK misses by more than this is out of reach (m): the fingers
-    /// stay at the last reachable pose.
-    pub ik_tolerance: f32,
-}
-
-impl Default for GraspConfig {
-    fn default() -> Self {
-        Self {
-            free_stiffness: 2.0,
-            approach_stiffness: 0.8,
-            contact_stiffness: 0.4,
-            hold_stiffness: 2.0,
-            damping: 0.02,
-            approach_speed: 1.2,
-            preshape_tolerance: 0.05,
-            preshape_timeout: 0.5,
-            contact_lag: 0.12,
-            contact_torque: 0.1,
-            contact_force: 0.05,
-            hold_squeeze: 0.15,
-            max_grip_torque: 0.3,
-            settle_time: 0.2,
-            ik_tolerance: 1e-3,
-        }
-    }
-}
-
-impl GraspConfig {
-    /// The squeeze actually commanded beyond contact (rad): `hold_squeeze`, capped by the grip
-    /// torque limit.
-    pub fn squeeze(&self) -> f32 {
-        if self.hold_stiffness > 0.0 {
-            self.hold_squeeze
-                .min(self.max_grip_torque / self.hold_stiffness)
-                .max(0.0)
-        } else {
-            0.0
-        }
-    }
-}
+/// Gains and thresholds of the contact-aware grasp (shared with every adapter).
+pub use engine::taskspace::GraspConfig;
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn squeeze_respects_the_grip_torque_cap() {
-        let c = GraspConfig {
-            hold_squeeze: 0.5,
-            max_grip_torque: 0.2,
-            hold_stiffness: 2.0,
-            ..GraspConfig::default()
-        };
-        assert!((c.squeeze() - 0.1).abs() < 1e-6);
+    fn box_plans_keep_unassigned_fingers_still() {
         assert_eq!(assigned_fingers(FingerMode::Three), [0, 1, 2]);
         let p = ApproachPlan::BOX_3;
         assert_eq!(p.preshape[3], p.close[3], "unassigned fingers do not move");

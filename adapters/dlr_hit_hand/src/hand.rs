@@ -11,7 +11,7 @@ use crate::config::{
     ApproachPlan, FINGERS, FOLLOWERS, FingerPose, GraspConfig, JOINTS, LEADER, assigned_fingers,
 };
 use crate::error::{Error, Result};
-use crate::grasp::{FingerApproach, FingerReading};
+use crate::grasp::{CLOSING, FingerApproach, FingerReading};
 use crate::joint_space::JointMap;
 
 /// The fingertip contact point in each `*_tip` link frame (m): the distal pad, 15 mm back from
@@ -195,6 +195,7 @@ impl DlrHitHand {
         }
         FingerReading {
             joints: self.dof[finger].map(|k| self.state[self.map[k]]),
+            closing: CLOSING,
             link_force: force,
             link_contact: touching,
         }
@@ -291,7 +292,7 @@ impl DlrHitHand {
             }
             if assigned.iter().all(|&f| a.approach[f].is_touching()) {
                 for &f in assigned {
-                    if let Some(h) = a.approach[f].hold_targets(&cfg) {
+                    if let Some(h) = a.approach[f].hold_targets(&CLOSING, &cfg) {
                         a.hold[f] = h;
                     }
                 }

@@ -9,12 +9,17 @@
 //!
 //! Everything is in the hand's root (palm) frame, metres and radians; joint vectors are the
 //! hand's independent DoF in command order ([`HandModel::dof_joints`]).
+//!
+//! The contact-aware approach that precedes the latch (close, detect contact, soften, hold
+//! with a capped squeeze) is here too ([`grasp`]), for every adapter.
 
 mod chain;
 mod frame;
+pub mod grasp;
 
 pub use chain::{Chain, IkParams, IkSolution, MAX_CHAIN_DOF, MAX_CHAIN_JOINTS};
 pub use frame::{FingerPoint, RigidGrasp, TaskFrame};
+pub use grasp::{FingerApproach, FingerReading, GraspConfig};
 
 use rapier3d::math::Vec3;
 

@@ -1,0 +1,86 @@
+//! The generic adapter on the built-in hand model, driving a dummy hand.
+#![allow(clippy::unwrap_used)]
+
+use tasklib::effector::DummyEffector;
+use tasklib::gesture::{Direction, Dof, GraspKind, Manipulation};
+
+use super::*;
+
+fn adapter() -> GenericUrdf {
+    GenericUrdf::new(&engine::builtin::dlr_hit_hand().unwrap(), None).unwrap()
+}
+
+fn run(a: &mut GenericUrdf, hand: &mut DummyEffector, input: &TaskInput, n: usize) -> CycleReport {
+    let mut r = CycleReport::new(Phase::Idle);
+    for _ in 0..n {
+        r = a.cycle(input, hand).unwrap();
+        hand.step(0.01);
+    }
+    r
+}
+
+#[test]
+fn grasps_holds_and_manipulates_the_dummy_box() {
+    let mut hand = dlr_hit_hand::dummy::hand_with_box();
+    let mut a = adapter();
+    assert_eq!(a.name(), "dlr_hit_hand");
+    assert_eq!(
+        run(&mut a, &mut hand, &TaskInput::STANDBY, 5).phase,
+        Phase::Idle
+    );
+    let grasp = TaskInput {
+        state: SlaveState::Grasp(FingerMode::Three),
+        targets: [0.0; 6],
+    };
+    let r = run(&mut a, &mut hand, &grasp, 200);
+    assert_eq!(
+        (r.phase, r.assigned, r.in_contact),
+        (Phase::Hold, 3, 3),
+        "{r:?}"
+    );
+    assert!(a.task_frame().is_some(), "latched after settling");
+    let little = hand.commands()[14];
+    assert_eq!(little.position, 0.0, "unassigned fingers stay at rest");
+    let manip = TaskInput {
+        state: SlaveState::Manipulate {
+            mode: FingerMode::Three,
+            manip: Manipulation {
+                dof: Dof::XT,
+                dir: Direction::Positive,
+            },
+        },
+        targets: [0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+    };
+    let before: Vec<f32> = hand.commands().iter().map(|c| c.position).collect();
+    let r = run(&mut a, &mut hand, &manip, 3);
+    assert_eq!(r.phase, Phase::Manipulate);
+    let after: Vec<f32> = hand.commands().iter().map(|c| c.position).collect();
+    assert!(before != after, "a 1 mm move changes the finger targets");
+    assert!(!a.saturated() && r.ik_error_mm < 1.0, "{r:?}");
+    assert_eq!(
+        run(&mut a, &mut hand, &TaskInput::STANDBY, 1).phase,
+        Phase::Idle
+    );
+    assert!(a.task_frame().is_none(), "standby releases");
+}
+
+#[test]
+fn the_pistol_is_refused_with_a_reason_and_the_hand_holds_still() {
+    let mut hand = dlr_hit_hand::dummy::hand_with_box();
+    let mut a = adapter();
+    run(&mut a, &mut hand, &TaskInput::STANDBY, 1);
+    let pistol = TaskInput {
+        state: SlaveState::Pistol(tasklib::state::TriggerState::Released),
+        targets: [0.0; 6],
+    };
+    let e = a.cycle(&pistol, &mut hand).unwrap_err().to_string();
+    assert!(e.contains("pistol"), "{e}");
+    let s = a.supported_tasks();
+    assert!(
+        s.iter().any(
+            |t| t.task == tasklib::gesture::Gesture::Grasp(GraspKind::Five) && t.is_supported()
+        )
+    );
+    a.reset();
+    assert_eq!(a.phase(), Phase::Idle);
+}

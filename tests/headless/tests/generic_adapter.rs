@@ -1,0 +1,261 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+//! The generic URDF adapter on the hand corpus (`$TASKMAN_HAND_CORPUS`, relative values against
+//! the workspace root; CI sets `../shared/hands`; unset, the corpus tests print a skip message):
+//! Allegro (4 fingers incl. the thumb), Schunk SVH (5 fingers, mimic couplings), the Panda
+//! gripper (2 fingers on one DoF: grasp only, refusals with reasons) and the hittwo DLR/HIT
+//! model; and a grasp of the 5 cm box on the built-in hand in the simulation.
+
+use std::path::{Path, PathBuf};
+
+use engine::urdf::{LoadOptions, load_file};
+use engine::{ObjectSpec, Pose, Sim, SimConfig, Vec3};
+use generic_urdf::{GenericUrdf, HandAnalysis, analyse};
+use tasklib::adapter::{Adapter, Phase, TaskInput};
+use tasklib::effector::{EffectorLimits, LimitedEffector};
+use tasklib::gesture::FingerMode;
+use tasklib::slave::Slave;
+use tasklib::state::SlaveState;
+use tasklib::wire::TaskCommand;
+
+fn corpus_dir() -> Option<PathBuf> {
+    let v = std::env::var_os("TASKMAN_HAND_CORPUS")?;
+    let p = PathBuf::from(v);
+    if p.is_absolute() {
+        return Some(p);
+    }
+    Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(p))
+}
+
+fn skip() {
+    println!("skipped: TASKMAN_HAND_CORPUS is not set (CI sets it to ../shared/hands)");
+}
+
+fn load(dir: &Path, rel: &str) -> (engine::HandModel, HandAnalysis) {
+    let model =
+        load_file(&dir.join(rel), &LoadOptions::default()).unwrap_or_else(|e| panic!("{rel}: {e}"));
+    let a = analyse(&model);
+    println!(
+        "{rel}: palm {}, normal {:?}, fingers {:?}, thumb {:?}, {} tasks supported, problems {:?}",
+        a.palm,
+        a.palm_normal,
+        a.fingers
+            .iter()
+            .map(|f| format!("{} ({} DoF, closing {:?})", f.name, f.dof, f.closing))
+            .collect::<Vec<_>>(),
+        a.thumb,
+        a.supported_tasks.len(),
+        a.problems
+    );
+    (model, a)
+}
+
+fn supports(a: &HandAnalysis, code: &str) -> bool {
+    a.supported_tasks.iter().any(|c| c == code)
+}
+
+fn refusal<'a>(a: &'a HandAnalysis, code: &str) -> &'a str {
+    a.refused
+        .iter()
+        .find(|r| r.task == code)
+        .map_or("", |r| r.reason.as_str())
+}
+
+/// A few grasp cycles on the simulated hand through the generic adapter: no error, fingers
+/// assigned as the mode says.
+fn smoke(model: &engine::HandModel, mode: FingerMode, fingers: u8) {
+    let mut adapter = GenericUrdf::new(model, None).unwrap();
+    let sim = Sim::new(model, &SimConfig::default()).unwrap();
+    let mut hand = LimitedEffector::new(sim, EffectorLimits::default());
+    let input = TaskInput {
+        state: SlaveState::Grasp(mode),
+        targets: [0.0; 6],
+    };
+    let mut r = adapter.cycle(&input, &mut hand).unwrap();
+    for _ in 0..20 {
+        hand.inner_mut().step_n(10, 0.001);
+        r = adapter.cycle(&input, &mut hand).unwrap();
+    }
+    assert_eq!(r.assigned, fingers, "{}: {r:?}", model.name);
+    assert!(
+        matches!(r.phase, Phase::Preshape | Phase::Approach | Phase::Hold),
+        "{r:?}"
+    );
+}
+
+#[test]
+fn allegro_has_four_fingers_and_a_thumb() {
+    let Some(dir) = corpus_dir() else {
+        return skip();
+    };
+    for rel in [
+        "allegro_hand/allegro_hand_right.urdf",
+        "allegro_hand/allegro_hand_left.urdf",
+    ] {
+        let (model, a) = load(&dir, rel);
+        assert_eq!(a.fingers.len(), 4, "{rel}: {a:#?}");
+        let thumb: Vec<_> = a.fingers.iter().filter(|f| f.is_thumb).collect();
+        assert_eq!(thumb.len(), 1, "{rel}");
+        assert!(
+            thumb[0].joints.iter().any(|j| j.contains("12")),
+            "{rel}: the thumb is joints 12–15: {:?}",
+            thumb[0]
+        );
+        assert!(a.fingers.iter().all(|f| f.dof == 4), "{rel}");
+        for code in ["GRASP2", "GRASP3", "GRASP5", "2:XTP", "3:YRN", "5:ZTP"] {
+            assert!(supports(&a, code), "{rel}: {code}: {:?}", a.refused);
+        }
+        assert!(refusal(&a, "GRASPPISTOL").contains("five fingers"), "{rel}");
+        smoke(&model, FingerMode::Three, 3);
+    }
+}
+
+#[test]
+fn schunk_svh_has_five_fingers_with_mimic_couplings() {
+    let Some(dir) = corpus_dir() else {
+        return skip();
+    };
+    for rel in [
+        "schunk_svh_hand/schunk_svh_hand_right.urdf",
+        "schunk_svh_hand/schunk_svh_hand_left.urdf",
+    ] {
+        let (model, a) = load(&dir, rel);
+        let names: Vec<&str> = a.fingers.iter().map(|f| f.name.as_str()).collect();
+        assert_eq!(names.len(), 5, "{rel}: {a:#?}");
+        for n in ["thumb", "index", "middle", "ring", "little"] {
+            assert!(names.contains(&n), "{rel}: {names:?}");
+        }
+        assert_eq!(a.thumb.as_deref(), Some("thumb"), "{rel}");
+        let thumb = &a.fingers[a.fingers.iter().position(|f| f.is_thumb).unwrap()];
+        assert!(
+            thumb.joints.len() > thumb.dof,
+            "{rel}: the thumb's mimic joints are in its chain: {thumb:?}"
+        );
+        for code in ["GRASP2", "GRASP3", "GRASP5"] {
+            assert!(supports(&a, code), "{rel}: {code}: {:?}", a.refused);
+        }
+        let r = refusal(&a, "3:XTP");
+        assert!(r.contains("thumb") && r.contains("DoF"), "{rel}: {r}");
+        smoke(&model, FingerMode::Two, 2);
+    }
+}
+
+#[test]
+fn panda_gripper_grasps_with_two_fingers_and_refuses_the_rest() {
+    let Some(dir) = corpus_dir() else {
+        return skip();
+    };
+    let (model, a) = load(&dir, "panda_gripper/panda_gripper_glb.urdf");
+    assert_eq!(a.fingers.len(), 2, "{a:#?}");
+    assert_eq!(a.fingers.iter().filter(|f| f.is_thumb).count(), 1);
+    assert!(
+        a.fingers
+            .iter()
+            .all(|f| f.dof == 1 && f.closing == [1.0] || f.closing == [-1.0])
+    );
+    assert_eq!(a.supported_tasks, ["GRASP2"], "{:?}", a.refused);
+    let r = refusal(&a, "GRASP3");
+    assert!(
+        r.contains("2 opposing fingers") && r.contains("has 1"),
+        "{r}"
+    );
+    let r = refusal(&a, "2:XTP");
+    assert!(
+        r.contains("1 independent DoF") && r.contains("cannot move"),
+        "{r}"
+    );
+    assert!(refusal(&a, "GRASPPISTOL").contains("five fingers"));
+    assert!(refusal(&a, "TRIGSQ").contains("five fingers"));
+    smoke(&model, FingerMode::Two, 2);
+    // A refused task errors with the reason.
+    let mut adapter = GenericUrdf::new(&model, None).unwrap();
+    let sim = Sim::new(&model, &SimConfig::default()).unwrap();
+    let mut hand = LimitedEffector::new(sim, EffectorLimits::default());
+    let e = adapter
+        .cycle(
+            &TaskInput {
+                state: SlaveState::Grasp(FingerMode::Three),
+                targets: [0.0; 6],
+            },
+            &mut hand,
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("GRASP3") && e.contains("opposing"), "{e}");
+}
+
+#[test]
+fn hittwo_dlr_model_has_five_fingers_with_only_abduction_free() {
+    let Some(dir) = corpus_dir() else {
+        return skip();
+    };
+    let (model, a) = load(&dir, "dlr_hit_hand_ii/hittwo.urdf");
+    assert_eq!(a.fingers.len(), 5, "{a:#?}");
+    assert_eq!(a.thumb.as_deref(), Some("thumb"));
+    // This model locks every flexion joint (lower == upper): one free DoF per finger.
+    assert!(
+        a.fingers.iter().all(|f| f.dof == 1 && f.joints.len() == 1),
+        "{a:#?}"
+    );
+    for mode in ["2", "3", "5"] {
+        assert!(supports(&a, &format!("GRASP{mode}")), "{:?}", a.refused);
+        let r = refusal(&a, &format!("{mode}:XRP"));
+        assert!(r.contains("DoF"), "{mode}:XRP refused with a reason: {r:?}");
+    }
+    assert!(
+        a.problems.iter().any(|p| p.contains("1 DoF")),
+        "{:?}",
+        a.problems
+    );
+    smoke(&model, FingerMode::Five, 5);
+}
+
+/// Where the 5 cm box sits between the open thumb and the index/middle pads.
+const BOX: [f32; 3] = [0.051, 0.022, 0.185];
+
+#[test]
+fn builtin_hand_grasps_the_box_through_the_generic_adapter() {
+    let model = engine::builtin::dlr_hit_hand().unwrap();
+    let config = SimConfig {
+        gravity: Vec3::ZERO,
+        ..SimConfig::default()
+    };
+    let mut sim = Sim::new(&model, &config).unwrap();
+    let object = sim.add_object(&ObjectSpec::cube(
+        "box",
+        0.05,
+        0.1,
+        Pose::from_translation(Vec3::from_array(BOX)),
+    ));
+    let mut hand = LimitedEffector::new(sim, EffectorLimits::default());
+    let mut adapter = GenericUrdf::new(&model, None).unwrap();
+    let mut slave = Slave::new();
+    slave
+        .receive(TaskCommand::new(SlaveState::Grasp(FingerMode::Three)))
+        .unwrap();
+    let mut latched = None;
+    for i in 0..300 {
+        let r = adapter
+            .cycle(&TaskInput::from_slave(&slave), &mut hand)
+            .unwrap();
+        hand.inner_mut().step_n(10, 0.001);
+        if r.phase == Phase::Hold {
+            hand.inner_mut().set_gravity(Vec3::new(0.0, 0.0, -9.81));
+        }
+        if adapter.task_frame().is_some() && latched.is_none() {
+            println!("latched after {} cycles: {r:?}", i + 1);
+            latched = Some(hand.inner().object_pose(object).unwrap());
+        }
+        if let Some(start) = latched
+            && i >= 250
+        {
+            let sag = (hand.inner().object_pose(object).unwrap().translation - start.translation)
+                .length()
+                * 1e3;
+            println!("held, sag {sag:.2} mm: {r:?}");
+            assert_eq!((r.phase, r.in_contact), (Phase::Hold, 3), "{r:?}");
+            assert!(sag < 5.0, "box sagged {sag:.2} mm");
+            return;
+        }
+    }
+    panic!("no grasp after 3 s: phase {:?}", adapter.phase());
+}
