@@ -130,6 +130,19 @@ fn failed(model: &HandModel, problem: String) -> HandAnalysis {
     }
 }
 
+/// The analysis `taskman check-urdf` prints: `model` with the overrides of the TOML file at
+/// `toml`, if given (errors name the file and field); without one, never fails (what the
+/// analysis cannot do becomes a problem).
+pub fn analyse_with_toml(
+    model: &HandModel,
+    toml: Option<&std::path::Path>,
+) -> Result<HandAnalysis> {
+    match toml {
+        Some(path) => analyse_hand(model, Some(&Overrides::load(path)?)),
+        None => Ok(analyse(model)),
+    }
+}
+
 /// The DoF values of the rest pose: each DoF at the point of its range closest to 0.
 pub fn rest_pose(model: &HandModel) -> Vec<f32> {
     model

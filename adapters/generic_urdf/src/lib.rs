@@ -7,7 +7,8 @@
 //! ([`support`]). [`GenericUrdf`] executes the supported ones through the same task-space core
 //! and contact-aware grasp as the DLR/HIT Hand II adapter ([`engine::taskspace`]).
 //!
-//! `taskman check-urdf` prints [`HandAnalysis`] (`fingers`, `supported_tasks`, `problems`);
+//! `taskman check-urdf` prints [`HandAnalysis`] (`fingers`, `supported_tasks`, `problems`) from
+//! [`analyse_with_toml`];
 //! `docs/new-hand.md` shows how to add a hand.
 
 pub mod adapter;
@@ -16,7 +17,7 @@ pub mod overrides;
 pub mod support;
 
 pub use adapter::GenericUrdf;
-pub use analysis::{FingerAnalysis, HandAnalysis, analyse, analyse_hand};
+pub use analysis::{FingerAnalysis, HandAnalysis, analyse, analyse_hand, analyse_with_toml};
 pub use overrides::Overrides;
 
 /// Errors of the generic URDF adapter.

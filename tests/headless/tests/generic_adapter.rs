@@ -254,8 +254,44 @@ fn builtin_hand_grasps_the_box_through_the_generic_adapter() {
             println!("held, sag {sag:.2} mm: {r:?}");
             assert_eq!((r.phase, r.in_contact), (Phase::Hold, 3), "{r:?}");
             assert!(sag < 5.0, "box sagged {sag:.2} mm");
+            manipulate_y(&mut adapter, &mut hand, &mut slave, object);
             return;
         }
     }
     panic!("no grasp after 3 s: phase {:?}", adapter.phase());
+}
+
+/// Ramps `3:YTP` to 5 mm and holds; the box follows along the task frame's Y.
+fn manipulate_y(
+    adapter: &mut GenericUrdf,
+    hand: &mut LimitedEffector<Sim>,
+    slave: &mut Slave,
+    object: engine::ObjectId,
+) {
+    let frame = adapter.task_frame().unwrap();
+    let start = hand.inner().object_pose(object).unwrap();
+    let manip = tasklib::gesture::Manipulation {
+        dof: tasklib::gesture::Dof::YT,
+        dir: tasklib::gesture::Direction::Positive,
+    };
+    let state = SlaveState::Manipulate {
+        mode: FingerMode::Three,
+        manip,
+    };
+    let mut r = None;
+    for i in 1..=100usize {
+        let dx = 5.0 * (i.min(50) as f32 / 50.0);
+        slave.receive(TaskCommand { state, dx }).unwrap();
+        r = Some(
+            adapter
+                .cycle(&TaskInput::from_slave(slave), &mut *hand)
+                .unwrap(),
+        );
+        hand.inner_mut().step_n(10, 0.001);
+    }
+    let motion = hand.inner().object_pose(object).unwrap() * start.inverse();
+    let achieved = frame.displacement_of(motion);
+    println!("3:YTP 5 mm: achieved {achieved:.2?}, {r:?}");
+    assert!(achieved[3] > 2.0, "the box follows +Y: {achieved:.2?}");
+    assert_eq!(r.unwrap().in_contact, 3, "still held");
 }
