@@ -223,7 +223,10 @@ mod tests {
     #[test]
     fn a_single_cycle_burst_never_reaches_the_output() {
         // Confirmation in isolation: no evidence counts as unambiguous.
-        let cfg = HandymanConfig { instant_margin: 1.99, ..HandymanConfig::default() };
+        let cfg = HandymanConfig {
+            instant_margin: 1.99,
+            ..HandymanConfig::default()
+        };
         let mut c = Robust::default();
         let mut a = TABLE_I[m("YRN").index()].map(|p| f32::from(p) * 1.5);
         a[3] = 0.0;
