@@ -99,7 +99,7 @@ fn renders_the_builtin_hand() {
             let hit = usize::from(!is_background(a.pixel(x, y).unwrap(), bg));
             if (W / 4..W * 3 / 4).contains(&x) && (H / 4..H * 3 / 4).contains(&y) {
                 centre += hit;
-            } else if x < W / 8 || x >= W * 7 / 8 || y < H / 16 || y >= H * 15 / 16 {
+            } else if !(W / 8..W * 7 / 8).contains(&x) || !(H / 16..H * 15 / 16).contains(&y) {
                 border += hit;
             }
         }
