@@ -1,1 +1,17 @@
 //! Shared helpers for the end-to-end tests in `tests/headless/tests/`.
+
+use std::path::{Path, PathBuf};
+
+/// The shared URDF hand corpus from `TASKMAN_HAND_CORPUS`, if set. A relative value is relative
+/// to the workspace root (cargo runs integration tests in the crate's own directory).
+pub fn corpus_dir() -> Option<PathBuf> {
+    let p = PathBuf::from(std::env::var_os("TASKMAN_HAND_CORPUS")?);
+    if p.is_absolute() {
+        return Some(p);
+    }
+    Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(p))
+}
+
+/// Where the 5 cm test box sits between the built-in hand's open thumb and index/middle pads
+/// (palm frame, m).
+pub const BOX_BETWEEN_PADS: [f32; 3] = [0.051, 0.022, 0.185];

@@ -16,8 +16,7 @@ use tasklib::wire::TaskCommand;
 const CYCLE: f32 = 0.01;
 const STEPS: usize = 10;
 
-/// Where the 5 cm box sits between the open thumb and the index/middle pads.
-const BOX: [f32; 3] = [0.051, 0.022, 0.185];
+use headless::BOX_BETWEEN_PADS as BOX;
 
 struct Rig {
     mode: FingerMode,

@@ -5,7 +5,7 @@
 //! gripper (2 fingers on one DoF: grasp only, refusals with reasons) and the hittwo DLR/HIT
 //! model; and a grasp of the 5 cm box on the built-in hand in the simulation.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use engine::urdf::{LoadOptions, load_file};
 use engine::{ObjectSpec, Pose, Sim, SimConfig, Vec3};
@@ -17,14 +17,7 @@ use tasklib::slave::Slave;
 use tasklib::state::SlaveState;
 use tasklib::wire::TaskCommand;
 
-fn corpus_dir() -> Option<PathBuf> {
-    let v = std::env::var_os("TASKMAN_HAND_CORPUS")?;
-    let p = PathBuf::from(v);
-    if p.is_absolute() {
-        return Some(p);
-    }
-    Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(p))
-}
+use headless::corpus_dir;
 
 fn skip() {
     println!("skipped: TASKMAN_HAND_CORPUS is not set (CI sets it to ../shared/hands)");
@@ -209,8 +202,7 @@ fn hittwo_dlr_model_has_five_fingers_with_only_abduction_free() {
     smoke(&model, FingerMode::Five, 5);
 }
 
-/// Where the 5 cm box sits between the open thumb and the index/middle pads.
-const BOX: [f32; 3] = [0.051, 0.022, 0.185];
+use headless::BOX_BETWEEN_PADS as BOX;
 
 #[test]
 fn builtin_hand_grasps_the_box_through_the_generic_adapter() {

@@ -8,7 +8,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use engine::report::UrdfReport;
 use engine::urdf::{LoadOptions, load_file};
@@ -20,15 +20,7 @@ const HOLD_BOUND_M: f32 = 0.005;
 /// Mimic coupling error allowed at any step (rad or m).
 const MIMIC_BOUND: f32 = 1e-3;
 
-fn corpus_dir() -> Option<PathBuf> {
-    let v = std::env::var_os("TASKMAN_HAND_CORPUS")?;
-    let p = PathBuf::from(v);
-    if p.is_absolute() {
-        return Some(p);
-    }
-    // Relative values are relative to the workspace root (cargo runs tests in the crate dir).
-    Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(p))
-}
+use headless::corpus_dir;
 
 fn manifest(dir: &Path) -> Vec<serde_json::Value> {
     let text = std::fs::read_to_string(dir.join("MANIFEST.json")).expect("MANIFEST.json");
