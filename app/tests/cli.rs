@@ -221,3 +221,33 @@ fn render_writes_a_png_or_says_why_not() {
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("teapot"));
 }
+
+#[test]
+fn check_urdf_reports_fingers_and_supported_tasks() {
+    let out = taskman(&["check-urdf", "builtin:dlr_hit_hand", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    let fingers = v["fingers"].as_array().expect("fingers");
+    assert_eq!(fingers.len(), 5);
+    assert_eq!(fingers.iter().filter(|f| f["is_thumb"] == true).count(), 1);
+    assert!(
+        fingers
+            .iter()
+            .all(|f| f["links"].as_array().is_some_and(|l| !l.is_empty()))
+    );
+    let tasks: Vec<&str> = v["supported_tasks"]
+        .as_array()
+        .expect("supported_tasks")
+        .iter()
+        .filter_map(|t| t.as_str())
+        .collect();
+    for t in ["GRASP2", "GRASP3", "GRASP5", "3:XTP", "5:ZRN", "2:YTN"] {
+        assert!(tasks.contains(&t), "{t} missing from {tasks:?}");
+    }
+    assert!(!tasks.contains(&"2:ZRN"));
+    assert_eq!(v["links"].as_u64().map(|n| n > 0), Some(true));
+}

@@ -15,6 +15,10 @@ pub struct Args {
     /// `NAME=DIR`: resolve `package://NAME/…` in DIR (repeatable).
     #[arg(long = "package", value_name = "NAME=DIR")]
     pub packages: Vec<String>,
+    /// TOML overriding the automatic hand analysis (finger chains, tips, thumb, palm); see
+    /// docs/new-hand.md.
+    #[arg(long = "hand-toml", value_name = "FILE")]
+    pub hand_toml: Option<std::path::PathBuf>,
 }
 
 /// Runs the subcommand.
@@ -33,8 +37,21 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     engine::Sim::new(&model, &engine::SimConfig::default())
         .with_context(|| format!("{}: cannot be simulated", args.path))?;
     let r = UrdfReport::new(&model);
+    // Fingers, thumb and the task library this hand supports (the generic adapter's view).
+    let hand = generic_urdf::analyse_with_toml(&model, args.hand_toml.as_deref())?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        let mut v = serde_json::to_value(&r)?;
+        if let Some(obj) = v.as_object_mut() {
+            obj.insert("fingers".into(), serde_json::to_value(&hand.fingers)?);
+            obj.insert("thumb".into(), serde_json::to_value(&hand.thumb)?);
+            obj.insert(
+                "supported_tasks".into(),
+                serde_json::to_value(&hand.supported_tasks)?,
+            );
+            obj.insert("refused".into(), serde_json::to_value(&hand.refused)?);
+            obj.insert("problems".into(), serde_json::to_value(&hand.problems)?);
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
     println!("{}: robot \"{}\"", r.file, r.robot);
@@ -87,5 +104,30 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     for w in &r.warnings {
         println!("  warning: {w}");
     }
+    print_hand(&hand);
     Ok(())
+}
+
+fn print_hand(hand: &generic_urdf::HandAnalysis) {
+    println!("  palm: {}   fingers: {}", hand.palm, hand.fingers.len());
+    for f in &hand.fingers {
+        let thumb = if f.is_thumb { " (thumb)" } else { "" };
+        println!(
+            "    {}{thumb}: {} joints, tip {}",
+            f.name,
+            f.joints.len(),
+            f.tip_link
+        );
+    }
+    println!(
+        "  supported tasks ({}): {}",
+        hand.supported_tasks.len(),
+        hand.supported_tasks.join(" ")
+    );
+    for r in &hand.refused {
+        println!("  refused {}: {}", r.task, r.reason);
+    }
+    for p in &hand.problems {
+        println!("  problem: {p}");
+    }
 }
