@@ -4,7 +4,7 @@
 //! space. `survey_all_directions` (ignored; `MODE=2|3|5`) prints every direction's range.
 
 use dlr_hit_hand::DlrHitHand;
-use engine::{ObjectId, ObjectSpec, Pose, Sim, SimConfig, Vec3};
+use engine::{ObjectId, Pose, Sim, Vec3};
 use tasklib::adapter::{Adapter, Phase, TaskInput};
 use tasklib::effector::{EffectorLimits, LimitedEffector};
 use tasklib::gesture::{Dof, FingerMode, Manipulation};
@@ -15,8 +15,6 @@ use tasklib::wire::TaskCommand;
 /// Control cycle (s) and physics steps per cycle.
 const CYCLE: f32 = 0.01;
 const STEPS: usize = 10;
-
-use headless::BOX_BETWEEN_PADS as BOX;
 
 struct Rig {
     mode: FingerMode,
@@ -32,18 +30,7 @@ impl Rig {
     }
 
     fn with_mode(mode: FingerMode) -> Self {
-        let model = engine::builtin::dlr_hit_hand().unwrap();
-        let config = SimConfig {
-            gravity: Vec3::ZERO,
-            ..SimConfig::default()
-        };
-        let mut sim = Sim::new(&model, &config).unwrap();
-        let object = sim.add_object(&ObjectSpec::cube(
-            "box",
-            0.05,
-            0.1,
-            Pose::from_translation(Vec3::from_array(BOX)),
-        ));
+        let (_, sim, object) = headless::builtin_box_scene().unwrap();
         Self {
             mode,
             hand: LimitedEffector::new(sim, EffectorLimits::default()),

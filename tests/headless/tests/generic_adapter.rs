@@ -8,7 +8,7 @@
 use std::path::Path;
 
 use engine::urdf::{LoadOptions, load_file};
-use engine::{ObjectSpec, Pose, Sim, SimConfig, Vec3};
+use engine::{Sim, SimConfig, Vec3};
 use generic_urdf::{GenericUrdf, HandAnalysis, analyse};
 use tasklib::adapter::{Adapter, Phase, TaskInput};
 use tasklib::effector::{EffectorLimits, LimitedEffector};
@@ -202,22 +202,9 @@ fn hittwo_dlr_model_has_five_fingers_with_only_abduction_free() {
     smoke(&model, FingerMode::Five, 5);
 }
 
-use headless::BOX_BETWEEN_PADS as BOX;
-
 #[test]
 fn builtin_hand_grasps_the_box_through_the_generic_adapter() {
-    let model = engine::builtin::dlr_hit_hand().unwrap();
-    let config = SimConfig {
-        gravity: Vec3::ZERO,
-        ..SimConfig::default()
-    };
-    let mut sim = Sim::new(&model, &config).unwrap();
-    let object = sim.add_object(&ObjectSpec::cube(
-        "box",
-        0.05,
-        0.1,
-        Pose::from_translation(Vec3::from_array(BOX)),
-    ));
+    let (model, sim, object) = headless::builtin_box_scene().unwrap();
     let mut hand = LimitedEffector::new(sim, EffectorLimits::default());
     let mut adapter = GenericUrdf::new(&model, None).unwrap();
     let mut slave = Slave::new();
