@@ -128,6 +128,8 @@ impl<E: EndEffector> LimitedEffector<E> {
                     let q = self.state.get(i).map_or(position, |s| s.position);
                     let reach = cap / stiffness;
                     position = clamp(position, q - reach, q + reach);
+                    // A joint measured outside its limits must not drag the target out too.
+                    position = position.clamp(lo, hi);
                 }
             }
             clamped += n;

@@ -1,0 +1,62 @@
+//! The error type of `hand_io`.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong talking to a real hand.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A socket or serial-port operation failed.
+    #[error("{what}: {source}")]
+    Io {
+        /// What was being done.
+        what: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A datagram or packet that does not parse; the field is named.
+    #[error("malformed {what}: {reason}")]
+    Malformed {
+        /// Which datagram or packet.
+        what: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// The hand stopped answering: no state for longer than the timeout.
+    #[error("connection lost: no state from {peer} for {silent_ms} ms (limit {limit_ms} ms)")]
+    Lost {
+        /// Who went silent.
+        peer: String,
+        /// How long nothing arrived.
+        silent_ms: u64,
+        /// The configured limit.
+        limit_ms: u64,
+    },
+    /// A Dynamixel servo reported an error or did not answer.
+    #[error("servo {id}: {reason}")]
+    Servo {
+        /// The servo id.
+        id: u8,
+        /// What happened.
+        reason: String,
+    },
+    /// A configuration file or value is wrong; the field is named.
+    #[error("{path}: {message}")]
+    Config {
+        /// The file (or `--option`).
+        path: PathBuf,
+        /// What is wrong, naming the field.
+        message: String,
+    },
+    /// An argument is out of range or does not match the hand.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+impl From<Error> for tasklib::Error {
+    fn from(e: Error) -> Self {
+        tasklib::Error::Effector(e.to_string())
+    }
+}
+
+/// Result alias of `hand_io`.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

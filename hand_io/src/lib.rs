@@ -1,0 +1,50 @@
+//! Real hand outputs for the slave: implementations of [`tasklib::effector::EndEffector`]
+//! that send the adapter's joint impedance commands to hardware and read its state back.
+//!
+//! - [`udp_joints`]: a documented binary stream of per-joint position target + stiffness +
+//!   damping each control cycle, with a state stream back (positions, velocities, torques),
+//!   the kind of interface a hand's real-time controller exposes (`docs/protocol.md`).
+//! - [`dynamixel`]: Dynamixel Protocol 2.0 servos on a serial bus (through the `dynamixel2`
+//!   crate) for Dynamixel-based hands such as the LEAP hand: a TOML joint ↔ servo map with
+//!   ticks/rad conversion, position and current limits, torque enable/disable and read-back.
+//!
+//! Both report a lost connection ([`OutputHealth`], and an error from `command`) and hold
+//! or stop safely; wrap them in [`tasklib::effector::LimitedEffector`] so that nothing is sent
+//! outside the joints' limits (each also refuses targets outside its own limits).
+
+pub mod dynamixel;
+pub mod error;
+pub mod udp_joints;
+
+pub use dynamixel::{DynamixelConfig, DynamixelHand};
+pub use error::{Error, Result};
+pub use udp_joints::{UdpJoints, UdpJointsConfig};
+
+use serde::Serialize;
+
+/// How a hardware output is doing, for status lines.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
+pub struct OutputHealth {
+    /// Whether the hardware answers (state received within the timeout).
+    pub connected: bool,
+    /// Command cycles sent.
+    pub sent: u64,
+    /// State messages received and accepted.
+    pub received: u64,
+    /// State messages or packets dropped (malformed, bad checksum, wrong joint count, stale).
+    pub dropped: u64,
+    /// Times the connection was lost.
+    pub losses: u64,
+    /// The last error, if any.
+    pub last_error: Option<String>,
+}
+
+impl OutputHealth {
+    /// A healthy output with no traffic (the simulation).
+    pub fn ok() -> Self {
+        Self {
+            connected: true,
+            ..Self::default()
+        }
+    }
+}
