@@ -15,6 +15,40 @@ pub enum SourcePoll {
     Finished,
 }
 
+/// Whether a source's device is there, for the UI's input panel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Connection {
+    /// Ready or delivering samples (files and synthetic sources always are).
+    Connected,
+    /// Opening or configuring its device; no samples yet.
+    Connecting,
+    /// Its device is gone (unplugged, not answering); the source keeps trying to reconnect.
+    Disconnected,
+}
+
+/// A source's health: connection, a one-line reason and an error count.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SourceHealth {
+    /// Whether the device is there.
+    pub connection: Connection,
+    /// What the UI should say ("streaming 22 sensors", "glove unplugged: read error …").
+    pub detail: String,
+    /// Device errors counted since the source was created (error replies, garbage, read
+    /// failures, reconnects).
+    pub errors: u64,
+}
+
+impl SourceHealth {
+    /// Connected, no errors, with `detail`.
+    pub fn connected(detail: impl Into<String>) -> Self {
+        Self {
+            connection: Connection::Connected,
+            detail: detail.into(),
+            errors: 0,
+        }
+    }
+}
+
 /// A stream of glove samples with non-decreasing timestamps.
 pub trait GloveSource: Send {
     /// A short human-readable description ("synthetic operator seed 7", "file x.csv", …).
@@ -23,6 +57,12 @@ pub trait GloveSource: Send {
     /// Returns the next sample, `Pending` or `Finished`. Errors name the device or file and
     /// what went wrong; a source may recover from some (e.g. a glove re-plugged).
     fn poll(&mut self) -> Result<SourcePoll>;
+
+    /// The source's health for the UI. Sources without a device are always connected (the
+    /// default); device drivers report connecting/disconnected with the reason.
+    fn health(&self) -> SourceHealth {
+        SourceHealth::connected(self.describe())
+    }
 }
 
 /// A source replaying an in-memory trace (a loaded file, a synthetic trace).
