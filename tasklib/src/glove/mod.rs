@@ -10,6 +10,7 @@
 
 pub mod calibration;
 pub mod csv;
+pub mod replay;
 pub mod sample;
 pub mod source;
 pub mod virtualhand;
