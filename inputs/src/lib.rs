@@ -11,6 +11,7 @@
 pub mod cyberglove;
 pub mod emulator;
 pub mod error;
+pub mod gamepad;
 pub mod protocol;
 
 pub use cyberglove::{CyberGlove, CyberGloveConfig, GloveLink, GloveMode, GloveStatus};

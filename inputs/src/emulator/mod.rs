@@ -542,10 +542,8 @@ impl Worker {
         };
         self.records += 1;
         // Logged before writing, so a host that has a record always finds it in the log.
-        self.stats(|s| {
-            s.sent
-                .push(raw.iter().map(|b| (*b).clamp(1, 254)).collect())
-        });
+        let logged: Vec<u8> = raw.iter().map(|b| (*b).clamp(1, 254)).collect();
+        self.stats(|s| s.sent.push(logged));
         self.write(&bytes);
     }
 
