@@ -263,6 +263,7 @@ fn unplug_and_replug(mode: GloveMode) {
     let GloveLink::Disconnected(why) = &st.link else {
         unreachable!()
     };
+    eprintln!("unplugged: {why}");
     assert!(
         why.contains("unplugged") || why.contains("closed") || why.contains("no data"),
         "{why}"

@@ -49,6 +49,9 @@ pub struct EmulatorConfig {
     pub frames: Vec<RawFrame>,
     /// Sample period (s) until the host sends `t W1 W2`.
     pub period_s: f64,
+    /// Records logged in [`EmulatorStats::sent`]; later ones are only counted, so a
+    /// long-running emulator does not grow.
+    pub log_limit: usize,
 }
 
 impl EmulatorConfig {
@@ -59,6 +62,7 @@ impl EmulatorConfig {
             sensors: SensorCount::TwentyTwo,
             frames,
             period_s: 0.010,
+            log_limit: 100_000,
         }
     }
 }
@@ -87,7 +91,10 @@ pub struct EmulatorStats {
     /// Configuration and stream commands received, in order (`D 1`, `U 0`, `t 1152 1`, `S`,
     /// `^C`); polls are only counted.
     pub commands: Vec<String>,
-    /// The sensor bytes of every record sent, in order (18 or 22 each).
+    /// Records sent.
+    pub records_sent: u64,
+    /// The sensor bytes of the records sent, in order (18 or 22 each; the first
+    /// [`EmulatorConfig::log_limit`]).
     pub sent: Vec<Vec<u8>>,
 }
 
@@ -543,7 +550,13 @@ impl Worker {
         self.records += 1;
         // Logged before writing, so a host that has a record always finds it in the log.
         let logged: Vec<u8> = raw.iter().map(|b| (*b).clamp(1, 254)).collect();
-        self.stats(|s| s.sent.push(logged));
+        let limit = self.cfg.log_limit;
+        self.stats(|s| {
+            s.records_sent += 1;
+            if s.sent.len() < limit {
+                s.sent.push(logged);
+            }
+        });
         self.write(&bytes);
     }
 
