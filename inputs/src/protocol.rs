@@ -17,6 +17,8 @@
 //! otherwise drops one byte and looks for the next record start. [`encode_record`] builds
 //! records (for the emulator and tests). CyberGlove III 16-bit mode is not supported.
 
+use tasklib::glove::sample::Sensor;
+
 use crate::error::{Error, Result};
 
 /// Serial line speed of the CyberGlove (8N1).
@@ -236,6 +238,8 @@ pub struct Decoder {
     format: RecordFormat,
     buf: Vec<u8>,
     garbage: u64,
+    malformed: u64,
+    last_malformed: Option<String>,
 }
 
 impl Decoder {
@@ -245,6 +249,8 @@ impl Decoder {
             format,
             buf: Vec::new(),
             garbage: 0,
+            malformed: 0,
+            last_malformed: None,
         }
     }
 
@@ -256,6 +262,17 @@ impl Decoder {
     /// Bytes skipped so far because they fit no frame (stray 0x00 padding is not counted).
     pub fn garbage(&self) -> u64 {
         self.garbage
+    }
+
+    /// Records rejected although framed correctly (letter … 0x00) because a sensor byte was
+    /// 0x00; their bytes also count as garbage.
+    pub fn malformed(&self) -> u64 {
+        self.malformed
+    }
+
+    /// Why the last malformed record was rejected, naming the sensor byte.
+    pub fn last_malformed(&self) -> Option<&str> {
+        self.last_malformed.as_deref()
     }
 
     /// Forgets buffered bytes (after a reconnect).
@@ -277,14 +294,28 @@ impl Decoder {
                         break;
                     }
                     let rec = &rest[..len];
-                    let sensors_ok = rec[1..=n].iter().all(|&b| b != NUL);
-                    if sensors_ok && rec[len - 1] == NUL {
+                    let zero = rec[1..=n].iter().position(|&b| b == NUL);
+                    let terminated = rec[len - 1] == NUL;
+                    if zero.is_none() && terminated {
                         out.push(Frame::Record(self.record(rec)));
                         at += len;
-                    } else {
-                        self.garbage += 1;
-                        at += 1;
+                        continue;
                     }
+                    if let (Some(pos), true) = (zero, terminated) {
+                        let sensor = match self.format.sensors {
+                            SensorCount::TwentyTwo => Sensor::ALL.get(pos).copied(),
+                            SensorCount::Eighteen => Sensor::eighteen().nth(pos),
+                        };
+                        self.malformed += 1;
+                        self.last_malformed = Some(format!(
+                            "malformed record: sensor byte {} ({}) is 0x00; a glove sends \
+                             1..=254",
+                            pos + 1,
+                            sensor.map_or("?", Sensor::name)
+                        ));
+                    }
+                    self.garbage += 1;
+                    at += 1;
                 }
                 b'e' => {
                     if rest.len() < 2 {
@@ -485,6 +516,9 @@ mod tests {
         let frames = decode(&mut d, &[bad, good].concat());
         assert_eq!(frames.len(), 1);
         assert!(matches!(&frames[0], Frame::Record(r) if r.raw == raw(18, 9)));
+        assert_eq!(d.malformed(), 1);
+        let why = d.last_malformed().unwrap();
+        assert!(why.contains("sensor byte 4 (thumb_index_abd)"), "{why}");
     }
 
     #[test]

@@ -157,10 +157,18 @@ fn garbage_is_resynchronised() {
     next(&r.glove);
     r.emu.inject(b"\xffGS\x01\x02junk G").unwrap();
     r.emu.inject(b"S\x10\x20").unwrap(); // a truncated record
+    // A framed record with a 0x00 sensor byte (middle MCP): rejected, and said why.
+    let mut malformed = vec![b'S'];
+    malformed.extend([5u8; 22]);
+    malformed[1 + 7] = 0;
+    malformed.extend([1, 0]);
+    r.emu.inject(&malformed).unwrap();
     let st = r
         .glove
-        .wait_status(LIMIT, |s| s.garbage_bytes >= 13)
-        .expect("garbage counted");
+        .wait_status(LIMIT, |s| s.garbage_bytes >= 14 + 23 && s.bad_records == 1)
+        .unwrap_or_else(|| panic!("garbage counted: {:?}", r.glove.status()));
+    let why = st.last_error.clone().unwrap_or_default();
+    assert!(why.contains("sensor byte 8 (middle_mcp)"), "{why}");
     assert_eq!(st.link, GloveLink::Streaming);
     // Every record, before and after the garbage, arrives intact and in order.
     let n = st.records as usize + 20;
@@ -170,7 +178,9 @@ fn garbage_is_resynchronised() {
         assert_eq!(s.values, expected(&r.cal, &sent[k + 1]), "sample {}", k + 1);
     }
     let st = r.glove.status();
-    assert!(st.garbage_bytes >= 13 && st.garbage_bytes < 40, "{st:?}");
+    // 11 + 3 injected bytes, and the malformed record's 25 less its two 0x00 (skipped as
+    // padding, not counted).
+    assert_eq!(st.garbage_bytes, 14 + 23, "{st:?}");
 }
 
 #[test]

@@ -198,6 +198,16 @@ mod tests {
         }
         let e = CyberGloveConfig::parse("/dev/x,cal=/nonexistent.cal").unwrap_err();
         assert!(e.to_string().contains("/nonexistent.cal"), "{e}");
+        // A bad calibration file is refused with its line and field.
+        let dir = tempfile::tempdir().unwrap();
+        let bad = dir.path().join("bad.cal");
+        let mut text = "0:100 -1:200\n".repeat(22);
+        text = text.replacen("0:100 -1:200", "0:100 -1:abc", 1);
+        std::fs::write(&bad, text).unwrap();
+        let e = CyberGloveConfig::parse(&format!("/dev/x,cal={}", bad.display()))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bad.cal:1:4") && e.contains("raw value"), "{e}");
     }
 
     #[test]

@@ -61,7 +61,7 @@ pub struct GloveStatus {
     pub garbage_bytes: u64,
     /// Sessions lost to read/write errors or silence.
     pub read_errors: u64,
-    /// Records whose bytes did not calibrate.
+    /// Records rejected: framed but with a 0x00 sensor byte, or not calibrating.
     pub bad_records: u64,
     /// Polled records that did not come within the reply timeout.
     pub poll_timeouts: u64,

@@ -97,6 +97,7 @@ pub(crate) fn run(
                     frames: Vec::new(),
                     outstanding: None,
                     garbage_base: lock(shared).status.garbage_bytes,
+                    malformed_seen: 0,
                 };
                 match session.run() {
                     None => return,
@@ -133,6 +134,8 @@ struct Session<'a> {
     /// Poll mode: when the outstanding `G` was sent.
     outstanding: Option<Instant>,
     garbage_base: u64,
+    /// Malformed records of this session's decoder already counted.
+    malformed_seen: u64,
 }
 
 impl Session<'_> {
@@ -275,6 +278,12 @@ impl Session<'_> {
         let mut g = lock(self.shared);
         let s = &mut g.status;
         s.garbage_bytes = self.garbage_base + self.decoder.garbage();
+        let malformed = self.decoder.malformed();
+        if malformed > self.malformed_seen {
+            s.bad_records += malformed - self.malformed_seen;
+            self.malformed_seen = malformed;
+            s.last_error = self.decoder.last_malformed().map(str::to_string);
+        }
         for f in &self.frames {
             self.outstanding = None;
             match f {
