@@ -4,6 +4,7 @@
 //!
 //! Used by tests, benchmarks, the trainer's demo input and experiments.
 
+pub mod live;
 pub mod profile;
 pub mod script;
 
