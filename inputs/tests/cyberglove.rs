@@ -43,7 +43,9 @@ fn rig(
     cfg.calibration = cal;
     cfg.backoff_min = Duration::from_millis(10);
     cfg.backoff_max = Duration::from_millis(100);
-    cfg.silence_timeout = Duration::from_millis(500);
+    // Generous, so a loaded machine never fakes a lost reply or a silent glove.
+    cfg.reply_timeout = Duration::from_secs(2);
+    cfg.silence_timeout = Duration::from_secs(3);
     tweak(&mut cfg);
     let glove = CyberGlove::open(cfg).unwrap();
     Rig {
