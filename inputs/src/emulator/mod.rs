@@ -406,7 +406,8 @@ impl Worker {
                     t.saturating_duration_since(Instant::now())
                 })
                 .min(Duration::from_millis(5));
-            let ms = u16::try_from(wait.as_millis()).unwrap_or(5);
+            // Rounded up: a record is at most 1 ms late, and the thread never spins.
+            let ms = u16::try_from(wait.as_micros().div_ceil(1000)).unwrap_or(5);
             let mut fds = [PollFd::new(pty.master.as_fd(), PollFlags::POLLIN)];
             let readable = poll(&mut fds, ms).is_ok_and(|n| n > 0)
                 && fds[0]
