@@ -386,3 +386,57 @@ fn real_calibration_and_recording_through_the_wire() {
     }
     assert!(compared > 300 * 10, "{compared}");
 }
+
+#[test]
+fn silent_glove_is_disconnected_then_recovers() {
+    let mut r = rig(
+        SensorCount::TwentyTwo,
+        GloveMode::Stream,
+        test_pattern(10),
+        Calibration::nominal_raw(),
+        |c| {
+            c.silence_timeout = Duration::from_millis(200);
+            c.reply_timeout = Duration::from_millis(50);
+        },
+    );
+    next(&r.glove);
+    r.emu.set_muted(true).unwrap();
+    let st = r
+        .glove
+        .wait_status(
+            LIMIT,
+            |s| matches!(&s.link, GloveLink::Disconnected(w) if w.contains("no data")),
+        )
+        .unwrap();
+    assert!(st.read_errors >= 1, "{st:?}");
+    r.emu.set_muted(false).unwrap();
+    let st = r
+        .glove
+        .wait_status(LIMIT, |s| {
+            s.link == GloveLink::Streaming && s.reconnects >= 1 && s.records > st.records
+        })
+        .unwrap();
+    assert_eq!(st.open_failures, 0, "the port stayed: {st:?}");
+}
+
+#[test]
+fn poll_timeouts_are_counted() {
+    let mut r = rig(
+        SensorCount::TwentyTwo,
+        GloveMode::Poll,
+        test_pattern(10),
+        Calibration::nominal_raw(),
+        |c| c.reply_timeout = Duration::from_millis(20),
+    );
+    next(&r.glove);
+    r.emu.set_muted(true).unwrap();
+    let st = r
+        .glove
+        .wait_status(LIMIT, |s| s.poll_timeouts >= 2)
+        .unwrap();
+    assert!(st.errors() >= 2);
+    r.emu.set_muted(false).unwrap();
+    r.glove
+        .wait_status(LIMIT, |s| s.records > st.records)
+        .unwrap();
+}

@@ -11,7 +11,8 @@
 //!
 //! Faults on demand: [`GloveEmulator::inject`] writes arbitrary bytes (garbage) or an error
 //! reply between records, [`GloveEmulator::unplug`] closes the pty and removes the symlink (the
-//! driver's reads fail), [`GloveEmulator::replug`] opens a fresh pty and repoints the symlink.
+//! driver's reads fail), [`GloveEmulator::replug`] opens a fresh pty and repoints the symlink,
+//! [`GloveEmulator::set_muted`] makes the glove ignore everything (a hung unit).
 //! Every control call returns once the emulator thread has carried it out.
 
 pub mod frames;
@@ -80,6 +81,8 @@ pub struct EmulatorStats {
     pub streaming: bool,
     /// Whether the glove is attached to its interface unit (else records are `e g`).
     pub attached: bool,
+    /// Whether the glove is muted (ignores commands, sends nothing).
+    pub muted: bool,
     /// Whether records carry a timestamp (`D`).
     pub timestamp: bool,
     /// Whether records carry a status byte (`U`).
@@ -101,6 +104,7 @@ pub struct EmulatorStats {
 enum Control {
     Inject(Vec<u8>),
     GloveAttached(bool),
+    Mute(bool),
     Unplug,
     Replug,
     Shutdown,
@@ -300,6 +304,12 @@ impl GloveEmulator {
         self.control(Control::GloveAttached(attached))
     }
 
+    /// Mutes the glove (it ignores every command and sends nothing, streaming stops) or
+    /// unmutes it: a hung unit whose port is still there.
+    pub fn set_muted(&mut self, muted: bool) -> Result<()> {
+        self.control(Control::Mute(muted))
+    }
+
     /// "Unplugs" the glove: closes the pty (the host's reads fail) and removes the link.
     pub fn unplug(&mut self) -> Result<()> {
         self.control(Control::Unplug)
@@ -334,6 +344,7 @@ struct Worker {
     next_stream: Option<Instant>,
     period: Duration,
     attached: bool,
+    muted: bool,
 }
 
 impl Worker {
@@ -356,6 +367,7 @@ impl Worker {
             next_stream: None,
             period,
             attached: true,
+            muted: false,
         }
     }
 
@@ -444,6 +456,19 @@ impl Worker {
                 self.write(&bytes);
                 self.ack(None);
             }
+            Control::Mute(on) => {
+                self.muted = on;
+                if on {
+                    self.next_stream = None;
+                }
+                self.stats(|s| {
+                    s.muted = on;
+                    if on {
+                        s.streaming = false;
+                    }
+                });
+                self.ack(None);
+            }
             Control::GloveAttached(on) => {
                 self.attached = on;
                 self.stats(|s| s.attached = on);
@@ -484,6 +509,9 @@ impl Worker {
     }
 
     fn command(&mut self, c: Command) {
+        if self.muted {
+            return;
+        }
         match c {
             Command::Poll => {
                 self.stats(|s| s.polls += 1);
