@@ -8,10 +8,12 @@
 //! a gap of [`SEEK_GAP_S`] on the replay clock, longer than the recognizer's input timeout, so
 //! the recognizer starts a fresh input stretch instead of reading the jump as motion.
 
+use std::path::Path;
+
 use crate::error::{Error, Result};
-use crate::glove::Trace;
 use crate::glove::sample::GloveSample;
 use crate::glove::source::{GloveSource, SourcePoll};
+use crate::glove::{Trace, TraceFormat, load_trace};
 
 /// Gap (s) a seek inserts into the output clock.
 pub const SEEK_GAP_S: f64 = 1.0;
@@ -78,6 +80,13 @@ impl ReplaySource {
     /// Replays a loaded trace (labels are not needed here).
     pub fn from_trace(name: impl Into<String>, trace: Trace) -> Result<Self> {
         Self::new(name, trace.samples)
+    }
+
+    /// Loads a trace file ([`crate::glove::load_trace`]; the format from the extension when
+    /// `None`) and replays it under the file's name.
+    pub fn load(path: &Path, format: Option<TraceFormat>) -> Result<Self> {
+        let trace = load_trace(path, format)?;
+        Self::from_trace(format!("file {}", path.display()), trace)
     }
 
     /// Trace time of the first and the last sample.
@@ -236,6 +245,12 @@ mod tests {
         ReplaySource::new("test", s).unwrap()
     }
 
+    impl ReplaySource {
+        fn samples_for_test(&self) -> &[GloveSample] {
+            &self.samples
+        }
+    }
+
     fn drain(r: &mut ReplaySource) -> Vec<GloveSample> {
         let mut out = Vec::new();
         while let SourcePoll::Sample(s) = r.poll().unwrap() {
@@ -324,6 +339,19 @@ mod tests {
         assert!(got.len() >= 21, "{}", got.len());
         assert!(got.windows(2).all(|w| w[1].t >= w[0].t));
         assert!(r.describe().contains("playing"));
+    }
+
+    #[test]
+    fn loads_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.csv");
+        crate::glove::csv::write_csv(&p, source().samples_for_test(), None).unwrap();
+        let mut r = ReplaySource::load(&p, None).unwrap();
+        assert!(r.describe().contains("t.csv"));
+        r.advance(2.0);
+        assert_eq!(drain(&mut r).len(), 11);
+        let e = ReplaySource::load(&dir.path().join("none.csv"), None).unwrap_err();
+        assert!(e.to_string().contains("none.csv"), "{e}");
     }
 
     #[test]
