@@ -37,7 +37,8 @@ pub const QUEUE: usize = 4096;
 /// Where the link to the glove stands.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub enum GloveLink {
-    /// Opening and configuring the port.
+    /// Opening and configuring the port the first time (re-opens after a loss keep
+    /// [`GloveLink::Disconnected`] and its reason until the glove is configured again).
     #[default]
     Connecting,
     /// Configured; in poll mode, polling records.

@@ -69,7 +69,12 @@ pub(crate) fn run(
         if stopped(shared) {
             return;
         }
-        update(shared, |s| s.link = GloveLink::Connecting);
+        // While retrying after a loss the status keeps saying why it was lost.
+        update(shared, |s| {
+            if !matches!(s.link, GloveLink::Disconnected(_)) {
+                s.link = GloveLink::Connecting;
+            }
+        });
         let timeout =
             Duration::from_secs_f64(cfg.period_s.min(0.010)).max(Duration::from_millis(1));
         let opened = serialport::new(cfg.path.to_string_lossy(), BAUD)
