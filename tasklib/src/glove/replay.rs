@@ -188,6 +188,10 @@ impl ReplaySource {
 }
 
 impl GloveSource for ReplaySource {
+    fn advance(&mut self, dt: f64) {
+        ReplaySource::advance(self, dt);
+    }
+
     fn describe(&self) -> String {
         format!(
             "{} ({} at {:.2}×, {:.1}/{:.1} s)",
@@ -273,6 +277,22 @@ mod tests {
         r.advance(10.0);
         assert_eq!(drain(&mut r).len(), 8);
         assert!(matches!(r.poll().unwrap(), SourcePoll::Finished));
+    }
+
+    #[test]
+    fn paced_through_the_trait_object() {
+        let mut r = source();
+        let src: &mut dyn GloveSource = &mut r;
+        src.advance(0.25);
+        let mut n = 0;
+        while let SourcePoll::Sample(_) = src.poll().unwrap() {
+            n += 1;
+        }
+        assert_eq!(n, 3);
+        assert_eq!(
+            src.health().connection,
+            crate::glove::source::Connection::Connected
+        );
     }
 
     #[test]

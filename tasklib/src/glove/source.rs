@@ -63,6 +63,13 @@ pub trait GloveSource: Send {
     fn health(&self) -> SourceHealth {
         SourceHealth::connected(self.describe())
     }
+
+    /// Lets `dt` seconds of the caller's clock pass. Sources paced by the caller (file replay,
+    /// the live synthetic operator) hand out samples up to their clock; sources on their own
+    /// clock (live devices) and unpaced ones ignore it (the default).
+    fn advance(&mut self, dt: f64) {
+        let _ = dt;
+    }
 }
 
 /// A source replaying an in-memory trace (a loaded file, a synthetic trace).

@@ -256,6 +256,10 @@ fn after(g: Gesture) -> MasterState {
 }
 
 impl GloveSource for LiveOperator {
+    fn advance(&mut self, dt: f64) {
+        LiveOperator::advance(self, dt);
+    }
+
     fn describe(&self) -> String {
         format!(
             "synthetic operator ({} Hz, {:.1} s queued)",
