@@ -325,6 +325,17 @@ fn unplug_is_reported_and_replug_reconnects_polling() {
 }
 
 #[test]
+fn sample_times_count_from_the_epoch() {
+    let dir = tempfile::tempdir().unwrap();
+    let link = dir.path().join("glove");
+    let _emu = GloveEmulator::start(EmulatorConfig::new(&link, test_pattern(3))).unwrap();
+    let epoch = std::time::Instant::now() - Duration::from_secs(100);
+    let glove = CyberGlove::open_at(CyberGloveConfig::new(&link), epoch).unwrap();
+    let s = next(&glove);
+    assert!(s.t >= 100.0 && s.t < 100.0 + LIMIT.as_secs_f64(), "{}", s.t);
+}
+
+#[test]
 fn missing_port_is_disconnected_not_an_error() {
     let dir = tempfile::tempdir().unwrap();
     let mut cfg = CyberGloveConfig::new(dir.path().join("none"));

@@ -5,7 +5,8 @@
 //! stops any running stream, configures timestamp, status byte and sample period, then polls
 //! (`G`) or streams (`S`) records, decodes them with resynchronisation
 //! ([`crate::protocol::Decoder`]), calibrates them into [`GloveSample`]s (time = seconds since
-//! the driver was created, host clock) and hands them to [`GloveSource::poll`].
+//! the driver was created, or since the epoch given to [`CyberGlove::open_at`], host clock) and
+//! hands them to [`GloveSource::poll`].
 //!
 //! When the port disappears, a read or write fails, or the glove stays silent for
 //! `silence_timeout`, the status turns [`GloveLink::Disconnected`] with the reason and the
@@ -121,10 +122,16 @@ impl CyberGlove {
     /// [`CyberGlove::status`]). A missing port is not an error here: it shows as disconnected
     /// and is retried.
     pub fn open(cfg: CyberGloveConfig) -> Result<Self> {
+        Self::open_at(cfg, Instant::now())
+    }
+
+    /// Like [`CyberGlove::open`], with sample times in seconds since `epoch` (so several
+    /// inputs, or the app's own clock, share one time base).
+    pub fn open_at(cfg: CyberGloveConfig, epoch: Instant) -> Result<Self> {
         cfg.validate()?;
         let shared: SharedRef = Arc::new((Mutex::new(Shared::default()), Condvar::new()));
         let (tx, rx) = mpsc::sync_channel(QUEUE);
-        let start = Instant::now();
+        let start = epoch;
         let thread = {
             let cfg = cfg.clone();
             let shared = Arc::clone(&shared);
