@@ -329,10 +329,14 @@ fn sample_times_count_from_the_epoch() {
     let dir = tempfile::tempdir().unwrap();
     let link = dir.path().join("glove");
     let _emu = GloveEmulator::start(EmulatorConfig::new(&link, test_pattern(3))).unwrap();
-    let epoch = std::time::Instant::now() - Duration::from_secs(100);
+    let now = std::time::Instant::now();
+    let (epoch, ago) = match now.checked_sub(Duration::from_secs(100)) {
+        Some(e) => (e, 100.0),
+        None => (now, 0.0), // a machine up for less than 100 s
+    };
     let glove = CyberGlove::open_at(CyberGloveConfig::new(&link), epoch).unwrap();
     let s = next(&glove);
-    assert!(s.t >= 100.0 && s.t < 100.0 + LIMIT.as_secs_f64(), "{}", s.t);
+    assert!(s.t >= ago && s.t < ago + LIMIT.as_secs_f64(), "{}", s.t);
 }
 
 #[test]
