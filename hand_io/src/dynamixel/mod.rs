@@ -139,6 +139,8 @@ impl DynamixelHand {
             .collect();
         hand.write_goals(&here)?;
         hand.set_torque(true)?;
+        // A round trip after the (unanswered) SYNC_WRITE: the bus took it and still answers.
+        hand.read_back()?;
         hand.health.connected = true;
         Ok(hand)
     }

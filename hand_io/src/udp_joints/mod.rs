@@ -28,6 +28,9 @@ pub struct UdpJointsConfig {
     pub remote: SocketAddr,
     /// Silence after which the connection counts as lost (default 50 ms).
     pub timeout: Duration,
+    /// The hand's contact-sensing links, in the order its state datagrams report them
+    /// (empty: the hand reports none, and adapters detect contact from lag and torque).
+    pub contact_links: Vec<String>,
 }
 
 impl UdpJointsConfig {
@@ -36,6 +39,7 @@ impl UdpJointsConfig {
         Self {
             remote,
             timeout: Duration::from_millis(50),
+            contact_links: Vec::new(),
         }
     }
 }
@@ -47,6 +51,7 @@ pub struct UdpJoints {
     config: UdpJointsConfig,
     joints: Vec<JointInfo>,
     state: Vec<JointState>,
+    contacts: Vec<LinkContact>,
     last_sent: Option<Vec<[f32; 3]>>,
     seq: u32,
     last_state_seq: Option<u32>,
@@ -93,11 +98,21 @@ impl UdpJoints {
                 ..JointState::default()
             })
             .collect();
+        let contacts = config
+            .contact_links
+            .iter()
+            .map(|l| LinkContact {
+                link: l.clone(),
+                in_contact: false,
+                normal_force: 0.0,
+            })
+            .collect();
         Ok(Self {
             socket,
             config,
             joints,
             state,
+            contacts,
             last_sent: None,
             seq: 0,
             last_state_seq: None,
@@ -136,7 +151,11 @@ impl UdpJoints {
                 }
             };
             match wire::decode(&self.buf[..n]) {
-                Ok(f) if f.kind == Kind::State && f.joints.len() == self.joints.len() => {
+                Ok(f)
+                    if f.kind == Kind::State
+                        && f.joints.len() == self.joints.len()
+                        && f.contacts.len() == self.contacts.len() =>
+                {
                     let fresh = self.last_state_seq.is_none_or(|s| f.seq > s);
                     if !fresh {
                         self.health.dropped += 1;
@@ -150,6 +169,10 @@ impl UdpJoints {
                             effort: v[2],
                         };
                     }
+                    for (c, &v) in self.contacts.iter_mut().zip(&f.contacts) {
+                        c.in_contact = v >= 0.0;
+                        c.normal_force = v.max(0.0);
+                    }
                     self.fault = f.flags & FLAG_FAULT != 0;
                     self.last_heard = Some(Instant::now());
                     self.health.received += 1;
@@ -157,9 +180,12 @@ impl UdpJoints {
                 Ok(f) => {
                     self.health.dropped += 1;
                     self.health.last_error = Some(format!(
-                        "state with {} joints (expected {})",
+                        "{:?} with {} joints and {} contact links (expected state, {} and {})",
+                        f.kind,
                         f.joints.len(),
-                        self.joints.len()
+                        f.contacts.len(),
+                        self.joints.len(),
+                        self.contacts.len()
                     ));
                 }
                 Err(e) => {
@@ -197,8 +223,9 @@ impl UdpJoints {
             ack: 0,
             flags,
             joints,
+            contacts: Vec::new(),
         };
-        let mut out = Vec::with_capacity(wire::datagram_len(frame.joints.len()));
+        let mut out = Vec::with_capacity(wire::datagram_len(frame.joints.len(), 0));
         wire::encode(&frame, &mut out)?;
         self.first_sent.get_or_insert_with(Instant::now);
         self.health.sent += 1;
@@ -297,8 +324,11 @@ impl EndEffector for UdpJoints {
     }
 
     fn contacts(&self) -> Vec<LinkContact> {
-        // The stream carries no contact readout: adapters detect contact from lag and torque.
-        Vec::new()
+        // While the stream is lost, report no contact rather than stale contact.
+        if self.lost {
+            return Vec::new();
+        }
+        self.contacts.clone()
     }
 
     fn time(&self) -> f64 {

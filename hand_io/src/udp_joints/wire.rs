@@ -10,14 +10,17 @@
 //! 12     1     n: joint count (1..=64)
 //! 13     1     flags: command bit 0 HOLD (keep the last targets), bit 1 RELAX (zero
 //!              stiffness: torque off); state bit 0 FAULT (the hand refuses commands)
-//! 14     2     reserved (0)
+//! 14     1     c: contact-sensing link count (0..=64; 0 in commands)
+//! 15     1     reserved (0)
 //! 16     12·n  per joint, three f32: command: position target, stiffness, damping;
 //!              state: position, velocity, effort
-//! 16+12n 4     CRC-32 (IEEE 802.3, as zlib) of every byte before it
+//! …      4·c   per contact-sensing link (an order both sides know from the hand model), f32:
+//!              the normal force (N, ≥ 0) when in contact, −1 when not
+//! …      4     CRC-32 (IEEE 802.3, as zlib) of every byte before it
 //! ```
 //!
-//! A datagram is 20 + 12·n bytes (200 for 15 joints). Anything accepted re-encodes to the
-//! same bytes.
+//! A datagram is 20 + 12·n + 4·c bytes (a 15-joint command: 200; its state with 20 sensing
+//! links: 280). Anything accepted re-encodes to the same bytes.
 
 use crate::error::{Error, Result};
 
@@ -33,8 +36,12 @@ pub const JOINT_LEN: usize = 12;
 pub const CRC_LEN: usize = 4;
 /// Most joints in one datagram.
 pub const MAX_JOINTS: usize = 64;
+/// Most contact-sensing links in one datagram.
+pub const MAX_CONTACTS: usize = 64;
 /// The longest datagram; a receive buffer should be larger so oversize ones show as such.
-pub const MAX_DATAGRAM: usize = HEADER_LEN + JOINT_LEN * MAX_JOINTS + CRC_LEN;
+pub const MAX_DATAGRAM: usize = datagram_len(MAX_JOINTS, MAX_CONTACTS);
+/// The contact value of a link not in contact.
+pub const NO_CONTACT: f32 = -1.0;
 
 /// Command flag: the slave lost its own input; keep the last targets.
 pub const FLAG_HOLD: u8 = 0b01;
@@ -65,11 +72,13 @@ pub struct Frame {
     pub flags: u8,
     /// Command: (position, stiffness, damping); state: (position, velocity, effort).
     pub joints: Vec<[f32; 3]>,
+    /// State: per contact-sensing link, the normal force in contact or [`NO_CONTACT`].
+    pub contacts: Vec<f32>,
 }
 
-/// Length of a datagram with `n` joints.
-pub const fn datagram_len(n: usize) -> usize {
-    HEADER_LEN + JOINT_LEN * n + CRC_LEN
+/// Length of a datagram with `n` joints and `c` contact links.
+pub const fn datagram_len(n: usize, c: usize) -> usize {
+    HEADER_LEN + JOINT_LEN * n + 4 * c + CRC_LEN
 }
 
 /// CRC-32/ISO-HDLC (reflected poly 0xEDB88320, init and final xor 0xFFFFFFFF).
@@ -97,6 +106,12 @@ pub fn encode(frame: &Frame, out: &mut Vec<u8>) -> Result<()> {
             "udp-joints: {n} joints (1..={MAX_JOINTS} fit a datagram)"
         )));
     }
+    let c = frame.contacts.len();
+    if c > MAX_CONTACTS {
+        return Err(Error::Invalid(format!(
+            "udp-joints: {c} contact links (at most {MAX_CONTACTS})"
+        )));
+    }
     out.clear();
     out.extend_from_slice(&MAGIC);
     out.push(VERSION);
@@ -105,11 +120,14 @@ pub fn encode(frame: &Frame, out: &mut Vec<u8>) -> Result<()> {
     out.extend_from_slice(&frame.ack.to_le_bytes());
     out.push(n as u8);
     out.push(frame.flags);
-    out.extend_from_slice(&[0, 0]);
+    out.extend_from_slice(&[c as u8, 0]);
     for j in &frame.joints {
         for v in j {
             out.extend_from_slice(&v.to_le_bytes());
         }
+    }
+    for v in &frame.contacts {
+        out.extend_from_slice(&v.to_le_bytes());
     }
     let crc = crc32(out);
     out.extend_from_slice(&crc.to_le_bytes());
@@ -132,11 +150,11 @@ fn u32_at(b: &[u8], at: usize) -> u32 {
 /// Decodes one datagram; the error names the field at fault. Values must be finite, and a
 /// command's stiffness and damping non-negative.
 pub fn decode(bytes: &[u8]) -> Result<Frame> {
-    if bytes.len() < datagram_len(1) {
+    if bytes.len() < datagram_len(1, 0) {
         return Err(malformed(format!(
             "length {} < {}",
             bytes.len(),
-            datagram_len(1)
+            datagram_len(1, 0)
         )));
     }
     if bytes[..2] != MAGIC {
@@ -157,19 +175,23 @@ pub fn decode(bytes: &[u8]) -> Result<Frame> {
     if n == 0 || n > MAX_JOINTS {
         return Err(malformed(format!("joint count {n} (1..={MAX_JOINTS})")));
     }
-    if bytes.len() != datagram_len(n) {
+    let c = usize::from(bytes[14]);
+    if c > MAX_CONTACTS {
+        return Err(malformed(format!("contact count {c} (0..={MAX_CONTACTS})")));
+    }
+    if bytes.len() != datagram_len(n, c) {
         return Err(malformed(format!(
-            "length {} for {n} joints (expected {})",
+            "length {} for {n} joints and {c} contact links (expected {})",
             bytes.len(),
-            datagram_len(n)
+            datagram_len(n, c)
         )));
     }
     let body = bytes.len() - CRC_LEN;
     if crc32(&bytes[..body]) != u32_at(bytes, body) {
         return Err(malformed("CRC-32 mismatch"));
     }
-    if bytes[14] != 0 || bytes[15] != 0 {
-        return Err(malformed("reserved bytes not 0"));
+    if bytes[15] != 0 {
+        return Err(malformed("reserved byte 15 not 0"));
     }
     let mut joints = Vec::with_capacity(n);
     for i in 0..n {
@@ -185,12 +207,23 @@ pub fn decode(bytes: &[u8]) -> Result<Frame> {
         }
         joints.push(v);
     }
+    let mut contacts = Vec::with_capacity(c);
+    for i in 0..c {
+        let v = f32::from_bits(u32_at(bytes, HEADER_LEN + n * JOINT_LEN + 4 * i));
+        if !(v.is_finite() && (v >= 0.0 || v == NO_CONTACT)) {
+            return Err(malformed(format!(
+                "contact {i}: {v} is neither a force >= 0 nor -1"
+            )));
+        }
+        contacts.push(v);
+    }
     Ok(Frame {
         kind,
         seq: u32_at(bytes, 4),
         ack: u32_at(bytes, 8),
         flags: bytes[13],
         joints,
+        contacts,
     })
 }
 
@@ -207,6 +240,7 @@ mod tests {
             ack: 0,
             flags: FLAG_HOLD,
             joints: (0..n).map(|i| [i as f32 * 0.1, 5.0, 0.1]).collect(),
+            contacts: Vec::new(),
         }
     }
 
@@ -222,6 +256,15 @@ mod tests {
         assert!(decode(&bad).unwrap_err().to_string().contains("CRC"));
         assert!(decode(&out[..out.len() - 1]).is_err());
         assert!(encode(&frame(0), &mut out).is_err());
+        let mut st = frame(15);
+        st.kind = Kind::State;
+        st.contacts = vec![NO_CONTACT, 0.0, 2.5];
+        encode(&st, &mut out).unwrap();
+        assert_eq!(out.len(), 212);
+        assert_eq!(decode(&out).unwrap(), st);
+        st.contacts[0] = -0.5;
+        encode(&st, &mut out).unwrap();
+        assert!(decode(&out).unwrap_err().to_string().contains("contact 0"));
         assert!(encode(&frame(65), &mut out).is_err());
     }
 
