@@ -14,7 +14,9 @@
          x towards the palmar side, mm): index (-2.5, 36.8, 107.8), middle (-3.7, 10.0, 117.8),
          ring (0.0, -16.8, 112.6), little (1.0, -43.4, 93.6), thumb ~(62.2, 44.4, 78.7).
    [OURS] Our own choices where no figure is published: the thumb's mounting rotation (rotated
-         pi about z so it flexes towards the fingers, tilted 0.25 rad towards the middle finger),
+         pi + 0.395 rad about z so it flexes towards the index and middle fingers, tilted
+         0.547 rad towards the middle finger, flexion zero 1.380 rad outwards; chosen by the
+         workspace search of adapters/dlr_hit_hand/examples/workspace_search.rs),
          link masses/inertias (box approximations, ~1.5 kg hand), phalanx cross-section 18 mm,
          palm box, velocity limits, colours. Visuals and collisions are primitives only; the
          phalanx collisions are capsules (a urdf-rs/SDF extension; the visuals stay boxes).
@@ -74,7 +76,7 @@
   <joint name="thumb_abd" type="revolute">
     <parent link="palm"/>
     <child link="thumb_base"/>
-    <origin xyz="0.0622 0.0444 0.0787" rpy="-0.25 0 3.14159265"/>
+    <origin xyz="0.0622 0.0444 0.0787" rpy="-0.547 0 3.537"/>
     <axis xyz="1 0 0"/>
     <limit lower="-0.2618" upper="0.2618" effort="1.15" velocity="3.0"/>
     <dynamics damping="0.01" friction="0"/>
@@ -106,9 +108,11 @@
   <joint name="thumb_mcp" type="revolute">
     <parent link="thumb_base"/>
     <child link="thumb_proximal"/>
-    <!-- [OURS] the thumb module is mounted pre-rotated 0.35 rad outwards (away from the
-         fingers) so that a 5 cm object fits between the open thumb and the fingers -->
-    <origin xyz="0 0 0" rpy="0 -0.35 0"/>
+    <!-- [OURS] the thumb module is mounted pre-rotated 1.380 rad outwards (away from the
+         fingers): with the mounting rotation above, this is the thumb mount that gives a 5 cm
+         box held by thumb, index and middle the largest task-space workspace (kinematic
+         search: the `workspace_search` example of adapters/dlr_hit_hand) -->
+    <origin xyz="0 0 0" rpy="0 -1.380 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0.0" upper="1.4835" effort="1.15" velocity="3.0"/>
     <dynamics damping="0.01" friction="0"/>
@@ -166,6 +170,13 @@
     <collision>
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
       <geometry><capsule radius="0.009" length="0.0170"/></geometry>
+    </collision>
+    <!-- fingertip pad: a short capsule across the tip, centred on the end cap [OURS]: it
+         touches a face along a line, so a pinch resists twisting about the contact normal
+         (point contacts have no torsional friction) while still rolling in flexion -->
+    <collision>
+      <origin xyz="0 0 0.026" rpy="1.5707963 0 0"/>
+      <geometry><capsule radius="0.009" length="0.006"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
@@ -301,6 +312,13 @@
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
       <geometry><capsule radius="0.009" length="0.0170"/></geometry>
     </collision>
+    <!-- fingertip pad: a short capsule across the tip, centred on the end cap [OURS]: it
+         touches a face along a line, so a pinch resists twisting about the contact normal
+         (point contacts have no torsional friction) while still rolling in flexion -->
+    <collision>
+      <origin xyz="0 0 0.026" rpy="1.5707963 0 0"/>
+      <geometry><capsule radius="0.009" length="0.006"/></geometry>
+    </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
   <joint name="index_dip" type="revolute">
@@ -434,6 +452,13 @@
     <collision>
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
       <geometry><capsule radius="0.009" length="0.0170"/></geometry>
+    </collision>
+    <!-- fingertip pad: a short capsule across the tip, centred on the end cap [OURS]: it
+         touches a face along a line, so a pinch resists twisting about the contact normal
+         (point contacts have no torsional friction) while still rolling in flexion -->
+    <collision>
+      <origin xyz="0 0 0.026" rpy="1.5707963 0 0"/>
+      <geometry><capsule radius="0.009" length="0.006"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
@@ -569,6 +594,13 @@
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
       <geometry><capsule radius="0.009" length="0.0170"/></geometry>
     </collision>
+    <!-- fingertip pad: a short capsule across the tip, centred on the end cap [OURS]: it
+         touches a face along a line, so a pinch resists twisting about the contact normal
+         (point contacts have no torsional friction) while still rolling in flexion -->
+    <collision>
+      <origin xyz="0 0 0.026" rpy="1.5707963 0 0"/>
+      <geometry><capsule radius="0.009" length="0.006"/></geometry>
+    </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
   <joint name="ring_dip" type="revolute">
@@ -702,6 +734,13 @@
     <collision>
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
       <geometry><capsule radius="0.009" length="0.0170"/></geometry>
+    </collision>
+    <!-- fingertip pad: a short capsule across the tip, centred on the end cap [OURS]: it
+         touches a face along a line, so a pinch resists twisting about the contact normal
+         (point contacts have no torsional friction) while still rolling in flexion -->
+    <collision>
+      <origin xyz="0 0 0.026" rpy="1.5707963 0 0"/>
+      <geometry><capsule radius="0.009" length="0.006"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->

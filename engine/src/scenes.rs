@@ -17,7 +17,7 @@ use crate::error::{Error, Result};
 use crate::model::HandModel;
 use crate::objects::ObjectSpec;
 use crate::sim::{Sim, SimConfig};
-use rapier3d::math::{Pose, Vec3};
+use rapier3d::math::Vec3;
 
 /// Which scene to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -151,19 +151,18 @@ fn finger_dof(sim: &Sim, finger: &str) -> Vec<usize> {
         .collect()
 }
 
-/// Grasp targets `(joint suffix, thumb target, finger target)` (rad): a little beyond the
-/// contact configuration, so each finger presses with `stiffness · overshoot`.
-const GRASP_TARGETS: [(&str, f32, f32); 3] =
-    [("_abd", 0.0, 0.0), ("_mcp", 0.6, 0.3), ("_pip", 0.1, 0.15)];
+/// How far beyond the contact configuration the grasp targets lie, `[abduction, MCP, PIP]`
+/// (rad), so each finger presses with `stiffness · overshoot`.
+const GRASP_OVERSHOOT: [f32; 3] = [0.0, 0.3, 0.15];
 /// Grasp stiffness (N·m/rad) and torque cap (N·m).
 const GRASP_STIFFNESS: f32 = 2.0;
 const GRASP_MAX_EFFORT: f32 = 0.6;
 /// Grasp damping (N·m·s/rad): slows the approach so the impact on the box does not strain the
 /// PIP/DIP coupling (0.02 gave 0.86 mrad of coupling error during closing, 0.1 gives 0.14).
 const GRASP_DAMPING: f32 = 0.1;
-/// Box centre at the start of `grasp3` (world = palm frame, metres): between the thumb and the
-/// index/middle distal pads of the open hand.
-pub const GRASP3_BOX: [f32; 3] = [0.034, 0.022, 0.185];
+/// Box centre at the start of `grasp3` (world = palm frame, metres): where the built-in hand's
+/// thumb, index and middle caps touch it ([`crate::builtin::DLR_BOX_GRASP`]).
+pub const GRASP3_BOX: [f32; 3] = crate::builtin::DLR_BOX_GRASP.centre;
 
 /// Runs a scene on `model`.
 pub fn run_scene(model: &HandModel, params: &SceneParams) -> Result<SceneReport> {
@@ -277,21 +276,16 @@ fn grasp3(model: &HandModel, params: &SceneParams, timer: &mut Timer) -> Result<
             name: "index_tip".into(),
         })?;
     let index_tip_name = model.links[index_tip].name.clone();
-    let b = Vec3::from_array(GRASP3_BOX);
-    let obj = sim.add_object(&ObjectSpec::cube(
-        "box",
-        0.05,
-        0.1,
-        Pose::from_translation(b),
-    ));
-    for f in fingers {
+    let grasp = crate::builtin::DLR_BOX_GRASP;
+    let box_pose = grasp.pose();
+    let obj = sim.add_object(&ObjectSpec::cube("box", grasp.size, 0.1, box_pose));
+    for (f, contact) in fingers.iter().zip(grasp.contact) {
         for i in finger_dof(&sim, f) {
             let name = sim.dof_info()[i].name.clone();
-            let target = GRASP_TARGETS
+            let target = ["_abd", "_mcp", "_pip"]
                 .iter()
-                .find(|(s, _, _)| name.ends_with(s))
-                .map(|&(_, thumb, finger)| if f == "thumb" { thumb } else { finger })
-                .unwrap_or(0.0);
+                .position(|s| name.ends_with(s))
+                .map_or(0.0, |j| contact[j] + GRASP_OVERSHOOT[j]);
             let max_effort = sim.dof_info()[i].max_effort.clamp(0.05, GRASP_MAX_EFFORT);
             sim.set_impedance(
                 i,

@@ -25,59 +25,57 @@ pub struct ApproachPlan {
     pub close: [FingerPose; 5],
 }
 
+/// How far the preshape opens each flexion joint from the contact pose (rad).
+pub const PRESHAPE_OPENING: f32 = 0.35;
+/// How far beyond the contact pose the closing targets lie (rad): the approach never stops
+/// short of the object.
+pub const CLOSE_OVERSHOOT: f32 = 0.3;
+/// Ring and little finger in every box plan: extended, spread away from the middle finger.
+const SPREAD: [FingerPose; 2] = [[0.2, 0.0, 0.0], [0.26, 0.0, 0.0]];
+
+fn opened(p: FingerPose) -> FingerPose {
+    [
+        p[0],
+        (p[1] - PRESHAPE_OPENING).max(0.0),
+        (p[2] - PRESHAPE_OPENING).max(0.0),
+    ]
+}
+
+fn beyond(p: FingerPose) -> FingerPose {
+    [p[0], p[1] + CLOSE_OVERSHOOT, p[2] + CLOSE_OVERSHOOT]
+}
+
 impl ApproachPlan {
-    /// The plan for the 5 cm box in 3-finger mode: thumb, index and middle close from an open
-    /// hand; ring and little stay extended, spread away from the middle finger.
-    pub const BOX_3: ApproachPlan = ApproachPlan {
-        preshape: [
-            [0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0],
-            [0.2, 0.0, 0.0],
-            [0.26, 0.0, 0.0],
-        ],
-        close: [
-            [0.0, 0.45, 0.9],
-            [0.0, 0.4, 1.0],
-            [0.0, 0.4, 1.0],
-            [0.2, 0.0, 0.0],
-            [0.26, 0.0, 0.0],
-        ],
-    };
-
-    /// The plan for the 5 cm box in 2-finger mode: thumb and index close; the others stay
-    /// extended (the middle finger clear of the box, ring and little spread).
-    pub const BOX_2: ApproachPlan = ApproachPlan {
-        preshape: Self::BOX_3.preshape,
-        close: [
-            [0.0, 0.45, 0.9],
-            [0.0, 0.4, 1.0],
-            [0.0, 0.0, 0.0],
-            [0.2, 0.0, 0.0],
-            [0.26, 0.0, 0.0],
-        ],
-    };
-
-    /// The plan for the 5 cm box in 5-finger mode: as in 3-finger mode, with ring and little
-    /// following the middle finger's flexion ([`FOLLOWERS`]).
-    pub const BOX_5: ApproachPlan = ApproachPlan {
-        preshape: Self::BOX_3.preshape,
-        close: [
-            [0.0, 0.45, 0.9],
-            [0.0, 0.4, 1.0],
-            [0.0, 0.4, 1.0],
-            [0.2, 0.4, 1.0],
-            [0.26, 0.4, 1.0],
-        ],
-    };
-
-    /// The box plan of a finger mode.
-    pub const fn box_for(mode: FingerMode) -> ApproachPlan {
-        match mode {
-            FingerMode::Two => Self::BOX_2,
-            FingerMode::Three => Self::BOX_3,
-            FingerMode::Five => Self::BOX_5,
+    /// The plan for the 5 cm box placed at [`engine::builtin::DLR_BOX_GRASP`] in `mode`:
+    /// thumb, index and middle open [`PRESHAPE_OPENING`] from the contact pose and close
+    /// towards [`CLOSE_OVERSHOOT`] beyond it; ring and little stay extended and spread (in
+    /// 5-finger mode they follow the middle finger's flexion, [`FOLLOWERS`]); in 2-finger
+    /// mode thumb and index pinch the box nearer its centre line and the middle finger stays at its preshape, clear of
+    /// the box.
+    pub fn box_for(mode: FingerMode) -> ApproachPlan {
+        let grasp = engine::builtin::DLR_BOX_GRASP;
+        let mut contact = grasp.contact;
+        if mode == FingerMode::Two {
+            contact[0] = grasp.two[0];
+            contact[1] = grasp.two[1];
         }
+        let preshape = [
+            opened(contact[0]),
+            opened(contact[1]),
+            opened(contact[2]),
+            SPREAD[0],
+            SPREAD[1],
+        ];
+        let mut close = preshape;
+        for &f in assigned_fingers(mode) {
+            close[f] = beyond(contact[f]);
+        }
+        if mode == FingerMode::Five {
+            for (k, f) in FOLLOWERS.into_iter().enumerate() {
+                close[f] = [SPREAD[k][0], close[LEADER][1], close[LEADER][2]];
+            }
+        }
+        ApproachPlan { preshape, close }
     }
 }
 
@@ -106,7 +104,7 @@ mod tests {
     #[test]
     fn box_plans_keep_unassigned_fingers_still() {
         assert_eq!(assigned_fingers(FingerMode::Three), [0, 1, 2]);
-        let p = ApproachPlan::BOX_3;
+        let p = ApproachPlan::box_for(FingerMode::Three);
         assert_eq!(p.preshape[3], p.close[3], "unassigned fingers do not move");
     }
 }

@@ -14,9 +14,12 @@ use crate::error::{Error, Result};
 use crate::grasp::{CLOSING, FingerApproach, FingerReading};
 use crate::joint_space::JointMap;
 
-/// The fingertip contact point in each `*_tip` link frame (m): the distal pad, 15 mm back from
-/// the tip, on the palmar side of the 9 mm capsule.
-pub const TIP_CONTACT: [f32; 3] = [0.009, 0.0, -0.015];
+/// The point each fingertip holds the object by, in its `*_tip` link frame (m): the centre of
+/// the distal capsule's 9 mm end cap. It stays 9 mm from the face it touches whichever part
+/// of the cap touches, so the rigid-grasp model holds as the finger rolls on the face.
+pub const TIP_CONTACT: [f32; 3] = [0.0, 0.0, -TIP_RADIUS];
+/// Radius of the distal capsule's end cap (m): the fingertips roll on the object with it.
+pub const TIP_RADIUS: f32 = 0.009;
 
 /// The palm normal in the palm frame (palmar side is +x in the built-in model).
 pub const PALM_NORMAL: [f32; 3] = [1.0, 0.0, 0.0];
@@ -84,6 +87,7 @@ impl DlrHitHand {
                 tip_link: format!("{f}_tip"),
                 tip_offset: Vec3::from_array(TIP_CONTACT),
                 thumb: *f == "thumb",
+                rolling_radius: TIP_RADIUS,
             })
             .collect();
         let chains = HandChains::new(&model, &specs)?;

@@ -93,6 +93,7 @@ impl HandAnalysis {
                 tip_link: f.tip_link.clone(),
                 tip_offset: Vec3::from_array(f.tip_point),
                 thumb: f.is_thumb,
+                rolling_radius: 0.0,
             })
             .collect()
     }

@@ -231,6 +231,16 @@ impl Chain {
         tip
     }
 
+    /// Pose of the tip link (root frame) for DoF values `q`; the tip point is
+    /// `tip_pose(q).transform_point(tip_offset)`.
+    pub fn tip_pose(&self, q: &[f32]) -> Pose {
+        let mut pose = Pose::IDENTITY;
+        for c in &self.joints {
+            pose *= c.joint.child_pose(self.joint_q(c, q));
+        }
+        pose
+    }
+
     /// Position of the finger's base (the first moving joint's origin) for DoF values `q`.
     pub fn base(&self, q: &[f32]) -> Vec3 {
         let mut pose = Pose::IDENTITY;

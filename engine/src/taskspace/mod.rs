@@ -18,10 +18,11 @@ mod frame;
 pub mod grasp;
 
 pub use chain::{Chain, IkParams, IkSolution, MAX_CHAIN_DOF, MAX_CHAIN_JOINTS};
+
 pub use frame::{FingerPoint, RigidGrasp, TaskFrame};
 pub use grasp::{FingerApproach, FingerReading, GraspConfig};
 
-use rapier3d::math::Vec3;
+use rapier3d::math::{Rotation, Vec3};
 
 use crate::error::{Error, Result};
 use crate::model::HandModel;
@@ -37,6 +38,10 @@ pub struct FingerSpec {
     pub tip_offset: Vec3,
     /// Whether this finger is the opposing thumb.
     pub thumb: bool,
+    /// Radius (m) of the fingertip sphere whose centre `tip_offset` is, or 0 when the tip point
+    /// is not a sphere's centre. With a radius, [`TaskSpace::solve`] lets the tip roll on the
+    /// object instead of assuming it is glued to it.
+    pub rolling_radius: f32,
 }
 
 /// One finger: its spec and kinematic chain.
@@ -101,6 +106,9 @@ pub struct Grasp {
     pub fingers: Vec<usize>,
     /// Contacts and task frame.
     pub model: RigidGrasp,
+    /// Per grasping finger: its tip link's orientation at the latch and the contact normal
+    /// there (root frame, from the object towards the tip).
+    rolling: Vec<(Rotation, Vec3)>,
 }
 
 /// The task-space core: latch a grasp, then map displacement targets to joint targets.
@@ -178,9 +186,22 @@ impl TaskSpace {
         let thumb =
             thumb.ok_or_else(|| Error::Invalid("a task-space grasp needs the thumb".into()))?;
         let frame = TaskFrame::from_grasp(thumb, &opposing, self.palm_normal)?;
+        // The thumb presses along the grasp axis, the others against it.
+        let opposite =
+            opposing.iter().fold(Vec3::ZERO, |s, f| s + f.contact) / opposing.len() as f32;
+        let axis = (thumb.contact - opposite).normalize_or_zero();
+        let rolling = fingers
+            .iter()
+            .map(|&i| {
+                let f = &self.chains.fingers[i];
+                let n = if f.spec.thumb { axis } else { -axis };
+                (f.chain.tip_pose(q).rotation, n)
+            })
+            .collect();
         Ok(self.grasp.insert(Grasp {
             fingers: fingers.to_vec(),
             model: RigidGrasp::new(frame, contacts),
+            rolling,
         }))
     }
 
@@ -207,19 +228,44 @@ impl TaskSpace {
         self.scratch.clear();
         self.scratch.resize(grasp.fingers.len(), Vec3::ZERO);
         grasp.model.contact_targets(targets, &mut self.scratch);
+        let object = grasp.model.frame().object_motion(targets).rotation;
+        let turned = object.to_scaled_axis();
         let mut report = SolveReport {
             max_error: 0.0,
             iterations: 0,
         };
-        for (&f, &target) in grasp.fingers.iter().zip(&self.scratch) {
-            let chain = &self.chains.fingers[f].chain;
-            let s = chain.solve(target, q, &self.ik)?;
+        for ((&f, &glued), &(orient0, normal)) in
+            grasp.fingers.iter().zip(&self.scratch).zip(&grasp.rolling)
+        {
+            let finger = &self.chains.fingers[f];
+            let radius = finger.spec.rolling_radius;
+            let rounds = if radius > 0.0 { ROLLING_ROUNDS } else { 1 };
+            let mut s = IkSolution {
+                error: 0.0,
+                iterations: 0,
+            };
+            for round in 0..rounds {
+                let mut target = glued;
+                if round > 0 {
+                    // The tip rolls on the object: its centre moves by r·(ω_rel × n) relative
+                    // to the contact glued to the object (small-angle rotation vectors).
+                    let tip_turned =
+                        (finger.chain.tip_pose(q).rotation * orient0.inverse()).to_scaled_axis();
+                    target += (tip_turned - turned).cross(object * normal) * radius;
+                }
+                let r = finger.chain.solve(target, q, &self.ik)?;
+                s.error = r.error;
+                s.iterations += r.iterations;
+            }
             report.max_error = report.max_error.max(s.error);
             report.iterations += s.iterations;
         }
         Ok(report)
     }
 }
+
+/// IK rounds per rolling finger: glued first, then corrected for rolling twice.
+const ROLLING_ROUNDS: usize = 3;
 
 #[cfg(test)]
 mod tests;

@@ -34,6 +34,7 @@ fn hand() -> (HandModel, HandChains) {
             tip_link: format!("{f}_tip"),
             tip_offset: Vec3::ZERO,
             thumb: *f == "thumb",
+            rolling_radius: 0.0,
         })
         .collect();
     let chains = HandChains::new(&model, &specs).unwrap();

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use engine::{HandModel, ObjectId, ObjectSpec, Pose, Sim, SimConfig, Vec3};
+use engine::{HandModel, ObjectId, ObjectSpec, Sim, SimConfig, Vec3};
 
 /// The shared URDF hand corpus from `TASKMAN_HAND_CORPUS`, if set. A relative value is relative
 /// to the workspace root (cargo runs integration tests in the crate's own directory).
@@ -14,12 +14,9 @@ pub fn corpus_dir() -> Option<PathBuf> {
     Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(p))
 }
 
-/// Where the 5 cm test box sits between the built-in hand's open thumb and index/middle pads
-/// (palm frame, m).
-pub const BOX_BETWEEN_PADS: [f32; 3] = [0.051, 0.022, 0.185];
-
-/// The built-in DLR/HIT hand in zero gravity with the 5 cm, 0.1 kg box between its pads: the
-/// scene the adapter tests grasp in.
+/// The built-in DLR/HIT hand in zero gravity with the 5 cm, 0.1 kg box where its thumb, index
+/// and middle close on it ([`engine::builtin::DLR_BOX_GRASP`]): the scene the adapter tests
+/// grasp in.
 pub fn builtin_box_scene() -> engine::Result<(HandModel, Sim, ObjectId)> {
     let model = engine::builtin::dlr_hit_hand()?;
     let config = SimConfig {
@@ -27,11 +24,7 @@ pub fn builtin_box_scene() -> engine::Result<(HandModel, Sim, ObjectId)> {
         ..SimConfig::default()
     };
     let mut sim = Sim::new(&model, &config)?;
-    let object = sim.add_object(&ObjectSpec::cube(
-        "box",
-        0.05,
-        0.1,
-        Pose::from_translation(Vec3::from_array(BOX_BETWEEN_PADS)),
-    ));
+    let grasp = engine::builtin::DLR_BOX_GRASP;
+    let object = sim.add_object(&ObjectSpec::cube("box", grasp.size, 0.1, grasp.pose()));
     Ok((model, sim, object))
 }

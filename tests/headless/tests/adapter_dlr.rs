@@ -88,10 +88,43 @@ fn manipulate(rig: &mut Rig, manip: Manipulation, amount: f32) -> ([f32; 6], boo
     }
     let motion = rig.box_pose() * start.inverse();
     let achieved = frame.displacement_of(motion);
+    if std::env::var_os("DIAG").is_some() {
+        diagnose(rig, motion);
+    }
     let r = last.unwrap();
-    let held = r.in_contact >= 2 && (motion.translation.length() < 0.05);
+    let moved = (rig.box_pose().translation - start.translation).length();
+    let held = r.in_contact >= 2 && moved < 0.05;
     println!("{manip}: achieved {achieved:.2?} report {r:?}");
     (achieved, held)
+}
+
+/// Prints, per finger, how far the measured cap centre is from its rigid-grasp target and
+/// from where the box's actual motion would have put it (mm).
+fn diagnose(rig: &Rig, motion: Pose) {
+    use tasklib::effector::{EndEffector, JointState};
+    let space = rig.adapter.task_space();
+    let grasp = space.grasp().unwrap();
+    let mut state = vec![JointState::default(); rig.hand.joints().len()];
+    rig.hand.read_state(&mut state).unwrap();
+    let q: Vec<f32> = state.iter().map(|s| s.position).collect();
+    let mut targets = vec![Vec3::ZERO; grasp.fingers.len()];
+    grasp
+        .model
+        .contact_targets(&TaskInput::from_slave(&rig.slave).targets, &mut targets);
+    for ((&f, t), c0) in grasp
+        .fingers
+        .iter()
+        .zip(&targets)
+        .zip(grasp.model.contacts())
+    {
+        let cap = space.chains().tip(f, &q).unwrap();
+        let glued = motion.transform_point(*c0);
+        println!(
+            "  finger {f}: cap-target {:.2?} mm, cap-glued {:.2?} mm",
+            (cap - *t) * 1e3,
+            (cap - glued) * 1e3
+        );
+    }
 }
 
 #[test]
@@ -105,7 +138,11 @@ fn every_mode_grasps_and_holds_the_box_under_gravity() {
             r = rig.cycle(hold);
         }
         let sag = (rig.box_pose().translation - start.translation).length() * 1e3;
-        println!("mode {mode}: hold 1 s: sag {sag:.2} mm, {r:?}");
+        let turn = (rig.box_pose().rotation * start.rotation.inverse())
+            .to_axis_angle()
+            .1
+            .to_degrees();
+        println!("mode {mode}: hold 1 s: sag {sag:.2} mm, turned {turn:.1} deg, {r:?}");
         assert_eq!(r.phase, Phase::Hold);
         assert_eq!(r.in_contact, r.assigned, "mode {mode}: {r:?}");
         assert!(
@@ -137,9 +174,6 @@ fn grasp3_and_grasp5_translate_the_box_along_y_and_z() {
 }
 
 #[test]
-#[ignore = "out of reach for this grasp: +XT saturates at 2.2 mm (IK misses the 12 mm target by \
-            9 mm; unintended YR 4.9 deg); a kinematic search over 5 cm box grasps of the built-in \
-            model finds at most ~4 mm of +XT, since the thumb is nearly straight at contact"]
 fn grasp3_moves_the_box_along_plus_x() {
     let mut rig = Rig::new();
     let xtp: Manipulation = "XTP".parse().unwrap();
@@ -154,7 +188,8 @@ fn survey_all_directions() {
     let mode: FingerMode = std::env::var("MODE").map_or(FingerMode::Three, |m| m.parse().unwrap());
     for m in Manipulation::ALL.into_iter().filter(|m| mode.allows(m.dof)) {
         let mut rig = Rig::with_mode(mode);
-        let amount = if m.dof.is_rotation() { 15.0 } else { 12.0 };
+        let amount: f32 = std::env::var("AMOUNT").map_or(0.6, |a| a.parse().unwrap())
+            * [20.0, 17.0, 15.0, 26.0, 31.0, 26.0][m.dof.index()];
         let (a, held) = manipulate(&mut rig, m, amount);
         let i = m.dof.index();
         let unintended = a

@@ -67,15 +67,21 @@ fn hand_scene_moves_every_joint_without_blowing_up() {
 
 fn scene_with_box() -> (Sim, engine::ObjectId) {
     let mut sim = Sim::new(&hand(), &SimConfig::default()).expect("sim");
-    let id = sim.add_object(&ObjectSpec::cube(
-        "box",
-        0.05,
-        0.1,
-        Pose::from_translation(Vec3::new(0.034, 0.022, 0.185)),
-    ));
+    let grasp = engine::builtin::DLR_BOX_GRASP;
+    let id = sim.add_object(&ObjectSpec::cube("box", grasp.size, 0.1, grasp.pose()));
     for i in 0..sim.dof_info().len() {
         let name = sim.dof_info()[i].name.clone();
-        let t = if name.ends_with("_mcp") { 0.5 } else { 0.1 };
+        // Thumb, index and middle press 0.3 rad beyond contact; the others stay open.
+        let finger = ["thumb", "index", "middle"]
+            .iter()
+            .position(|f| name.starts_with(f));
+        let joint = ["_abd", "_mcp", "_pip"]
+            .iter()
+            .position(|j| name.ends_with(j));
+        let t = match (finger, joint) {
+            (Some(f), Some(j)) => grasp.contact[f][j] + if j == 0 { 0.0 } else { 0.3 },
+            _ => 0.0,
+        };
         sim.set_impedance(
             i,
             Impedance {

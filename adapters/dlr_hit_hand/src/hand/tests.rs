@@ -28,11 +28,9 @@ fn grasps_and_manipulates_a_dummy_hand() {
         targets: [0.0; 6],
     };
     let r = run(&mut a, &mut hand, &grasp, 1);
-    assert_eq!(
-        r.phase,
-        Phase::Approach,
-        "the open hand is already preshaped"
-    );
+    assert_eq!(r.phase, Phase::Preshape, "the open hand preshapes first");
+    let r = run(&mut a, &mut hand, &grasp, 60);
+    assert_ne!(r.phase, Phase::Preshape, "preshape ends by its timeout");
     let r = run(&mut a, &mut hand, &grasp, 150);
     assert_eq!(
         (r.phase, r.assigned, r.in_contact),
@@ -43,11 +41,12 @@ fn grasps_and_manipulates_a_dummy_hand() {
     let cfg = *a.config();
     let thumb_mcp = hand.commands()[1];
     assert!(
-        (thumb_mcp.position - (0.1 + cfg.squeeze())).abs() < 0.02,
+        (thumb_mcp.position - (crate::dummy::BOX_CONTACT[0][0] + cfg.squeeze())).abs() < 0.02,
         "{thumb_mcp:?}"
     );
     assert_eq!(thumb_mcp.stiffness, cfg.hold_stiffness);
     assert_eq!(hand.commands()[10].position, 0.0, "ring stays extended");
+    assert_eq!(hand.commands()[9].position, 0.2, "ring stays spread");
     // A small Z-translation moves the commands, within reach.
     let before: Vec<f32> = hand.commands().iter().map(|c| c.position).collect();
     let manip = TaskInput {

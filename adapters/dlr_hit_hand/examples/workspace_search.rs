@@ -1,0 +1,452 @@
+//! Kinematic search for a 3-finger box grasp of the built-in hand with a large task-space
+//! workspace: how far the rigid-grasp IK can move the object along and about each task-frame
+//! axis from a candidate grasp pose (and, with `--mount`, a candidate thumb mount).
+//!
+//! `cargo run --release -p dlr_hit_hand --example workspace_search [-- --mount] [--iters N]`
+//!
+//! This is the tool behind the built-in model's thumb mount and the box approach plan; it only
+//! uses kinematics (no physics), so the simulated ranges are a little smaller.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::Path;
+
+use engine::Vec3;
+use engine::taskspace::{FingerSpec, HandChains, TaskSpace};
+use engine::urdf::{LoadOptions, load_str};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Table IV's ranges (deg, mm), Dof order XR XT YR YT ZR ZT.
+const TABLE_IV: [f32; 6] = [20.0, 17.0, 15.0, 26.0, 31.0, 26.0];
+/// Fingertip cap radius (m): IK tracks the cap centre, `R` behind the tip.
+const R: f32 = 0.009;
+const FINGERS: [&str; 3] = ["thumb", "index", "middle"];
+
+#[derive(Debug, Clone, Copy)]
+struct Mount {
+    xyz: [f32; 3],
+    roll: f32,
+    yaw: f32,
+    pre: f32,
+}
+
+const DEFAULT_MOUNT: Mount = Mount {
+    xyz: [0.0622, 0.0444, 0.0787],
+    roll: -0.547,
+    yaw: 3.537,
+    pre: -1.380,
+};
+
+/// The mount to start from: `MOUNT="x y z roll yaw pre"`, else [`DEFAULT_MOUNT`].
+fn start_mount() -> Mount {
+    let Ok(text) = std::env::var("MOUNT") else {
+        return DEFAULT_MOUNT;
+    };
+    let v: Vec<f32> = text
+        .split_whitespace()
+        .map(|s| s.parse().unwrap())
+        .collect();
+    Mount {
+        xyz: [v[0], v[1], v[2]],
+        roll: v[3],
+        yaw: v[4],
+        pre: v[5],
+    }
+}
+
+fn urdf(m: &Mount) -> String {
+    let text = engine::builtin::DLR_HIT_HAND_URDF;
+    let old_abd = r#"<origin xyz="0.0622 0.0444 0.0787" rpy="-0.547 0 3.537"/>"#;
+    let old_mcp = r#"<origin xyz="0 0 0" rpy="0 -1.380 0"/>"#;
+    assert!(
+        text.contains(old_abd) && text.contains(old_mcp),
+        "mount lines moved"
+    );
+    text.replace(
+        old_abd,
+        &format!(
+            r#"<origin xyz="{} {} {}" rpy="{} 0 {}"/>"#,
+            m.xyz[0], m.xyz[1], m.xyz[2], m.roll, m.yaw
+        ),
+    )
+    .replace(
+        old_mcp,
+        &format!(r#"<origin xyz="0 0 0" rpy="0 {} 0"/>"#, m.pre),
+    )
+}
+
+struct Hand {
+    space: TaskSpace,
+    pads: HandChains,
+    dof: Vec<[usize; 3]>,
+    n: usize,
+}
+
+fn hand(m: &Mount) -> Hand {
+    let model = load_str(
+        &urdf(m),
+        Path::new("search"),
+        Path::new("."),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let spec = |f: &str, x: f32| FingerSpec {
+        name: f.into(),
+        tip_link: format!("{f}_tip"),
+        tip_offset: Vec3::new(0.0, 0.0, x),
+        thumb: f == "thumb",
+        rolling_radius: 0.0,
+    };
+    let specs: Vec<_> = FINGERS.iter().map(|f| spec(f, -R)).collect();
+    let inner: Vec<_> = FINGERS.iter().map(|f| spec(f, -2.0 * R)).collect();
+    let names: Vec<String> = model
+        .dof_joints()
+        .iter()
+        .map(|&j| model.joints[j].name.clone())
+        .collect();
+    let dof = FINGERS
+        .iter()
+        .map(|f| {
+            ["abd", "mcp", "pip"]
+                .map(|j| names.iter().position(|n| *n == format!("{f}_{j}")).unwrap())
+        })
+        .collect();
+    Hand {
+        space: TaskSpace::new(HandChains::new(&model, &specs).unwrap(), Vec3::X),
+        pads: HandChains::new(&model, &inner).unwrap(),
+        dof,
+        n: names.len(),
+    }
+}
+
+/// Grasp pose: [abd, mcp, pip] of thumb, index, middle.
+type Pose = [[f32; 3]; 3];
+
+/// Checks the pose holds a 5 cm box: thumb pad 5 cm from the fingers' pads, the two fingers
+/// on one face, pads facing the box. Returns the penalty (0 when fine).
+/// Least cosine between a distal phalanx and the face normal it presses into (`COS_MIN`,
+/// default 0.5): the cap, not the capsule's side, touches.
+fn cos_min() -> f32 {
+    std::env::var("COS_MIN").map_or(0.5, |s| s.parse().unwrap())
+}
+
+fn box_penalty(h: &Hand, q: &[f32], width: f32) -> f32 {
+    let cos_min = cos_min();
+    let c = |f: usize| h.space.chains().tip(f, q).unwrap();
+    let n = |f: usize| (c(f) - h.pads.tip(f, q).unwrap()) / R;
+    let (t, i, m) = (c(0), c(1), c(2));
+    let fm = (i + m) * 0.5;
+    let axis = (fm - t).normalize();
+    let mut p = ((fm - t).length() - width - 2.0 * R).abs() * 100.0;
+    p += ((i - m).dot(axis)).abs() * 100.0;
+    let sep = (i - m).length();
+    p += (0.022 - sep).max(0.0) * 100.0 + (sep - 0.04).max(0.0) * 100.0;
+    // pads face the box
+    p += (cos_min - n(0).dot(axis)).max(0.0)
+        + (cos_min - n(1).dot(-axis)).max(0.0)
+        + (cos_min - n(2).dot(-axis)).max(0.0);
+    p
+}
+
+/// A grasp by contact placement: box centre `c` (m), approach axis tilt (rad, about y and z
+/// of the palm), finger half-spacing and the thumb's lateral and height offsets on its face.
+#[derive(Debug, Clone, Copy)]
+struct Placement {
+    c: [f32; 3],
+    tilt: [f32; 2],
+    half: f32,
+    thumb: [f32; 2],
+    fingers_dz: f32,
+}
+
+/// Joint values that put the pads on the box faces, or `None` when IK misses.
+fn place(h: &Hand, p: &Placement, width: f32, warm: &Pose) -> Option<Vec<f32>> {
+    let c = Vec3::from_array(p.c);
+    let rot =
+        engine::Rotation::from_rotation_z(p.tilt[1]) * engine::Rotation::from_rotation_y(p.tilt[0]);
+    let a = rot * Vec3::X;
+    let y = rot * Vec3::Y;
+    let z = rot * Vec3::Z;
+    let targets = [
+        c + a * (width / 2.0 + R) + y * p.thumb[0] + z * p.thumb[1],
+        c - a * (width / 2.0 + R) + y * p.half + z * p.fingers_dz,
+        c - a * (width / 2.0 + R) - y * p.half + z * p.fingers_dz,
+    ];
+    let mut q = vec![0.0; h.n];
+    for (f, w) in warm.iter().enumerate() {
+        for j in 0..3 {
+            q[h.dof[f][j]] = w[j];
+        }
+    }
+    let ik = engine::taskspace::IkParams {
+        max_iterations: 200,
+        ..Default::default()
+    };
+    for (f, t) in targets.iter().enumerate() {
+        let r = h.space.chains().fingers()[f]
+            .chain
+            .solve(*t, &mut q, &ik)
+            .ok()?;
+        if r.error > 3e-4 {
+            if std::env::var_os("DEBUG").is_some() {
+                eprintln!("finger {f} misses by {:.1} mm", r.error * 1e3);
+            }
+            return None;
+        }
+    }
+    Some(q)
+}
+
+/// Reach (deg or mm) in one direction, capped at `cap`.
+fn reach(h: &mut Hand, q0: &[f32], dof: usize, sign: f32, cap: f32) -> f32 {
+    let mut q = q0.to_vec();
+    let mut t = [0.0f32; 6];
+    let step = 0.5;
+    let mut best = 0.0;
+    let mut a = step;
+    while a <= cap + 1e-3 {
+        t[dof] = sign * a;
+        let r = h.space.solve(&t, &mut q).unwrap();
+        if r.max_error > 3e-4 {
+            break;
+        }
+        best = a;
+        a += step;
+    }
+    best
+}
+
+fn evaluate(h: &mut Hand, pose: &Pose, width: f32, verbose: bool) -> f32 {
+    let mut q = vec![0.0; h.n];
+    for (f, p) in pose.iter().enumerate() {
+        for j in 0..3 {
+            q[h.dof[f][j]] = p[j];
+        }
+    }
+    evaluate_q(h, &q, width, verbose)
+}
+
+fn evaluate_q(h: &mut Hand, q: &[f32], width: f32, verbose: bool) -> f32 {
+    let q = q.to_vec();
+    let pen = box_penalty(h, &q, width);
+    if pen > 0.05 && !verbose {
+        return -pen;
+    }
+    h.space.latch(&[0, 1, 2], &q).unwrap();
+    let mut score = f32::INFINITY;
+    let mut out = String::new();
+    for d in 0..6 {
+        let goal = 0.6 * TABLE_IV[d];
+        let p = reach(h, &q, d, 1.0, 1.6 * goal);
+        let n = reach(h, &q, d, -1.0, 1.6 * goal);
+        score = score.min(p / goal).min(n / goal);
+        out += &format!(
+            " {}:+{p:.1}/-{n:.1}",
+            ["XR", "XT", "YR", "YT", "ZR", "ZT"][d]
+        );
+    }
+    if verbose {
+        println!("score {score:.3} penalty {pen:.3} {out}");
+    }
+    score - pen
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let search_mount = args.iter().any(|a| a == "--mount");
+    let iters: usize = args
+        .iter()
+        .position(|a| a == "--iters")
+        .and_then(|i| args.get(i + 1))
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(4000);
+    let width: f32 = args
+        .iter()
+        .position(|a| a == "--box")
+        .and_then(|i| args.get(i + 1))
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0.05);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    if args.iter().any(|a| a == "--place") {
+        place_search(&mut rng, iters, width, search_mount);
+        return;
+    }
+    let mut best_mount = DEFAULT_MOUNT;
+    let mut best_pose: Pose = [[0.0, 0.45, 0.9], [0.0, 0.4, 1.0], [0.0, 0.4, 1.0]];
+    let mut h = hand(&best_mount);
+    let mut best = evaluate(&mut h, &best_pose, width, true);
+    println!("start {best:.3}");
+    for it in 0..iters {
+        let scale = if it < iters / 2 { 1.0 } else { 0.3 };
+        let mut m = best_mount;
+        if search_mount && rng.random_bool(0.3) {
+            if std::env::var_os("FIX_XYZ").is_none() {
+                for v in &mut m.xyz {
+                    *v += rng.random_range(-0.01..0.01) * scale;
+                }
+            }
+            m.roll += rng.random_range(-0.15..0.15) * scale;
+            m.yaw += rng.random_range(-0.15..0.15) * scale;
+            m.pre += rng.random_range(-0.15..0.15) * scale;
+        }
+        let mut p = best_pose;
+        for f in p.iter_mut() {
+            for (j, v) in f.iter_mut().enumerate() {
+                let (lo, hi) = if j == 0 {
+                    (-0.26, 0.26)
+                } else if j == 1 {
+                    (0.0, 1.48)
+                } else {
+                    (0.0, 1.13)
+                };
+                *v = (*v + rng.random_range(-0.12..0.12) * scale).clamp(lo, hi);
+            }
+        }
+        let mut hh = if search_mount {
+            hand(&m)
+        } else {
+            hand(&best_mount)
+        };
+        let s = evaluate(&mut hh, &p, width, false);
+        if s > best {
+            best = s;
+            best_mount = m;
+            best_pose = p;
+            h = hh;
+            println!("it {it}: {best:.3} mount {best_mount:?} pose {best_pose:?}");
+            evaluate(&mut h, &best_pose, width, true);
+        }
+    }
+    println!("BEST {best:.3} mount {best_mount:?} pose {best_pose:?}");
+    evaluate(&mut h, &best_pose, width, true);
+}
+
+fn place_search(rng: &mut ChaCha8Rng, iters: usize, width: f32, search_mount: bool) {
+    let warm: Pose = [[0.0, 0.45, 0.9], [0.0, 0.4, 1.0], [0.0, 0.4, 1.0]];
+    let mut best_mount = start_mount();
+    let mut best_p = Placement {
+        c: engine::builtin::DLR_BOX_GRASP.centre,
+        tilt: [
+            engine::builtin::DLR_BOX_GRASP.pitch,
+            engine::builtin::DLR_BOX_GRASP.yaw,
+        ],
+        half: 0.01324,
+        thumb: [0.0, 0.0015],
+        fingers_dz: 0.002,
+    };
+    let mut h = hand(&best_mount);
+    let mut best = f32::NEG_INFINITY;
+    for it in 0..iters {
+        let scale = if it < iters / 2 { 1.0 } else { 0.3 };
+        let mut m = best_mount;
+        if search_mount && rng.random_bool(0.3) {
+            if std::env::var_os("FIX_XYZ").is_none() {
+                for v in &mut m.xyz {
+                    *v += rng.random_range(-0.01..0.01) * scale;
+                }
+            }
+            m.roll += rng.random_range(-0.15..0.15) * scale;
+            m.yaw += rng.random_range(-0.15..0.15) * scale;
+            m.pre += rng.random_range(-0.15..0.15) * scale;
+        }
+        let mut p = best_p;
+        if best == f32::NEG_INFINITY {
+            p.c = [
+                rng.random_range(0.02..0.08),
+                rng.random_range(-0.01..0.05),
+                rng.random_range(0.13..0.21),
+            ];
+        } else if it > 0 {
+            for v in &mut p.c {
+                *v += rng.random_range(-0.015..0.015) * scale;
+            }
+            for v in &mut p.tilt {
+                *v = (*v + rng.random_range(-0.2..0.2) * scale).clamp(-0.8, 0.8);
+            }
+            p.half = (p.half + rng.random_range(-0.004..0.004) * scale).clamp(0.011, 0.02);
+            for v in &mut p.thumb {
+                *v = (*v + rng.random_range(-0.005..0.005) * scale).clamp(-0.015, 0.015);
+            }
+            p.fingers_dz =
+                (p.fingers_dz + rng.random_range(-0.005..0.005) * scale).clamp(-0.015, 0.015);
+        }
+        let mut hh = if search_mount {
+            hand(&m)
+        } else {
+            hand(&best_mount)
+        };
+        let Some(q) = place(&hh, &p, width, &warm) else {
+            continue;
+        };
+        let s = evaluate_q(&mut hh, &q, width, false);
+        if s > best {
+            best = s;
+            best_mount = m;
+            best_p = p;
+            h = hh;
+            println!("it {it}: {best:.3} mount {best_mount:?} place {best_p:?}");
+            let pose: Vec<[f32; 3]> = (0..3).map(|f| h.dof[f].map(|k| q[k])).collect();
+            println!("   pose {pose:?}");
+            evaluate_q(&mut h, &q, width, true);
+        }
+    }
+    let Some(q) = place(&h, &best_p, width, &warm) else {
+        return;
+    };
+    two_finger(&mut h, &best_p, width, &q);
+}
+
+/// The 2-finger grasp of the same box: thumb and index pinch it through one point of its
+/// faces, chosen on a grid for the largest 5-DoF workspace; prints their poses and ranges.
+fn two_finger(h: &mut Hand, p: &Placement, width: f32, q0: &[f32]) {
+    let rot =
+        engine::Rotation::from_rotation_z(p.tilt[1]) * engine::Rotation::from_rotation_y(p.tilt[0]);
+    let (a, y, z) = (rot * Vec3::X, rot * Vec3::Y, rot * Vec3::Z);
+    let ik = engine::taskspace::IkParams {
+        max_iterations: 200,
+        ..Default::default()
+    };
+    let mut best = (f32::NEG_INFINITY, String::new());
+    for u in -3..=3 {
+        for v in -3..=3 {
+            let (du, dv) = (u as f32 * 0.005, v as f32 * 0.005);
+            let index = Vec3::from_array(p.c) - a * (width / 2.0 + R) + y * du + z * dv;
+            let mut q = q0.to_vec();
+            let ri = h.space.chains().fingers()[1]
+                .chain
+                .solve(index, &mut q, &ik)
+                .unwrap();
+            let rt = h.space.chains().fingers()[0]
+                .chain
+                .solve(index + a * (width + 2.0 * R), &mut q, &ik)
+                .unwrap();
+            if ri.error > 3e-4 || rt.error > 3e-4 {
+                continue;
+            }
+            h.space.latch(&[0, 1], &q).unwrap();
+            let mut score = f32::INFINITY;
+            let mut out = String::new();
+            for d in [0, 1, 2, 3, 5] {
+                let goal = 0.6 * TABLE_IV[d];
+                let pr = reach(h, &q, d, 1.0, 1.6 * goal);
+                let nr = reach(h, &q, d, -1.0, 1.6 * goal);
+                score = score.min(pr / goal).min(nr / goal);
+                out += &format!(
+                    " {}:+{pr:.1}/-{nr:.1}",
+                    ["XR", "XT", "YR", "YT", "ZR", "ZT"][d]
+                );
+            }
+            if score > best.0 {
+                let thumb = h.dof[0].map(|k| q[k]);
+                let idx = h.dof[1].map(|k| q[k]);
+                best = (
+                    score,
+                    format!(
+                        "offset ({du:.3}, {dv:.3}) thumb {thumb:?} index {idx:?}\n2-finger ranges{out}"
+                    ),
+                );
+            }
+        }
+    }
+    println!("2-finger score {:.3} {}", best.0, best.1);
+}
