@@ -23,6 +23,7 @@ pub mod operator;
 pub mod poses;
 pub mod slave;
 pub mod state;
+pub mod training;
 pub mod wire;
 
 pub use error::{Error, ParseError, Result};

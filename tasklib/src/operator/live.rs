@@ -180,8 +180,9 @@ impl LiveOperator {
     }
 }
 
-/// The gestures to perform, in order, so that `g` is legal and performed from `state`.
-fn plan(state: MasterState, g: Gesture) -> Vec<Gesture> {
+/// The gestures to perform, in order, so that `g` is legal and performed from `state` (the
+/// prerequisites, then `g` itself; the trainer's lessons score the prerequisites as expected).
+pub fn plan(state: MasterState, g: Gesture) -> Vec<Gesture> {
     let mut out = Vec::new();
     let mut s = state;
     let go = |out: &mut Vec<Gesture>, s: &mut MasterState, g: Gesture| {
