@@ -17,6 +17,9 @@ pub struct Args {
 pub enum Bench {
     /// Simulation speed and grasp quality of the Rapier hand.
     Sim(SimArgs),
+    /// The master ⇄ slave link on loopback: bytes per cycle and per second, latency from
+    /// glove sample to slave joint targets, round-trip time.
+    Link(super::bench_link::Args),
 }
 
 /// Scene of `taskman bench sim`.
@@ -64,6 +67,7 @@ pub struct SimArgs {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     match &args.which {
         Bench::Sim(a) => sim(a),
+        Bench::Link(a) => super::bench_link::run(a),
     }
 }
 

@@ -3,10 +3,16 @@
 use clap::{Parser, Subcommand};
 
 pub mod bench;
+pub mod bench_link;
 pub mod check_urdf;
 pub mod demo;
+pub mod hand_emulator;
+pub mod master;
+mod net;
 pub mod recognize;
 pub mod render;
+pub mod rig;
+pub mod slave;
 pub mod synth;
 pub mod window;
 
@@ -36,6 +42,12 @@ pub enum Command {
     Render(render::Args),
     /// Open the trainer window (what `taskman` with no arguments does).
     Window(window::Args),
+    /// The hand's side of the link: UDP commands → slave → adapter → sim or real hand.
+    Slave(slave::Args),
+    /// The operator's side of the link: glove → HandyMan → master → UDP commands.
+    Master(master::Args),
+    /// A reference `udp-joints` receiver that simulates the hand and answers with its state.
+    HandEmulator(hand_emulator::Args),
 }
 
 /// Runs the parsed command line.
@@ -48,6 +60,9 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Bench(a)) => bench::run(&a),
         Some(Command::Render(a)) => render::run(&a),
         Some(Command::Window(a)) => window::run(&a),
+        Some(Command::Slave(a)) => slave::run(&a),
+        Some(Command::Master(a)) => master::run(&a),
+        Some(Command::HandEmulator(a)) => hand_emulator::run(&a),
         None => window::run(&window::Args::default()),
     }
 }

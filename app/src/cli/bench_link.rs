@@ -1,0 +1,204 @@
+//! `taskman bench link`: the link's cost and latency on loopback, measured in one process
+//! with two threads and real UDP sockets in real time. The master thread releases the
+//! synthetic operator's glove samples at their sample times into HandyMan + the master and
+//! sends each cycle's command datagram; the slave thread runs the slave link, the DLR/HIT
+//! adapter and the simulated hand at 100 Hz. Latency is measured from the glove sample that
+//! completed a recognition cycle to the slave's first joint targets built from that cycle's
+//! command (one clock: both threads share it).
+
+use std::collections::HashMap;
+use std::net::UdpSocket;
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use serde::Serialize;
+use tasklib::adapter::TaskInput;
+use tasklib::handyman::{HandymanConfig, Pipeline};
+use tasklib::link::{
+    LinkKey, MasterLink, MasterLinkConfig, SlaveEvent, SlaveLink, SlaveLinkConfig,
+};
+use tasklib::state::MasterState;
+
+use super::net::{self, r3};
+use super::rig::{self, CONTROL_PERIOD, SlaveRig};
+
+/// IPv4 + UDP header bytes per datagram.
+const IP_UDP: u64 = 28;
+
+/// Arguments of `taskman bench link`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// What the synthetic operator performs (see `taskman master --script`).
+    #[arg(long, default_value = rig::ACCEPTANCE_SCRIPT)]
+    pub script: String,
+    /// Operator seed.
+    #[arg(long, default_value_t = 3)]
+    pub seed: u64,
+    /// Use a pairing key (HMAC-tagged datagrams) instead of the CRC.
+    #[arg(long)]
+    pub keyed: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct Report {
+    keyed: bool,
+    seconds: f64,
+    commands: u64,
+    command_payload_bytes: u64,
+    ack_payload_bytes: u64,
+    command_payload_bytes_per_s: f64,
+    ack_payload_bytes_per_s: f64,
+    /// Both directions with IPv4 + UDP headers (28 bytes per datagram).
+    wire_bytes_per_s: f64,
+    /// 15 joint angles as f32 at the same command rate, payload only.
+    joint_stream_bytes_per_s: f64,
+    latency_samples: usize,
+    latency_p50_ms: Option<f64>,
+    latency_p99_ms: Option<f64>,
+    latency_max_ms: Option<f64>,
+    rtt_p50_ms: Option<f64>,
+    rtt_p99_ms: Option<f64>,
+    slave_overruns: u64,
+}
+
+fn quantile(v: &mut [f64], p: f64) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let rank = (p * v.len() as f64).ceil() as usize;
+    Some(v[rank.saturating_sub(1).min(v.len() - 1)])
+}
+
+/// Runs the benchmark.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let trace = rig::session_trace(&args.script, args.seed, 100.0)?;
+    let key = args
+        .keyed
+        .then(|| LinkKey::from_bytes(&[0x42; 32]))
+        .transpose()?;
+    let slave_socket = UdpSocket::bind("127.0.0.1:0")?;
+    let slave_addr = slave_socket.local_addr()?;
+    let master_socket = UdpSocket::bind("127.0.0.1:0")?;
+    master_socket.connect(slave_addr)?;
+    let end = trace.samples.last().map_or(0.0, |s| s.t) + 1.0;
+    let (tx_lat, rx_lat) = mpsc::channel::<(u64, Instant)>();
+    let start = Instant::now();
+    let secs = move |i: Instant| i.duration_since(start).as_secs_f64();
+    let slave_key = key.clone();
+    let slave = std::thread::spawn(move || -> anyhow::Result<(u64, u64)> {
+        let mut rig = SlaveRig::builtin_sim()?;
+        let mut link = SlaveLink::new(SlaveLinkConfig {
+            key: slave_key,
+            ..SlaveLinkConfig::default()
+        });
+        let period = Duration::from_secs_f64(CONTROL_PERIOD);
+        let mut next_tick = start + period;
+        let mut pending: Vec<u64> = Vec::new();
+        let (mut ack_bytes, mut overruns) = (0u64, 0u64);
+        let mut buf = [0u8; 256];
+        while secs(Instant::now()) < end + 0.5 {
+            if Instant::now() >= next_tick {
+                link.poll(secs(Instant::now()));
+                rig.cycle(&TaskInput::from_slave(link.slave()));
+                if let Some(at) = rig.commanded_at() {
+                    for seq in pending.drain(..) {
+                        let _ = tx_lat.send((seq, at));
+                    }
+                }
+                next_tick += period;
+                if next_tick <= Instant::now() {
+                    overruns += 1;
+                    next_tick = Instant::now() + period;
+                }
+                continue;
+            }
+            if let Some((n, from)) = net::recv_until(&slave_socket, &mut buf, next_tick)? {
+                let t = secs(Instant::now());
+                let r = link.receive(&buf[..n], t);
+                if let SlaveEvent::Applied { seq, .. } = r.event {
+                    pending.push(seq);
+                }
+                if r.reply {
+                    let ack = link.ack(t);
+                    slave_socket.send_to(&ack, from)?;
+                    ack_bytes += ack.len() as u64;
+                }
+            }
+        }
+        Ok((ack_bytes, overruns))
+    });
+
+    let mut pipeline = Pipeline::new(HandymanConfig::default(), MasterState::Standby)?;
+    let mut link = MasterLink::new(MasterLinkConfig {
+        key,
+        ..MasterLinkConfig::default()
+    });
+    let mut sample_at: HashMap<u64, Instant> = HashMap::new();
+    let (mut commands, mut bytes) = (0u64, 0u64);
+    let mut reports = Vec::new();
+    let mut buf = [0u8; 256];
+    for s in &trace.samples {
+        let due = start + Duration::from_secs_f64(s.t);
+        // Take acks until the sample is due.
+        while let Some((n, _)) = net::recv_until(&master_socket, &mut buf, due)? {
+            if let Ok(ack) = link.receive_ack(&buf[..n], secs(Instant::now())) {
+                pipeline.master_mut().on_ack(ack.state);
+            }
+        }
+        let sampled = Instant::now();
+        reports.clear();
+        pipeline.push(s, &mut reports)?;
+        for r in &reports {
+            *link.master_mut() = pipeline.master().clone();
+            let seq = u64::from(link.next_seq());
+            let d = link.command(r.output.active_dx(), secs(Instant::now()));
+            *pipeline.master_mut() = link.master().clone();
+            master_socket.send(&d)?;
+            sample_at.insert(seq, sampled);
+            commands += 1;
+            bytes += d.len() as u64;
+        }
+    }
+    let (ack_bytes, overruns) = slave
+        .join()
+        .map_err(|_| anyhow::anyhow!("the slave thread panicked"))?
+        .context("slave thread")?;
+    let mut lat: Vec<f64> = rx_lat
+        .try_iter()
+        .filter_map(|(seq, at)| {
+            sample_at
+                .get(&seq)
+                .map(|s| at.saturating_duration_since(*s).as_secs_f64() * 1e3)
+        })
+        .collect();
+    let secs_run = trace.samples.last().map_or(1.0, |s| s.t).max(1e-9);
+    let stats = link.stats();
+    let report = Report {
+        keyed: args.keyed,
+        seconds: r3(secs_run),
+        commands,
+        command_payload_bytes: bytes / commands.max(1),
+        ack_payload_bytes: ack_bytes / commands.max(1),
+        command_payload_bytes_per_s: r3(bytes as f64 / secs_run),
+        ack_payload_bytes_per_s: r3(ack_bytes as f64 / secs_run),
+        wire_bytes_per_s: r3((bytes + ack_bytes + 2 * IP_UDP * commands) as f64 / secs_run),
+        joint_stream_bytes_per_s: r3(commands as f64 * 60.0 / secs_run),
+        latency_samples: lat.len(),
+        latency_p50_ms: quantile(&mut lat, 0.5).map(r3),
+        latency_p99_ms: quantile(&mut lat, 0.99).map(r3),
+        latency_max_ms: quantile(&mut lat, 1.0).map(r3),
+        rtt_p50_ms: stats.rtt_p50.map(|x| r3(x * 1e3)),
+        rtt_p99_ms: stats.rtt_p99.map(|x| r3(x * 1e3)),
+        slave_overruns: overruns,
+    };
+    if args.json {
+        net::json_line(&report)
+    } else {
+        net::text_line(&format!("{report:#?}"))
+    }
+}

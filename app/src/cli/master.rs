@@ -1,0 +1,280 @@
+//! `taskman master`: the operator's side of the link as a process. Glove samples (the
+//! synthetic operator in real time, or a recorded trace) → HandyMan → the master TaskMan
+//! state machine → one command datagram per 40 ms recognition cycle over UDP through the
+//! sans-IO [`MasterLink`]; acks come back with the slave's state, hold and clock, from which
+//! sync, round-trip time, loss and the clock offset are shown.
+
+use std::net::UdpSocket;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, bail};
+use serde::Serialize;
+use tasklib::glove::source::{GloveSource, SourcePoll};
+use tasklib::glove::{Trace, load_trace};
+use tasklib::handyman::{HandymanConfig, Pipeline};
+use tasklib::link::{LinkKey, MasterLink, MasterLinkConfig, MasterLinkStats};
+use tasklib::state::MasterState;
+
+use super::net::{self, r3};
+use super::rig::session_trace;
+
+/// Arguments of `taskman master`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The slave's address.
+    #[arg(long)]
+    pub connect: String,
+    /// Glove input: `synthetic[:SEED]`, a trace FILE (CSV or VirtualHand),
+    /// `cyberglove:/dev/PORT[,option…]` (the `inputs` crate's driver) or `gamepad`.
+    #[arg(long, default_value = "synthetic")]
+    pub input: String,
+    /// What the synthetic operator performs: `session` (all 43 gestures) or gesture codes,
+    /// comma-separated (`FORM3,GRASP3,3:YTP,3:ZTN,FORM3,STANDBY`).
+    #[arg(long, default_value = "session")]
+    pub script: String,
+    /// Pairing key file: datagrams are tagged with it (HMAC-SHA256, truncated).
+    #[arg(long)]
+    pub key: Option<PathBuf>,
+    /// Glove sample rate of the synthetic operator (Hz).
+    #[arg(long, default_value_t = 100.0)]
+    pub rate: f64,
+    /// Stop after this many seconds (default: when the input ends, plus `--linger`).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Seconds to keep sending the last command after the input ended.
+    #[arg(long, default_value_t = 1.0)]
+    pub linger: f64,
+    /// Print one JSON status line per second and a JSON summary (else text lines).
+    #[arg(long)]
+    pub json_status: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct Status<'a> {
+    event: &'a str,
+    t: f64,
+    state: String,
+    sync: bool,
+    rtt_p50_ms: Option<f64>,
+    rtt_p99_ms: Option<f64>,
+    loss: f64,
+    clock_offset_ms: Option<f64>,
+    clock_offset_error_ms: Option<f64>,
+    /// Payload bytes sent per second (UDP payload; add 28 bytes per datagram for IPv4+UDP
+    /// headers).
+    bytes_per_s: f64,
+    bytes_sent: u64,
+    /// A live glove's health (`connection: detail`), if the input is one.
+    input: Option<String>,
+    link: &'a MasterLinkStats,
+}
+
+/// Where glove samples come from.
+pub enum Input {
+    /// A trace (synthetic or a file), released in real time at its sample times.
+    Trace(Trace),
+    /// A live device on its own clock (seconds since the master started).
+    Live(Box<dyn GloveSource>),
+}
+
+/// The glove input `input` names; a live one's sample times count from `epoch`.
+pub fn open_input(input: &str, script: &str, rate: f64, epoch: Instant) -> anyhow::Result<Input> {
+    if let Some(spec) = input.strip_prefix("cyberglove:") {
+        let cfg =
+            inputs::CyberGloveConfig::parse(spec).with_context(|| format!("--input {input}"))?;
+        let glove =
+            inputs::CyberGlove::open_at(cfg, epoch).with_context(|| format!("--input {input}"))?;
+        return Ok(Input::Live(Box::new(glove)));
+    }
+    input_trace(input, script, rate).map(Input::Trace)
+}
+
+/// The glove trace `input` names.
+pub fn input_trace(input: &str, script: &str, rate: f64) -> anyhow::Result<Trace> {
+    if input == "synthetic" || input.starts_with("synthetic:") {
+        let seed = match input.strip_prefix("synthetic:") {
+            Some(s) => s
+                .parse()
+                .with_context(|| format!("--input {input}: the seed must be an integer"))?,
+            None => 1,
+        };
+        return session_trace(script, seed, rate);
+    }
+    if input == "gamepad" || input.starts_with("cyberglove:") {
+        bail!(
+            "--input {input}: not available yet in `taskman master` (the gamepad needs the \
+             `inputs` crate's `gamepad` feature wired into taskman); use synthetic[:SEED], \
+             cyberglove:/dev/PORT or a trace file"
+        );
+    }
+    load_trace(Path::new(input), None).with_context(|| format!("--input {input}"))
+}
+
+/// Runs the subcommand.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let mut input = open_input(&args.input, &args.script, args.rate, start)?;
+    let key = args
+        .key
+        .as_ref()
+        .map(LinkKey::load)
+        .transpose()
+        .context("--key")?;
+    let remote = net::resolve(&args.connect, "--connect")?;
+    let socket = UdpSocket::bind(net::any_local(remote)).context("binding a local socket")?;
+    socket
+        .connect(remote)
+        .with_context(|| format!("--connect {remote}"))?;
+    let mut pipeline = Pipeline::new(HandymanConfig::default(), MasterState::Standby)?;
+    let mut link = MasterLink::new(MasterLinkConfig {
+        key,
+        ..MasterLinkConfig::default()
+    });
+    let end = match &input {
+        Input::Trace(t) => t.samples.last().map_or(0.0, |s| s.t) + args.linger.max(0.0),
+        Input::Live(_) => f64::INFINITY,
+    };
+    let mut stop_at = args.duration.unwrap_or(end);
+    let mut input_done = false;
+    let cycle = Duration::from_secs_f64(HandymanConfig::default().cycle_s);
+    let tick = Duration::from_secs_f64(1.0 / args.rate.clamp(1.0, 1000.0));
+    let secs = |i: Instant| i.duration_since(start).as_secs_f64();
+    let mut next = 0usize;
+    let mut next_tick = start;
+    let mut next_status = start + Duration::from_secs(1);
+    let mut last_send = start;
+    let mut reports = Vec::new();
+    let mut bytes = 0u64;
+    let mut buf = [0u8; 2048];
+    let print = |event: &str, link: &MasterLink, bytes: u64, t: f64, input: &Input| {
+        let stats = link.stats();
+        let s = Status {
+            event,
+            t: r3(t),
+            state: link.master().state().label(),
+            sync: stats.sync.is_in_sync(),
+            rtt_p50_ms: stats.rtt_p50.map(|x| r3(x * 1e3)),
+            rtt_p99_ms: stats.rtt_p99.map(|x| r3(x * 1e3)),
+            loss: r3(stats.loss),
+            clock_offset_ms: stats.clock_offset.map(|x| r3(x * 1e3)),
+            clock_offset_error_ms: stats.clock_offset_error.map(|x| r3(x * 1e3)),
+            bytes_per_s: r3(bytes as f64 / t.max(1e-9)),
+            bytes_sent: bytes,
+            input: match input {
+                Input::Live(src) => {
+                    let h = src.health();
+                    Some(format!("{:?}: {}", h.connection, h.detail))
+                }
+                Input::Trace(_) => None,
+            },
+            link: &stats,
+        };
+        if args.json_status {
+            net::json_line(&s)
+        } else {
+            net::text_line(&format!(
+                "t {:.1} s  {}  {}  rtt p50 {} ms p99 {} ms  loss {:.1} %  offset {} ms  {:.0} B/s{}",
+                s.t,
+                s.state,
+                if s.sync { "in sync" } else { "OUT OF SYNC" },
+                s.rtt_p50_ms
+                    .map_or_else(|| "-".into(), |x| format!("{x:.2}")),
+                s.rtt_p99_ms
+                    .map_or_else(|| "-".into(), |x| format!("{x:.2}")),
+                s.loss * 100.0,
+                s.clock_offset_ms
+                    .map_or_else(|| "-".into(), |x| format!("{x:.2}")),
+                s.bytes_per_s,
+                if stats.slave_hold {
+                    "  SLAVE HOLDS"
+                } else {
+                    ""
+                },
+            ))
+        }
+    };
+    loop {
+        let now = Instant::now();
+        let t = secs(now);
+        if t >= stop_at {
+            break;
+        }
+        if now >= next_tick {
+            // Glove samples due by now, in real time.
+            reports.clear();
+            match &mut input {
+                Input::Trace(trace) => {
+                    while let Some(s) = trace.samples.get(next).filter(|s| s.t <= t) {
+                        pipeline.push(s, &mut reports)?;
+                        next += 1;
+                    }
+                    input_done = next >= trace.samples.len();
+                }
+                Input::Live(src) => loop {
+                    match src.poll() {
+                        Ok(SourcePoll::Sample(s)) => {
+                            // A bad sample (time going back after a reconnect) is skipped.
+                            let _ = pipeline.push(&s, &mut reports);
+                        }
+                        Ok(SourcePoll::Pending) => break,
+                        Ok(SourcePoll::Finished) => {
+                            if !input_done {
+                                input_done = true;
+                                stop_at = stop_at.min(t + args.linger.max(0.0));
+                            }
+                            break;
+                        }
+                        // The driver reconnects by itself; the glove is gone meanwhile:
+                        // release to standby as HandyMan does for a lost input.
+                        Err(_) => {
+                            pipeline.input_lost();
+                            break;
+                        }
+                    }
+                },
+            }
+            for r in &reports {
+                // The pipeline steps the state machine; the link wraps it to send. Copy it
+                // in, and back: building a command updates it (the held Δx per DoF).
+                *link.master_mut() = pipeline.master().clone();
+                let d = link.command(r.output.active_dx(), secs(Instant::now()));
+                *pipeline.master_mut() = link.master().clone();
+                if socket.send(&d).is_ok() {
+                    bytes += d.len() as u64;
+                }
+                last_send = Instant::now();
+            }
+            // After the input ended: keep the last command flowing at the cycle rate.
+            if input_done && now.duration_since(last_send) >= cycle {
+                *link.master_mut() = pipeline.master().clone();
+                let d = link.command(0.0, t);
+                *pipeline.master_mut() = link.master().clone();
+                if socket.send(&d).is_ok() {
+                    bytes += d.len() as u64;
+                }
+                last_send = now;
+            }
+            next_tick += tick;
+            if next_tick <= Instant::now() {
+                next_tick = Instant::now() + tick;
+            }
+            continue;
+        }
+        if now >= next_status {
+            print("status", &link, bytes, t, &input)?;
+            next_status += Duration::from_secs(1);
+        }
+        match net::recv_until(&socket, &mut buf, next_tick.min(next_status)) {
+            Ok(Some((n, _))) => {
+                if let Ok(ack) = link.receive_ack(&buf[..n], secs(Instant::now())) {
+                    pipeline.master_mut().on_ack(ack.state);
+                }
+            }
+            Ok(None) => {}
+            // "Connection refused": the slave is not (yet) listening; keep going.
+            Err(_) => {}
+        }
+    }
+    print("done", &link, bytes, secs(Instant::now()), &input)
+}

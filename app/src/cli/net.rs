@@ -1,0 +1,71 @@
+//! Small helpers the link processes share: address parsing, waiting for a datagram until a
+//! deadline (no busy-spinning), JSON lines on stdout.
+
+use std::io::Write;
+use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+
+/// Resolves `ADDR:PORT` (`--option` names the flag in errors).
+pub fn resolve(s: &str, option: &str) -> anyhow::Result<SocketAddr> {
+    s.to_socket_addrs()
+        .with_context(|| format!("{option} {s:?}: expected ADDR:PORT"))?
+        .next()
+        .with_context(|| format!("{option} {s:?}: resolves to no address"))
+}
+
+/// An unspecified local address of the same family as `remote`, any port.
+pub fn any_local(remote: SocketAddr) -> SocketAddr {
+    if remote.is_ipv4() {
+        ([0, 0, 0, 0], 0).into()
+    } else {
+        (std::net::Ipv6Addr::UNSPECIFIED, 0).into()
+    }
+}
+
+/// Waits for one datagram until `deadline`; `None` when it passed first. Errors other than
+/// a timeout (an ICMP "port unreachable" surfacing as `ConnectionRefused`, …) are returned.
+pub fn recv_until(
+    socket: &UdpSocket,
+    buf: &mut [u8],
+    deadline: Instant,
+) -> std::io::Result<Option<(usize, SocketAddr)>> {
+    let now = Instant::now();
+    let wait = deadline
+        .saturating_duration_since(now)
+        .max(Duration::from_micros(100));
+    socket.set_read_timeout(Some(wait))?;
+    match socket.recv_from(buf) {
+        Ok(r) => Ok(Some(r)),
+        Err(e)
+            if matches!(
+                e.kind(),
+                std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+            ) =>
+        {
+            Ok(None)
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// Prints one JSON value as a line and flushes (readers wait for whole lines).
+pub fn json_line(value: &impl serde::Serialize) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    serde_json::to_writer(&mut out, value)?;
+    out.write_all(b"\n")?;
+    Ok(out.flush()?)
+}
+
+/// Prints one text line and flushes.
+pub fn text_line(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{text}")?;
+    Ok(out.flush()?)
+}
+
+/// Rounds to 3 decimals (for status lines).
+pub fn r3(x: f64) -> f64 {
+    (x * 1e3).round() / 1e3
+}

@@ -1,0 +1,321 @@
+//! `taskman slave`: the hand's side of the link as a process. Command datagrams arrive over
+//! UDP → the sans-IO [`SlaveLink`] (freshness, authentication, fail-safe hold) → the slave
+//! TaskMan state machine → the hand's adapter at 100 Hz → the output end effector (the
+//! simulated hand with its object, `udp-joints`, or Dynamixel servos), behind the limits.
+//! Each intact datagram is acknowledged; while a master is known and nothing arrives, an ack
+//! goes out every 100 ms as a heartbeat.
+
+use std::collections::BTreeMap;
+use std::net::{SocketAddr, UdpSocket};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, bail};
+use serde::Serialize;
+use tasklib::adapter::TaskInput;
+use tasklib::effector::{EffectorLimits, LimitedEffector};
+use tasklib::link::{LinkKey, SlaveLink, SlaveLinkConfig};
+
+use super::net::{self, r3};
+use super::rig::{CONTROL_PERIOD, HandAdapter, ObjectStatus, Output, SlaveRig};
+
+/// Arguments of `taskman slave`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Address to receive commands on (`127.0.0.1:0` picks a free port; the first line
+    /// printed says which).
+    #[arg(long)]
+    pub listen: String,
+    /// The hand: `builtin:dlr_hit_hand` or a URDF file (generic adapter).
+    #[arg(long, default_value = engine::builtin::DEFAULT_HAND)]
+    pub hand: String,
+    /// The object in the simulated output: `box` or `none`.
+    #[arg(long, default_value = "box")]
+    pub object: String,
+    /// Where joint commands go: `sim`, `udp-joints:ADDR:PORT` or `dynamixel:/dev/PORT`.
+    #[arg(long, default_value = "sim")]
+    pub output: String,
+    /// Joint ↔ servo map (TOML) for `--output dynamixel:…`.
+    #[arg(long)]
+    pub dynamixel_map: Option<PathBuf>,
+    /// Pairing key file: only datagrams tagged with it are accepted.
+    #[arg(long)]
+    pub key: Option<PathBuf>,
+    /// Print one JSON status line per second (else a short text line).
+    #[arg(long)]
+    pub json_status: bool,
+    /// Stop after this many seconds.
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Stop once a master was heard and then nothing arrived for this many seconds.
+    #[arg(long)]
+    pub idle_exit: Option<f64>,
+    /// Gravity on the simulated object: `on-grasp` (it floats until first held, then
+    /// weighs) or `off` (zero gravity throughout, as in the trainer).
+    #[arg(long, default_value = "on-grasp")]
+    pub gravity: String,
+    /// Fail-safe hold after this many milliseconds without a fresh command.
+    #[arg(long, default_value_t = 100.0)]
+    pub hold_ms: f64,
+}
+
+/// One status line.
+#[derive(Debug, Serialize)]
+struct Status<'a> {
+    event: &'a str,
+    t: f64,
+    state: String,
+    received: u64,
+    accepted: u64,
+    applied: u64,
+    /// Dropped datagrams by reason, plus commands the state machine refused
+    /// (`refused_transition`) and fresh commands not applied in hold (`held`).
+    rejected: BTreeMap<&'static str, u64>,
+    hold: bool,
+    holds: u64,
+    resumes: u64,
+    peer: Option<SocketAddr>,
+    /// Round-trip time as seen here: the slave has no clock of the master's in its 8-byte
+    /// commands, so `null`; the master measures and prints it.
+    rtt_ms: Option<f64>,
+    /// Age of the last fresh command.
+    last_heard_ms: Option<f64>,
+    acks_sent: u64,
+    cycles: u64,
+    overruns: u64,
+    phase: Option<String>,
+    in_contact: Option<u8>,
+    adapter_errors: u64,
+    last_error: Option<&'a str>,
+    output: &'a str,
+    output_health: hand_io::OutputHealth,
+    clamped: u64,
+    object: Option<&'a ObjectStatus>,
+    /// On exit: the slave states entered, in order.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    states: Option<&'a [String]>,
+}
+
+fn parse_output(args: &Args, model: &engine::HandModel) -> anyhow::Result<Output> {
+    let o = args.output.as_str();
+    if o == "sim" {
+        let on_grasp = match args.gravity.as_str() {
+            "on-grasp" => true,
+            "off" => false,
+            g => bail!("--gravity {g:?}: expected on-grasp or off"),
+        };
+        return Ok(Output::sim(model, &args.object)?.with_gravity_on_grasp(on_grasp));
+    }
+    // The hand's commanded joints, in the order the adapter sends them.
+    let joints = || -> anyhow::Result<Vec<tasklib::effector::JointInfo>> {
+        let sim = engine::Sim::new(model, &engine::SimConfig::default())?;
+        Ok(sim.dof_info().to_vec())
+    };
+    if let Some(addr) = o.strip_prefix("udp-joints:") {
+        let remote = net::resolve(addr, "--output udp-joints")?;
+        let sim = engine::Sim::new(model, &engine::SimConfig::default())?;
+        let config = hand_io::UdpJointsConfig {
+            // The model's contact-sensing links, in the order the engine lists them.
+            contact_links: sim.link_contacts().into_iter().map(|c| c.link).collect(),
+            ..hand_io::UdpJointsConfig::new(remote)
+        };
+        let out = hand_io::UdpJoints::connect(config, sim.dof_info().to_vec())?;
+        return Ok(Output::UdpJoints(Box::new(LimitedEffector::new(
+            out,
+            EffectorLimits::default(),
+        ))));
+    }
+    if let Some(port) = o.strip_prefix("dynamixel:") {
+        let Some(map) = &args.dynamixel_map else {
+            bail!("--output dynamixel:{port} needs --dynamixel-map FILE (the joint ↔ servo map)");
+        };
+        let config = hand_io::DynamixelConfig::load(map)?;
+        let names: Vec<String> = joints()?.into_iter().map(|j| j.name).collect();
+        let mapped: Vec<&str> = config.joints.iter().map(|j| j.name.as_str()).collect();
+        if names.iter().map(String::as_str).ne(mapped.iter().copied()) {
+            bail!(
+                "--dynamixel-map {}: joints {mapped:?} must be the hand's commanded joints in order: {names:?}",
+                map.display()
+            );
+        }
+        let out = hand_io::DynamixelHand::open(std::path::Path::new(port), config)?;
+        return Ok(Output::Dynamixel(Box::new(LimitedEffector::new(
+            out,
+            EffectorLimits::default(),
+        ))));
+    }
+    bail!("--output {o:?}: expected sim, udp-joints:ADDR:PORT or dynamixel:/dev/PORT")
+}
+
+/// Runs the subcommand.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    if !(args.hold_ms.is_finite() && args.hold_ms > 0.0) {
+        bail!("--hold-ms {}: must be > 0", args.hold_ms);
+    }
+    let key = args
+        .key
+        .as_ref()
+        .map(LinkKey::load)
+        .transpose()
+        .context("--key")?;
+    let keyed = key.is_some();
+    let (adapter, model) = HandAdapter::load(&args.hand)?;
+    let output = parse_output(args, &model)?;
+    let output_kind = args.output.split(':').next().unwrap_or("sim").to_string();
+    let mut rig = SlaveRig::new(adapter, output);
+    let listen = net::resolve(&args.listen, "--listen")?;
+    let socket = UdpSocket::bind(listen).with_context(|| format!("--listen {listen}"))?;
+    let local = socket.local_addr()?;
+    net::json_line(&serde_json::json!({
+        "event": "listening", "addr": local.to_string(), "keyed": keyed,
+        "hand": args.hand, "output": args.output,
+    }))?;
+    let mut link = SlaveLink::new(SlaveLinkConfig {
+        key,
+        hold_after: args.hold_ms * 1e-3,
+    });
+    let start = Instant::now();
+    let secs = |i: Instant| i.duration_since(start).as_secs_f64();
+    let period = Duration::from_secs_f64(CONTROL_PERIOD);
+    let mut next_tick = start + period;
+    let mut next_status = start + Duration::from_secs(1);
+    let mut peer: Option<SocketAddr> = None;
+    let mut last_ack = start;
+    let (mut acks_sent, mut overruns) = (0u64, 0u64);
+    let mut buf = [0u8; 2048];
+    let mut states = vec![link.state().label()];
+    let status = |event: &str,
+                  link: &SlaveLink,
+                  rig: &SlaveRig,
+                  extra: (Option<SocketAddr>, u64, u64),
+                  states: Option<&[String]>,
+                  now: Instant| {
+        let c = link.counters();
+        let mut rejected = c.dropped.by_name();
+        if c.refused > 0 {
+            rejected.insert("refused_transition", c.refused);
+        }
+        if c.held > 0 {
+            rejected.insert("held", c.held);
+        }
+        let report = rig.last_report();
+        let (errors, last_error) = rig.errors();
+        let s = Status {
+            event,
+            t: r3(secs(now)),
+            state: link.state().label(),
+            received: c.received,
+            accepted: c.accepted,
+            applied: c.applied,
+            rejected,
+            hold: link.hold(),
+            holds: c.holds,
+            resumes: c.resumes,
+            peer: extra.0,
+            rtt_ms: None,
+            last_heard_ms: link.last_heard().map(|t| r3((secs(now) - t) * 1e3)),
+            acks_sent: extra.1,
+            cycles: rig.cycles(),
+            overruns: extra.2,
+            phase: report.map(|r| r.phase.to_string()),
+            in_contact: report.map(|r| r.in_contact),
+            adapter_errors: errors,
+            last_error,
+            output: &output_kind,
+            output_health: rig.output().health(),
+            clamped: rig.output().clamped(),
+            object: rig.object(),
+            states,
+        };
+        if args.json_status {
+            net::json_line(&s)
+        } else {
+            net::text_line(&format!(
+                "t {:.1} s  state {}  received {} applied {} rejected {:?}  hold {}  peer {}  phase {}  output {}",
+                s.t,
+                s.state,
+                s.received,
+                s.applied,
+                s.rejected,
+                s.hold,
+                s.peer.map_or_else(|| "-".into(), |p| p.to_string()),
+                s.phase.as_deref().unwrap_or("-"),
+                if s.output_health.connected {
+                    "ok"
+                } else {
+                    "LOST"
+                },
+            ))
+        }
+    };
+    loop {
+        let now = Instant::now();
+        let t = secs(now);
+        if args.duration.is_some_and(|d| t >= d) {
+            break;
+        }
+        if let (Some(idle), Some(heard)) = (args.idle_exit, link.last_heard())
+            && t - heard >= idle
+        {
+            break;
+        }
+        if now >= next_tick {
+            link.poll(t);
+            rig.cycle(&TaskInput::from_slave(link.slave()));
+            if let Some(p) = peer
+                && now.duration_since(last_ack) >= Duration::from_millis(100)
+            {
+                // Heartbeat: the master sees the hold even when its commands are lost.
+                if socket.send_to(&link.ack(t), p).is_ok() {
+                    acks_sent += 1;
+                }
+                last_ack = now;
+            }
+            next_tick += period;
+            if next_tick <= Instant::now() {
+                overruns += 1;
+                next_tick = Instant::now() + period;
+            }
+            continue;
+        }
+        if now >= next_status {
+            status(
+                "status",
+                &link,
+                &rig,
+                (peer, acks_sent, overruns),
+                None,
+                now,
+            )?;
+            next_status += Duration::from_secs(1);
+        }
+        match net::recv_until(&socket, &mut buf, next_tick.min(next_status)) {
+            Ok(Some((n, from))) => {
+                let t = secs(Instant::now());
+                let receipt = link.receive(&buf[..n], t);
+                let label = link.state().label();
+                if states.last() != Some(&label) && states.len() < 10_000 {
+                    states.push(label);
+                }
+                if receipt.reply {
+                    peer = Some(from);
+                    if socket.send_to(&link.ack(t), from).is_ok() {
+                        acks_sent += 1;
+                    }
+                    last_ack = Instant::now();
+                }
+            }
+            Ok(None) => {}
+            // ICMP errors from an earlier send (the master went away): nothing arrived.
+            Err(_) => {}
+        }
+    }
+    status(
+        "exit",
+        &link,
+        &rig,
+        (peer, acks_sent, overruns),
+        Some(&states),
+        Instant::now(),
+    )
+}

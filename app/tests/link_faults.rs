@@ -1,0 +1,240 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
+//! The link processes under faults and with real-hand outputs: `--output udp-joints` against
+//! `taskman hand-emulator` (keyed link), the emulator going away, the master going away
+//! mid-grasp (fail-safe hold, no release), and a master with the wrong key. Readiness comes
+//! from the `listening` lines; timeouts are failure guards only.
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::Duration;
+
+use serde_json::Value;
+
+struct Proc {
+    child: Child,
+    lines: mpsc::Receiver<Value>,
+}
+
+impl Proc {
+    fn spawn(args: &[&str]) -> Self {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_taskman"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("run taskman");
+        let out = child.stdout.take().unwrap();
+        let (tx, lines) = mpsc::channel();
+        std::thread::spawn(move || {
+            for line in BufReader::new(out).lines() {
+                let Ok(line) = line else { break };
+                let v: Value = serde_json::from_str(&line).unwrap_or_else(|e| {
+                    panic!("not a JSON line ({e}): {line}");
+                });
+                if tx.send(v).is_err() {
+                    break;
+                }
+            }
+        });
+        Self { child, lines }
+    }
+
+    fn next(&self) -> Value {
+        self.lines
+            .recv_timeout(Duration::from_secs(60))
+            .expect("a line before the guard timeout")
+    }
+
+    fn listening(&self) -> String {
+        let v = self.next();
+        assert_eq!(v["event"], "listening", "{v}");
+        v["addr"].as_str().unwrap().to_string()
+    }
+
+    /// Lines until (and including) the first for which `stop` holds.
+    fn until(&self, stop: impl Fn(&Value) -> bool) -> Vec<Value> {
+        let mut all = Vec::new();
+        loop {
+            let v = self.next();
+            let done = stop(&v);
+            all.push(v);
+            if done {
+                return all;
+            }
+        }
+    }
+
+    fn wait_ok(&mut self) {
+        let s = self.child.wait().unwrap();
+        assert!(s.success(), "{s}");
+    }
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn key_file(dir: &tempfile::TempDir, name: &str, byte: u8) -> String {
+    let p = dir.path().join(name);
+    let hex: String = (0..32).map(|i| format!("{:02x}", byte ^ i)).collect();
+    std::fs::write(&p, format!("# test key\n{hex}\n")).unwrap();
+    p.display().to_string()
+}
+
+const SHORT: &str = "FORM3,GRASP3,3:YTP*0.5,FORM3,STANDBY";
+
+fn master(addr: &str, script: &str, extra: &[&str]) -> Proc {
+    let mut args = vec![
+        "master",
+        "--connect",
+        addr,
+        "--input",
+        "synthetic:3",
+        "--script",
+        script,
+        "--json-status",
+    ];
+    args.extend_from_slice(extra);
+    Proc::spawn(&args)
+}
+
+#[test]
+fn udp_joints_output_drives_the_hand_emulator_and_reports_its_loss() {
+    let dir = tempfile::tempdir().unwrap();
+    let key = key_file(&dir, "pair.key", 0x5a);
+    let mut emulator = Proc::spawn(&["hand-emulator", "--udp", "127.0.0.1:0", "--object", "box"]);
+    let hand = emulator.listening();
+    let output = format!("udp-joints:{hand}");
+    let slave = Proc::spawn(&[
+        "slave",
+        "--listen",
+        "127.0.0.1:0",
+        "--json-status",
+        "--output",
+        &output,
+        "--key",
+        &key,
+        "--duration",
+        "120",
+    ]);
+    let addr = slave.listening();
+    let mut m = master(&addr, SHORT, &["--key", &key]);
+    let done = m.until(|v| v["event"] == "done").pop().unwrap();
+    m.wait_ok();
+    assert_eq!(done["sync"], true, "{done}");
+    assert_eq!(done["link"]["confirmed"], done["link"]["sent"], "{done}");
+    // The slave ran the session through the stream: grasped (contact from the state stream),
+    // output healthy.
+    let lines = slave.until(|v| v["state"] == "STANDBY" && v["applied"].as_u64() > Some(100));
+    let phases: Vec<&str> = lines.iter().filter_map(|v| v["phase"].as_str()).collect();
+    assert!(phases.contains(&"hold"), "phases {phases:?}");
+    let last = lines.last().unwrap();
+    assert_eq!(last["output"], "udp-joints");
+    assert_eq!(last["output_health"]["connected"], true, "{last}");
+    assert_eq!(last["output_health"]["losses"], 0, "{last}");
+    assert_eq!(last["adapter_errors"], 0, "{last}");
+    assert!(
+        last["output_health"]["received"].as_u64().unwrap() > 200,
+        "{last}"
+    );
+    // The emulated hand moved its box.
+    let status = emulator.until(|v| v["event"] == "status" && v["applied"].as_u64() > Some(500));
+    let first = status
+        .iter()
+        .find_map(|v| v["object_mm"].as_array().cloned())
+        .unwrap();
+    let now = status.last().unwrap()["object_mm"]
+        .as_array()
+        .unwrap()
+        .clone();
+    let moved: f64 = first
+        .iter()
+        .zip(&now)
+        .map(|(a, b)| (a.as_f64().unwrap() - b.as_f64().unwrap()).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(moved > 1.0, "the emulated box moved {moved:.2} mm");
+    assert_eq!(status.last().unwrap()["dropped"], 0);
+
+    // Pull the hand's plug: the slave reports the loss (and keeps running, holding).
+    emulator.child.kill().unwrap();
+    emulator.child.wait().unwrap();
+    let lost = slave
+        .until(|v| v["output_health"]["connected"] == false)
+        .pop()
+        .unwrap();
+    assert!(
+        lost["output_health"]["losses"].as_u64().unwrap() >= 1,
+        "{lost}"
+    );
+    let err = lost["output_health"]["last_error"].as_str().unwrap();
+    assert!(err.contains("connection lost"), "{err}");
+    assert!(lost["adapter_errors"].as_u64().unwrap() >= 1, "{lost}");
+}
+
+#[test]
+fn a_vanished_master_leaves_the_slave_holding_its_grasp() {
+    let slave = Proc::spawn(&[
+        "slave",
+        "--listen",
+        "127.0.0.1:0",
+        "--json-status",
+        "--idle-exit",
+        "1.5",
+        "--duration",
+        "120",
+    ]);
+    let addr = slave.listening();
+    // The master stops (as if unplugged) while the box is held, before any release.
+    let mut m = master(
+        &addr,
+        "FORM3,GRASP3,3:YTP*0.5,3:ZTN*0.5,FORM3,STANDBY",
+        &["--duration", "5.5"],
+    );
+    m.until(|v| v["event"] == "done");
+    m.wait_ok();
+    let exit = slave.until(|v| v["event"] == "exit").pop().unwrap();
+    println!("{exit}");
+    assert_eq!(exit["hold"], true, "{exit}");
+    assert_eq!(exit["holds"], 1, "{exit}");
+    let state = exit["state"].as_str().unwrap();
+    assert!(
+        state.starts_with("GRASP3") || state.starts_with("3:"),
+        "{state}"
+    );
+    assert_eq!(exit["object"]["dropped"], false, "{exit}");
+    assert_eq!(exit["in_contact"], 3, "still gripping: {exit}");
+}
+
+#[test]
+fn a_master_with_the_wrong_key_moves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = key_file(&dir, "good.key", 0x11);
+    let bad = key_file(&dir, "bad.key", 0x22);
+    let slave = Proc::spawn(&[
+        "slave",
+        "--listen",
+        "127.0.0.1:0",
+        "--json-status",
+        "--key",
+        &good,
+        "--duration",
+        "120",
+    ]);
+    let addr = slave.listening();
+    let mut m = master(&addr, SHORT, &["--key", &bad, "--duration", "4"]);
+    let done = m.until(|v| v["event"] == "done").pop().unwrap();
+    m.wait_ok();
+    assert_eq!(done["link"]["acks"], 0, "{done}");
+    let s = slave
+        .until(|v| v["rejected"]["bad_tag"].as_u64() > Some(50))
+        .pop()
+        .unwrap();
+    assert_eq!(s["applied"], 0, "{s}");
+    assert_eq!(s["state"], "STANDBY", "{s}");
+    assert_eq!(s["peer"], Value::Null, "{s}");
+}

@@ -1,0 +1,214 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
+//! `taskman master` and `taskman slave` (and `taskman hand-emulator`) as separate processes
+//! on loopback UDP. Readiness comes from each process's first stdout line (`listening`, with
+//! the port it got); the only timeouts are failure guards.
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, ChildStdout, Command, Stdio};
+use std::sync::mpsc;
+use std::time::Duration;
+
+use serde_json::Value;
+use taskman::cli::rig::{self, ACCEPTANCE_SCRIPT, SlaveRig};
+
+const SEED: u64 = 3;
+
+/// A child process whose stdout JSON lines arrive on a channel.
+struct Proc {
+    child: Child,
+    lines: mpsc::Receiver<Value>,
+}
+
+impl Proc {
+    fn spawn(args: &[&str]) -> Self {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_taskman"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("run taskman");
+        let out: ChildStdout = child.stdout.take().unwrap();
+        let (tx, lines) = mpsc::channel();
+        std::thread::spawn(move || {
+            for line in BufReader::new(out).lines() {
+                let Ok(line) = line else { break };
+                match serde_json::from_str::<Value>(&line) {
+                    Ok(v) => {
+                        if tx.send(v).is_err() {
+                            break;
+                        }
+                    }
+                    Err(e) => panic!("not a JSON line ({e}): {line}"),
+                }
+            }
+        });
+        Self { child, lines }
+    }
+
+    /// The next line, failing after `guard`.
+    fn next(&self, guard: Duration) -> Value {
+        self.lines
+            .recv_timeout(guard)
+            .expect("a status line before the guard timeout")
+    }
+
+    /// The `listening` line's address.
+    fn listening(&self) -> String {
+        let v = self.next(Duration::from_secs(60));
+        assert_eq!(v["event"], "listening", "{v}");
+        v["addr"].as_str().unwrap().to_string()
+    }
+
+    /// Lines until the one whose `event` is `event` (inclusive), failing after `guard` each.
+    fn until(&self, event: &str, guard: Duration) -> Vec<Value> {
+        let mut all = Vec::new();
+        loop {
+            let v = self.next(guard);
+            let done = v["event"] == event;
+            all.push(v);
+            if done {
+                return all;
+            }
+        }
+    }
+
+    fn wait_ok(&mut self) {
+        let status = self.child.wait().unwrap();
+        assert!(status.success(), "{status}");
+    }
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        // Only our own children, by handle.
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+const DOF: [&str; 6] = ["XR", "XT", "YR", "YT", "ZR", "ZT"];
+
+#[test]
+fn master_and_slave_processes_complete_a_session_like_the_in_process_run() {
+    let slave = Proc::spawn(&[
+        "slave",
+        "--listen",
+        "127.0.0.1:0",
+        "--json-status",
+        "--output",
+        "sim",
+        "--idle-exit",
+        "1.0",
+        "--duration",
+        "300",
+    ]);
+    let addr = slave.listening();
+    let mut master = Proc::spawn(&[
+        "master",
+        "--connect",
+        &addr,
+        "--input",
+        &format!("synthetic:{SEED}"),
+        "--script",
+        ACCEPTANCE_SCRIPT,
+        "--json-status",
+    ]);
+    let master_lines = master.until("done", Duration::from_secs(120));
+    master.wait_ok();
+    let done = master_lines.last().unwrap();
+    let lines = slave.until("exit", Duration::from_secs(60));
+    let exit = lines.last().unwrap();
+    println!("master: {done}\nslave: {exit}");
+
+    // The in-process run of the same operator and script (simulated time, no link).
+    let trace = rig::session_trace(ACCEPTANCE_SCRIPT, SEED, 100.0).unwrap();
+    let (adapter, model) = rig::HandAdapter::load("builtin:dlr_hit_hand").unwrap();
+    let out = rig::Output::sim(&model, "box")
+        .unwrap()
+        .with_gravity_on_grasp(true);
+    let mut reference = SlaveRig::new(adapter, out);
+    let reference = rig::run_in_process(&trace, &mut reference).unwrap();
+    println!("in-process: {}", serde_json::to_string(&reference).unwrap());
+
+    // The link: in sync, nothing lost or rejected on loopback, every command applied.
+    assert_eq!(done["sync"], true, "{done}");
+    assert_eq!(done["link"]["sent"], exit["received"], "{done} {exit}");
+    assert_eq!(exit["rejected"], serde_json::json!({}), "{exit}");
+    assert!(done["rtt_p50_ms"].as_f64().unwrap() < 50.0, "{done}");
+    // The slave went through exactly the in-process run's states, ending released.
+    let states: Vec<&str> = exit["states"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap())
+        .collect();
+    assert_eq!(states, reference.states, "slave states vs in-process");
+    assert_eq!(states.last(), Some(&"STANDBY"));
+    assert!(states.contains(&"GRASP3"), "{states:?}");
+    // The object moved along every commanded DoF in the commanded direction, as in the
+    // in-process run, and was not dropped.
+    let object = &exit["object"];
+    let reference_object = reference.object.unwrap();
+    assert_eq!(object["dropped"], false, "{object}");
+    assert!(!reference_object.dropped, "{reference_object:?}");
+    let (pos, neg) = (
+        floats(&object["peak_positive"]),
+        floats(&object["peak_negative"]),
+    );
+    for code in ACCEPTANCE_SCRIPT.split(',').filter(|c| c.starts_with("3:")) {
+        let dof = &code[2..4];
+        let positive = code[4..].starts_with('P');
+        let i = DOF.iter().position(|d| *d == dof).unwrap();
+        let (p, r) = if positive {
+            (pos[i], f64::from(reference_object.peak_positive[i]))
+        } else {
+            (-neg[i], -f64::from(reference_object.peak_negative[i]))
+        };
+        println!("{code}: along the command: in-process {r:.2}, two processes {p:.2}");
+        assert!(
+            r >= 2.0,
+            "{code}: in-process moved only {r:.2} along the command"
+        );
+        assert!(
+            p >= 2.0,
+            "{code}: two processes moved only {p:.2} along the command"
+        );
+        assert!(
+            p >= 0.3 * r && p <= 3.0 * r,
+            "{code}: two processes {p:.2} vs in-process {r:.2}"
+        );
+    }
+}
+
+#[test]
+#[ignore = "survey printout of the in-process reference"]
+fn survey_in_process() {
+    let script = std::env::var("SCRIPT").unwrap_or_else(|_| ACCEPTANCE_SCRIPT.into());
+    for seed in [1u64, 2, 3, 4, 5, 6] {
+        for gravity in [true, false] {
+            let (adapter, model) = rig::HandAdapter::load("builtin:dlr_hit_hand").unwrap();
+            let out = rig::Output::sim(&model, "box")
+                .unwrap()
+                .with_gravity_on_grasp(gravity);
+            let mut r = SlaveRig::new(adapter, out);
+            let trace = rig::session_trace(&script, seed, 100.0).unwrap();
+            let run = rig::run_in_process(&trace, &mut r).unwrap();
+            let o = run.object.unwrap();
+            println!(
+                "SURVEY seed {seed} gravity {gravity}: dropped {} + {:?} - {:?} states {}",
+                o.dropped,
+                o.peak_positive,
+                o.peak_negative,
+                run.states.join(" ")
+            );
+        }
+    }
+}
