@@ -31,6 +31,9 @@ pub enum Error {
     /// PNG encoding failed.
     #[error("PNG encoding: {0}")]
     Png(#[from] png::EncodingError),
+    /// The training history database failed.
+    #[error("training history: {0}")]
+    History(#[from] rusqlite::Error),
     /// The window could not be opened.
     #[error("{0}")]
     Window(String),

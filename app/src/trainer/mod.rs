@@ -10,6 +10,7 @@
 //! logic step (never from drawing code), tests call it with fixed `dt`.
 
 mod history;
+pub mod store;
 
 use std::time::Instant;
 
