@@ -1,0 +1,234 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
+//! The two link processes through a fault-injecting UDP proxy (in this test process) on
+//! loopback: per direction 30 % dropped, 10 % duplicated, 20 % delayed by up to 200 ms (so
+//! reordered), 5 % with a byte changed, 3 % truncated, 2 % random datagrams added. The
+//! session still completes: every fault is dropped and counted, nothing is refused or
+//! applied out of order, holds engage and resume, the box is never dropped, and the two
+//! state machines end in sync in standby.
+
+use std::collections::BTreeMap;
+use std::io::{BufRead, BufReader};
+use std::net::{SocketAddr, UdpSocket};
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, mpsc};
+use std::time::{Duration, Instant};
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde_json::Value;
+
+fn spawn(args: &[&str]) -> (Child, mpsc::Receiver<Value>) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_taskman"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .expect("run taskman");
+    let out = child.stdout.take().unwrap();
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(out).lines() {
+            let Ok(line) = line else { break };
+            let v: Value = serde_json::from_str(&line).unwrap();
+            if tx.send(v).is_err() {
+                break;
+            }
+        }
+    });
+    (child, rx)
+}
+
+fn until(rx: &mpsc::Receiver<Value>, event: &str) -> Vec<Value> {
+    let mut all = Vec::new();
+    loop {
+        let v = rx
+            .recv_timeout(Duration::from_secs(90))
+            .expect("a line before the guard timeout");
+        let done = v["event"] == event;
+        all.push(v);
+        if done {
+            return all;
+        }
+    }
+}
+
+/// What the proxy did, per direction.
+#[derive(Debug, Default)]
+struct Faults {
+    forwarded: u64,
+    dropped: u64,
+    duplicated: u64,
+    delayed: u64,
+    corrupted: u64,
+    truncated: u64,
+    garbage: u64,
+}
+
+/// A UDP proxy: the master talks to `front`, the proxy talks to the slave from `back`.
+fn proxy(
+    slave: SocketAddr,
+    seed: u64,
+    stop: Arc<AtomicBool>,
+) -> (SocketAddr, std::thread::JoinHandle<[Faults; 2]>) {
+    let front = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let back = UdpSocket::bind("127.0.0.1:0").unwrap();
+    back.connect(slave).unwrap();
+    let addr = front.local_addr().unwrap();
+    let t = std::thread::spawn(move || {
+        front.set_nonblocking(true).unwrap();
+        back.set_nonblocking(true).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut master: Option<SocketAddr> = None;
+        // (release time, direction 0 = to slave / 1 = to master, bytes)
+        let mut queue: BTreeMap<(Instant, u64), (usize, Vec<u8>)> = BTreeMap::new();
+        let mut faults = [Faults::default(), Faults::default()];
+        let mut n = 0u64;
+        let mut buf = [0u8; 512];
+        while !stop.load(Ordering::Relaxed) {
+            let mut got = Vec::new();
+            while let Ok((len, from)) = front.recv_from(&mut buf) {
+                master = Some(from);
+                got.push((0usize, buf[..len].to_vec()));
+            }
+            while let Ok(len) = back.recv(&mut buf) {
+                got.push((1usize, buf[..len].to_vec()));
+            }
+            let now = Instant::now();
+            for (dir, mut d) in got {
+                let f = &mut faults[dir];
+                if rng.random_bool(0.30) {
+                    f.dropped += 1;
+                    continue;
+                }
+                if rng.random_bool(0.05) && !d.is_empty() {
+                    let i = rng.random_range(0..d.len());
+                    d[i] ^= rng.random_range(1..=255u8);
+                    f.corrupted += 1;
+                }
+                if rng.random_bool(0.03) && d.len() > 1 {
+                    d.truncate(rng.random_range(0..d.len()));
+                    f.truncated += 1;
+                }
+                let copies = if rng.random_bool(0.10) {
+                    f.duplicated += 1;
+                    2
+                } else {
+                    1
+                };
+                for _ in 0..copies {
+                    let delay = if rng.random_bool(0.20) {
+                        f.delayed += 1;
+                        Duration::from_millis(rng.random_range(0..=200))
+                    } else {
+                        Duration::ZERO
+                    };
+                    n += 1;
+                    queue.insert((now + delay, n), (dir, d.clone()));
+                }
+                if rng.random_bool(0.02) {
+                    let len = rng.random_range(0..40);
+                    let g: Vec<u8> = (0..len).map(|_| rng.random()).collect();
+                    n += 1;
+                    queue.insert((now, n), (dir, g));
+                    f.garbage += 1;
+                }
+            }
+            while let Some(entry) = queue.first_entry() {
+                if entry.key().0 > Instant::now() {
+                    break;
+                }
+                let (dir, d) = entry.remove();
+                faults[dir].forwarded += 1;
+                if dir == 0 {
+                    let _ = back.send(&d);
+                } else if let Some(m) = master {
+                    let _ = front.send_to(&d, m);
+                }
+            }
+            std::thread::sleep(Duration::from_micros(500));
+        }
+        faults
+    });
+    (addr, t)
+}
+
+#[test]
+fn a_session_survives_a_faulty_network() {
+    let (mut slave, slave_lines) = spawn(&[
+        "slave",
+        "--listen",
+        "127.0.0.1:0",
+        "--json-status",
+        "--idle-exit",
+        "1.5",
+        "--duration",
+        "120",
+    ]);
+    let slave_addr: SocketAddr = until(&slave_lines, "listening")[0]["addr"]
+        .as_str()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let stop = Arc::new(AtomicBool::new(false));
+    let (front, proxy) = proxy(slave_addr, 7, stop.clone());
+    let (mut master, master_lines) = spawn(&[
+        "master",
+        "--connect",
+        &front.to_string(),
+        "--input",
+        "synthetic:3",
+        "--script",
+        taskman::cli::rig::ACCEPTANCE_SCRIPT,
+        "--linger",
+        "2",
+        "--json-status",
+    ]);
+    let done = until(&master_lines, "done").pop().unwrap();
+    assert!(master.wait().unwrap().success());
+    let exit = until(&slave_lines, "exit").pop().unwrap();
+    let _ = slave.wait();
+    stop.store(true, Ordering::Relaxed);
+    let faults = proxy.join().unwrap();
+    println!(
+        "proxy: to slave {:?}\nproxy: to master {:?}",
+        faults[0], faults[1]
+    );
+    println!("master: {done}\nslave: {exit}");
+
+    // Faults happened, and every one was dropped and counted, never refused or applied.
+    assert!(faults[0].dropped > 50 && faults[0].corrupted > 5 && faults[0].delayed > 20);
+    let rejected = exit["rejected"].as_object().unwrap();
+    for (reason, n) in rejected {
+        assert!(n.as_u64().unwrap() > 0);
+        assert!(
+            reason != "refused_transition",
+            "the state machine refused a command: {exit}"
+        );
+    }
+    let count = |k: &str| rejected.get(k).and_then(Value::as_u64).unwrap_or(0);
+    assert!(count("duplicate") + count("stale") > 10, "{rejected:?}");
+    assert!(
+        count("bad_crc") + count("truncated") + count("bad_magic") > 5,
+        "{rejected:?}"
+    );
+    // Holds engaged and resumed; the link ends in sync, released, nothing dropped.
+    assert!(exit["holds"].as_u64().unwrap() >= 1, "{exit}");
+    assert!(exit["resumes"].as_u64().unwrap() >= 1, "{exit}");
+    assert_eq!(exit["state"], "STANDBY", "{exit}");
+    assert_eq!(done["state"], "STANDBY", "{done}");
+    assert_eq!(done["sync"], true, "{done}");
+    assert!(done["loss"].as_f64().unwrap() > 0.3, "{done}");
+    assert_eq!(exit["object"]["dropped"], false, "{exit}");
+    let states: Vec<&str> = exit["states"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap())
+        .collect();
+    assert!(states.contains(&"GRASP3"), "{states:?}");
+    // The grasp moved the box along the commanded YT+ and ZT− nonetheless.
+    let pos = exit["object"]["peak_positive"][3].as_f64().unwrap();
+    let neg = exit["object"]["peak_negative"][5].as_f64().unwrap();
+    assert!(pos > 2.0 && neg < -2.0, "{}", exit["object"]);
+}
