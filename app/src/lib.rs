@@ -9,6 +9,7 @@
 pub mod cli;
 pub mod error;
 pub mod render;
+pub mod scenario;
 pub mod trainer;
 pub mod ui;
 

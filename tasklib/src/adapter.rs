@@ -208,6 +208,21 @@ pub trait Adapter: Send {
 
     /// Forgets the grasp (task frame, contacts, latched poses) as after a release.
     fn reset(&mut self);
+
+    /// The task frame of the current grasp in the hand's root frame, once latched (so a
+    /// caller can measure the object's motion along the commanded DoF). `None` by default.
+    fn task_frame_pose(&self) -> Option<FramePose> {
+        None
+    }
+}
+
+/// A rigid pose in the hand's root frame: the task frame of a latched grasp.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FramePose {
+    /// Origin (m).
+    pub origin: [f32; 3],
+    /// Orientation as a unit quaternion `[x, y, z, w]`.
+    pub rotation: [f32; 4],
 }
 
 #[cfg(test)]

@@ -355,7 +355,8 @@ impl DlrHitHand {
         if a.mode == FingerMode::Five {
             for f in FOLLOWERS {
                 targets[f] = [plan.preshape[f][0], targets[LEADER][1], targets[LEADER][2]];
-                stiffness[f] = stiffness[LEADER];
+                // Soft: they follow, and must not push the object if they brush it.
+                stiffness[f] = cfg.contact_stiffness;
             }
         }
         // While closing, the detector's verdict; once holding, the live contact readout (so a
@@ -438,6 +439,16 @@ impl Adapter for DlrHitHand {
             assigned,
             in_contact,
             ik_error_mm: self.last_ik_error * 1e3,
+        })
+    }
+
+    fn task_frame_pose(&self) -> Option<tasklib::adapter::FramePose> {
+        self.task_frame().map(|f| {
+            let p = f.pose();
+            tasklib::adapter::FramePose {
+                origin: p.translation.to_array(),
+                rotation: p.rotation.to_array(),
+            }
         })
     }
 

@@ -54,6 +54,18 @@ struct Active {
     latched: bool,
 }
 
+/// Where an object fits a hand's grasp ([`GenericUrdf::grasp_site`]), in the root frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GraspSite {
+    /// Centre between the thumb and the opposing fingertips (m).
+    pub centre: [f32; 3],
+    /// Unit direction from the thumb towards the opposing fingers.
+    pub axis: [f32; 3],
+    /// Distance between the thumb and the opposing fingertips there (m); an object somewhat
+    /// narrower than this fits.
+    pub width: f32,
+}
+
 /// The adapter for any analysed URDF hand.
 #[derive(Debug, Clone)]
 pub struct GenericUrdf {
@@ -197,6 +209,37 @@ impl GenericUrdf {
     /// The task-space core (finger chains, IK settings).
     pub fn task_space(&self) -> &TaskSpace {
         &self.space
+    }
+
+    /// Where an object for a `mode` grasp should sit so the assigned fingers close on it:
+    /// between the thumb's tip and the opposing fingertips half-way through their closing
+    /// motion. `None` when the hand cannot grasp in `mode`.
+    pub fn grasp_site(&self, mode: FingerMode) -> Option<GraspSite> {
+        let fingers = assigned(&self.analysis.fingers, mode)?;
+        let mut q = self.rest.clone();
+        for &f in &fingers {
+            let ctl = self.fingers.get(f)?;
+            for (i, &k) in ctl.dofs.iter().enumerate().take(N) {
+                q[k] = 0.5 * (ctl.rest[i] + ctl.close[i]);
+            }
+        }
+        let chains = self.space.chains();
+        let thumb = *fingers.first()?;
+        let t = chains.tip(thumb, &q)?;
+        let others: Vec<Vec3> = fingers[1..]
+            .iter()
+            .filter_map(|&f| chains.tip(f, &q))
+            .collect();
+        if others.is_empty() {
+            return None;
+        }
+        let o = others.iter().fold(Vec3::ZERO, |s, p| s + *p) / others.len() as f32;
+        let gap = (o - t).length();
+        (gap.is_finite() && gap > 1e-3).then(|| GraspSite {
+            centre: ((t + o) * 0.5).to_array(),
+            axis: ((o - t) / gap).to_array(),
+            width: gap,
+        })
     }
 
     /// Maps the effector's joints to the model's DoF by name (once).
@@ -449,6 +492,16 @@ impl Adapter for GenericUrdf {
             assigned,
             in_contact,
             ik_error_mm: self.last_ik_error * 1e3,
+        })
+    }
+
+    fn task_frame_pose(&self) -> Option<tasklib::adapter::FramePose> {
+        self.task_frame().map(|f| {
+            let p = f.pose();
+            tasklib::adapter::FramePose {
+                origin: p.translation.to_array(),
+                rotation: p.rotation.to_array(),
+            }
         })
     }
 

@@ -16,7 +16,7 @@ pub mod analysis;
 pub mod overrides;
 pub mod support;
 
-pub use adapter::GenericUrdf;
+pub use adapter::{GenericUrdf, GraspSite};
 pub use analysis::{FingerAnalysis, HandAnalysis, analyse, analyse_hand, analyse_with_toml};
 pub use overrides::Overrides;
 

@@ -12,6 +12,7 @@ mod net;
 pub mod recognize;
 pub mod render;
 pub mod rig;
+pub mod scenario;
 pub mod slave;
 pub mod synth;
 pub mod window;
@@ -48,6 +49,8 @@ pub enum Command {
     Master(master::Args),
     /// A reference `udp-joints` receiver that simulates the hand and answers with its state.
     HandEmulator(hand_emulator::Args),
+    /// Drive the simulated hand from a task list or a glove trace and report each task.
+    Scenario(scenario::Args),
 }
 
 /// Runs the parsed command line.
@@ -63,6 +66,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Slave(a)) => slave::run(&a),
         Some(Command::Master(a)) => master::run(&a),
         Some(Command::HandEmulator(a)) => hand_emulator::run(&a),
+        Some(Command::Scenario(a)) => scenario::run(&a),
         None => window::run(&window::Args::default()),
     }
 }
