@@ -6,8 +6,11 @@
 //! `App::logic`); [`TrainerApp::show`] draws and queues commands, nothing more, so the panels
 //! can be driven headless (egui_kittest) with the same code.
 
+pub mod commands;
+pub mod input_panel;
 pub mod panels;
 pub mod states;
+pub mod training_panel;
 pub mod viewport;
 
 use std::path::PathBuf;
@@ -17,7 +20,21 @@ use std::time::Instant;
 use crate::render::{Camera, Frame};
 use crate::trainer::Trainer;
 
+pub use commands::{HistoryState, UiCommand};
 pub use viewport::ViewportResources;
+
+/// What the left panel shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Live traces and scores.
+    Live,
+    /// Training: lessons, scores, progress.
+    Training,
+}
+
+/// The keyboard shortcuts, as shown in the window.
+pub const SHORTCUTS: &str = "Keys: Space run/pause · S step · Esc standby/release · \
+    R restart attempt · N next prompt";
 
 /// Frame-to-frame wall-clock intervals, for the frame time the window reports on exit.
 #[derive(Debug, Clone, Default)]
@@ -116,6 +133,11 @@ pub struct TrainerApp {
     screenshot: Option<Screenshot>,
     master_edges: Vec<(usize, usize)>,
     slave_edges: Vec<(usize, usize)>,
+    mode: Mode,
+    commands: Vec<UiCommand>,
+    input_ui: input_panel::InputUi,
+    training_ui: training_panel::TrainingUi,
+    history: HistoryState,
 }
 
 impl TrainerApp {
@@ -139,7 +161,49 @@ impl TrainerApp {
             screenshot: None,
             master_edges: states::master_edges(),
             slave_edges: states::slave_edges(),
+            mode: Mode::Live,
+            commands: Vec::new(),
+            input_ui: input_panel::InputUi::default(),
+            training_ui: training_panel::TrainingUi::default(),
+            history: HistoryState::new(HistoryState::default_path()),
         }
+    }
+
+    /// Keeps the training history in `path` (default: [`HistoryState::default_path`]).
+    pub fn with_history(mut self, path: PathBuf) -> Self {
+        self.history = HistoryState::new(path);
+        self
+    }
+
+    /// Opens in `mode`.
+    pub fn with_mode(mut self, mode: Mode) -> Self {
+        self.mode = mode;
+        self
+    }
+
+    /// The left panel's mode.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// The training history.
+    pub fn history(&self) -> &HistoryState {
+        &self.history
+    }
+
+    /// Queues a command, as the panels do (applied by the next logic step).
+    pub fn send(&mut self, cmd: UiCommand) {
+        self.commands.push(cmd);
+    }
+
+    /// The panels' own fields of the Training panel.
+    pub fn training_ui_mut(&mut self) -> &mut training_panel::TrainingUi {
+        &mut self.training_ui
+    }
+
+    /// The trainer, mutably (tests and tools; the window goes through commands).
+    pub fn trainer_mut(&mut self) -> &mut Trainer {
+        &mut self.trainer
     }
 
     /// Starts with `camera` (also what "Reset view" and a double click return to).
@@ -206,6 +270,12 @@ impl TrainerApp {
     /// The logic step: advances the trainer by `wall_dt · speed` while running, or by the
     /// queued single steps while paused. `wall_dt` is clamped to 0..=0.1 s.
     pub fn logic_step(&mut self, wall_dt: f64) {
+        for cmd in std::mem::take(&mut self.commands) {
+            self.input_ui.error = None;
+            if let Err(e) = commands::apply(&cmd, &mut self.trainer, &mut self.history) {
+                self.input_ui.error = Some(e);
+            }
+        }
         let dt = if self.running {
             wall_dt.clamp(0.0, 0.1) * self.speed
         } else {
@@ -225,16 +295,29 @@ impl TrainerApp {
                 left -= d;
             }
         }
+        self.history.record(&mut self.trainer);
     }
 
     /// Draws the whole window into `ui` and applies the user's commands (run/pause/step,
     /// speed, camera); never advances the simulation.
     pub fn show(&mut self, ui: &mut egui::Ui) {
-        if ui.input(|i| i.key_pressed(egui::Key::Space)) {
+        // Letter keys and Space go to a text field while one has focus.
+        let typing = ui.ctx().egui_wants_keyboard_input();
+        if !typing && ui.input(|i| i.key_pressed(egui::Key::Space)) {
             self.running = !self.running;
         }
-        if ui.input(|i| i.key_pressed(egui::Key::Period) || i.key_pressed(egui::Key::S)) {
+        if !typing && ui.input(|i| i.key_pressed(egui::Key::Period) || i.key_pressed(egui::Key::S))
+        {
             self.request_step();
+        }
+        if ui.input(|i| i.key_pressed(egui::Key::Escape)) {
+            self.commands.push(UiCommand::Standby);
+        }
+        if !typing && ui.input(|i| i.key_pressed(egui::Key::R)) {
+            self.commands.push(UiCommand::RestartAttempt);
+        }
+        if !typing && ui.input(|i| i.key_pressed(egui::Key::N)) {
+            self.commands.push(UiCommand::SkipPrompt);
         }
         egui::Panel::top("controls").show(ui, |ui| self.controls(ui));
         egui::Panel::left("input")
@@ -276,6 +359,16 @@ impl TrainerApp {
             if ui.button("Reset view").clicked() {
                 self.camera = self.home;
             }
+            if ui
+                .button("Standby")
+                .on_hover_text("Esc: standby/release now")
+                .clicked()
+            {
+                self.commands.push(UiCommand::Standby);
+            }
+            ui.separator();
+            ui.selectable_value(&mut self.mode, Mode::Live, "Live");
+            ui.selectable_value(&mut self.mode, Mode::Training, "Training");
             ui.separator();
             ui.monospace(format!(
                 "t = {:7.2} s   physics {:7.2} s",
@@ -287,20 +380,25 @@ impl TrainerApp {
             }
         });
         ui.colored_label(egui::Color32::from_rgb(230, 190, 90), Trainer::ADAPTER_NOTE);
+        ui.small(SHORTCUTS);
     }
 
     fn left_panel(&mut self, ui: &mut egui::Ui) {
         let tr = &self.trainer;
         ui.heading("Input");
-        ui.label(format!(
-            "Synthetic operator (seed {}), {} Hz — session {}: {:.0} / {:.0} s",
-            tr.config().seed,
-            tr.config().rate_hz,
-            tr.session(),
-            tr.session_time(),
-            tr.session_length()
-        ));
+        input_panel::show(ui, tr, &mut self.input_ui, &mut self.commands);
         ui.separator();
+        if self.mode == Mode::Training {
+            ui.heading("Training");
+            training_panel::show(
+                ui,
+                tr,
+                &mut self.training_ui,
+                &self.history,
+                &mut self.commands,
+            );
+            ui.separator();
+        }
         panels::traces(ui, tr);
         ui.separator();
         panels::scores(ui, tr);

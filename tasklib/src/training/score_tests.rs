@@ -88,7 +88,7 @@ fn a_wrong_gesture_is_explained_by_its_dominant_sensors() {
     assert_eq!(s.false_gestures, vec!["3:YRN".parse().unwrap()]);
     let f = &s.feedback[0];
     assert!(f.contains("index knuckle straightened"), "{f}");
-    assert!(f.contains("reads as Y-rotate − (3:YRN)"), "{f}");
+    assert!(f.contains("reads as Y-rotate - (3:YRN)"), "{f}");
     assert!(s.score < 90.0);
 }
 

@@ -38,38 +38,38 @@ const TEXT: [(&str, &str); 21] = [
     ),
     (
         "XRN",
-        "X-rotate −: move the thumb across (a, b, c +), thumb–index abduction closes (h −); \
+        "X-rotate -: move the thumb across (a, b, c +), thumb–index abduction closes (h -); \
          fingers still.",
     ),
     (
         "XRP",
-        "X-rotate +: move the thumb back out (a, b, c −), abduction opens (h +); fingers still.",
+        "X-rotate +: move the thumb back out (a, b, c -), abduction opens (h +); fingers still.",
     ),
     (
         "XTN",
-        "X-translate −: thumb and fingers together from the first instant — thumb bends \
-         (b, c +), index and middle straighten at the knuckle (d, f −) and bend at the PIP \
+        "X-translate -: thumb and fingers together from the first instant — thumb bends \
+         (b, c +), index and middle straighten at the knuckle (d, f -) and bend at the PIP \
          (e, g +).",
     ),
     (
         "XTP",
-        "X-translate +: thumb and fingers together — thumb straightens (b, c −) and rotates \
-         across (a +, h −), index and middle flex at the knuckle (d, f +) and straighten at \
-         the PIP (e, g −).",
+        "X-translate +: thumb and fingers together — thumb straightens (b, c -) and rotates \
+         across (a +, h -), index and middle flex at the knuckle (d, f +) and straighten at \
+         the PIP (e, g -).",
     ),
     (
         "YRN",
-        "Y-rotate −: thumb and fingers against each other — thumb a +, b, c −; fingers d, f −, \
+        "Y-rotate -: thumb and fingers against each other — thumb a +, b, c -; fingers d, f -, \
          e, g +; keep the thumb–index abduction (h) still.",
     ),
     (
         "YRP",
-        "Y-rotate +: thumb a −, b, c +; fingers d, f +, e, g −; keep the thumb–index \
+        "Y-rotate +: thumb a -, b, c +; fingers d, f +, e, g -; keep the thumb–index \
          abduction (h) still.",
     ),
     (
         "YTN",
-        "Y-translate −: wrist abduction towards the thumb (radial); fingers still.",
+        "Y-translate -: wrist abduction towards the thumb (radial); fingers still.",
     ),
     (
         "YTP",
@@ -77,13 +77,13 @@ const TEXT: [(&str, &str); 21] = [
     ),
     (
         "ZRN",
-        "Z-rotate −: straighten the middle finger's PIP (g −) alone.",
+        "Z-rotate -: straighten the middle finger's PIP (g -) alone.",
     ),
     (
         "ZRP",
         "Z-rotate +: bend the middle finger's knuckle (f +) alone.",
     ),
-    ("ZTN", "Z-translate −: extend the wrist; fingers still."),
+    ("ZTN", "Z-translate -: extend the wrist; fingers still."),
     (
         "ZTP",
         "Z-translate +: flex the wrist palm-ward; fingers still.",
@@ -124,7 +124,7 @@ pub fn manipulation_name(m: Manipulation) -> String {
     format!(
         "{} {}",
         dof_name(m.dof),
-        if m.dir.sign() > 0.0 { "+" } else { "−" }
+        if m.dir.sign() > 0.0 { "+" } else { "-" }
     )
 }
 

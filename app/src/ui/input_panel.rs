@@ -1,0 +1,192 @@
+//! The input panel: the source selector (demo session, synthetic operator with its gesture
+//! picker, file replay, CyberGlove serial, gamepad), each source's controls and status, and
+//! why the master went to standby when the glove was lost. Only queues commands.
+
+use tasklib::Gesture;
+use tasklib::glove::source::Connection;
+
+use crate::trainer::{LiveInput, Trainer};
+use crate::ui::commands::UiCommand;
+use crate::ui::panels;
+
+/// The panel's own fields (what the user typed).
+#[derive(Debug, Clone)]
+pub struct InputUi {
+    /// The gesture picker's text ("3:XTP").
+    pub gesture: String,
+    /// The replay file path.
+    pub replay_path: String,
+    /// The CyberGlove option string.
+    pub glove_spec: String,
+    /// Synthetic operator seed.
+    pub seed: u64,
+    /// The last error, shown until the next command.
+    pub error: Option<String>,
+}
+
+impl Default for InputUi {
+    fn default() -> Self {
+        Self {
+            gesture: "3:XTP".into(),
+            replay_path: "session.csv".into(),
+            glove_spec: "/dev/ttyUSB0,sensors=18,mode=poll".into(),
+            seed: 1,
+            error: None,
+        }
+    }
+}
+
+/// Which source the selector shows as chosen.
+fn current(tr: &Trainer) -> &'static str {
+    tr.input().map_or("demo", LiveInput::kind_name)
+}
+
+/// Draws the panel into `ui`, queueing commands into `cmds`.
+pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut InputUi, cmds: &mut Vec<UiCommand>) {
+    let cur = current(tr);
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Source:");
+        if ui.selectable_label(cur == "demo", "Demo session").clicked() && cur != "demo" {
+            cmds.push(UiCommand::UseDemo);
+        }
+        if ui
+            .selectable_label(cur == "synthetic", "Synthetic")
+            .clicked()
+            && cur != "synthetic"
+        {
+            cmds.push(UiCommand::UseSynthetic(st.seed));
+        }
+        let _ = ui.selectable_label(cur == "replay", "File replay");
+        let _ = ui.selectable_label(cur == "cyberglove", "CyberGlove");
+        let gamepad = ui.add_enabled(
+            cfg!(feature = "gamepad"),
+            egui::Button::selectable(cur == "gamepad", "Gamepad"),
+        );
+        let gamepad = if cfg!(feature = "gamepad") {
+            gamepad
+        } else {
+            gamepad.on_disabled_hover_text("build with `--features gamepad` (needs libudev-dev)")
+        };
+        if gamepad.clicked() {
+            cmds.push(UiCommand::OpenGamepad);
+        }
+    });
+    match tr.input() {
+        None => {
+            ui.label(format!(
+                "Demo: Synthetic operator (seed {}), {} Hz — session {}: {:.0} / {:.0} s",
+                tr.config().seed,
+                tr.config().rate_hz,
+                tr.session(),
+                tr.session_time(),
+                tr.session_length()
+            ));
+        }
+        Some(LiveInput::Synthetic(op)) => {
+            ui.horizontal(|ui| {
+                let l = ui.label("Perform");
+                let ok = Gesture::parse_with_mode(&st.gesture, None).ok();
+                ui.add(egui::TextEdit::singleline(&mut st.gesture).desired_width(90.0))
+                    .labelled_by(l.id);
+                if ui
+                    .add_enabled(ok.is_some(), egui::Button::new("Perform"))
+                    .clicked()
+                    && let Some(g) = ok
+                {
+                    cmds.push(UiCommand::Perform(g));
+                }
+                if ui.button("Demo session").clicked() {
+                    cmds.push(UiCommand::Demo);
+                }
+            });
+            ui.label(format!(
+                "Synthetic operator: {:.1} s queued, plans {}, doing {:?}",
+                op.queued_s(),
+                op.planned_state().label(),
+                op.label()
+            ));
+        }
+        Some(LiveInput::Replay(r)) => {
+            ui.horizontal(|ui| {
+                let label = if r.is_playing() {
+                    "Pause replay"
+                } else {
+                    "Play replay"
+                };
+                if ui.button(label).clicked() {
+                    cmds.push(UiCommand::ReplayToggle);
+                }
+                let mut speed = r.speed();
+                if ui
+                    .add(
+                        egui::Slider::new(&mut speed, 0.25..=4.0)
+                            .text("×")
+                            .logarithmic(true),
+                    )
+                    .changed()
+                {
+                    cmds.push(UiCommand::ReplaySpeed(speed));
+                }
+            });
+            let mut pos = r.position();
+            if ui
+                .add(egui::Slider::new(&mut pos, 0.0..=r.duration().max(0.01)).text("s"))
+                .changed()
+            {
+                cmds.push(UiCommand::ReplaySeek(pos));
+            }
+        }
+        Some(_) => {}
+    }
+    ui.horizontal(|ui| {
+        let l = ui.label("Trace file");
+        ui.add(egui::TextEdit::singleline(&mut st.replay_path).desired_width(180.0))
+            .labelled_by(l.id);
+        if ui.button("Replay").clicked() {
+            cmds.push(UiCommand::OpenReplay(st.replay_path.clone().into()));
+        }
+    });
+    ui.horizontal(|ui| {
+        let l = ui.label("Glove");
+        ui.add(egui::TextEdit::singleline(&mut st.glove_spec).desired_width(180.0))
+            .labelled_by(l.id)
+            .on_hover_text(
+                "PORT[,sensors=18|22][,mode=poll|stream][,cal=FILE] (docs/cyberglove.md)",
+            );
+        if ui.button("Connect").clicked() {
+            cmds.push(UiCommand::OpenGlove(st.glove_spec.clone()));
+        }
+    });
+    if let Some(i) = tr.input() {
+        let h = i.health();
+        let color = match h.connection {
+            Connection::Connected => panels::P_COLOR,
+            Connection::Connecting => egui::Color32::from_rgb(230, 190, 90),
+            Connection::Disconnected => panels::N_COLOR,
+        };
+        ui.horizontal_wrapped(|ui| {
+            ui.label("Status:");
+            ui.colored_label(
+                color,
+                format!("{:?}: {} ({} errors)", h.connection, h.detail, h.errors),
+            );
+        });
+    }
+    if let Some(loss) = tr.input_loss() {
+        let now = if tr.input_lost_now() {
+            ""
+        } else {
+            " — samples flow again; grasp anew"
+        };
+        ui.colored_label(
+            panels::N_COLOR,
+            format!(
+                "Input lost at t = {:.1} s, master to standby: {}{now}",
+                loss.t, loss.reason
+            ),
+        );
+    }
+    if let Some(e) = &st.error {
+        ui.colored_label(panels::N_COLOR, e);
+    }
+}

@@ -1,0 +1,177 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+//! The training flow in the trainer window, driven headless with egui_kittest: pick the
+//! synthetic input, start a lesson, let the synthetic operator complete an attempt, see the
+//! score — and the history after a restart. Also: Esc sends the master to standby, and a
+//! glove that stops sending does too, with the reason on screen.
+
+use std::path::Path;
+use std::time::Duration;
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use tasklib::state::MasterState;
+use taskman::trainer::{LiveInput, Trainer, TrainerConfig};
+use taskman::ui::{Mode, TrainerApp, UiCommand};
+
+fn app(history: &Path) -> TrainerApp {
+    TrainerApp::new(Trainer::new(TrainerConfig::default()).unwrap(), false)
+        .with_history(history.to_path_buf())
+        .with_mode(Mode::Training)
+}
+
+fn harness(app: TrainerApp) -> Harness<'static, TrainerApp> {
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 900.0))
+        .build_ui_state(|ui, app: &mut TrainerApp| app.show(ui), app)
+}
+
+/// Logic steps of 50 ms until `done` or `seconds` of simulated time.
+fn run_until(
+    h: &mut Harness<'static, TrainerApp>,
+    seconds: f64,
+    done: impl Fn(&TrainerApp) -> bool,
+) {
+    let n = (seconds / 0.05) as usize;
+    for _ in 0..n {
+        h.state_mut().logic_step(0.05);
+        if done(h.state()) {
+            break;
+        }
+    }
+    h.run_steps(2);
+}
+
+#[test]
+fn a_lesson_attempt_is_scored_and_the_history_survives_a_restart() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("history.sqlite");
+    let mut h = harness(app(&db));
+    h.run_steps(2);
+    h.get_by_label_contains("Keys: Space run/pause");
+    h.get_by_label("Synthetic").click();
+    h.run_steps(1);
+    h.state_mut().logic_step(0.05);
+    h.run_steps(2);
+    assert!(matches!(
+        h.state().trainer().input(),
+        Some(LiveInput::Synthetic(_))
+    ));
+    h.get_by_label_contains("Synthetic operator:");
+    // The first lesson (standby) for the default operator.
+    h.get_by_label("Start lesson").click();
+    h.run_steps(1);
+    run_until(&mut h, 1.0, |a| a.trainer().training().is_some());
+    h.get_by_label_contains("prompt 1/1:");
+    h.get_by_label_contains("Fully open hand");
+    h.get_by_label_contains("Perform: FORM3 > STANDBY");
+    run_until(&mut h, 20.0, |a| {
+        a.trainer().training().is_some_and(|t| t.last().is_some())
+    });
+    let score = {
+        let t = h.state().trainer().training().unwrap();
+        let a = t.last().unwrap();
+        assert!(a.recognized, "{a:?}");
+        a.score
+    };
+    assert!(score > 70.0, "{score}");
+    h.get_by_label_contains("Attempt STANDBY:");
+    h.get_by_label_contains("Lesson score:");
+    h.get_by_label_contains("Lesson complete");
+    h.get_by_label_contains("Progress of trainee: 1 sessions");
+    let csv = dir.path().join("out.csv");
+    h.state_mut().training_ui_mut().export_path = csv.display().to_string();
+    h.get_by_label("Export CSV").click();
+    h.run_steps(1);
+    h.state_mut().logic_step(0.05);
+    h.run_steps(1);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 2, "{text}");
+    assert!(text.lines().nth(1).unwrap().starts_with("trainee,"));
+    drop(h);
+
+    // A restart: a new window on the same history.
+    let mut h = harness(app(&db));
+    h.state_mut()
+        .send(UiCommand::SelectOperator("trainee".into()));
+    h.state_mut().logic_step(0.05);
+    h.run_steps(2);
+    let p = &h.state().history().progress;
+    assert_eq!(p.len(), 1);
+    assert!((p[0].score.unwrap() - f64::from(score)).abs() < 1e-3);
+    h.get_by_label_contains("Progress of trainee: 1 sessions");
+}
+
+#[test]
+fn escape_sends_the_master_to_standby() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness(app(&dir.path().join("h.sqlite")));
+    h.state_mut().send(UiCommand::UseSynthetic(2));
+    h.state_mut()
+        .send(UiCommand::Perform("GRASP5".parse().unwrap()));
+    run_until(&mut h, 10.0, |a| {
+        matches!(a.trainer().master_state(), MasterState::Grasp(_))
+    });
+    assert!(matches!(
+        h.state().trainer().master_state(),
+        MasterState::Grasp(_)
+    ));
+    h.key_press(egui::Key::Escape);
+    h.run_steps(1);
+    h.state_mut().logic_step(0.01);
+    assert_eq!(h.state().trainer().master_state(), MasterState::Standby);
+}
+
+#[test]
+fn a_glove_that_stops_sending_sends_the_master_to_standby_and_the_ui_says_why() {
+    use inputs::emulator::synthetic_session;
+    use inputs::{CyberGlove, CyberGloveConfig, EmulatorConfig, GloveEmulator, GloveMode};
+    use tasklib::glove::calibration::Calibration;
+
+    let dir = tempfile::tempdir().unwrap();
+    let link = dir.path().join("glove");
+    let mut emu = GloveEmulator::start(EmulatorConfig::new(
+        &link,
+        synthetic_session(4, 100.0, &Calibration::nominal_raw()).unwrap(),
+    ))
+    .unwrap();
+    let mut cfg = CyberGloveConfig::new(&link);
+    cfg.mode = GloveMode::Stream;
+    cfg.period_s = 0.01;
+    cfg.silence_timeout = Duration::from_secs(2);
+    cfg.reply_timeout = Duration::from_secs(2);
+    let glove = CyberGlove::open(cfg).unwrap();
+    let mut h = harness(app(&dir.path().join("h.sqlite")));
+    h.state_mut()
+        .trainer_mut()
+        .set_input(Some(LiveInput::CyberGlove(Box::new(glove))))
+        .unwrap();
+    // Real time passes with the device's: 20 ms logic steps.
+    let real =
+        |h: &mut Harness<'static, TrainerApp>, secs: f64, stop: &dyn Fn(&TrainerApp) -> bool| {
+            for _ in 0..(secs / 0.02) as usize {
+                std::thread::sleep(Duration::from_millis(20));
+                h.state_mut().logic_step(0.02);
+                if stop(h.state()) {
+                    break;
+                }
+            }
+        };
+    real(&mut h, 10.0, &|a| a.trainer().cycles() > 10);
+    assert!(h.state().trainer().cycles() > 10, "the glove streams");
+    assert!(
+        h.state().trainer().input_loss().is_none(),
+        "{:?}",
+        h.state().trainer().input_loss()
+    );
+    emu.set_muted(true).unwrap();
+    real(&mut h, 10.0, &|a| a.trainer().input_loss().is_some());
+    let why = h.state().trainer().input_loss().unwrap().reason.clone();
+    assert!(
+        why.contains("stopped sending") || why.contains("disconnected"),
+        "{why}"
+    );
+    assert_eq!(h.state().trainer().master_state(), MasterState::Standby);
+    h.run_steps(2);
+    h.get_by_label_contains("Input lost at t =");
+    h.get_by_label_contains("master to standby");
+}
