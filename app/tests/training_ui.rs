@@ -60,7 +60,9 @@ fn a_lesson_attempt_is_scored_and_the_history_survives_a_restart() {
     // The first lesson (standby) for the default operator.
     h.get_by_label("Start lesson").click();
     h.run_steps(1);
-    run_until(&mut h, 1.0, |a| a.trainer().training().is_some());
+    run_until(&mut h, 1.0, |a| {
+        a.trainer().training().is_some_and(|t| !t.plan().is_empty())
+    });
     h.get_by_label_contains("prompt 1/1:");
     h.get_by_label_contains("Fully open hand");
     h.get_by_label_contains("Perform: FORM3 > STANDBY");
@@ -174,4 +176,46 @@ fn a_glove_that_stops_sending_sends_the_master_to_standby_and_the_ui_says_why() 
     h.run_steps(2);
     h.get_by_label_contains("Input lost at t =");
     h.get_by_label_contains("master to standby");
+}
+
+#[test]
+fn the_first_lesson_from_a_replayed_file() {
+    use tasklib::operator::SyntheticOperator;
+
+    let dir = tempfile::tempdir().unwrap();
+    // A recording of someone forming FORM3 and opening to standby.
+    let mut op = SyntheticOperator::new(6);
+    let (script, _) = op.gesture_script("STANDBY".parse().unwrap(), 1).unwrap();
+    let trace = op.render(&script, 100.0).unwrap();
+    let file = dir.path().join("standby.csv");
+    tasklib::glove::csv::write_csv(&file, &trace.samples, trace.labels.as_deref()).unwrap();
+
+    let mut h = harness(app(&dir.path().join("h.sqlite")));
+    // The demo session ran for a while: the file has its own clock.
+    run_until(&mut h, 10.0, |_| false);
+    h.state_mut().send(UiCommand::OpenReplay(file));
+    h.state_mut().send(UiCommand::StartLesson {
+        lesson: "standby".into(),
+        operator: "replayer".into(),
+        demonstrate: false,
+    });
+    run_until(&mut h, 20.0, |a| {
+        a.trainer().training().is_some_and(|t| t.last().is_some())
+    });
+    assert!(matches!(
+        h.state().trainer().input(),
+        Some(LiveInput::Replay(_))
+    ));
+    h.get_by_label("Pause replay");
+    let a = h
+        .state()
+        .trainer()
+        .training()
+        .unwrap()
+        .last()
+        .unwrap()
+        .clone();
+    assert!(a.recognized, "{a:?}");
+    h.get_by_label_contains("Attempt STANDBY:");
+    assert_eq!(h.state().history().progress.len(), 1);
 }

@@ -162,6 +162,8 @@ pub struct Trainer {
     guard: InputGuard,
     loss: Option<InputLoss>,
     training: Option<Training>,
+    /// Trainer time minus the live input's sample time, from its first sample.
+    src_offset: Option<f64>,
 }
 
 impl std::fmt::Debug for Trainer {
@@ -226,6 +228,7 @@ impl Trainer {
             guard: InputGuard::default(),
             loss: None,
             training: None,
+            src_offset: None,
         })
     }
 
@@ -237,10 +240,11 @@ impl Trainer {
             return Err(Error::Invalid(format!("step of {dt} s outside [0, 1]")));
         }
         self.time += dt;
+        let now = self.source_now();
         if let Some(tr) = &mut self.training {
             tr.animate(dt);
-            let now = self.last.map_or(self.time, |r| r.output.t);
-            if let Some(target) = tr.begin_if_due(now, self.pipeline.master().state())?
+            if let Some(now) = now
+                && let Some(target) = tr.begin_if_due(now, self.pipeline.master().state())?
                 && tr.demonstrate
                 && let Some(LiveInput::Synthetic(op)) = &mut self.input
             {
@@ -250,6 +254,7 @@ impl Trainer {
         if self.input.is_some() {
             self.step_live(dt)?;
             self.step_sim();
+            self.tick_training();
             return Ok(());
         }
         loop {
@@ -269,7 +274,24 @@ impl Trainer {
             self.feed(&s)?;
         }
         self.step_sim();
+        self.tick_training();
         Ok(())
+    }
+
+    /// The input's clock now (live sources keep their own time base; `None` until the first
+    /// sample of a live source says where it is).
+    fn source_now(&self) -> Option<f64> {
+        match self.input {
+            None => Some(self.time),
+            Some(_) => self.src_offset.map(|o| self.time - o),
+        }
+    }
+
+    fn tick_training(&mut self) {
+        let now = self.source_now();
+        if let (Some(tr), Some(now)) = (&mut self.training, now) {
+            tr.tick(now);
+        }
     }
 
     fn feed(&mut self, s: &GloveSample) -> Result<()> {
@@ -317,6 +339,9 @@ impl Trainer {
             match polled {
                 Ok(SourcePoll::Sample(s)) => match self.guard.check(&s, self.time) {
                     Ok(()) => {
+                        if self.src_offset.is_none() {
+                            self.src_offset = Some(self.time - s.t);
+                        }
                         if let Err(e) = self.feed(&s) {
                             self.lose(format!("bad sample: {e}"));
                         }
@@ -359,6 +384,7 @@ impl Trainer {
         self.last = None;
         self.truth.clear();
         self.loss = None;
+        self.src_offset = None;
         self.guard.reset(self.time);
         if input.is_none() {
             let (samples, labels) = render_session(&mut self.operator, self.cfg.rate_hz, 0.0)?;

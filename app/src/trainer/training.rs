@@ -171,6 +171,14 @@ impl Training {
         }
     }
 
+    /// Lets time `t` (the source's clock) pass without a cycle: ends a due attempt.
+    pub fn tick(&mut self, t: f64) {
+        let i = self.run.prompt_index();
+        if let Some(s) = self.run.tick(t) {
+            self.scored(i, s);
+        }
+    }
+
     /// Advances the reference animation.
     pub fn animate(&mut self, dt: f64) {
         if let Some(r) = &mut self.reference {

@@ -56,8 +56,20 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut InputUi, cmds: &mut Vec<Ui
         {
             cmds.push(UiCommand::UseSynthetic(st.seed));
         }
-        let _ = ui.selectable_label(cur == "replay", "File replay");
-        let _ = ui.selectable_label(cur == "cyberglove", "CyberGlove");
+        if ui
+            .selectable_label(cur == "replay", "File replay")
+            .on_hover_text("replays the trace file below")
+            .clicked()
+        {
+            cmds.push(UiCommand::OpenReplay(st.replay_path.clone().into()));
+        }
+        if ui
+            .selectable_label(cur == "cyberglove", "CyberGlove")
+            .on_hover_text("connects to the glove below")
+            .clicked()
+        {
+            cmds.push(UiCommand::OpenGlove(st.glove_spec.clone()));
+        }
         let gamepad = ui.add_enabled(
             cfg!(feature = "gamepad"),
             egui::Button::selectable(cur == "gamepad", "Gamepad"),

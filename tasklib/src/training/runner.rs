@@ -143,6 +143,17 @@ impl LessonRun {
         done.then(|| self.finish())
     }
 
+    /// Lets time pass without a cycle (a source that paused or ended): at `t` past the
+    /// deadline, or `settle_s` after the recognition, the attempt ends and is scored.
+    pub fn tick(&mut self, t: f64) -> Option<AttemptScore> {
+        let a = self.current.as_ref()?;
+        let done = a
+            .recognized_at
+            .is_some_and(|t0| t - t0 >= self.cfg.settle_s)
+            || t >= a.deadline;
+        done.then(|| self.finish())
+    }
+
     /// Ends the attempt in progress now and scores it (`None` with no attempt).
     pub fn finish_now(&mut self) -> Option<AttemptScore> {
         self.current.is_some().then(|| self.finish())
@@ -235,6 +246,7 @@ mod tests {
         let s = run.observe(&report(8.0, None, MasterState::Standby));
         assert!(s.is_some_and(|s| !s.recognized && s.score < 50.0));
         assert!(run.is_finished());
+        assert!(run.tick(100.0).is_none(), "no attempt, nothing to end");
         assert_eq!(run.results().len(), 2);
         let lesson = run.score().unwrap_or(0.0);
         assert!(lesson > 0.0 && lesson < 100.0);
@@ -254,5 +266,11 @@ mod tests {
         );
         let left = run.time_left(0.0).unwrap_or(0.0);
         assert!((left - (6.0 + 2.0 * 2.5)).abs() < 1e-9, "{left}");
+        assert!(run.tick(10.0).is_none());
+        let s = run.tick(11.0);
+        assert!(
+            s.is_some_and(|s| !s.recognized),
+            "the deadline passes without cycles"
+        );
     }
 }
