@@ -38,6 +38,11 @@ pub struct Args {
     /// Use a pairing key (HMAC-tagged datagrams) instead of the CRC.
     #[arg(long)]
     pub keyed: bool,
+    /// Offset of the slave's 10 ms control ticks from the glove's sample instants (ms): the
+    /// wait for the next tick is most of the latency; 5 is the average phase, ~0 the best
+    /// and ~10 the worst.
+    #[arg(long, default_value_t = 5.0)]
+    pub phase_ms: f64,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -46,6 +51,7 @@ pub struct Args {
 #[derive(Debug, Serialize)]
 struct Report {
     keyed: bool,
+    phase_ms: f64,
     seconds: f64,
     commands: u64,
     command_payload_bytes: u64,
@@ -60,9 +66,16 @@ struct Report {
     latency_p50_ms: Option<f64>,
     latency_p99_ms: Option<f64>,
     latency_max_ms: Option<f64>,
+    /// Glove sample → the command applied by the slave's state machine (before the wait for
+    /// the next control tick).
+    applied_p50_ms: Option<f64>,
+    applied_p99_ms: Option<f64>,
     rtt_p50_ms: Option<f64>,
     rtt_p99_ms: Option<f64>,
     slave_overruns: u64,
+    /// Wall time of one slave control cycle (adapter + 10 ms of physics).
+    slave_cycle_p50_ms: Option<f64>,
+    slave_cycle_p99_ms: Option<f64>,
 }
 
 fn quantile(v: &mut [f64], p: f64) -> Option<f64> {
@@ -87,24 +100,32 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     master_socket.connect(slave_addr)?;
     let end = trace.samples.last().map_or(0.0, |s| s.t) + 1.0;
     let (tx_lat, rx_lat) = mpsc::channel::<(u64, Instant)>();
+    let (tx_rx, rx_rx) = mpsc::channel::<(u64, Instant)>();
     let start = Instant::now();
     let secs = move |i: Instant| i.duration_since(start).as_secs_f64();
     let slave_key = key.clone();
-    let slave = std::thread::spawn(move || -> anyhow::Result<(u64, u64)> {
+    if !(args.phase_ms.is_finite() && (0.0..10.0).contains(&args.phase_ms)) {
+        anyhow::bail!("--phase-ms {}: must be in [0, 10)", args.phase_ms);
+    }
+    let phase = Duration::from_secs_f64(args.phase_ms * 1e-3);
+    let slave = std::thread::spawn(move || -> anyhow::Result<(u64, u64, Vec<f64>)> {
         let mut rig = SlaveRig::builtin_sim()?;
         let mut link = SlaveLink::new(SlaveLinkConfig {
             key: slave_key,
             ..SlaveLinkConfig::default()
         });
         let period = Duration::from_secs_f64(CONTROL_PERIOD);
-        let mut next_tick = start + period;
+        let mut next_tick = start + period + phase;
         let mut pending: Vec<u64> = Vec::new();
+        let mut cycle_ms: Vec<f64> = Vec::new();
         let (mut ack_bytes, mut overruns) = (0u64, 0u64);
         let mut buf = [0u8; 256];
         while secs(Instant::now()) < end + 0.5 {
             if Instant::now() >= next_tick {
                 link.poll(secs(Instant::now()));
+                let began = Instant::now();
                 rig.cycle(&TaskInput::from_slave(link.slave()));
+                cycle_ms.push(began.elapsed().as_secs_f64() * 1e3);
                 if let Some(at) = rig.commanded_at() {
                     for seq in pending.drain(..) {
                         let _ = tx_lat.send((seq, at));
@@ -113,7 +134,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 next_tick += period;
                 if next_tick <= Instant::now() {
                     overruns += 1;
-                    next_tick = Instant::now() + period;
+                    // Skip the missed ticks but stay on the grid (a fixed phase).
+                    while next_tick <= Instant::now() {
+                        next_tick += period;
+                    }
                 }
                 continue;
             }
@@ -122,6 +146,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 let r = link.receive(&buf[..n], t);
                 if let SlaveEvent::Applied { seq, .. } = r.event {
                     pending.push(seq);
+                    let _ = tx_rx.send((seq, Instant::now()));
                 }
                 if r.reply {
                     let ack = link.ack(t);
@@ -130,7 +155,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 }
             }
         }
-        Ok((ack_bytes, overruns))
+        Ok((ack_bytes, overruns, cycle_ms))
     });
 
     let mut pipeline = Pipeline::new(HandymanConfig::default(), MasterState::Standby)?;
@@ -164,22 +189,22 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             bytes += d.len() as u64;
         }
     }
-    let (ack_bytes, overruns) = slave
+    let (ack_bytes, overruns, mut cycle_ms) = slave
         .join()
         .map_err(|_| anyhow::anyhow!("the slave thread panicked"))?
         .context("slave thread")?;
-    let mut lat: Vec<f64> = rx_lat
-        .try_iter()
-        .filter_map(|(seq, at)| {
-            sample_at
-                .get(&seq)
-                .map(|s| at.saturating_duration_since(*s).as_secs_f64() * 1e3)
-        })
-        .collect();
+    let since_sample = |(seq, at): (u64, Instant)| {
+        sample_at
+            .get(&seq)
+            .map(|s| at.saturating_duration_since(*s).as_secs_f64() * 1e3)
+    };
+    let mut lat: Vec<f64> = rx_lat.try_iter().filter_map(since_sample).collect();
+    let mut transport: Vec<f64> = rx_rx.try_iter().filter_map(since_sample).collect();
     let secs_run = trace.samples.last().map_or(1.0, |s| s.t).max(1e-9);
     let stats = link.stats();
     let report = Report {
         keyed: args.keyed,
+        phase_ms: args.phase_ms,
         seconds: r3(secs_run),
         commands,
         command_payload_bytes: bytes / commands.max(1),
@@ -192,9 +217,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         latency_p50_ms: quantile(&mut lat, 0.5).map(r3),
         latency_p99_ms: quantile(&mut lat, 0.99).map(r3),
         latency_max_ms: quantile(&mut lat, 1.0).map(r3),
+        applied_p50_ms: quantile(&mut transport, 0.5).map(r3),
+        applied_p99_ms: quantile(&mut transport, 0.99).map(r3),
         rtt_p50_ms: stats.rtt_p50.map(|x| r3(x * 1e3)),
         rtt_p99_ms: stats.rtt_p99.map(|x| r3(x * 1e3)),
         slave_overruns: overruns,
+        slave_cycle_p50_ms: quantile(&mut cycle_ms, 0.5).map(r3),
+        slave_cycle_p99_ms: quantile(&mut cycle_ms, 0.99).map(r3),
     };
     if args.json {
         net::json_line(&report)

@@ -257,7 +257,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
             next_tick += tick;
             if next_tick <= Instant::now() {
-                next_tick = Instant::now() + tick;
+                // Skip the missed ticks but stay on the grid (a fixed phase).
+                while next_tick <= Instant::now() {
+                    next_tick += tick;
+                }
             }
             continue;
         }

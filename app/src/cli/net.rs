@@ -3,7 +3,7 @@
 
 use std::io::Write;
 use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use anyhow::Context;
 
@@ -26,27 +26,39 @@ pub fn any_local(remote: SocketAddr) -> SocketAddr {
 
 /// Waits for one datagram until `deadline`; `None` when it passed first. Errors other than
 /// a timeout (an ICMP "port unreachable" surfacing as `ConnectionRefused`, …) are returned.
+///
+/// Waits with `poll(2)` on a non-blocking socket: its timeout is precise to the
+/// microsecond, where a socket read timeout (`SO_RCVTIMEO`) runs on the kernel's tick and
+/// wakes up to ~10 ms late — too coarse for a 100 Hz loop.
 pub fn recv_until(
     socket: &UdpSocket,
     buf: &mut [u8],
     deadline: Instant,
 ) -> std::io::Result<Option<(usize, SocketAddr)>> {
-    let now = Instant::now();
-    let wait = deadline
-        .saturating_duration_since(now)
-        .max(Duration::from_micros(100));
-    socket.set_read_timeout(Some(wait))?;
-    match socket.recv_from(buf) {
-        Ok(r) => Ok(Some(r)),
-        Err(e)
-            if matches!(
-                e.kind(),
-                std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
-            ) =>
-        {
-            Ok(None)
+    use rustix::event::{PollFd, PollFlags, Timespec, poll};
+    socket.set_nonblocking(true)?;
+    loop {
+        match socket.recv_from(buf) {
+            Ok(r) => return Ok(Some(r)),
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {}
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
         }
-        Err(e) => Err(e),
+        let now = Instant::now();
+        if now >= deadline {
+            return Ok(None);
+        }
+        let wait = deadline - now;
+        let timeout = Timespec {
+            tv_sec: wait.as_secs().try_into().unwrap_or(i64::MAX),
+            tv_nsec: wait.subsec_nanos().into(),
+        };
+        let mut fds = [PollFd::new(socket, PollFlags::IN)];
+        match poll(&mut fds, Some(&timeout)) {
+            Ok(0) => return Ok(None),
+            Ok(_) | Err(rustix::io::Errno::INTR) => {}
+            Err(e) => return Err(e.into()),
+        }
     }
 }
 

@@ -274,7 +274,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             next_tick += period;
             if next_tick <= Instant::now() {
                 overruns += 1;
-                next_tick = Instant::now() + period;
+                // Skip the missed ticks but stay on the grid (a fixed phase).
+                while next_tick <= Instant::now() {
+                    next_tick += period;
+                }
             }
             continue;
         }
