@@ -40,9 +40,9 @@ pub fn reference_hand(ui: &mut egui::Ui, v: &[f32; tasklib::SENSORS], size: egui
     let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
     let p = ui.painter_at(rect);
     p.rect_filled(rect, 6.0, egui::Color32::from_gray(28));
-    let s = rect.height() / 10.0;
+    let s = rect.height() / 8.6;
     let yaw = -v[21] * 0.8;
-    let origin = rect.center_bottom() + egui::vec2(0.0, -1.2 * s - v[20] * 0.8 * s);
+    let origin = rect.center_bottom() + egui::vec2(0.3 * s, -0.5 * s - v[20] * 0.8 * s);
     let rot = |d: egui::Vec2| {
         let (sn, cs) = yaw.sin_cos();
         egui::vec2(d.x * cs - d.y * sn, d.x * sn + d.y * cs)
@@ -175,16 +175,16 @@ pub fn show(
                 }
                 ui.horizontal(|ui| {
                     if let Some(r) = t.reference() {
-                        reference_hand(ui, &r.values(), egui::vec2(150.0, 150.0));
+                        reference_hand(ui, &r.values(), egui::vec2(170.0, 170.0));
                     }
                     ui.vertical(|ui| {
+                        ui.small("reference: an ideal operator");
                         if ui.button("Restart attempt (R)").clicked() {
                             cmds.push(UiCommand::RestartAttempt);
                         }
                         if ui.button("Skip prompt (N)").clicked() {
                             cmds.push(UiCommand::SkipPrompt);
                         }
-                        ui.small("reference: an ideal operator");
                     });
                 });
             }

@@ -1,0 +1,89 @@
+//! Saves a screenshot of the trainer window in Training mode, mid-lesson, with a progress chart
+//! from two earlier sessions — the README's `docs/training.png`:
+//!
+//! ```sh
+//! WGPU_BACKEND=vulkan cargo run -p taskman --example training_screenshot -- docs/training.png
+//! ```
+//!
+//! The history goes to a temporary database; nothing of the user's is touched.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use taskman::trainer::{Trainer, TrainerConfig};
+use taskman::ui::{Mode, TrainerApp, UiCommand};
+
+const OPERATOR: &str = "Ada";
+
+fn lesson(app: &mut TrainerApp, id: &str, seconds: f64) {
+    app.send(UiCommand::StartLesson {
+        lesson: id.into(),
+        operator: OPERATOR.into(),
+        demonstrate: true,
+    });
+    for _ in 0..(seconds / 0.05) as usize {
+        app.logic_step(0.05);
+        if app.trainer().training().is_some_and(|t| t.is_finished()) {
+            break;
+        }
+    }
+}
+
+fn main() -> anyhow::Result<()> {
+    let out = PathBuf::from(
+        std::env::args()
+            .nth(1)
+            .unwrap_or_else(|| "docs/training.png".into()),
+    );
+    let db = std::env::temp_dir().join(format!("taskman-shot-{}.sqlite", std::process::id()));
+    // Two earlier sessions, headless, for the progress chart.
+    {
+        let mut app = TrainerApp::new(Trainer::new(TrainerConfig::default())?, false)
+            .with_history(db.clone());
+        app.send(UiCommand::UseSynthetic(3));
+        lesson(&mut app, "formations", 30.0);
+        lesson(&mut app, "grasps", 60.0);
+        app.send(UiCommand::StopLesson);
+        app.logic_step(0.05);
+    }
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("TaskMan Studio — training")
+            .with_inner_size([1280.0, 880.0]),
+        renderer: eframe::Renderer::Wgpu,
+        ..Default::default()
+    };
+    let (db2, out2) = (db.clone(), out.clone());
+    eframe::run_native(
+        "taskman-training",
+        options,
+        Box::new(move |cc| {
+            let has_gpu = match cc.wgpu_render_state.as_ref() {
+                Some(rs) => {
+                    TrainerApp::install_gpu(rs);
+                    true
+                }
+                None => false,
+            };
+            let mut app = TrainerApp::new(Trainer::new(TrainerConfig::default())?, has_gpu)
+                .with_history(db2)
+                .with_mode(Mode::Training)
+                .screenshot(out2, 40);
+            app.send(UiCommand::UseSynthetic(3));
+            app.training_ui_mut().operator = OPERATOR.into();
+            app.training_ui_mut().lesson = 3;
+            lesson(&mut app, "manip3", 13.0);
+            Ok(Box::new(app))
+        }),
+    )
+    .map_err(|e| anyhow::anyhow!("{e}"))
+    .context("opening the window")?;
+    let _ = std::fs::remove_file(&db);
+    for ext in ["-wal", "-shm"] {
+        let mut p = db.clone().into_os_string();
+        p.push(ext);
+        let _ = std::fs::remove_file(p);
+    }
+    println!("saved {}", out.display());
+    Ok(())
+}
