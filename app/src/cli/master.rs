@@ -26,7 +26,8 @@ pub struct Args {
     #[arg(long)]
     pub connect: String,
     /// Glove input: `synthetic[:SEED]`, a trace FILE (CSV or VirtualHand),
-    /// `cyberglove:/dev/PORT[,option…]` (the `inputs` crate's driver) or `gamepad`.
+    /// `cyberglove:/dev/PORT[,option…]` (the `inputs` crate's driver) or `gamepad` (builds
+    /// with the `gamepad` feature).
     #[arg(long, default_value = "synthetic")]
     pub input: String,
     /// What the synthetic operator performs: `session` (all 43 gestures) or gesture codes,
@@ -87,7 +88,27 @@ pub fn open_input(input: &str, script: &str, rate: f64, epoch: Instant) -> anyho
             inputs::CyberGlove::open_at(cfg, epoch).with_context(|| format!("--input {input}"))?;
         return Ok(Input::Live(Box::new(glove)));
     }
+    if input == "gamepad" {
+        return open_gamepad(rate);
+    }
     input_trace(input, script, rate).map(Input::Trace)
+}
+
+/// The gamepad, sampled at `rate` Hz through the `inputs` crate's glove mapping.
+#[cfg(feature = "gamepad")]
+fn open_gamepad(rate: f64) -> anyhow::Result<Input> {
+    let pad = inputs::gamepad::GamepadSource::open(inputs::gamepad::MapperConfig::default(), rate)
+        .context("--input gamepad")?;
+    Ok(Input::Live(Box::new(pad)))
+}
+
+/// Without the `gamepad` feature: a clear error.
+#[cfg(not(feature = "gamepad"))]
+fn open_gamepad(_rate: f64) -> anyhow::Result<Input> {
+    bail!(
+        "--input gamepad: this taskman was built without the `gamepad` feature \
+         (cargo build --features gamepad; needs libudev-dev)"
+    )
 }
 
 /// The glove trace `input` names.
@@ -102,11 +123,7 @@ pub fn input_trace(input: &str, script: &str, rate: f64) -> anyhow::Result<Trace
         return session_trace(script, seed, rate);
     }
     if input == "gamepad" || input.starts_with("cyberglove:") {
-        bail!(
-            "--input {input}: not available yet in `taskman master` (the gamepad needs the \
-             `inputs` crate's `gamepad` feature wired into taskman); use synthetic[:SEED], \
-             cyberglove:/dev/PORT or a trace file"
-        );
+        bail!("--input {input}: a live glove input, not a trace (see `taskman master --help`)");
     }
     load_trace(Path::new(input), None).with_context(|| format!("--input {input}"))
 }
