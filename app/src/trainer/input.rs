@@ -101,7 +101,7 @@ impl Default for InputGuard {
         Self {
             silence_s: 0.5,
             spike_rad: 0.5,
-            spike_burst: 4,
+            spike_burst: 6,
             last: None,
             last_seen: 0.0,
             spikes: Vec::new(),
