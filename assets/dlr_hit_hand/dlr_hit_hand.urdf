@@ -171,12 +171,14 @@
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
       <geometry><capsule radius="0.009" length="0.0170"/></geometry>
     </collision>
-    <!-- fingertip pad: a short capsule across the tip, centred on the end cap [OURS]: it
-         touches a face along a line, so a pinch resists twisting about the contact normal
-         (point contacts have no torsional friction) while still rolling in flexion -->
+    <!-- fingertip pad: a 1 mm capsule across the tip, centred on the end cap [OURS]: a
+         1 mm contact patch instead of a point, so a two-finger pinch resists twisting about
+         the pinch axis (Rapier's point contacts have no torsional friction) while the tip
+         still rolls in flexion. Longer pads (3-6 mm) couple Z-rotations of 3-finger grasps
+         into Y-rotation; without one a pinched box spins 100+ deg while being translated -->
     <collision>
       <origin xyz="0 0 0.026" rpy="1.5707963 0 0"/>
-      <geometry><capsule radius="0.009" length="0.006"/></geometry>
+      <geometry><capsule radius="0.009" length="0.001"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
@@ -312,12 +314,14 @@
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
       <geometry><capsule radius="0.009" length="0.0170"/></geometry>
     </collision>
-    <!-- fingertip pad: a short capsule across the tip, centred on the end cap [OURS]: it
-         touches a face along a line, so a pinch resists twisting about the contact normal
-         (point contacts have no torsional friction) while still rolling in flexion -->
+    <!-- fingertip pad: a 1 mm capsule across the tip, centred on the end cap [OURS]: a
+         1 mm contact patch instead of a point, so a two-finger pinch resists twisting about
+         the pinch axis (Rapier's point contacts have no torsional friction) while the tip
+         still rolls in flexion. Longer pads (3-6 mm) couple Z-rotations of 3-finger grasps
+         into Y-rotation; without one a pinched box spins 100+ deg while being translated -->
     <collision>
       <origin xyz="0 0 0.026" rpy="1.5707963 0 0"/>
-      <geometry><capsule radius="0.009" length="0.006"/></geometry>
+      <geometry><capsule radius="0.009" length="0.001"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
@@ -453,12 +457,14 @@
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
       <geometry><capsule radius="0.009" length="0.0170"/></geometry>
     </collision>
-    <!-- fingertip pad: a short capsule across the tip, centred on the end cap [OURS]: it
-         touches a face along a line, so a pinch resists twisting about the contact normal
-         (point contacts have no torsional friction) while still rolling in flexion -->
+    <!-- fingertip pad: a 1 mm capsule across the tip, centred on the end cap [OURS]: a
+         1 mm contact patch instead of a point, so a two-finger pinch resists twisting about
+         the pinch axis (Rapier's point contacts have no torsional friction) while the tip
+         still rolls in flexion. Longer pads (3-6 mm) couple Z-rotations of 3-finger grasps
+         into Y-rotation; without one a pinched box spins 100+ deg while being translated -->
     <collision>
       <origin xyz="0 0 0.026" rpy="1.5707963 0 0"/>
-      <geometry><capsule radius="0.009" length="0.006"/></geometry>
+      <geometry><capsule radius="0.009" length="0.001"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
@@ -594,12 +600,14 @@
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
       <geometry><capsule radius="0.009" length="0.0170"/></geometry>
     </collision>
-    <!-- fingertip pad: a short capsule across the tip, centred on the end cap [OURS]: it
-         touches a face along a line, so a pinch resists twisting about the contact normal
-         (point contacts have no torsional friction) while still rolling in flexion -->
+    <!-- fingertip pad: a 1 mm capsule across the tip, centred on the end cap [OURS]: a
+         1 mm contact patch instead of a point, so a two-finger pinch resists twisting about
+         the pinch axis (Rapier's point contacts have no torsional friction) while the tip
+         still rolls in flexion. Longer pads (3-6 mm) couple Z-rotations of 3-finger grasps
+         into Y-rotation; without one a pinched box spins 100+ deg while being translated -->
     <collision>
       <origin xyz="0 0 0.026" rpy="1.5707963 0 0"/>
-      <geometry><capsule radius="0.009" length="0.006"/></geometry>
+      <geometry><capsule radius="0.009" length="0.001"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
@@ -735,12 +743,14 @@
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
       <geometry><capsule radius="0.009" length="0.0170"/></geometry>
     </collision>
-    <!-- fingertip pad: a short capsule across the tip, centred on the end cap [OURS]: it
-         touches a face along a line, so a pinch resists twisting about the contact normal
-         (point contacts have no torsional friction) while still rolling in flexion -->
+    <!-- fingertip pad: a 1 mm capsule across the tip, centred on the end cap [OURS]: a
+         1 mm contact patch instead of a point, so a two-finger pinch resists twisting about
+         the pinch axis (Rapier's point contacts have no torsional friction) while the tip
+         still rolls in flexion. Longer pads (3-6 mm) couple Z-rotations of 3-finger grasps
+         into Y-rotation; without one a pinched box spins 100+ deg while being translated -->
     <collision>
       <origin xyz="0 0 0.026" rpy="1.5707963 0 0"/>
-      <geometry><capsule radius="0.009" length="0.006"/></geometry>
+      <geometry><capsule radius="0.009" length="0.001"/></geometry>
     </collision>
   </link>
   <!-- DIP 0..65 deg, coupled 1:1 to PIP [L08]; torque ~0.35 N*m [L08]; velocity limit [OURS] -->
