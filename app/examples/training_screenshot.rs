@@ -5,7 +5,9 @@
 //! WGPU_BACKEND=vulkan cargo run -p taskman --example training_screenshot -- docs/training.png
 //! ```
 //!
-//! The history goes to a temporary database; nothing of the user's is touched.
+//! Optional arguments after the file: frames before the screenshot (default 40; the frame time
+//! is printed on exit), window width and height (default 1280 880). The history goes to a
+//! temporary database; nothing of the user's is touched.
 
 use std::path::PathBuf;
 
@@ -30,11 +32,12 @@ fn lesson(app: &mut TrainerApp, id: &str, seconds: f64) {
 }
 
 fn main() -> anyhow::Result<()> {
-    let out = PathBuf::from(
-        std::env::args()
-            .nth(1)
-            .unwrap_or_else(|| "docs/training.png".into()),
-    );
+    let args: Vec<String> = std::env::args().collect();
+    let out = PathBuf::from(args.get(1).map_or("docs/training.png", String::as_str));
+    // Optional: frames before the screenshot (the frame time is printed on exit), size.
+    let frames: usize = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(40);
+    let width: f32 = args.get(3).and_then(|a| a.parse().ok()).unwrap_or(1280.0);
+    let height: f32 = args.get(4).and_then(|a| a.parse().ok()).unwrap_or(880.0);
     let db = std::env::temp_dir().join(format!("taskman-shot-{}.sqlite", std::process::id()));
     // Two earlier sessions, headless, for the progress chart.
     {
@@ -49,10 +52,12 @@ fn main() -> anyhow::Result<()> {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("TaskMan Studio — training")
-            .with_inner_size([1280.0, 880.0]),
+            .with_inner_size([width, height]),
         renderer: eframe::Renderer::Wgpu,
         ..Default::default()
     };
+    let mut options = options;
+    options.wgpu_options.surface.present_mode = wgpu::PresentMode::AutoNoVsync;
     let (db2, out2) = (db.clone(), out.clone());
     eframe::run_native(
         "taskman-training",
@@ -68,7 +73,7 @@ fn main() -> anyhow::Result<()> {
             let mut app = TrainerApp::new(Trainer::new(TrainerConfig::default())?, has_gpu)
                 .with_history(db2)
                 .with_mode(Mode::Training)
-                .screenshot(out2, 40);
+                .screenshot(out2, frames);
             app.send(UiCommand::UseSynthetic(3));
             app.training_ui_mut().operator = OPERATOR.into();
             app.training_ui_mut().lesson = 3;

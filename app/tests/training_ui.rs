@@ -219,3 +219,33 @@ fn the_first_lesson_from_a_replayed_file() {
     h.get_by_label_contains("Attempt STANDBY:");
     assert_eq!(h.state().history().progress.len(), 1);
 }
+
+#[test]
+fn a_lesson_started_on_the_demo_session_switches_to_the_synthetic_operator() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness(app(&dir.path().join("h.sqlite")));
+    run_until(&mut h, 2.0, |_| false);
+    assert!(
+        h.state().trainer().input().is_none(),
+        "the demo session plays"
+    );
+    h.get_by_label("Start lesson").click();
+    h.run_steps(1);
+    run_until(&mut h, 20.0, |a| {
+        a.trainer().training().is_some_and(|t| t.last().is_some())
+    });
+    assert!(matches!(
+        h.state().trainer().input(),
+        Some(LiveInput::Synthetic(_))
+    ));
+    assert!(
+        h.state()
+            .trainer()
+            .training()
+            .unwrap()
+            .last()
+            .unwrap()
+            .recognized
+    );
+    assert_eq!(h.state().history().progress[0].source, "synthetic");
+}

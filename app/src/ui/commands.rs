@@ -250,7 +250,14 @@ pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Resu
                 let l = tasklib::training::lessons::by_id(lesson)
                     .ok_or_else(|| crate::Error::Invalid(format!("no lesson {lesson:?}")))?;
                 let op = hist.select(operator)?;
-                let source = tr.input().map_or("demo session", LiveInput::kind_name);
+                // The looping demo session performs on its own: a lesson needs an input that
+                // follows the prompts, so it starts with the synthetic operator.
+                if tr.input().is_none() {
+                    let seed = tr.config().seed;
+                    let live = LiveOperator::new(seed, tr.config().rate_hz)?;
+                    tr.set_input(Some(LiveInput::Synthetic(Box::new(live))))?;
+                }
+                let source = tr.input().map_or("synthetic", LiveInput::kind_name);
                 hist.session = Some(hist.store()?.start_session(op, lesson, source)?);
                 tr.start_training(l, *demonstrate)?;
             }
