@@ -250,6 +250,9 @@ pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Resu
                 let l = tasklib::training::lessons::by_id(lesson)
                     .ok_or_else(|| crate::Error::Invalid(format!("no lesson {lesson:?}")))?;
                 let op = hist.select(operator)?;
+                if let Some(s) = hist.session.take() {
+                    hist.store()?.finish_session(s)?;
+                }
                 // The looping demo session performs on its own: a lesson needs an input that
                 // follows the prompts, so it starts with the synthetic operator.
                 if tr.input().is_none() {
