@@ -126,7 +126,13 @@ fn udp_joints_output_drives_the_hand_emulator_and_reports_its_loss() {
     let done = m.until(|v| v["event"] == "done").pop().unwrap();
     m.wait_ok();
     assert_eq!(done["sync"], true, "{done}");
-    assert_eq!(done["link"]["confirmed"], done["link"]["sent"], "{done}");
+    // All confirmed but perhaps the first few, sent before the hand first answered (the
+    // slave takes no command while its output is not connected).
+    let (sent, confirmed) = (
+        done["link"]["sent"].as_u64().unwrap(),
+        done["link"]["confirmed"].as_u64().unwrap(),
+    );
+    assert!(confirmed + 5 >= sent, "{done}");
     // The slave ran the session through the stream: grasped (contact from the state stream),
     // output healthy.
     let lines = slave.until(|v| v["state"] == "STANDBY" && v["applied"].as_u64() > Some(100));
@@ -174,6 +180,9 @@ fn udp_joints_output_drives_the_hand_emulator_and_reports_its_loss() {
     let err = lost["output_health"]["last_error"].as_str().unwrap();
     assert!(err.contains("connection lost"), "{err}");
     assert!(lost["adapter_errors"].as_u64().unwrap() >= 1, "{lost}");
+    // The link holds while the hand is gone (the master would see HOLD in the heartbeat).
+    let held = slave.until(|v| v["hold"] == true).pop().unwrap();
+    assert_eq!(held["output_health"]["connected"], false, "{held}");
 }
 
 #[test]

@@ -83,6 +83,8 @@ struct Status<'a> {
     acks_sent: u64,
     cycles: u64,
     overruns: u64,
+    /// Datagrams not taken in while the hand output was lost.
+    ignored_output_lost: u64,
     phase: Option<String>,
     in_contact: Option<u8>,
     adapter_errors: u64,
@@ -181,13 +183,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut next_status = start + Duration::from_secs(1);
     let mut peer: Option<SocketAddr> = None;
     let mut last_ack = start;
-    let (mut acks_sent, mut overruns) = (0u64, 0u64);
+    let (mut acks_sent, mut overruns, mut ignored) = (0u64, 0u64, 0u64);
     let mut buf = [0u8; 2048];
     let mut states = vec![link.state().label()];
     let status = |event: &str,
                   link: &SlaveLink,
                   rig: &SlaveRig,
-                  extra: (Option<SocketAddr>, u64, u64),
+                  extra: (Option<SocketAddr>, u64, u64, u64),
                   states: Option<&[String]>,
                   now: Instant| {
         let c = link.counters();
@@ -217,6 +219,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             acks_sent: extra.1,
             cycles: rig.cycles(),
             overruns: extra.2,
+            ignored_output_lost: extra.3,
             phase: report.map(|r| r.phase.to_string()),
             in_contact: report.map(|r| r.in_contact),
             adapter_errors: errors,
@@ -259,8 +262,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         {
             break;
         }
+        // A hand output that lost its hardware puts the link in hold too (reported to the
+        // master in every ack): nothing is applied until the hand is back and a fresh
+        // RESUME command arrives.
+        let output_ok = rig.output().health().connected;
         if now >= next_tick {
-            link.poll(t);
+            link.poll(if output_ok { t } else { f64::NAN });
             rig.cycle(&TaskInput::from_slave(link.slave()));
             if let Some(p) = peer
                 && now.duration_since(last_ack) >= Duration::from_millis(100)
@@ -286,13 +293,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 "status",
                 &link,
                 &rig,
-                (peer, acks_sent, overruns),
+                (peer, acks_sent, overruns, ignored),
                 None,
                 now,
             )?;
             next_status += Duration::from_secs(1);
         }
         match net::recv_until(&socket, &mut buf, next_tick.min(next_status)) {
+            Ok(Some(_)) if !output_ok => {
+                // Not even taken in (the master learns of the hold from the heartbeat).
+                ignored += 1;
+            }
             Ok(Some((n, from))) => {
                 let t = secs(Instant::now());
                 let receipt = link.receive(&buf[..n], t);
@@ -317,7 +328,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "exit",
         &link,
         &rig,
-        (peer, acks_sent, overruns),
+        (peer, acks_sent, overruns, ignored),
         Some(&states),
         Instant::now(),
     )
