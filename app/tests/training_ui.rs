@@ -249,3 +249,106 @@ fn a_lesson_started_on_the_demo_session_switches_to_the_synthetic_operator() {
     );
     assert_eq!(h.state().history().progress[0].source, "synthetic");
 }
+
+/// A paced source of given samples (any values, NaN included), on the caller's clock.
+struct Scripted {
+    samples: Vec<tasklib::GloveSample>,
+    next: usize,
+    clock: f64,
+}
+
+impl tasklib::glove::source::GloveSource for Scripted {
+    fn describe(&self) -> String {
+        "scripted glove".into()
+    }
+
+    fn poll(&mut self) -> tasklib::Result<tasklib::glove::source::SourcePoll> {
+        use tasklib::glove::source::SourcePoll;
+        Ok(match self.samples.get(self.next) {
+            Some(s) if s.t <= self.clock => {
+                self.next += 1;
+                SourcePoll::Sample(*s)
+            }
+            Some(_) => SourcePoll::Pending,
+            None => SourcePoll::Finished,
+        })
+    }
+
+    fn advance(&mut self, dt: f64) {
+        self.clock += dt;
+    }
+}
+
+/// A 5-finger grasp held, then `bad` applied to every sample after `at` seconds.
+fn grasp_then(bad: impl Fn(usize, &mut tasklib::GloveSample), at: f64) -> LiveInput {
+    let mut op = tasklib::operator::SyntheticOperator::new(8);
+    let (script, _) = op.gesture_script("GRASP5".parse().unwrap(), 1).unwrap();
+    let trace = op.render(&script, 100.0).unwrap();
+    let mut samples = trace.samples;
+    // Keep the grasp: cut before the return to standby, then hold the last pose.
+    let labels = trace.labels.unwrap();
+    let end = labels.iter().rposition(|l| l == "GRASP5").unwrap();
+    samples.truncate(end + 1);
+    let last = *samples.last().unwrap();
+    for k in 1..300 {
+        let mut s = last;
+        s.t += f64::from(k) * 0.01;
+        samples.push(s);
+    }
+    for (k, s) in samples.iter_mut().enumerate() {
+        if s.t > at {
+            bad(k, s);
+        }
+    }
+    LiveInput::Other(Box::new(Scripted {
+        samples,
+        next: 0,
+        clock: 0.0,
+    }))
+}
+
+fn lost_after(input: LiveInput, at: f64) -> Harness<'static, TrainerApp> {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness(app(&dir.path().join("h.sqlite")));
+    h.state_mut().trainer_mut().set_input(Some(input)).unwrap();
+    let steps = (at / 0.02) as usize;
+    for _ in 0..steps {
+        h.state_mut().logic_step(0.02);
+    }
+    assert_eq!(
+        h.state().trainer().master_state(),
+        MasterState::Grasp(tasklib::FingerMode::Five),
+        "grasped before the glove goes bad"
+    );
+    assert!(h.state().trainer().input_loss().is_none());
+    for _ in 0..50 {
+        h.state_mut().logic_step(0.02);
+    }
+    h.run_steps(2);
+    h
+}
+
+#[test]
+fn nan_from_the_glove_sends_the_master_to_standby_and_the_ui_says_why() {
+    let at = 2.6;
+    let h = lost_after(grasp_then(|_, s| s.values[4] = f32::NAN, at), at);
+    assert_eq!(h.state().trainer().master_state(), MasterState::Standby);
+    let why = &h.state().trainer().input_loss().unwrap().reason;
+    assert!(why.contains("NaN on sensor 4"), "{why}");
+    h.get_by_label_contains("NaN on sensor 4");
+}
+
+#[test]
+fn spikes_from_the_glove_send_the_master_to_standby() {
+    let at = 2.6;
+    let spiky = |k: usize, s: &mut tasklib::GloveSample| {
+        if k % 3 == 0 {
+            s.values[7] += 0.9;
+        }
+    };
+    let h = lost_after(grasp_then(spiky, at), at);
+    assert_eq!(h.state().trainer().master_state(), MasterState::Standby);
+    let why = &h.state().trainer().input_loss().unwrap().reason;
+    assert!(why.contains("spikes"), "{why}");
+    h.get_by_label_contains("master to standby");
+}

@@ -19,6 +19,8 @@ pub enum LiveInput {
     /// A gamepad through gilrs.
     #[cfg(feature = "gamepad")]
     Gamepad(inputs::gamepad::GamepadSource),
+    /// Any other source (tools, tests); watched like a device.
+    Other(Box<dyn GloveSource>),
 }
 
 impl std::fmt::Debug for LiveInput {
@@ -36,6 +38,7 @@ impl LiveInput {
             Self::CyberGlove(s) => s.as_ref(),
             #[cfg(feature = "gamepad")]
             Self::Gamepad(s) => s,
+            Self::Other(s) => s.as_ref(),
         }
     }
 
@@ -47,6 +50,7 @@ impl LiveInput {
             Self::CyberGlove(s) => s.as_mut(),
             #[cfg(feature = "gamepad")]
             Self::Gamepad(s) => s,
+            Self::Other(s) => s.as_mut(),
         }
     }
 
@@ -55,7 +59,7 @@ impl LiveInput {
         !matches!(self, Self::Synthetic(_) | Self::Replay(_))
     }
 
-    /// A short name for the history ("synthetic", "replay", "cyberglove", "gamepad").
+    /// A short name for the history ("synthetic", "replay", "cyberglove", "gamepad", "other").
     pub fn kind_name(&self) -> &'static str {
         match self {
             Self::Synthetic(_) => "synthetic",
@@ -63,6 +67,7 @@ impl LiveInput {
             Self::CyberGlove(_) => "cyberglove",
             #[cfg(feature = "gamepad")]
             Self::Gamepad(_) => "gamepad",
+            Self::Other(_) => "other",
         }
     }
 
