@@ -7,51 +7,20 @@
 
 use std::ffi::OsStr;
 use std::fs::File;
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{Read, Write};
 use std::os::unix::ffi::OsStrExt;
 use std::path::PathBuf;
-use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex, mpsc};
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
+mod common;
+
+use common::Proc;
 use hand_io::dynamixel::addr;
 use hand_io::dynamixel::emulator::ServoBus;
 use rustix::event::{PollFd, PollFlags, Timespec, poll};
 use rustix::pty::{OpenptFlags, grantpt, openpt, ptsname, unlockpt};
-use serde_json::Value;
-
-fn spawn(args: &[&str]) -> (Child, mpsc::Receiver<Value>) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_taskman"))
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::inherit())
-        .spawn()
-        .expect("run taskman");
-    let out = child.stdout.take().unwrap();
-    let (tx, rx) = mpsc::channel();
-    std::thread::spawn(move || {
-        for line in BufReader::new(out).lines() {
-            let Ok(line) = line else { break };
-            let v: Value = serde_json::from_str(&line).unwrap();
-            if tx.send(v).is_err() {
-                break;
-            }
-        }
-    });
-    (child, rx)
-}
-
-fn until(rx: &mpsc::Receiver<Value>, stop: impl Fn(&Value) -> bool) -> Value {
-    loop {
-        let v = rx
-            .recv_timeout(Duration::from_secs(60))
-            .expect("a line before the guard timeout");
-        if stop(&v) {
-            return v;
-        }
-    }
-}
 
 /// The emulated bus on the master side of a pty; `unplug` closes it.
 fn pty_bus(
@@ -121,7 +90,7 @@ fn the_slave_drives_emulated_dynamixel_servos_within_limits() {
     let (pty, bus, stop, thread) = pty_bus(&ids);
 
     let output = format!("dynamixel:{}", pty.display());
-    let (mut slave, lines) = spawn(&[
+    let slave = Proc::spawn(&[
         "slave",
         "--listen",
         "127.0.0.1:0",
@@ -133,11 +102,8 @@ fn the_slave_drives_emulated_dynamixel_servos_within_limits() {
         "--duration",
         "120",
     ]);
-    let addr = until(&lines, |v| v["event"] == "listening")["addr"]
-        .as_str()
-        .unwrap()
-        .to_string();
-    let (mut master, master_lines) = spawn(&[
+    let addr = slave.listening();
+    let mut master = Proc::spawn(&[
         "master",
         "--connect",
         &addr,
@@ -147,12 +113,11 @@ fn the_slave_drives_emulated_dynamixel_servos_within_limits() {
         "FORM3,GRASP3,3:YTP*0.5,FORM3,STANDBY",
         "--json-status",
     ]);
-    let done = until(&master_lines, |v| v["event"] == "done");
-    assert!(master.wait().unwrap().success());
+    let done = master.event("done");
+    master.wait_ok();
     assert_eq!(done["sync"], true, "{done}");
-    let s = until(&lines, |v| {
-        v["state"] == "STANDBY" && v["applied"].as_u64() > Some(100)
-    });
+    let s = slave.until(|v| v["state"] == "STANDBY" && v["applied"].as_u64() > Some(100));
+    let s = s.last().unwrap();
     println!("slave: {s}");
     assert_eq!(s["output"], "dynamixel");
     assert_eq!(s["output_health"]["connected"], true, "{s}");
@@ -197,13 +162,14 @@ fn the_slave_drives_emulated_dynamixel_servos_within_limits() {
     // Pull the plug: the slave reports it and keeps running.
     stop.store(true, Ordering::Relaxed);
     thread.join().unwrap();
-    let lost = until(&lines, |v| v["output_health"]["connected"] == false);
+    let lost = slave
+        .until(|v| v["output_health"]["connected"] == false)
+        .pop()
+        .unwrap();
     let err = lost["output_health"]["last_error"].as_str().unwrap_or("");
     println!("lost: {err}");
     assert!(
         lost["output_health"]["losses"].as_u64().unwrap() >= 1,
         "{lost}"
     );
-    let _ = slave.kill();
-    let _ = slave.wait();
 }

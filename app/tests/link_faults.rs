@@ -4,79 +4,10 @@
 //! mid-grasp (fail-safe hold, no release), and a master with the wrong key. Readiness comes
 //! from the `listening` lines; timeouts are failure guards only.
 
-use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Stdio};
-use std::sync::mpsc;
-use std::time::Duration;
+mod common;
 
+use common::Proc;
 use serde_json::Value;
-
-struct Proc {
-    child: Child,
-    lines: mpsc::Receiver<Value>,
-}
-
-impl Proc {
-    fn spawn(args: &[&str]) -> Self {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_taskman"))
-            .args(args)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("run taskman");
-        let out = child.stdout.take().unwrap();
-        let (tx, lines) = mpsc::channel();
-        std::thread::spawn(move || {
-            for line in BufReader::new(out).lines() {
-                let Ok(line) = line else { break };
-                let v: Value = serde_json::from_str(&line).unwrap_or_else(|e| {
-                    panic!("not a JSON line ({e}): {line}");
-                });
-                if tx.send(v).is_err() {
-                    break;
-                }
-            }
-        });
-        Self { child, lines }
-    }
-
-    fn next(&self) -> Value {
-        self.lines
-            .recv_timeout(Duration::from_secs(60))
-            .expect("a line before the guard timeout")
-    }
-
-    fn listening(&self) -> String {
-        let v = self.next();
-        assert_eq!(v["event"], "listening", "{v}");
-        v["addr"].as_str().unwrap().to_string()
-    }
-
-    /// Lines until (and including) the first for which `stop` holds.
-    fn until(&self, stop: impl Fn(&Value) -> bool) -> Vec<Value> {
-        let mut all = Vec::new();
-        loop {
-            let v = self.next();
-            let done = stop(&v);
-            all.push(v);
-            if done {
-                return all;
-            }
-        }
-    }
-
-    fn wait_ok(&mut self) {
-        let s = self.child.wait().unwrap();
-        assert!(s.success(), "{s}");
-    }
-}
-
-impl Drop for Proc {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
 
 fn key_file(dir: &tempfile::TempDir, name: &str, byte: u8) -> String {
     let p = dir.path().join(name);

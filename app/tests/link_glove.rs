@@ -3,46 +3,11 @@
 //! `inputs` crate's CyberGlove emulator on a pseudo-terminal, through the serial driver, into
 //! the master process, over UDP to the slave process, which grasps.
 
-use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Stdio};
-use std::sync::mpsc;
-use std::time::Duration;
+mod common;
 
+use common::Proc;
 use inputs::emulator::{EmulatorConfig, GloveEmulator, raw_from_trace};
-use serde_json::Value;
 use tasklib::glove::calibration::Calibration;
-
-fn spawn(args: &[&str]) -> (Child, mpsc::Receiver<Value>) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_taskman"))
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::inherit())
-        .spawn()
-        .expect("run taskman");
-    let out = child.stdout.take().unwrap();
-    let (tx, rx) = mpsc::channel();
-    std::thread::spawn(move || {
-        for line in BufReader::new(out).lines() {
-            let Ok(line) = line else { break };
-            let v: Value = serde_json::from_str(&line).unwrap();
-            if tx.send(v).is_err() {
-                break;
-            }
-        }
-    });
-    (child, rx)
-}
-
-fn until(rx: &mpsc::Receiver<Value>, event: &str) -> Value {
-    loop {
-        let v = rx
-            .recv_timeout(Duration::from_secs(60))
-            .expect("a line before the guard timeout");
-        if v["event"] == event {
-            return v;
-        }
-    }
-}
 
 #[test]
 fn a_cyberglove_on_a_pty_drives_the_slave_through_the_master() {
@@ -53,7 +18,7 @@ fn a_cyberglove_on_a_pty_drives_the_slave_through_the_master() {
     let link = dir.path().join("glove");
     let _emu = GloveEmulator::start(EmulatorConfig::new(&link, frames)).unwrap();
 
-    let (mut slave, slave_lines) = spawn(&[
+    let slave = Proc::spawn(&[
         "slave",
         "--listen",
         "127.0.0.1:0",
@@ -63,12 +28,9 @@ fn a_cyberglove_on_a_pty_drives_the_slave_through_the_master() {
         "--duration",
         "120",
     ]);
-    let addr = until(&slave_lines, "listening")["addr"]
-        .as_str()
-        .unwrap()
-        .to_string();
+    let addr = slave.listening();
     let input = format!("cyberglove:{}", link.display());
-    let (mut master, master_lines) = spawn(&[
+    let mut master = Proc::spawn(&[
         "master",
         "--connect",
         &addr,
@@ -78,10 +40,9 @@ fn a_cyberglove_on_a_pty_drives_the_slave_through_the_master() {
         "7",
         "--json-status",
     ]);
-    let done = until(&master_lines, "done");
-    assert!(master.wait().unwrap().success());
-    let exit = until(&slave_lines, "exit");
-    let _ = slave.wait();
+    let done = master.event("done");
+    master.wait_ok();
+    let exit = slave.event("exit");
     println!("master: {done}\nslave: {exit}");
     assert!(
         done["input"].as_str().unwrap().starts_with("Connected"),

@@ -3,88 +3,13 @@
 //! on loopback UDP. Readiness comes from each process's first stdout line (`listening`, with
 //! the port it got); the only timeouts are failure guards.
 
-use std::io::{BufRead, BufReader};
-use std::process::{Child, ChildStdout, Command, Stdio};
-use std::sync::mpsc;
-use std::time::Duration;
+mod common;
 
+use common::Proc;
 use serde_json::Value;
 use taskman::cli::rig::{self, ACCEPTANCE_SCRIPT, SlaveRig};
 
 const SEED: u64 = 3;
-
-/// A child process whose stdout JSON lines arrive on a channel.
-struct Proc {
-    child: Child,
-    lines: mpsc::Receiver<Value>,
-}
-
-impl Proc {
-    fn spawn(args: &[&str]) -> Self {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_taskman"))
-            .args(args)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("run taskman");
-        let out: ChildStdout = child.stdout.take().unwrap();
-        let (tx, lines) = mpsc::channel();
-        std::thread::spawn(move || {
-            for line in BufReader::new(out).lines() {
-                let Ok(line) = line else { break };
-                match serde_json::from_str::<Value>(&line) {
-                    Ok(v) => {
-                        if tx.send(v).is_err() {
-                            break;
-                        }
-                    }
-                    Err(e) => panic!("not a JSON line ({e}): {line}"),
-                }
-            }
-        });
-        Self { child, lines }
-    }
-
-    /// The next line, failing after `guard`.
-    fn next(&self, guard: Duration) -> Value {
-        self.lines
-            .recv_timeout(guard)
-            .expect("a status line before the guard timeout")
-    }
-
-    /// The `listening` line's address.
-    fn listening(&self) -> String {
-        let v = self.next(Duration::from_secs(60));
-        assert_eq!(v["event"], "listening", "{v}");
-        v["addr"].as_str().unwrap().to_string()
-    }
-
-    /// Lines until the one whose `event` is `event` (inclusive), failing after `guard` each.
-    fn until(&self, event: &str, guard: Duration) -> Vec<Value> {
-        let mut all = Vec::new();
-        loop {
-            let v = self.next(guard);
-            let done = v["event"] == event;
-            all.push(v);
-            if done {
-                return all;
-            }
-        }
-    }
-
-    fn wait_ok(&mut self) {
-        let status = self.child.wait().unwrap();
-        assert!(status.success(), "{status}");
-    }
-}
-
-impl Drop for Proc {
-    fn drop(&mut self) {
-        // Only our own children, by handle.
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
 
 fn floats(v: &Value) -> Vec<f64> {
     v.as_array()
@@ -121,10 +46,10 @@ fn master_and_slave_processes_complete_a_session_like_the_in_process_run() {
         ACCEPTANCE_SCRIPT,
         "--json-status",
     ]);
-    let master_lines = master.until("done", Duration::from_secs(120));
+    let master_lines = master.until(|v| v["event"] == "done");
     master.wait_ok();
     let done = master_lines.last().unwrap();
-    let lines = slave.until("exit", Duration::from_secs(60));
+    let lines = slave.until(|v| v["event"] == "exit");
     let exit = lines.last().unwrap();
     println!("master: {done}\nslave: {exit}");
 

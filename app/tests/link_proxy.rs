@@ -7,51 +7,17 @@
 //! state machines end in sync in standby.
 
 use std::collections::BTreeMap;
-use std::io::{BufRead, BufReader};
 use std::net::{SocketAddr, UdpSocket};
-use std::process::{Child, Command, Stdio};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
+mod common;
+
+use common::Proc;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::Value;
-
-fn spawn(args: &[&str]) -> (Child, mpsc::Receiver<Value>) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_taskman"))
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::inherit())
-        .spawn()
-        .expect("run taskman");
-    let out = child.stdout.take().unwrap();
-    let (tx, rx) = mpsc::channel();
-    std::thread::spawn(move || {
-        for line in BufReader::new(out).lines() {
-            let Ok(line) = line else { break };
-            let v: Value = serde_json::from_str(&line).unwrap();
-            if tx.send(v).is_err() {
-                break;
-            }
-        }
-    });
-    (child, rx)
-}
-
-fn until(rx: &mpsc::Receiver<Value>, event: &str) -> Vec<Value> {
-    let mut all = Vec::new();
-    loop {
-        let v = rx
-            .recv_timeout(Duration::from_secs(90))
-            .expect("a line before the guard timeout");
-        let done = v["event"] == event;
-        all.push(v);
-        if done {
-            return all;
-        }
-    }
-}
 
 /// What the proxy did, per direction.
 #[derive(Debug, Default)]
@@ -155,7 +121,7 @@ fn proxy(
 
 #[test]
 fn a_session_survives_a_faulty_network() {
-    let (mut slave, slave_lines) = spawn(&[
+    let slave = Proc::spawn(&[
         "slave",
         "--listen",
         "127.0.0.1:0",
@@ -165,14 +131,10 @@ fn a_session_survives_a_faulty_network() {
         "--duration",
         "120",
     ]);
-    let slave_addr: SocketAddr = until(&slave_lines, "listening")[0]["addr"]
-        .as_str()
-        .unwrap()
-        .parse()
-        .unwrap();
+    let slave_addr: SocketAddr = slave.listening().parse().unwrap();
     let stop = Arc::new(AtomicBool::new(false));
     let (front, proxy) = proxy(slave_addr, 7, stop.clone());
-    let (mut master, master_lines) = spawn(&[
+    let mut master = Proc::spawn(&[
         "master",
         "--connect",
         &front.to_string(),
@@ -184,10 +146,9 @@ fn a_session_survives_a_faulty_network() {
         "2",
         "--json-status",
     ]);
-    let done = until(&master_lines, "done").pop().unwrap();
-    assert!(master.wait().unwrap().success());
-    let exit = until(&slave_lines, "exit").pop().unwrap();
-    let _ = slave.wait();
+    let done = master.event("done");
+    master.wait_ok();
+    let exit = slave.event("exit");
     stop.store(true, Ordering::Relaxed);
     let faults = proxy.join().unwrap();
     println!(

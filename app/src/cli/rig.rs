@@ -423,3 +423,23 @@ pub fn run_in_process(trace: &Trace, rig: &mut SlaveRig) -> anyhow::Result<Refer
         commands,
     })
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scripts_parse_with_errors_naming_the_step() {
+        let (s, _) = session_script("FORM3,GRASP3,3:YTP*0.5,3:ZRP,FORM3,STANDBY", 1).unwrap();
+        let (full, _) = session_script("FORM3,GRASP3,3:YTP,3:ZRP,FORM3,STANDBY", 1).unwrap();
+        assert!(s.duration() > 5.0 && full.duration() > 5.0);
+        let e = session_script("FORM3,GRASP9", 1).unwrap_err();
+        assert!(format!("{e:#}").contains("GRASP9"), "{e:#}");
+        for bad in ["3:YTP*0", "3:YTP*3", "3:YTP*x"] {
+            let e = session_script(bad, 1).unwrap_err();
+            assert!(format!("{e:#}").contains("amplitude"), "{bad}: {e:#}");
+        }
+        assert!(session_script("session", 2).unwrap().0.duration() > 60.0);
+    }
+}

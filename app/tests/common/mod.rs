@@ -1,0 +1,93 @@
+//! Shared by the link process tests: `taskman` children whose stdout JSON lines arrive on a
+//! channel. Readiness comes from those lines (the `listening` line carries the port); the
+//! timeouts here are failure guards only.
+
+#![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::Duration;
+
+use serde_json::Value;
+
+/// How long any one line may take before the test fails.
+pub const GUARD: Duration = Duration::from_secs(90);
+
+/// A `taskman` child process and its stdout lines, parsed.
+pub struct Proc {
+    /// The child (killed on drop).
+    pub child: Child,
+    lines: mpsc::Receiver<Value>,
+}
+
+impl Proc {
+    /// Runs `taskman ARGS`.
+    pub fn spawn(args: &[&str]) -> Self {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_taskman"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("run taskman");
+        let out = child.stdout.take().unwrap();
+        let (tx, lines) = mpsc::channel();
+        std::thread::spawn(move || {
+            for line in BufReader::new(out).lines() {
+                let Ok(line) = line else { break };
+                let v: Value = serde_json::from_str(&line)
+                    .unwrap_or_else(|e| panic!("not a JSON line ({e}): {line}"));
+                if tx.send(v).is_err() {
+                    break;
+                }
+            }
+        });
+        Self { child, lines }
+    }
+
+    /// The next line.
+    pub fn next(&self) -> Value {
+        self.lines
+            .recv_timeout(GUARD)
+            .expect("a line before the guard timeout")
+    }
+
+    /// The address of the first (`listening`) line.
+    pub fn listening(&self) -> String {
+        let v = self.next();
+        assert_eq!(v["event"], "listening", "{v}");
+        v["addr"].as_str().unwrap().to_string()
+    }
+
+    /// Lines up to and including the first for which `stop` holds.
+    pub fn until(&self, stop: impl Fn(&Value) -> bool) -> Vec<Value> {
+        let mut all = Vec::new();
+        loop {
+            let v = self.next();
+            let done = stop(&v);
+            all.push(v);
+            if done {
+                return all;
+            }
+        }
+    }
+
+    /// The first line whose `event` is `event`.
+    pub fn event(&self, event: &str) -> Value {
+        self.until(|v| v["event"] == event).pop().unwrap()
+    }
+
+    /// Waits for the child to exit successfully.
+    pub fn wait_ok(&mut self) {
+        let s = self.child.wait().unwrap();
+        assert!(s.success(), "{s}");
+    }
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        // Only our own child, by its handle.
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
