@@ -342,7 +342,7 @@ fn nan_from_the_glove_sends_the_master_to_standby_and_the_ui_says_why() {
 fn spikes_from_the_glove_send_the_master_to_standby() {
     let at = 2.6;
     let spiky = |k: usize, s: &mut tasklib::GloveSample| {
-        if k % 3 == 0 {
+        if k.is_multiple_of(3) {
             s.values[7] += 0.9;
         }
     };
