@@ -4,7 +4,6 @@
 //! sans-IO [`MasterLink`]; acks come back with the slave's state, hold and clock, from which
 //! sync, round-trip time, loss and the clock offset are shown.
 
-use std::net::UdpSocket;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -13,11 +12,13 @@ use serde::Serialize;
 use tasklib::glove::source::{GloveSource, SourcePoll};
 use tasklib::glove::{Trace, load_trace};
 use tasklib::handyman::{HandymanConfig, Pipeline};
-use tasklib::link::{LinkKey, MasterLink, MasterLinkConfig, MasterLinkStats};
+use tasklib::link::{LinkKey, MasterLinkStats};
+use tasklib::master::Master;
 use tasklib::state::MasterState;
 
 use super::net::{self, r3};
 use super::rig::session_trace;
+use crate::remote::RemoteSlave;
 
 /// Arguments of `taskman master`.
 #[derive(Debug, clap::Args)]
@@ -138,16 +139,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .map(LinkKey::load)
         .transpose()
         .context("--key")?;
-    let remote = net::resolve(&args.connect, "--connect")?;
-    let socket = UdpSocket::bind(net::any_local(remote)).context("binding a local socket")?;
-    socket
-        .connect(remote)
-        .with_context(|| format!("--connect {remote}"))?;
+    let addr = net::resolve(&args.connect, "--connect")?;
+    let mut remote = RemoteSlave::connect(addr, key).context("--connect")?;
     let mut pipeline = Pipeline::new(HandymanConfig::default(), MasterState::Standby)?;
-    let mut link = MasterLink::new(MasterLinkConfig {
-        key,
-        ..MasterLinkConfig::default()
-    });
     let end = match &input {
         Input::Trace(t) => t.samples.last().map_or(0.0, |s| s.t) + args.linger.max(0.0),
         Input::Live(_) => f64::INFINITY,
@@ -162,14 +156,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut next_status = start + Duration::from_secs(1);
     let mut last_send = start;
     let mut reports = Vec::new();
-    let mut bytes = 0u64;
-    let mut buf = [0u8; 2048];
-    let print = |event: &str, link: &MasterLink, bytes: u64, t: f64, input: &Input| {
-        let stats = link.stats();
+    let print = |event: &str, remote: &RemoteSlave, master: &Master, t: f64, input: &Input| {
+        let stats = remote.stats();
+        let bytes = remote.bytes_sent();
         let s = Status {
             event,
             t: r3(t),
-            state: link.master().state().label(),
+            state: master.state().label(),
             sync: stats.sync.is_in_sync(),
             rtt_p50_ms: stats.rtt_p50.map(|x| r3(x * 1e3)),
             rtt_p99_ms: stats.rtt_p99.map(|x| r3(x * 1e3)),
@@ -252,24 +245,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 },
             }
             for r in &reports {
-                // The pipeline steps the state machine; the link wraps it to send. Copy it
-                // in, and back: building a command updates it (the held Δx per DoF).
-                *link.master_mut() = pipeline.master().clone();
-                let d = link.command(r.output.active_dx(), secs(Instant::now()));
-                *pipeline.master_mut() = link.master().clone();
-                if socket.send(&d).is_ok() {
-                    bytes += d.len() as u64;
-                }
+                // The pipeline steps the state machine; the link sends from it.
+                remote.send(
+                    pipeline.master_mut(),
+                    r.output.active_dx(),
+                    secs(Instant::now()),
+                );
                 last_send = Instant::now();
             }
             // After the input ended: keep the last command flowing at the cycle rate.
             if input_done && now.duration_since(last_send) >= cycle {
-                *link.master_mut() = pipeline.master().clone();
-                let d = link.command(0.0, t);
-                *pipeline.master_mut() = link.master().clone();
-                if socket.send(&d).is_ok() {
-                    bytes += d.len() as u64;
-                }
+                remote.send(pipeline.master_mut(), 0.0, t);
                 last_send = now;
             }
             next_tick += tick;
@@ -282,19 +268,18 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             continue;
         }
         if now >= next_status {
-            print("status", &link, bytes, t, &input)?;
+            print("status", &remote, pipeline.master(), t, &input)?;
             next_status += Duration::from_secs(1);
         }
-        match net::recv_until(&socket, &mut buf, next_tick.min(next_status)) {
-            Ok(Some((n, _))) => {
-                if let Ok(ack) = link.receive_ack(&buf[..n], secs(Instant::now())) {
-                    pipeline.master_mut().on_ack(ack.state);
-                }
-            }
-            Ok(None) => {}
-            // "Connection refused": the slave is not (yet) listening; keep going.
-            Err(_) => {}
+        if net::wait_readable(remote.socket(), next_tick.min(next_status))? {
+            remote.poll(pipeline.master_mut(), secs(Instant::now()));
         }
     }
-    print("done", &link, bytes, secs(Instant::now()), &input)
+    print(
+        "done",
+        &remote,
+        pipeline.master(),
+        secs(Instant::now()),
+        &input,
+    )
 }

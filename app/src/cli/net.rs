@@ -15,15 +15,6 @@ pub fn resolve(s: &str, option: &str) -> anyhow::Result<SocketAddr> {
         .with_context(|| format!("{option} {s:?}: resolves to no address"))
 }
 
-/// An unspecified local address of the same family as `remote`, any port.
-pub fn any_local(remote: SocketAddr) -> SocketAddr {
-    if remote.is_ipv4() {
-        ([0, 0, 0, 0], 0).into()
-    } else {
-        (std::net::Ipv6Addr::UNSPECIFIED, 0).into()
-    }
-}
-
 /// Waits for one datagram until `deadline`; `None` when it passed first. Errors other than
 /// a timeout (an ICMP "port unreachable" surfacing as `ConnectionRefused`, …) are returned.
 ///
@@ -57,6 +48,30 @@ pub fn recv_until(
         match poll(&mut fds, Some(&timeout)) {
             Ok(0) => return Ok(None),
             Ok(_) | Err(rustix::io::Errno::INTR) => {}
+            Err(e) => return Err(e.into()),
+        }
+    }
+}
+
+/// Waits until `socket` is readable or `deadline` passed (`poll(2)`, precise timeout);
+/// returns whether it is readable.
+pub fn wait_readable(socket: &UdpSocket, deadline: Instant) -> std::io::Result<bool> {
+    use rustix::event::{PollFd, PollFlags, Timespec, poll};
+    loop {
+        let now = Instant::now();
+        if now >= deadline {
+            return Ok(false);
+        }
+        let wait = deadline - now;
+        let timeout = Timespec {
+            tv_sec: wait.as_secs().try_into().unwrap_or(i64::MAX),
+            tv_nsec: wait.subsec_nanos().into(),
+        };
+        let mut fds = [PollFd::new(socket, PollFlags::IN)];
+        match poll(&mut fds, Some(&timeout)) {
+            Ok(0) => return Ok(false),
+            Ok(_) => return Ok(true),
+            Err(rustix::io::Errno::INTR) => {}
             Err(e) => return Err(e.into()),
         }
     }
