@@ -44,6 +44,13 @@ pub struct FingerAnalysis {
     pub tip_link: String,
     /// The contact point in the tip link's frame (m).
     pub tip_point: [f32; 3],
+    /// Radius of the fingertip's sphere cap (m), 0 when the tip is not round (or its tip
+    /// point was given).
+    #[serde(default)]
+    pub tip_radius: f32,
+    /// The centre of that cap in the tip link's frame (m); the tip point when not round.
+    #[serde(default)]
+    pub tip_centre: [f32; 3],
     /// Its independent DoF (mimic followers resolved to their leaders; shared ones counted).
     pub dof: usize,
     /// The names of those DoF joints.
@@ -91,9 +98,13 @@ impl HandAnalysis {
             .map(|f| FingerSpec {
                 name: f.name.clone(),
                 tip_link: f.tip_link.clone(),
-                tip_offset: Vec3::from_array(f.tip_point),
+                tip_offset: Vec3::from_array(if f.tip_radius > 0.0 {
+                    f.tip_centre
+                } else {
+                    f.tip_point
+                }),
                 thumb: f.is_thumb,
-                rolling_radius: 0.0,
+                rolling_radius: f.tip_radius,
             })
             .collect()
     }
@@ -203,6 +214,16 @@ pub fn analyse_hand(model: &HandModel, overrides: Option<&Overrides>) -> Result<
     let mut geometry: Vec<(Vec3, Vec3, Chain)> = Vec::new();
     for (name, leaf, point, path) in raw {
         let tip_point = point.unwrap_or_else(|| tip_point(model, &poses, leaf, &path));
+        let cap = point
+            .is_none()
+            .then(|| tip_cap_of(model, &poses, leaf, &path, tip_point))
+            .flatten();
+        let (tip_radius, tip_centre) = cap.map_or((0.0, tip_point), |c| {
+            (
+                c.radius,
+                poses[leaf].inverse_transform_point(c.centre).to_array(),
+            )
+        });
         let leaf_name = model.links[leaf].name.clone();
         let chain = match Chain::new(model, &leaf_name, Vec3::from_array(tip_point)) {
             Ok(c) => c,
@@ -236,6 +257,8 @@ pub fn analyse_hand(model: &HandModel, overrides: Option<&Overrides>) -> Result<
             is_thumb: false,
             tip_link: leaf_name,
             tip_point,
+            tip_radius,
+            tip_centre,
             dof: chain.dofs().len(),
             dof_joints: chain
                 .dofs()
@@ -424,6 +447,27 @@ fn tip_point(model: &HandModel, poses: &[Pose], leaf: usize, path: &[usize]) -> 
     }
 }
 
+/// The sphere cap at a finger's tip point, if its shape there is round.
+fn tip_cap_of(
+    model: &HandModel,
+    poses: &[Pose],
+    leaf: usize,
+    path: &[usize],
+    tip_point: [f32; 3],
+) -> Option<cap::Cap> {
+    let last_moving = path.iter().rposition(|&j| model.joints[j].is_movable())?;
+    let joint = &model.joints[path[last_moving]];
+    // Along the last phalanx: from its joint to the tip point.
+    let base = (poses[joint.parent] * joint.origin).translation;
+    let tip = poses[leaf].transform_point(Vec3::from_array(tip_point));
+    let dir = (tip - base).normalize_or_zero();
+    let links: Vec<usize> = path[last_moving..]
+        .iter()
+        .map(|&j| model.joints[j].child)
+        .collect();
+    cap::tip_cap(model, poses, &links, tip, dir)
+}
+
 /// Extreme points of a shape in its own frame (hull vertices; sampled for round shapes).
 fn shape_points(g: &Geometry) -> Vec<Vec3> {
     let ring = |r: f32, z: f32| {
@@ -522,6 +566,7 @@ pub fn require_fingers(model: &HandModel, overrides: Option<&Overrides>) -> Resu
     Ok(a)
 }
 
+mod cap;
 mod closing;
 
 #[cfg(test)]
