@@ -39,20 +39,31 @@ pub const fn opposing_needed(mode: FingerMode) -> usize {
 }
 
 /// The fingers (indices into `fingers`) a mode grasps with: the thumb first, then the
-/// opposing fingers whose bases are nearest the thumb's. `None` without a thumb or with too
-/// few opposing fingers.
+/// opposing fingers whose bases are nearest the thumb's, those that share no DoF with the
+/// thumb first (the Schunk SVH's ring and little fingers hang on the thumb's opposition
+/// coupling, so they cannot press against it independently). `None` without a thumb or with
+/// too few opposing fingers.
 pub fn assigned(fingers: &[FingerAnalysis], mode: FingerMode) -> Option<Vec<usize>> {
     let thumb = fingers.iter().position(|f| f.is_thumb)?;
     let tb = engine::Vec3::from_array(fingers[thumb].base);
-    let mut others: Vec<(f32, usize)> = (0..fingers.len())
+    let coupled = |i: usize| {
+        fingers[i]
+            .dof_joints
+            .iter()
+            .any(|j| fingers[thumb].dof_joints.contains(j))
+    };
+    let mut others: Vec<(bool, f32, usize)> = (0..fingers.len())
         .filter(|&i| i != thumb)
-        .map(|i| (engine::Vec3::from_array(fingers[i].base).distance(tb), i))
+        .map(|i| {
+            let d = engine::Vec3::from_array(fingers[i].base).distance(tb);
+            (coupled(i), d, i)
+        })
         .collect();
     let need = opposing_needed(mode);
     if others.len() < need {
         return None;
     }
-    others.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    others.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
     let take = if mode == FingerMode::Five {
         others.len()
     } else {
@@ -60,7 +71,7 @@ pub fn assigned(fingers: &[FingerAnalysis], mode: FingerMode) -> Option<Vec<usiz
     };
     Some(
         std::iter::once(thumb)
-            .chain(others.into_iter().take(take).map(|(_, i)| i))
+            .chain(others.into_iter().take(take).map(|(_, _, i)| i))
             .collect(),
     )
 }
