@@ -34,6 +34,8 @@ struct FingerCtl {
     closing: [f32; N],
     rest: [f32; N],
     close: [f32; N],
+    /// Joint range (lower, upper) per chain DoF.
+    range: [(f32, f32); N],
     links: Vec<String>,
 }
 
@@ -44,6 +46,9 @@ struct Active {
     phase: Phase,
     since: f64,
     fingers: Vec<usize>,
+    /// Per assigned finger: its open (preshape) and closed poses for this grasp.
+    rest: Vec<[f32; N]>,
+    close: Vec<[f32; N]>,
     approach: Vec<FingerApproach<N>>,
     hold: Vec<[f32; N]>,
     held_since: Option<f64>,
@@ -86,13 +91,27 @@ pub struct GenericUrdf {
     last_time: Option<f64>,
     last_ik_error: f32,
     support: Vec<TaskSupport>,
+    /// The grasp pose search's result per finger mode ([`site::search`]).
+    sites: Vec<(FingerMode, Option<site::Found>)>,
 }
 
 impl GenericUrdf {
     /// Analyses `model` (with `overrides`, if any) and builds its adapter with default gains.
     pub fn new(model: &HandModel, overrides: Option<&Overrides>) -> Result<Self> {
         let analysis = crate::analysis::require_fingers(model, overrides)?;
-        Self::from_analysis(model, analysis, GraspConfig::default())
+        Self::from_analysis(model, analysis, Self::default_config())
+    }
+
+    /// The gains [`GenericUrdf::new`] uses: [`GraspConfig::default`] with twice its hold
+    /// squeeze (0.06 rad, grip torque capped at 0.6 N·m). Corpus hands standing as their URDF
+    /// has them (fingers up) carry the box by friction alone; with the default squeeze the
+    /// Schunk SVH's short, mimic-coupled fingers let it slide out.
+    pub fn default_config() -> GraspConfig {
+        GraspConfig {
+            hold_squeeze: 0.06,
+            max_grip_torque: 0.6,
+            ..GraspConfig::default()
+        }
     }
 
     /// Loads a hand spec (`builtin:NAME` or a URDF path) and, if given, its TOML overrides.
@@ -124,7 +143,7 @@ impl GenericUrdf {
                 }
             }
         }
-        let fingers = chains
+        let fingers: Vec<FingerCtl> = chains
             .fingers()
             .iter()
             .zip(&analysis.fingers)
@@ -135,6 +154,7 @@ impl GenericUrdf {
                     closing: [0.0; N],
                     rest: [0.0; N],
                     close: [0.0; N],
+                    range: [(0.0, 0.0); N],
                     links: a.links.clone(),
                 };
                 for (i, &k) in dofs.iter().enumerate().take(N) {
@@ -142,6 +162,7 @@ impl GenericUrdf {
                     let j = &model.joints[dof_joints[k]];
                     ctl.closing[i] = c;
                     ctl.rest[i] = rest[k];
+                    ctl.range[i] = (j.lower, j.upper);
                     let limit = if c > 0.0 { j.upper } else { j.lower };
                     ctl.close[i] = if c == 0.0 {
                         rest[k]
@@ -156,8 +177,18 @@ impl GenericUrdf {
             .collect();
         let n = dof_joints.len();
         let support = task_support(&analysis.fingers);
+        let radii: Vec<f32> = analysis.fingers.iter().map(|f| f.tip_radius).collect();
+        let sites = [FingerMode::Two, FingerMode::Three, FingerMode::Five]
+            .into_iter()
+            .map(|mode| {
+                let found = assigned(&analysis.fingers, mode)
+                    .and_then(|set| site::search(&chains, &fingers, &radii, &set, &rest));
+                (mode, found)
+            })
+            .collect();
         let space = TaskSpace::new(chains, Vec3::from_array(analysis.palm_normal));
         Ok(Self {
+            sites,
             name: model.name.clone(),
             analysis,
             config,
@@ -211,35 +242,19 @@ impl GenericUrdf {
         &self.space
     }
 
-    /// Where an object for a `mode` grasp should sit so the assigned fingers close on it:
-    /// between the thumb's tip and the opposing fingertips half-way through their closing
-    /// motion. `None` when the hand cannot grasp in `mode`.
+    /// Where an object for a `mode` grasp should sit so the assigned fingers close on it: the
+    /// pose the grasp search found ([`site`]), where the thumb's and the opposing fingertips'
+    /// pads press straight at each other; `width` is the gap between the tip surfaces there.
+    /// `None` when the hand cannot grasp in `mode` or no such pose exists.
     pub fn grasp_site(&self, mode: FingerMode) -> Option<GraspSite> {
-        let fingers = assigned(&self.analysis.fingers, mode)?;
-        let mut q = self.rest.clone();
-        for &f in &fingers {
-            let ctl = self.fingers.get(f)?;
-            for (i, &k) in ctl.dofs.iter().enumerate().take(N) {
-                q[k] = 0.5 * (ctl.rest[i] + ctl.close[i]);
-            }
-        }
-        let chains = self.space.chains();
-        let thumb = *fingers.first()?;
-        let t = chains.tip(thumb, &q)?;
-        let others: Vec<Vec3> = fingers[1..]
+        self.found(mode).map(|f| f.site)
+    }
+
+    fn found(&self, mode: FingerMode) -> Option<&site::Found> {
+        self.sites
             .iter()
-            .filter_map(|&f| chains.tip(f, &q))
-            .collect();
-        if others.is_empty() {
-            return None;
-        }
-        let o = others.iter().fold(Vec3::ZERO, |s, p| s + *p) / others.len() as f32;
-        let gap = (o - t).length();
-        (gap.is_finite() && gap > 1e-3).then(|| GraspSite {
-            centre: ((t + o) * 0.5).to_array(),
-            axis: ((o - t) / gap).to_array(),
-            width: gap,
-        })
+            .find(|(m, _)| *m == mode)
+            .and_then(|(_, f)| f.as_ref())
     }
 
     /// Maps the effector's joints to the model's DoF by name (once).
@@ -310,15 +325,30 @@ impl GenericUrdf {
     fn start(&self, mode: FingerMode, now: f64) -> Active {
         let fingers = assigned(&self.analysis.fingers, mode).unwrap_or_default();
         let n = self.dof_names.len();
+        let preshape = self.found(mode).map_or(&[][..], |f| f.preshape.as_slice());
+        let (mut rest, mut close): (Vec<[f32; N]>, Vec<[f32; N]>) = fingers
+            .iter()
+            .map(|&f| (self.fingers[f].rest, self.fingers[f].close))
+            .unzip();
+        for (i, &f) in fingers.iter().enumerate() {
+            let ctl = &self.fingers[f];
+            for (j, k) in ctl.dofs.iter().enumerate().take(N) {
+                if let Some(&(_, v)) = preshape.iter().find(|(d, _)| d == k) {
+                    rest[i][j] = v;
+                    if ctl.closing[j] == 0.0 {
+                        close[i][j] = v;
+                    }
+                }
+            }
+        }
         Active {
             mode,
             phase: Phase::Preshape,
             since: now,
-            approach: fingers
-                .iter()
-                .map(|&f| FingerApproach::start(self.fingers[f].rest))
-                .collect(),
-            hold: fingers.iter().map(|&f| self.fingers[f].rest).collect(),
+            approach: rest.iter().map(|r| FingerApproach::start(*r)).collect(),
+            hold: rest.clone(),
+            rest,
+            close,
             fingers,
             held_since: None,
             offset: vec![0.0; n],
@@ -349,24 +379,22 @@ impl GenericUrdf {
         self.targets.copy_from_slice(&self.rest);
         self.stiffness.fill(cfg.free_stiffness);
         if a.phase == Phase::Preshape {
-            let done = a.fingers.iter().zip(&readings).all(|(&f, r)| {
-                let ctl = &self.fingers[f];
-                (0..ctl.dofs.len().min(N))
-                    .all(|i| (r.joints[i].position - ctl.rest[i]).abs() <= cfg.preshape_tolerance)
+            let done = a.fingers.iter().enumerate().all(|(i, &f)| {
+                let n = self.fingers[f].dofs.len().min(N);
+                (0..n).all(|j| {
+                    (readings[i].joints[j].position - a.rest[i][j]).abs() <= cfg.preshape_tolerance
+                })
             });
             if done || now - a.since >= cfg.preshape_timeout {
                 a.phase = Phase::Approach;
                 a.since = now;
             }
         }
-        let mut poses: Vec<([f32; N], f32)> = a
-            .fingers
-            .iter()
-            .map(|&f| (self.fingers[f].rest, cfg.free_stiffness))
-            .collect();
+        let mut poses: Vec<([f32; N], f32)> =
+            a.rest.iter().map(|r| (*r, cfg.free_stiffness)).collect();
         if a.phase == Phase::Approach {
-            for (i, &f) in a.fingers.iter().enumerate() {
-                poses[i] = a.approach[i].update(&readings[i], &self.fingers[f].close, dt, &cfg);
+            for (i, pose) in poses.iter_mut().enumerate() {
+                *pose = a.approach[i].update(&readings[i], &a.close[i], dt, &cfg);
             }
             if a.approach.iter().all(FingerApproach::is_touching) {
                 for (i, &f) in a.fingers.iter().enumerate() {
@@ -511,6 +539,8 @@ impl Adapter for GenericUrdf {
         self.last_time = None;
     }
 }
+
+mod site;
 
 #[cfg(test)]
 mod tests;

@@ -20,8 +20,6 @@ pub const CONTROL_PERIOD: f32 = 0.01;
 pub const SIM_STEPS: usize = 10;
 /// Mass of the plain objects (kg).
 pub const OBJECT_MASS: f32 = 0.1;
-/// How much of the thumb–finger gap a generic hand's object fills.
-const GENERIC_FILL: f32 = 0.6;
 
 /// The object a scenario grasps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -93,7 +91,8 @@ fn load_adapter(
             Vec3::from_array(s.centre),
             Rotation::from_rotation_arc(Vec3::X, Vec3::from_array(s.axis)),
         ),
-        width: s.width * GENERIC_FILL,
+        // The grasp search sized the object: its faces are where the fingertip pads meet it.
+        width: s.width,
     });
     Ok((Box::new(adapter), model, site))
 }

@@ -84,3 +84,14 @@ fn the_pistol_is_refused_with_a_reason_and_the_hand_holds_still() {
     a.reset();
     assert_eq!(a.phase(), Phase::Idle);
 }
+
+#[test]
+fn the_grasp_search_places_an_object_between_the_tips() {
+    let a = adapter();
+    for mode in [FingerMode::Two, FingerMode::Three, FingerMode::Five] {
+        let s = a.grasp_site(mode).unwrap();
+        assert!(s.width > 0.02 && s.width < 0.1, "{mode:?}: {s:?}");
+        let axis = Vec3::from_array(s.axis);
+        assert!((axis.length() - 1.0).abs() < 1e-4, "{s:?}");
+    }
+}

@@ -1,0 +1,203 @@
+//! The grasp pose search: where a grasp's fingertips meet an object, found kinematically.
+//!
+//! The assigned fingers close along straight lines in joint space from their open pose to
+//! their closed one (as the approach moves them); the thumb's non-closing DoF (opposition,
+//! rotation) are free preshape values. Over a grid of those values and of the thumb's and the
+//! opposing fingers' closure, the search picks the pose where the tips press straight at each
+//! other — the thumb tip's closing motion along the grasp axis, each opposing tip's against
+//! it — with at least [`MIN_GAP_SHARE`] of a finger's length between the tip surfaces. The
+//! object of that width, centred between the tips, is touched by the tip pads when the fingers
+//! get there; the thumb's preshape sweep (its free DoF moving from open to their values, the
+//! thumb still open) must keep its tip clear of the object, so placing the object before the
+//! grasp starts is safe.
+
+use engine::Vec3;
+use engine::taskspace::HandChains;
+
+use super::{FingerCtl, GraspSite, N};
+
+/// The smallest object the search places, as a share of the opposing fingers' mean length…
+const MIN_GAP_SHARE: f32 = 0.25;
+/// …and the size it prefers among the poses that press about as straight
+/// ([`SCORE_SLACK`]).
+const PREFERRED_GAP_SHARE: f32 = 0.35;
+/// Poses whose pressing directions are within this (cosine) of the best count as as good.
+const SCORE_SLACK: f32 = 0.05;
+/// Points checked along the preshape sweep.
+const SWEEP_STEPS: usize = 8;
+/// Closure steps (share of the way from open to closed) the search tries.
+const CLOSURE_STEPS: usize = 18;
+/// Values tried per free thumb DoF across its range.
+const PRESHAPE_STEPS: usize = 7;
+/// At most this many non-closing thumb DoF are searched (the rest stay open).
+const MAX_FREE_DOF: usize = 2;
+/// Closure step for the tips' closing directions.
+const DS: f32 = 0.02;
+
+/// What the search found for one grasp.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Found {
+    /// The object placement.
+    pub site: GraspSite,
+    /// Preshape values of model DoF (index, value) that differ from the open pose: the thumb's
+    /// free DoF.
+    pub preshape: Vec<(usize, f32)>,
+}
+
+/// The fingers' pose at closure `s_thumb` / `s_others` with the thumb preshape `pre`.
+fn pose(q: &mut [f32], fingers: &[&FingerCtl], pre: &[(usize, f32)], s_thumb: f32, s_others: f32) {
+    for (i, f) in fingers.iter().enumerate().rev() {
+        let s = if i == 0 { s_thumb } else { s_others };
+        for (j, &k) in f.dofs.iter().enumerate().take(N) {
+            if f.closing[j] != 0.0 {
+                q[k] = f.rest[j] + s * (f.close[j] - f.rest[j]);
+            }
+        }
+    }
+    for &(k, v) in pre {
+        q[k] = v;
+    }
+}
+
+/// Searches the grasp of `assigned` (the thumb first) from the open pose `open` (model DoF);
+/// `radii` are the fingers' tip cap radii (0 when the tip point is on the surface).
+pub(super) fn search(
+    chains: &HandChains,
+    fingers: &[FingerCtl],
+    radii: &[f32],
+    assigned: &[usize],
+    open: &[f32],
+) -> Option<Found> {
+    let ctl: Vec<&FingerCtl> = assigned
+        .iter()
+        .map(|&f| fingers.get(f))
+        .collect::<Option<_>>()?;
+    let (&thumb, others) = assigned.split_first()?;
+    if others.is_empty() {
+        return None;
+    }
+    let r_thumb = radii.get(thumb).copied().unwrap_or(0.0);
+    let r_others = others
+        .iter()
+        .map(|&f| radii.get(f).copied().unwrap_or(0.0))
+        .sum::<f32>()
+        / others.len() as f32;
+    let length = others
+        .iter()
+        .filter_map(|&f| {
+            let c = &chains.fingers().get(f)?.chain;
+            Some((c.tip(open, None) - c.base(open)).length())
+        })
+        .sum::<f32>()
+        / others.len() as f32;
+    let min_gap = MIN_GAP_SHARE * length;
+    let preferred = PREFERRED_GAP_SHARE * length;
+    // The thumb's free DoF: those that do not close it, with a range to search.
+    let free: Vec<(usize, f32, f32)> = ctl[0]
+        .dofs
+        .iter()
+        .enumerate()
+        .take(N)
+        .filter(|&(j, _)| ctl[0].closing[j] == 0.0 && ctl[0].range[j].1 > ctl[0].range[j].0)
+        .map(|(j, &k)| (k, ctl[0].range[j].0, ctl[0].range[j].1))
+        .take(MAX_FREE_DOF)
+        .collect();
+    let combos = PRESHAPE_STEPS.pow(free.len() as u32);
+    let mut q = open.to_vec();
+    let mut candidates: Vec<(f32, f32, Found)> = Vec::new();
+    let mut pre: Vec<(usize, f32)> = Vec::with_capacity(free.len());
+    let tip = |q: &[f32], f: usize| chains.tip(f, q).unwrap_or(Vec3::ZERO);
+    for combo in 0..combos {
+        pre.clear();
+        let mut c = combo;
+        for &(k, lo, hi) in &free {
+            let step = c % PRESHAPE_STEPS;
+            c /= PRESHAPE_STEPS;
+            pre.push((
+                k,
+                lo + (hi - lo) * step as f32 / (PRESHAPE_STEPS - 1) as f32,
+            ));
+        }
+        for a in 1..=CLOSURE_STEPS {
+            let s_t = a as f32 / (CLOSURE_STEPS + 1) as f32;
+            for b in 1..=CLOSURE_STEPS {
+                let s_o = b as f32 / (CLOSURE_STEPS + 1) as f32;
+                pose(&mut q, &ctl, &pre, s_t, s_o);
+                let t = tip(&q, thumb);
+                let tips: Vec<Vec3> = others.iter().map(|&f| tip(&q, f)).collect();
+                let o = tips.iter().fold(Vec3::ZERO, |s, p| s + *p) / tips.len() as f32;
+                let d = o - t;
+                let gap = d.length() - r_thumb - r_others;
+                if gap < min_gap || !gap.is_finite() {
+                    continue;
+                }
+                let axis = d.normalize();
+                pose(&mut q, &ctl, &pre, s_t + DS, s_o + DS);
+                let cos_t = (tip(&q, thumb) - t).normalize_or_zero().dot(axis);
+                let cos_o = others
+                    .iter()
+                    .zip(&tips)
+                    .map(|(&f, p)| -(tip(&q, f) - *p).normalize_or_zero().dot(axis))
+                    .fold(f32::INFINITY, f32::min);
+                let score = cos_t.min(cos_o);
+                if score > 0.0 {
+                    let centre = t + axis * (r_thumb + gap / 2.0);
+                    let found = Found {
+                        site: GraspSite {
+                            centre: centre.to_array(),
+                            axis: axis.to_array(),
+                            width: gap,
+                        },
+                        preshape: pre.clone(),
+                    };
+                    candidates.push((score, gap, found));
+                }
+            }
+        }
+    }
+    let top = candidates
+        .iter()
+        .map(|c| c.0)
+        .fold(f32::NEG_INFINITY, f32::max);
+    candidates.retain(|c| c.0 >= top - SCORE_SLACK);
+    candidates.sort_by(|a, b| {
+        (a.1 - preferred)
+            .abs()
+            .total_cmp(&(b.1 - preferred).abs())
+            .then(b.0.total_cmp(&a.0))
+    });
+    let mut q = open.to_vec();
+    candidates
+        .into_iter()
+        .map(|c| c.2)
+        .find(|f| sweep_is_clear(&mut q, open, &ctl, assigned, chains, radii, f))
+}
+
+/// Whether the open fingertips stay out of the object while the thumb's free DoF move from
+/// open to `found`'s preshape (the object's bounding sphere, plus the tip radius).
+fn sweep_is_clear(
+    q: &mut [f32],
+    open: &[f32],
+    ctl: &[&FingerCtl],
+    assigned: &[usize],
+    chains: &HandChains,
+    radii: &[f32],
+    found: &Found,
+) -> bool {
+    let centre = Vec3::from_array(found.site.centre);
+    let half_diagonal = found.site.width * 3f32.sqrt() / 2.0;
+    let mut pre = found.preshape.clone();
+    (0..=SWEEP_STEPS).all(|u| {
+        let share = u as f32 / SWEEP_STEPS as f32;
+        for (p, &(k, v)) in pre.iter_mut().zip(&found.preshape) {
+            *p = (k, open[k] + share * (v - open[k]));
+        }
+        pose(q, ctl, &pre, 0.0, 0.0);
+        assigned.iter().all(|&f| {
+            let r = radii.get(f).copied().unwrap_or(0.0);
+            chains
+                .tip(f, q)
+                .is_some_and(|p| (p - centre).length() > half_diagonal + r)
+        })
+    })
+}
