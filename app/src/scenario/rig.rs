@@ -5,7 +5,7 @@ use std::path::Path;
 use std::str::FromStr;
 
 use engine::taskspace::TaskFrame;
-use engine::{ObjectId, ObjectSpec, Pose, PuckSpec, Rotation, Sim, SimConfig, Vec3};
+use engine::{HandModel, ObjectId, ObjectSpec, Pose, PuckSpec, Rotation, Sim, SimConfig, Vec3};
 use tasklib::FingerMode;
 use tasklib::adapter::{Adapter, CycleReport, Phase, TaskInput};
 use tasklib::effector::{EffectorLimits, LimitedEffector};
@@ -56,11 +56,12 @@ impl FromStr for ObjectChoice {
 }
 
 /// Where the object goes and how big it is: the adapter's grasp site.
-#[derive(Debug, Clone, Copy)]
-struct Site {
-    pose: Pose,
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObjectSite {
+    /// The object's pose in the palm frame (its x axis from the thumb towards the fingers).
+    pub pose: Pose,
     /// Object width between the thumb and the opposing fingers (m).
-    width: f32,
+    pub width: f32,
 }
 
 /// The hand's adapter and where its grasp in `mode` closes.
@@ -68,25 +69,38 @@ fn load_adapter(
     hand: &str,
     hand_toml: Option<&Path>,
     mode: FingerMode,
-) -> Result<(Box<dyn Adapter>, engine::HandModel, Option<Site>)> {
+) -> Result<(Box<dyn Adapter>, engine::HandModel, Option<ObjectSite>)> {
     let model = engine::builtin::load_hand(hand, &Default::default())?;
-    if hand == engine::builtin::DEFAULT_HAND && hand_toml.is_none() {
-        let adapter = dlr_hit_hand::DlrHitHand::new()
-            .map_err(|e| Error::Invalid(format!("DLR/HIT adapter: {e}")))?;
-        let grasp = engine::builtin::DLR_BOX_GRASP;
-        let site = Site {
-            pose: grasp.pose(),
-            width: grasp.size,
-        };
-        return Ok((Box::new(adapter), model, Some(site)));
-    }
+    let builtin = hand == engine::builtin::DEFAULT_HAND && hand_toml.is_none();
     let overrides = hand_toml
         .map(generic_urdf::Overrides::load)
         .transpose()
         .map_err(|e| Error::Invalid(e.to_string()))?;
-    let adapter = generic_urdf::GenericUrdf::new(&model, overrides.as_ref())
-        .map_err(|e| Error::Invalid(format!("{hand}: {e}")))?;
-    let site = adapter.grasp_site(mode).map(|s| Site {
+    let (adapter, site) = adapter_for(&model, builtin, overrides.as_ref(), mode)?;
+    Ok((adapter, model, site))
+}
+
+/// The adapter for `model` — the DLR/HIT Hand II's own when `builtin` (the built-in model),
+/// the generic one with `overrides` otherwise — and where its `mode` grasp closes.
+pub fn adapter_for(
+    model: &HandModel,
+    builtin: bool,
+    overrides: Option<&generic_urdf::Overrides>,
+    mode: FingerMode,
+) -> Result<(Box<dyn Adapter>, Option<ObjectSite>)> {
+    if builtin {
+        let adapter = dlr_hit_hand::DlrHitHand::new()
+            .map_err(|e| Error::Invalid(format!("DLR/HIT adapter: {e}")))?;
+        let grasp = engine::builtin::DLR_BOX_GRASP;
+        let site = ObjectSite {
+            pose: grasp.pose(),
+            width: grasp.size,
+        };
+        return Ok((Box::new(adapter), Some(site)));
+    }
+    let adapter = generic_urdf::GenericUrdf::new(model, overrides)
+        .map_err(|e| Error::Invalid(format!("{}: {e}", model.name)))?;
+    let site = adapter.grasp_site(mode).map(|s| ObjectSite {
         pose: Pose::from_parts(
             Vec3::from_array(s.centre),
             Rotation::from_rotation_arc(Vec3::X, Vec3::from_array(s.axis)),
@@ -94,7 +108,7 @@ fn load_adapter(
         // The grasp search sized the object: its faces are where the fingertip pads meet it.
         width: s.width,
     });
-    Ok((Box::new(adapter), model, site))
+    Ok((Box::new(adapter), site))
 }
 
 /// Slave + adapter + simulated hand + object, advanced one control cycle at a time.

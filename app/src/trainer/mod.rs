@@ -9,6 +9,7 @@
 //! [`Trainer::step`] is the only thing that advances anything; the window calls it from its
 //! logic step (never from drawing code), tests call it with fixed `dt`.
 
+pub mod hand;
 mod history;
 pub mod input;
 mod live;
@@ -18,7 +19,7 @@ pub mod training;
 use std::time::Instant;
 
 use engine::debug_draw::DebugDraw;
-use engine::{HandModel, ObjectId, ObjectSpec, Pose, Sim, SimConfig, Vec3};
+use engine::{HandModel, ObjectId, ObjectSpec, Pose, Sim};
 use tasklib::GloveSample;
 use tasklib::handyman::{CycleReport, HandymanConfig, Pipeline};
 use tasklib::master::SyncStatus;
@@ -32,6 +33,7 @@ pub use input::{InputGuard, InputLoss, LiveInput};
 pub use training::{ReferenceHand, Training};
 
 use crate::error::{Error, Result};
+pub use hand::SlaveHand;
 
 /// The object placed in front of the hand.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -62,9 +64,9 @@ impl std::str::FromStr for ObjectKind {
     }
 }
 
-/// Box centre in the palm frame (m): between the thumb and the index/middle pads of the open
-/// hand (the engine's `grasp3` scene puts it there).
-pub const OBJECT_POSITION: [f32; 3] = engine::scenes::GRASP3_BOX;
+/// Box centre in the palm frame (m) for the built-in hand: where its thumb, index and middle
+/// close on it ([`engine::builtin::DLR_BOX_GRASP`]; other hands place it at their grasp site).
+pub const OBJECT_POSITION: [f32; 3] = engine::builtin::DLR_BOX_GRASP.centre;
 
 /// Settings of a [`Trainer`].
 #[derive(Debug, Clone)]
@@ -97,17 +99,19 @@ impl Default for TrainerConfig {
     }
 }
 
-/// The object's engine spec for `kind`, or `None`.
-pub fn object_spec(kind: ObjectKind) -> Option<ObjectSpec> {
-    let pose = Pose::from_translation(Vec3::from_array(OBJECT_POSITION));
-    let mut spec = ObjectSpec::cube("box", 0.05, 0.1, pose);
+/// The object's engine spec for `kind` at `pose`, `width` across between thumb and fingers
+/// (0.1 kg), or `None`.
+pub fn object_spec(kind: ObjectKind, pose: Pose, width: f32) -> Option<ObjectSpec> {
+    let mut spec = ObjectSpec::cube("box", width, 0.1, pose);
     spec.shape = match kind {
         ObjectKind::None => return None,
         ObjectKind::Box => spec.shape,
-        ObjectKind::Sphere => engine::ObjectShape::Sphere { radius: 0.025 },
+        ObjectKind::Sphere => engine::ObjectShape::Sphere {
+            radius: width / 2.0,
+        },
         ObjectKind::Cylinder => engine::ObjectShape::Cylinder {
-            radius: 0.025,
-            length: 0.08,
+            radius: width / 2.0,
+            length: width,
         },
     };
     spec.name = match kind {
@@ -119,18 +123,10 @@ pub fn object_spec(kind: ObjectKind) -> Option<ObjectSpec> {
     Some(spec)
 }
 
-/// A simulation of `model` with the object of `kind`, in zero gravity (nothing holds the
-/// object until the adapters grasp it).
+/// A simulation of `model` with the object of `kind` where the hand's adapter grasps it, in
+/// zero gravity (nothing holds the object until the adapter grasps it).
 pub fn build_sim(model: &HandModel, kind: ObjectKind) -> Result<(Sim, Option<ObjectId>)> {
-    let mut sim = Sim::new(
-        model,
-        &SimConfig {
-            gravity: Vec3::ZERO,
-            ..SimConfig::default()
-        },
-    )?;
-    let id = object_spec(kind).map(|s| sim.add_object(&s));
-    Ok((sim, id))
+    Ok(SlaveHand::new(model, kind)?.into_sim())
 }
 
 /// The trainer: operator → HandyMan → master → wire → slave, plus the simulated hand.
@@ -145,8 +141,7 @@ pub struct Trainer {
     sessions: u32,
     pipeline: Pipeline,
     slave: Slave,
-    sim: Sim,
-    object: Option<ObjectId>,
+    hand: SlaveHand,
     time: f64,
     sim_skipped: f64,
     reports: Vec<CycleReport>,
@@ -177,10 +172,22 @@ impl std::fmt::Debug for Trainer {
 }
 
 impl Trainer {
-    /// What the window says about the hand until the adapters are wired in.
-    pub const ADAPTER_NOTE: &'static str = "Adapters not wired in yet: slave tasks are not \
-        executed; the hand holds its default pose under the engine's joint impedance control \
-        and the box floats in zero gravity.";
+    /// One line on the slave's adapter for the window: its phase and contacts, or why it
+    /// refused the task.
+    pub fn adapter_status(&self) -> String {
+        let name = self.hand.adapter_name();
+        if let Some(e) = self.hand.error() {
+            return format!("{name} adapter: {e}");
+        }
+        match self.hand.report() {
+            Some(r) if r.assigned > 0 => format!(
+                "{name} adapter: {:?}, {}/{} fingers touching",
+                r.phase, r.in_contact, r.assigned
+            ),
+            Some(r) => format!("{name} adapter: {:?}", r.phase),
+            None => format!("{name} adapter: starting"),
+        }
+    }
 
     /// A trainer on the built-in DLR/HIT Hand II.
     pub fn new(cfg: TrainerConfig) -> Result<Self> {
@@ -199,7 +206,7 @@ impl Trainer {
         let hcfg = HandymanConfig::default();
         let capacity = (cfg.history_s.max(0.04) / hcfg.cycle_s).ceil() as usize;
         let pipeline = Pipeline::new(hcfg, MasterState::Standby)?;
-        let (sim, object) = build_sim(model, cfg.object)?;
+        let hand = SlaveHand::new(model, cfg.object)?;
         let mut operator = SyntheticOperator::new(cfg.seed);
         let (samples, labels) = render_session(&mut operator, cfg.rate_hz, 0.0)?;
         Ok(Self {
@@ -212,8 +219,7 @@ impl Trainer {
             sessions: 1,
             pipeline,
             slave: Slave::new(),
-            sim,
-            object,
+            hand,
             time: 0.0,
             sim_skipped: 0.0,
             reports: Vec::new(),
@@ -339,13 +345,14 @@ impl Trainer {
 
     fn step_sim(&mut self) {
         let dt = f64::from(self.cfg.sim_dt);
-        let behind = self.time - self.sim_skipped - self.sim.time();
+        let behind = self.time - self.sim_skipped - self.hand.sim().time();
         let needed = (behind / dt).floor().max(0.0) as usize;
         let n = needed.min(self.cfg.max_sim_steps);
         if needed > n {
             self.sim_skipped += (needed - n) as f64 * dt;
         }
-        self.sim.step_n(n, self.cfg.sim_dt);
+        let input = tasklib::adapter::TaskInput::from_slave(&self.slave);
+        self.hand.advance(&input, n, self.cfg.sim_dt);
     }
 
     /// Simulated time (s).
@@ -356,7 +363,7 @@ impl Trainer {
     /// Simulated physics time (s); behind [`Self::time`] by at most one physics step plus
     /// whatever was skipped (see [`TrainerConfig::max_sim_steps`]).
     pub fn sim_time(&self) -> f64 {
-        self.sim.time()
+        self.hand.sim().time()
     }
 
     /// Simulated time skipped because a step asked for more than `max_sim_steps` (s).
@@ -437,24 +444,23 @@ impl Trainer {
 
     /// The simulation.
     pub fn sim(&self) -> &Sim {
-        &self.sim
+        self.hand.sim()
     }
 
     /// The object, if any.
     pub fn object(&self) -> Option<ObjectId> {
-        self.object
+        self.hand.object()
     }
 
-    /// The task frame in the world, when there is an object. Placeholder until the adapters
-    /// provide it: the object's initial position, axes of the palm.
+    /// The task frame in the world: the adapter's, once a grasp latched it, else where the
+    /// object was placed.
     pub fn task_frame(&self) -> Option<Pose> {
-        self.object
-            .map(|_| Pose::from_translation(Vec3::from_array(OBJECT_POSITION)))
+        self.hand.task_frame()
     }
 
     /// Draws the hand and the object (through the engine's drawing interface).
     pub fn draw(&self, d: &mut dyn DebugDraw) {
-        self.sim.debug_draw(d);
+        self.hand.sim().debug_draw(d);
     }
 }
 

@@ -127,7 +127,8 @@ fn the_hand_holds_its_pose_and_the_object_stays_put() -> Result<()> {
     }
     let id = tr.object().ok_or(Error::Invalid("no object".into()))?;
     let pose = tr.sim().object_pose(id)?;
-    assert!((pose.translation - Vec3::from_array(OBJECT_POSITION)).length() < 0.01);
+    let start = engine::Vec3::from_array(OBJECT_POSITION);
+    assert!((pose.translation - start).length() < 0.01);
     assert!(!tr.sim().has_non_finite_state());
     Ok(())
 }
@@ -137,5 +138,46 @@ fn object_kinds_parse() {
     assert_eq!("box".parse::<ObjectKind>().ok(), Some(ObjectKind::Box));
     assert_eq!("none".parse::<ObjectKind>().ok(), Some(ObjectKind::None));
     assert!("teapot".parse::<ObjectKind>().is_err());
-    assert!(object_spec(ObjectKind::None).is_none());
+    assert!(object_spec(ObjectKind::None, Pose::IDENTITY, 0.05).is_none());
+}
+
+#[test]
+fn the_demo_session_grasps_and_moves_the_box_through_the_adapter() -> Result<()> {
+    let mut tr = Trainer::new(TrainerConfig::default())?;
+    let id = tr.object().ok_or(Error::Invalid("no object".into()))?;
+    let mut held_for = 0.0;
+    let mut moved = 0.0f32;
+    let mut start = None;
+    for _ in 0..(60.0 / 0.02) as usize {
+        tr.step(0.02)?;
+        let r = tr.hand.report();
+        if matches!(
+            tr.slave_state(),
+            SlaveState::Grasp(_) | SlaveState::Manipulate { .. }
+        ) && r.is_some_and(|r| {
+            r.phase == tasklib::adapter::Phase::Hold
+                || r.phase == tasklib::adapter::Phase::Manipulate
+        }) {
+            held_for += 0.02;
+            let p = tr.sim().object_pose(id)?.translation;
+            let s = *start.get_or_insert(p);
+            moved = moved.max((p - s).length());
+        }
+        if held_for > 5.0 && moved > 0.005 {
+            break;
+        }
+    }
+    assert!(
+        held_for > 5.0,
+        "held {held_for:.1} s; {}",
+        tr.adapter_status()
+    );
+    assert!(
+        moved > 0.005,
+        "the box moved {:.1} mm while held",
+        moved * 1e3
+    );
+    assert!(tr.task_frame().is_some());
+    assert!(tr.adapter_status().starts_with("dlr_hit_hand adapter"));
+    Ok(())
 }

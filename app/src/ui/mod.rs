@@ -379,7 +379,10 @@ impl TrainerApp {
                 ui.colored_label(egui::Color32::from_rgb(240, 90, 80), format!("error: {e}"));
             }
         });
-        ui.colored_label(egui::Color32::from_rgb(230, 190, 90), Trainer::ADAPTER_NOTE);
+        ui.colored_label(
+            egui::Color32::from_rgb(230, 190, 90),
+            self.trainer.adapter_status(),
+        );
         ui.small(SHORTCUTS);
     }
 
