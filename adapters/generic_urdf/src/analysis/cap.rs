@@ -98,7 +98,9 @@ fn reach_along(g: &Geometry, pose: Pose, dir: Vec3) -> f32 {
     }
 }
 
-/// A sphere cap through `tip` (the mesh's furthest point along `dir`) fitting `vertices`.
+/// A sphere cap at `tip` (the mesh's furthest point along `dir`) fitting `vertices`: a
+/// least-squares sphere through the vertices near the tip, accepted when every vertex of the
+/// cap (beyond its centre along `dir`) lies on it.
 fn fit_cap(vertices: &[Vec3], tip: Vec3, dir: Vec3) -> Option<Cap> {
     let depth = |v: Vec3| (tip - v).dot(dir);
     let perp = |v: Vec3| {
@@ -106,16 +108,22 @@ fn fit_cap(vertices: &[Vec3], tip: Vec3, dir: Vec3) -> Option<Cap> {
         (d - dir * d.dot(dir)).length()
     };
     let extent = vertices.iter().map(|&v| depth(v)).fold(0.0f32, f32::max);
-    // The cap's radius: its widest section within half the shape's length of the tip.
-    let radius = vertices
+    // A first guess of the radius: the widest section within half the shape's length of the
+    // tip (a little more than the radius when the tip point is off the cap's axis).
+    let guess = vertices
         .iter()
         .filter(|&&v| depth(v) <= extent / 2.0)
         .map(|&v| perp(v))
         .fold(0.0f32, f32::max);
-    if radius <= 0.0 || !radius.is_finite() {
+    if guess <= 0.0 || !guess.is_finite() {
         return None;
     }
-    let centre = tip - dir * radius;
+    let near: Vec<Vec3> = vertices
+        .iter()
+        .copied()
+        .filter(|&v| depth(v) <= guess)
+        .collect();
+    let (centre, radius) = fit_sphere(&near)?;
     let cap: Vec<Vec3> = vertices
         .iter()
         .copied()
@@ -125,6 +133,48 @@ fn fit_cap(vertices: &[Vec3], tip: Vec3, dir: Vec3) -> Option<Cap> {
         .iter()
         .all(|&v| ((v - centre).length() - radius).abs() <= FIT_TOLERANCE * radius);
     (round && cap.len() >= MIN_CAP_VERTICES).then_some(Cap { centre, radius })
+}
+
+/// The least-squares sphere through `points` (algebraic fit: `|p|² = 2 c·p + d`), as centre
+/// and radius; `None` when the points do not span a sphere.
+fn fit_sphere(points: &[Vec3]) -> Option<(Vec3, f32)> {
+    if points.len() < 4 {
+        return None;
+    }
+    // Relative to the mean, in f64, for conditioning.
+    let mean = points.iter().fold(Vec3::ZERO, |s, p| s + *p) / points.len() as f32;
+    let mut m = [[0.0f64; 5]; 4];
+    for p in points {
+        let v = *p - mean;
+        let row = [2.0 * v.x as f64, 2.0 * v.y as f64, 2.0 * v.z as f64, 1.0];
+        let b = v.length_squared() as f64;
+        for (i, ri) in row.iter().enumerate() {
+            for (j, rj) in row.iter().enumerate() {
+                m[i][j] += ri * rj;
+            }
+            m[i][4] += ri * b;
+        }
+    }
+    // Gaussian elimination with partial pivoting.
+    for c in 0..4 {
+        let pivot = (c..4).max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))?;
+        m.swap(c, pivot);
+        if m[c][c].abs() < 1e-18 {
+            return None;
+        }
+        for r in 0..4 {
+            if r != c {
+                let f = m[r][c] / m[c][c];
+                for k in c..5 {
+                    m[r][k] -= f * m[c][k];
+                }
+            }
+        }
+    }
+    let x: Vec<f64> = (0..4).map(|i| m[i][4] / m[i][i]).collect();
+    let c = Vec3::new(x[0] as f32, x[1] as f32, x[2] as f32);
+    let r2 = x[3] + (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    (r2 > 0.0 && r2.is_finite()).then(|| (mean + c, r2.sqrt() as f32))
 }
 
 #[cfg(test)]
@@ -164,5 +214,15 @@ mod tests {
             })
             .collect();
         assert!(fit_cap(&cube, Vec3::new(0.01, 0.01, 0.01), Vec3::Z).is_none());
+    }
+
+    #[test]
+    fn an_off_axis_tip_point_still_finds_the_cap() {
+        let v = capped_cylinder(0.012);
+        let dir = Vec3::new(0.1, 0.0, 1.0).normalize();
+        let tip = dir * 0.012;
+        let cap = fit_cap(&v, tip, dir).unwrap();
+        assert!((cap.radius - 0.012).abs() < 3e-4, "{cap:?}");
+        assert!(cap.centre.length() < 5e-4, "{cap:?}");
     }
 }
