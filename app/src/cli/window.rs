@@ -10,8 +10,8 @@ use crate::ui::TrainerApp;
 /// Arguments of `taskman window`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
-    /// The hand: `builtin:dlr_hit_hand` or a URDF file (until the generic adapter is wired in,
-    /// any hand just holds its pose).
+    /// The hand: `builtin:dlr_hit_hand` (its own adapter) or a URDF file (the generic
+    /// adapter).
     #[arg(long, default_value = "builtin:dlr_hit_hand")]
     pub hand: String,
     /// Synthetic operator seed.
