@@ -41,6 +41,9 @@ struct Active {
     q_prev: Vec<f32>,
     /// Whether the last target was out of reach.
     saturated: bool,
+    /// The displacement solved for: the slave's targets, rate-limited
+    /// ([`GraspConfig::max_task_speed`]).
+    ramped: [f32; 6],
     latched: bool,
 }
 
@@ -251,6 +254,7 @@ impl DlrHitHand {
             q_ik: vec![0.0; self.dof_names.len()],
             q_prev: vec![0.0; self.dof_names.len()],
             saturated: false,
+            ramped: [0.0; 6],
             latched: false,
         }
     }
@@ -330,14 +334,21 @@ impl DlrHitHand {
             }
             if a.latched {
                 a.q_prev.copy_from_slice(&a.q_ik);
+                let before = a.ramped;
+                engine::taskspace::grasp::ramp(
+                    &mut a.ramped,
+                    &input.targets,
+                    cfg.max_task_speed * dt,
+                );
                 let r = self
                     .space
-                    .solve(&input.targets, &mut a.q_ik)
+                    .solve(&a.ramped, &mut a.q_ik)
                     .map_err(|e| tasklib::Error::Effector(e.to_string()))?;
                 self.last_ik_error = r.max_error;
                 if r.max_error > cfg.ik_tolerance {
                     // Outside the grasp's workspace: stay at the last reachable pose.
                     a.q_ik.copy_from_slice(&a.q_prev);
+                    a.ramped = before;
                     a.saturated = true;
                 } else {
                     a.saturated = false;

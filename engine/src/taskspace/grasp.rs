@@ -43,6 +43,22 @@ pub struct GraspConfig {
     /// A fingertip target the IK misses by more than this is out of reach (m): the fingers
     /// stay at the last reachable pose.
     pub ik_tolerance: f32,
+    /// Fastest the object is moved towards the commanded displacement (mm/s or deg/s per
+    /// DoF, [`ramp`]): a target that jumps — a link resuming after a hold, a saturated
+    /// command coming back into reach — moves the object at this speed, never at once.
+    pub max_task_speed: f32,
+}
+
+/// Moves `current` towards `goal` by at most `max_step` per DoF (mm or deg): the displacement
+/// the task space is actually asked for ([`GraspConfig::max_task_speed`]). Non-finite goals
+/// leave their DoF where it is.
+pub fn ramp(current: &mut [f32; 6], goal: &[f32; 6], max_step: f32) {
+    let step = max_step.max(0.0);
+    for (c, g) in current.iter_mut().zip(goal) {
+        if g.is_finite() {
+            *c += (g - *c).clamp(-step, step);
+        }
+    }
 }
 
 impl Default for GraspConfig {
@@ -63,6 +79,7 @@ impl Default for GraspConfig {
             max_grip_torque: 0.3,
             settle_time: 0.2,
             ik_tolerance: 1e-3,
+            max_task_speed: 60.0,
         }
     }
 }
@@ -293,6 +310,17 @@ mod tests {
         };
         let h = f.hold_targets(&r.closing, &cfg).unwrap();
         assert!((h[1] - (-0.1 - cfg.squeeze())).abs() < 1e-6);
+    }
+
+    #[test]
+    fn ramp_bounds_each_dof_step_and_ignores_nan() {
+        let mut c = [0.0; 6];
+        ramp(&mut c, &[10.0, -0.2, f32::NAN, 0.0, 3.0, -10.0], 0.5);
+        assert_eq!(c, [0.5, -0.2, 0.0, 0.0, 0.5, -0.5]);
+        for _ in 0..100 {
+            ramp(&mut c, &[10.0; 6], 0.5);
+        }
+        assert_eq!(c, [10.0; 6]);
     }
 
     #[test]

@@ -205,3 +205,34 @@ fn survey_all_directions() {
         );
     }
 }
+
+#[test]
+fn a_jumping_target_moves_the_box_at_a_bounded_speed() {
+    let mut rig = Rig::new();
+    let start = grasp(&mut rig);
+    let frame = rig.adapter.task_frame().unwrap();
+    let manip: Manipulation = "YTP".parse().unwrap();
+    let state = SlaveState::Manipulate {
+        mode: FingerMode::Three,
+        manip,
+    };
+    let speed = rig.adapter.config().max_task_speed;
+    let along = |rig: &Rig| frame.displacement_of(rig.box_pose() * start.inverse())[3];
+    // The slave's target jumps to 15 mm at once (as after a link outage).
+    for _ in 0..10 {
+        rig.cycle(TaskCommand { state, dx: 15.0 });
+    }
+    let after_100ms = along(&rig);
+    assert!(
+        after_100ms <= speed * 0.1 + 1.0,
+        "moved {after_100ms:.1} mm in 0.1 s (limit {speed} mm/s)"
+    );
+    for _ in 0..90 {
+        rig.cycle(TaskCommand { state, dx: 15.0 });
+    }
+    let after_1s = along(&rig);
+    assert!(
+        (after_1s - 15.0).abs() < 1.5,
+        "reaches the target: {after_1s:.1} mm"
+    );
+}
