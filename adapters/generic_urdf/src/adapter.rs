@@ -66,6 +66,9 @@ pub struct GraspSite {
     pub centre: [f32; 3],
     /// Unit direction from the thumb towards the opposing fingers.
     pub axis: [f32; 3],
+    /// Unit direction across the opposing fingertips, perpendicular to `axis` (zero with a
+    /// single opposing finger): a box's edge goes along it, so its face is centred under them.
+    pub spread: [f32; 3],
     /// Distance between the thumb and the opposing fingertips there (m); an object somewhat
     /// narrower than this fits.
     pub width: f32,
@@ -103,13 +106,16 @@ impl GenericUrdf {
     }
 
     /// The gains [`GenericUrdf::new`] uses: [`GraspConfig::default`] with twice its hold
-    /// squeeze (0.06 rad, grip torque capped at 0.6 N·m). Corpus hands standing as their URDF
-    /// has them (fingers up) carry the box by friction alone; with the default squeeze the
-    /// Schunk SVH's short, mimic-coupled fingers let it slide out.
+    /// squeeze (0.06 rad, grip torque capped at 0.6 N·m) and 2.5 × its joint damping
+    /// (0.05 N·m·s/rad). Corpus hands standing as their URDF has them (fingers up) carry the
+    /// box by friction alone; with the default squeeze the Schunk SVH's short, mimic-coupled
+    /// fingers let it slide out, and with the default damping the Allegro's heavier fingers
+    /// let a +Y rotation leak ~0.7° into the other axes (0.04–0.05 keeps it under 0.5°).
     pub fn default_config() -> GraspConfig {
         GraspConfig {
             hold_squeeze: 0.06,
             max_grip_torque: 0.6,
+            damping: 0.05,
             ..GraspConfig::default()
         }
     }

@@ -101,14 +101,23 @@ pub fn adapter_for(
     let adapter = generic_urdf::GenericUrdf::new(model, overrides)
         .map_err(|e| Error::Invalid(format!("{}: {e}", model.name)))?;
     let site = adapter.grasp_site(mode).map(|s| ObjectSite {
-        pose: Pose::from_parts(
-            Vec3::from_array(s.centre),
-            Rotation::from_rotation_arc(Vec3::X, Vec3::from_array(s.axis)),
-        ),
+        pose: Pose::from_parts(Vec3::from_array(s.centre), generic_orientation(&s)),
         // The grasp search sized the object: its faces are where the fingertip pads meet it.
         width: s.width,
     });
     Ok((Box::new(adapter), site))
+}
+
+/// A generic hand's object orientation: X along the grasp axis, Y along the opposing
+/// fingertips' spread (when there are several), so a box face is centred under them.
+fn generic_orientation(s: &generic_urdf::GraspSite) -> Rotation {
+    let axis = Vec3::from_array(s.axis);
+    let towards_axis = Rotation::from_rotation_arc(Vec3::X, axis);
+    let spread = Vec3::from_array(s.spread);
+    if spread.length() < 0.5 {
+        return towards_axis;
+    }
+    Rotation::from_rotation_arc(towards_axis * Vec3::Y, spread) * towards_axis
 }
 
 /// Slave + adapter + simulated hand + object, advanced one control cycle at a time.

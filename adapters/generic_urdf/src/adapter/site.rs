@@ -19,8 +19,10 @@ use super::{FingerCtl, GraspSite, N};
 /// The smallest object the search places, as a share of the opposing fingers' mean length…
 const MIN_GAP_SHARE: f32 = 0.25;
 /// …and the size it prefers among the poses that press about as straight
-/// ([`SCORE_SLACK`]).
-const PREFERRED_GAP_SHARE: f32 = 0.35;
+/// ([`SCORE_SLACK`]): a larger object keeps the round tips away from its edges while they
+/// roll (on the Allegro, 35 % put the index and middle caps ~5 mm from the box's edges and
+/// rotations leaked ~1° into the other axes).
+const PREFERRED_GAP_SHARE: f32 = 0.5;
 /// Poses whose pressing directions are within this (cosine) of the best count as as good.
 const SCORE_SLACK: f32 = 0.05;
 /// Points checked along the preshape sweep.
@@ -142,10 +144,16 @@ pub(super) fn search(
                 let score = cos_t.min(cos_o);
                 if score > 0.0 {
                     let centre = t + axis * (r_thumb + gap / 2.0);
+                    let across = match (tips.first(), tips.last()) {
+                        (Some(a), Some(b)) => *b - *a,
+                        _ => Vec3::ZERO,
+                    };
+                    let spread = (across - axis * across.dot(axis)).normalize_or_zero();
                     let found = Found {
                         site: GraspSite {
                             centre: centre.to_array(),
                             axis: axis.to_array(),
+                            spread: spread.to_array(),
                             width: gap,
                         },
                         preshape: pre.clone(),
