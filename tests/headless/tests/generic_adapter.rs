@@ -94,6 +94,15 @@ fn allegro_has_four_fingers_and_a_thumb() {
             thumb[0]
         );
         assert!(a.fingers.iter().all(|f| f.dof == 4), "{rel}");
+        // link_tip.obj is a hemisphere of r 12 mm on a cylinder: every tip rolls.
+        for f in &a.fingers {
+            assert!((f.tip_radius - 0.012).abs() < 5e-4, "{rel}: {f:?}");
+        }
+        let site = GenericUrdf::new(&model, None)
+            .unwrap()
+            .grasp_site(FingerMode::Three)
+            .unwrap();
+        assert!(site.width > 0.04 && site.width < 0.1, "{rel}: {site:?}");
         for code in ["GRASP2", "GRASP3", "GRASP5", "2:XTP", "3:YRN", "5:ZTP"] {
             assert!(supports(&a, code), "{rel}: {code}: {:?}", a.refused);
         }
@@ -128,6 +137,10 @@ fn schunk_svh_has_five_fingers_with_mimic_couplings() {
         }
         let r = refusal(&a, "3:XTP");
         assert!(r.contains("thumb") && r.contains("DoF"), "{rel}: {r}");
+        // Ring and little hang on the thumb's opposition coupling: GRASP3 is index + middle.
+        let three = generic_urdf::support::assigned(&a.fingers, FingerMode::Three).unwrap();
+        let three: Vec<&str> = three.iter().map(|&i| a.fingers[i].name.as_str()).collect();
+        assert_eq!(three, ["thumb", "index", "middle"], "{rel}");
         smoke(&model, FingerMode::Two, 2);
     }
 }
