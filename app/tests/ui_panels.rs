@@ -43,7 +43,7 @@ fn main_panels_show_the_chain() {
     h.get_by_label_contains("Master  ");
     h.get_by_label_contains("Slave  ");
     h.get_by_label_contains("bytes/s");
-    h.get_by_label_contains("Adapters not wired in yet");
+    h.get_by_label_contains("dlr_hit_hand adapter:");
     assert!(h.state().trainer().cycles() > 400);
 }
 
@@ -67,4 +67,51 @@ fn pause_and_step_drive_simulated_time() {
     h.get_by_label("Run").click();
     h.run_steps(2);
     assert!(h.state().is_running());
+}
+
+#[test]
+fn the_hand_panel_opens_a_urdf_and_shows_its_findings() {
+    let mut h = harness(app_after(0.5));
+    h.get_by_label("Hand").click();
+    h.run_steps(2);
+    h.get_by_label_contains("dlr_hit_hand: palm palm, 5 fingers");
+    h.get_by_label_contains("thumb (thumb):");
+    h.get_by_label_contains("supported tasks (");
+    // A bad path: the error is shown and the hand stays.
+    h.state_mut().send(taskman::ui::UiCommand::OpenHand(
+        "/nonexistent/hand.urdf".into(),
+    ));
+    h.state_mut().logic_step(0.02);
+    h.run_steps(2);
+    h.get_by_label_contains("/nonexistent/hand.urdf");
+    assert!(
+        h.state()
+            .trainer()
+            .adapter_status()
+            .starts_with("dlr_hit_hand")
+    );
+    // Any URDF from the corpus gets the generic adapter.
+    let Some(dir) = std::env::var_os("TASKMAN_HAND_CORPUS") else {
+        println!("skipped the corpus hand: TASKMAN_HAND_CORPUS is not set");
+        return;
+    };
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(dir);
+    let urdf = dir.join("allegro_hand/allegro_hand_right.urdf");
+    h.state_mut().send(taskman::ui::UiCommand::OpenHand(
+        urdf.to_string_lossy().into_owned(),
+    ));
+    for _ in 0..10 {
+        h.state_mut().logic_step(0.05);
+    }
+    h.run_steps(2);
+    h.get_by_label_contains("allegro_right: palm");
+    h.get_by_label_contains("(thumb)");
+    assert!(
+        h.state()
+            .trainer()
+            .adapter_status()
+            .starts_with("allegro_right adapter")
+    );
 }

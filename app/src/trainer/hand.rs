@@ -25,6 +25,8 @@ pub struct SlaveHand {
     pending: f64,
     last: Option<CycleReport>,
     error: Option<String>,
+    /// Trainer time at which this simulation started (s).
+    offset: f64,
 }
 
 impl std::fmt::Debug for SlaveHand {
@@ -71,6 +73,7 @@ impl SlaveHand {
             pending: 0.0,
             last: None,
             error: None,
+            offset: 0.0,
         })
     }
 
@@ -104,6 +107,17 @@ impl SlaveHand {
             }
             Err(e) => self.error = Some(e.to_string()),
         }
+    }
+
+    /// Counts `t` seconds as already simulated (a hand opened mid-session starts at the
+    /// trainer's clock instead of catching up).
+    pub fn skip_to(&mut self, t: f64) {
+        self.offset = t - self.hand.inner().time();
+    }
+
+    /// Simulated time, on the trainer's clock (s).
+    pub fn time(&self) -> f64 {
+        self.hand.inner().time() + self.offset
     }
 
     /// The simulation and its object, without the adapter (for still renders).

@@ -142,6 +142,8 @@ pub struct Trainer {
     pipeline: Pipeline,
     slave: Slave,
     hand: SlaveHand,
+    /// What the generic adapter's analysis found in the hand (fingers, thumb, tasks).
+    findings: Option<generic_urdf::HandAnalysis>,
     time: f64,
     sim_skipped: f64,
     reports: Vec<CycleReport>,
@@ -172,6 +174,29 @@ impl std::fmt::Debug for Trainer {
 }
 
 impl Trainer {
+    /// Replaces the hand with `spec` (`builtin:dlr_hit_hand` or a URDF path): its adapter (the
+    /// DLR/HIT one or the generic one), a fresh object at its grasp site, the slave back in
+    /// standby (the master resynchronises), and the analysis `taskman check-urdf` prints. On
+    /// error the current hand stays.
+    pub fn open_hand(&mut self, spec: &str) -> Result<()> {
+        let model = engine::builtin::load_hand(spec, &Default::default())?;
+        let findings = generic_urdf::analyse_with_toml(&model, None)
+            .map_err(|e| Error::Invalid(format!("{spec}: {e}")))?;
+        let mut hand = SlaveHand::new(&model, self.cfg.object)?;
+        // Start the new simulation at the trainer's clock, so it is not run to catch up.
+        hand.skip_to(self.time - self.sim_skipped);
+        self.hand = hand;
+        self.findings = Some(findings);
+        self.slave = Slave::new();
+        Ok(())
+    }
+
+    /// The hand's analysis (fingers, thumb, supported and refused tasks), as `taskman
+    /// check-urdf` reports it.
+    pub fn hand_findings(&self) -> Option<&generic_urdf::HandAnalysis> {
+        self.findings.as_ref()
+    }
+
     /// One line on the slave's adapter for the window: its phase and contacts, or why it
     /// refused the task.
     pub fn adapter_status(&self) -> String {
@@ -220,6 +245,7 @@ impl Trainer {
             pipeline,
             slave: Slave::new(),
             hand,
+            findings: generic_urdf::analyse_with_toml(model, None).ok(),
             time: 0.0,
             sim_skipped: 0.0,
             reports: Vec::new(),
@@ -345,7 +371,7 @@ impl Trainer {
 
     fn step_sim(&mut self) {
         let dt = f64::from(self.cfg.sim_dt);
-        let behind = self.time - self.sim_skipped - self.hand.sim().time();
+        let behind = self.time - self.sim_skipped - self.hand.time();
         let needed = (behind / dt).floor().max(0.0) as usize;
         let n = needed.min(self.cfg.max_sim_steps);
         if needed > n {
@@ -363,7 +389,7 @@ impl Trainer {
     /// Simulated physics time (s); behind [`Self::time`] by at most one physics step plus
     /// whatever was skipped (see [`TrainerConfig::max_sim_steps`]).
     pub fn sim_time(&self) -> f64 {
-        self.hand.sim().time()
+        self.hand.time()
     }
 
     /// Simulated time skipped because a step asked for more than `max_sim_steps` (s).

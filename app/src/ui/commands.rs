@@ -15,6 +15,8 @@ use crate::trainer::{LiveInput, Trainer};
 pub enum UiCommand {
     /// Back to the looping demo session.
     UseDemo,
+    /// Open another hand (`builtin:dlr_hit_hand` or a URDF path) with its adapter.
+    OpenHand(String),
     /// The synthetic operator on request (gesture picker), seeded.
     UseSynthetic(u64),
     /// Replay a trace file (any supported format).
@@ -200,6 +202,7 @@ pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Resu
     let r: crate::Result<()> = (|| {
         match cmd {
             UiCommand::UseDemo => tr.set_input(None)?,
+            UiCommand::OpenHand(spec) => tr.open_hand(spec)?,
             UiCommand::UseSynthetic(_)
             | UiCommand::OpenReplay(_)
             | UiCommand::OpenGlove(_)

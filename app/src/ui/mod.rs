@@ -7,6 +7,7 @@
 //! can be driven headless (egui_kittest) with the same code.
 
 pub mod commands;
+pub mod hand_panel;
 pub mod input_panel;
 pub mod panels;
 pub mod states;
@@ -136,6 +137,7 @@ pub struct TrainerApp {
     mode: Mode,
     commands: Vec<UiCommand>,
     input_ui: input_panel::InputUi,
+    hand_ui: hand_panel::HandUi,
     training_ui: training_panel::TrainingUi,
     history: HistoryState,
 }
@@ -164,6 +166,7 @@ impl TrainerApp {
             mode: Mode::Live,
             commands: Vec::new(),
             input_ui: input_panel::InputUi::default(),
+            hand_ui: hand_panel::HandUi::default(),
             training_ui: training_panel::TrainingUi::default(),
             history: HistoryState::new(HistoryState::default_path()),
         }
@@ -271,9 +274,12 @@ impl TrainerApp {
     /// queued single steps while paused. `wall_dt` is clamped to 0..=0.1 s.
     pub fn logic_step(&mut self, wall_dt: f64) {
         for cmd in std::mem::take(&mut self.commands) {
-            self.input_ui.error = None;
-            if let Err(e) = commands::apply(&cmd, &mut self.trainer, &mut self.history) {
-                self.input_ui.error = Some(e);
+            let hand = matches!(cmd, UiCommand::OpenHand(_));
+            let result = commands::apply(&cmd, &mut self.trainer, &mut self.history);
+            if hand {
+                self.hand_ui.error = result.err();
+            } else {
+                self.input_ui.error = result.err();
             }
         }
         let dt = if self.running {
@@ -390,6 +396,12 @@ impl TrainerApp {
         let tr = &self.trainer;
         ui.heading("Input");
         input_panel::show(ui, tr, &mut self.input_ui, &mut self.commands);
+        ui.separator();
+        egui::CollapsingHeader::new(egui::RichText::new("Hand").heading())
+            .default_open(false)
+            .show(ui, |ui| {
+                hand_panel::show(ui, tr, &mut self.hand_ui, &mut self.commands);
+            });
         ui.separator();
         if self.mode == Mode::Training {
             ui.heading("Training");
