@@ -19,7 +19,15 @@ pub trait DebugDraw {
     fn object(&mut self, object: &str, pose: Pose, shape: &ObjectShape, color: [f32; 4]) {
         let _ = (object, pose, shape, color);
     }
+    /// Draws a contact of a hand link: where, its normal (into the link) and its normal force
+    /// (N). The default draws the normal as a line, 5 mm per newton.
+    fn contact(&mut self, point: Vec3, normal: Vec3, force: f32) {
+        self.line(point, point + normal * (0.005 * force), CONTACT_COLOR);
+    }
 }
+
+/// Colour of contact points and force arrows.
+pub const CONTACT_COLOR: [f32; 4] = [0.95, 0.2, 0.25, 1.0];
 
 /// Colour of objects.
 pub const OBJECT_COLOR: [f32; 4] = [0.85, 0.75, 0.3, 1.0];
@@ -49,6 +57,9 @@ impl Sim {
         }
         for (name, pose, shape) in self.object_shapes() {
             d.object(&name, pose, &shape, OBJECT_COLOR);
+        }
+        for c in self.contact_points() {
+            d.contact(c.point, c.normal, c.force);
         }
     }
 

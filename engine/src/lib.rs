@@ -50,4 +50,5 @@ pub use hand::HandOptions;
 pub use model::HandModel;
 pub use objects::{ObjectId, ObjectShape, ObjectSpec, PistolSpec, PuckSpec, TableSpec};
 pub use rapier3d::math::{Pose, Rotation, Vec3};
+pub use sensing::ContactPoint;
 pub use sim::{RunControl, Sim, SimConfig, Snapshot};

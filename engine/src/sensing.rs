@@ -11,7 +11,69 @@ pub const CONTACT_DIST: f32 = 1e-4;
 /// …or when it carries more than this normal force (N).
 pub const MIN_CONTACT_FORCE: f32 = 1e-3;
 
+/// One contact point between a hand link and anything that is not the hand (world frame).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactPoint {
+    /// The hand link's name.
+    pub link: String,
+    /// Where it touches (m, on the link's surface).
+    pub point: rapier3d::math::Vec3,
+    /// Unit contact normal, pointing from the other body into the link.
+    pub normal: rapier3d::math::Vec3,
+    /// Normal force at this point over the last step (N).
+    pub force: f32,
+}
+
 impl Sim {
+    /// Every active contact point of a hand link, with its normal and force (for drawing
+    /// contacts; [`Sim::link_contacts`] is the per-link readout the adapters use).
+    pub fn contact_points(&self) -> Vec<ContactPoint> {
+        let model = &self.hand.model;
+        let inv_dt = 1.0 / self.last_dt.max(1e-6);
+        let mut out = Vec::new();
+        for pair in self.world.narrow_phase.contact_pairs() {
+            if !pair.has_any_active_contact() {
+                continue;
+            }
+            let tag = |h| {
+                self.world
+                    .colliders
+                    .get(h)
+                    .map(|c| c.user_data)
+                    .unwrap_or(0)
+            };
+            let (a, b) = (tag(pair.collider1), tag(pair.collider2));
+            let (link, sign) = match (a & TAG_MASK == TAG_HAND, b & TAG_MASK == TAG_HAND) {
+                (true, false) => (a, -1.0),
+                (false, true) => (b, 1.0),
+                _ => continue,
+            };
+            let Some(name) = model
+                .links
+                .get((link & 0xffff_ffff) as usize)
+                .map(|l| &l.name)
+            else {
+                continue;
+            };
+            let Some(c1) = self.world.colliders.get(pair.collider1) else {
+                continue;
+            };
+            let pose1 = *c1.position();
+            for m in pair.manifolds() {
+                let normal = m.data.normal * sign;
+                for p in m.points.iter().filter(|p| p.dist <= CONTACT_DIST) {
+                    out.push(ContactPoint {
+                        link: name.clone(),
+                        point: pose1.transform_point(p.local_p1),
+                        normal,
+                        force: p.data.impulse * inv_dt,
+                    });
+                }
+            }
+        }
+        out
+    }
+
     /// Contact readouts of every hand link that has collision shapes: whether it touches
     /// anything but the hand, and the total normal force on it (N) over the last step.
     pub fn link_contacts(&self) -> Vec<LinkContact> {

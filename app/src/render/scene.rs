@@ -236,6 +236,22 @@ impl DebugDraw for Frame {
         }
     }
 
+    /// A contact: a small red sphere where it touches and an arrow along its normal, 5 mm
+    /// per newton (at most 4 cm).
+    fn contact(&mut self, point: Vec3, normal: Vec3, force: f32) {
+        let c = engine::debug_draw::CONTACT_COLOR;
+        self.push(
+            MeshRef::Prim(Prim::Sphere),
+            Pose::from_translation(point),
+            Vec3::splat(0.004),
+            c,
+        );
+        let len = (0.005 * force).clamp(0.0, 0.04);
+        if len > 1e-4 {
+            self.segment(point, point + normal * len, 0.0012, c);
+        }
+    }
+
     fn object(&mut self, _object: &str, pose: Pose, shape: &ObjectShape, color: [f32; 4]) {
         match *shape {
             ObjectShape::Box { size } => self.push(MeshRef::Prim(Prim::Box), pose, size, color),

@@ -177,7 +177,7 @@ fn end_effector_trait_drives_the_hand() {
 
 #[test]
 fn contacts_and_torque_show_a_pressing_finger() {
-    let (mut sim, _) = scene_with_box();
+    let (mut sim, id) = scene_with_box();
     sim.step_n(600, 0.001);
     let c = sim.link_contacts();
     let touching: Vec<&str> = c
@@ -200,6 +200,24 @@ fn contacts_and_torque_show_a_pressing_finger() {
         .map(|c| c.normal_force)
         .sum();
     assert!(force > 0.5, "index normal force {force}");
+    // The same contacts as points with normals and forces (what the viewport draws).
+    let points = sim.contact_points();
+    let index: Vec<_> = points
+        .iter()
+        .filter(|p| p.link.starts_with("index"))
+        .collect();
+    assert!(!index.is_empty(), "{points:?}");
+    let sum: f32 = index.iter().map(|p| p.force).sum();
+    assert!(
+        (sum - force).abs() < 0.1 * force + 0.05,
+        "points {sum} N vs link {force} N"
+    );
+    let box_centre = sim.object_pose(id).expect("pose").translation;
+    for p in &index {
+        assert!((p.normal.length() - 1.0).abs() < 1e-3);
+        // Normals point from the box into the finger.
+        assert!(p.normal.dot(p.point - box_centre) > 0.0, "{p:?}");
+    }
     let i = sim.dof_index("index_mcp").expect("joint");
     let s = sim.joint_state(i);
     assert!(s.effort > 0.05, "blocked finger shows torque: {s:?}");
