@@ -161,6 +161,11 @@ pub struct Trainer {
     training: Option<Training>,
     /// Trainer time minus the live input's sample time, from its first sample.
     src_offset: Option<f64>,
+    /// A remote slave the commands also cross to over UDP (the local hand then mirrors them
+    /// and the master's sync follows the remote one).
+    remote: Option<crate::remote::RemoteSlave>,
+    /// Wall-clock origin of the link's times.
+    link_epoch: Instant,
 }
 
 impl std::fmt::Debug for Trainer {
@@ -174,6 +179,23 @@ impl std::fmt::Debug for Trainer {
 }
 
 impl Trainer {
+    /// Sends every command also to the remote slave at `addr` (`taskman slave --listen …`,
+    /// beside a real hand), with the link key if given: the master's sync then follows that
+    /// slave's acknowledgements and the local hand mirrors the same commands. `None`
+    /// switches back to the local hand only.
+    pub fn set_remote(&mut self, addr: Option<std::net::SocketAddr>) -> Result<()> {
+        self.remote = match addr {
+            Some(a) => Some(crate::remote::RemoteSlave::connect(a, None)?),
+            None => None,
+        };
+        Ok(())
+    }
+
+    /// The remote slave's link, when the output goes there too.
+    pub fn remote(&self) -> Option<&crate::remote::RemoteSlave> {
+        self.remote.as_ref()
+    }
+
     /// Replaces the hand with `spec` (`builtin:dlr_hit_hand` or a URDF path): its adapter (the
     /// DLR/HIT one or the generic one), a fresh object at its grasp site, the slave back in
     /// standby (the master resynchronises), and the analysis `taskman check-urdf` prints. On
@@ -261,6 +283,8 @@ impl Trainer {
             loss: None,
             training: None,
             src_offset: None,
+            remote: None,
+            link_epoch: Instant::now(),
         })
     }
 
@@ -331,7 +355,16 @@ impl Trainer {
         self.reports.clear();
         self.pipeline.push(s, &mut self.reports)?;
         for r in std::mem::take(&mut self.reports) {
-            let cmd = self.pipeline.master_mut().command(r.output.active_dx());
+            let dx = r.output.active_dx();
+            let cmd = if let Some(remote) = &mut self.remote {
+                // The command crosses the link; the local slave mirrors the same one.
+                let mirror = self.pipeline.master().clone().command(dx);
+                let now = self.link_epoch.elapsed().as_secs_f64();
+                remote.send(self.pipeline.master_mut(), dx, now);
+                mirror
+            } else {
+                self.pipeline.master_mut().command(dx)
+            };
             let frame = cmd.encode();
             match TaskCommand::decode(&frame) {
                 Ok(decoded) => {
@@ -341,7 +374,13 @@ impl Trainer {
                 }
                 Err(_) => self.link.decode_errors += 1,
             }
-            self.sync = self.pipeline.master_mut().on_ack(self.slave.ack());
+            if let Some(remote) = &mut self.remote {
+                let now = self.link_epoch.elapsed().as_secs_f64();
+                remote.poll(self.pipeline.master_mut(), now);
+                self.sync = remote.stats().sync;
+            } else {
+                self.sync = self.pipeline.master_mut().on_ack(self.slave.ack());
+            }
             self.link.record(r.output.t, frame);
             self.link.cycle_compute_s = started.elapsed().as_secs_f64();
             self.history.push(CyclePoint::from(&r));

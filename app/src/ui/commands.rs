@@ -17,6 +17,10 @@ pub enum UiCommand {
     UseDemo,
     /// Open another hand (`builtin:dlr_hit_hand` or a URDF path) with its adapter.
     OpenHand(String),
+    /// Send the commands also to the remote slave at `ADDR:PORT`.
+    ConnectRemote(String),
+    /// Back to the local simulated hand only.
+    LocalOnly,
     /// The synthetic operator on request (gesture picker), seeded.
     UseSynthetic(u64),
     /// Replay a trace file (any supported format).
@@ -203,6 +207,13 @@ pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Resu
         match cmd {
             UiCommand::UseDemo => tr.set_input(None)?,
             UiCommand::OpenHand(spec) => tr.open_hand(spec)?,
+            UiCommand::ConnectRemote(addr) => {
+                let a = addr.parse().map_err(|e| {
+                    crate::Error::Invalid(format!("remote slave `{addr}`: {e} (expected ADDR:PORT)"))
+                })?;
+                tr.set_remote(Some(a))?;
+            }
+            UiCommand::LocalOnly => tr.set_remote(None)?,
             UiCommand::UseSynthetic(_)
             | UiCommand::OpenReplay(_)
             | UiCommand::OpenGlove(_)

@@ -9,6 +9,7 @@
 pub mod commands;
 pub mod hand_panel;
 pub mod input_panel;
+pub mod output_panel;
 pub mod panels;
 pub mod states;
 pub mod training_panel;
@@ -138,6 +139,7 @@ pub struct TrainerApp {
     commands: Vec<UiCommand>,
     input_ui: input_panel::InputUi,
     hand_ui: hand_panel::HandUi,
+    output_ui: output_panel::OutputUi,
     training_ui: training_panel::TrainingUi,
     history: HistoryState,
 }
@@ -167,6 +169,7 @@ impl TrainerApp {
             commands: Vec::new(),
             input_ui: input_panel::InputUi::default(),
             hand_ui: hand_panel::HandUi::default(),
+            output_ui: output_panel::OutputUi::default(),
             training_ui: training_panel::TrainingUi::default(),
             history: HistoryState::new(HistoryState::default_path()),
         }
@@ -274,12 +277,13 @@ impl TrainerApp {
     /// queued single steps while paused. `wall_dt` is clamped to 0..=0.1 s.
     pub fn logic_step(&mut self, wall_dt: f64) {
         for cmd in std::mem::take(&mut self.commands) {
-            let hand = matches!(cmd, UiCommand::OpenHand(_));
             let result = commands::apply(&cmd, &mut self.trainer, &mut self.history);
-            if hand {
-                self.hand_ui.error = result.err();
-            } else {
-                self.input_ui.error = result.err();
+            match cmd {
+                UiCommand::OpenHand(_) => self.hand_ui.error = result.err(),
+                UiCommand::ConnectRemote(_) | UiCommand::LocalOnly => {
+                    self.output_ui.error = result.err();
+                }
+                _ => self.input_ui.error = result.err(),
             }
         }
         let dt = if self.running {
@@ -457,6 +461,7 @@ impl TrainerApp {
         ui.separator();
         ui.heading("Link");
         panels::link(ui, tr);
+        output_panel::show(ui, tr, &mut self.output_ui, &mut self.commands);
     }
 }
 

@@ -190,7 +190,11 @@ pub fn link(ui: &mut egui::Ui, tr: &Trainer) {
     let l = tr.link();
     egui::Grid::new("link").num_columns(2).show(ui, |ui| {
         ui.label("Transport");
-        ui.label("in-process wire codec (UDP link pending)");
+        ui.label(if tr.remote().is_some() {
+            "UDP link to the remote slave + local mirror"
+        } else {
+            "in-process wire codec"
+        });
         ui.end_row();
         ui.label("Payload");
         ui.monospace(format!("{:.0} bytes/s", l.bytes_per_s));
