@@ -209,7 +209,9 @@ pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Resu
             UiCommand::OpenHand(spec) => tr.open_hand(spec)?,
             UiCommand::ConnectRemote(addr) => {
                 let a = addr.parse().map_err(|e| {
-                    crate::Error::Invalid(format!("remote slave `{addr}`: {e} (expected ADDR:PORT)"))
+                    crate::Error::Invalid(format!(
+                        "remote slave `{addr}`: {e} (expected ADDR:PORT)"
+                    ))
                 })?;
                 tr.set_remote(Some(a))?;
             }
