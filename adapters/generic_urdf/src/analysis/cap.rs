@@ -162,11 +162,12 @@ fn fit_sphere(points: &[Vec3]) -> Option<(Vec3, f32)> {
         if m[c][c].abs() < 1e-18 {
             return None;
         }
-        for r in 0..4 {
+        let pivot_row = m[c];
+        for (r, row) in m.iter_mut().enumerate() {
             if r != c {
-                let f = m[r][c] / m[c][c];
-                for k in c..5 {
-                    m[r][k] -= f * m[c][k];
+                let f = row[c] / pivot_row[c];
+                for (x, p) in row.iter_mut().zip(&pivot_row).skip(c) {
+                    *x -= f * p;
                 }
             }
         }
