@@ -102,6 +102,7 @@ fn allegro_has_four_fingers_and_a_thumb() {
             .unwrap()
             .grasp_site(FingerMode::Three)
             .unwrap();
+        println!("{rel}: GRASP3 site {site:?}");
         assert!(site.width > 0.04 && site.width < 0.1, "{rel}: {site:?}");
         for code in ["GRASP2", "GRASP3", "GRASP5", "2:XTP", "3:YRN", "5:ZTP"] {
             assert!(supports(&a, code), "{rel}: {code}: {:?}", a.refused);
