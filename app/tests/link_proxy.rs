@@ -119,11 +119,11 @@ fn proxy(
     (addr, t)
 }
 
-/// Grasp, translations out and back along three axes, release. (Rotations are left out: a
-/// hold of up to a few 100 ms makes the target jump to where the operator is by then, and
-/// the adapter follows such a jump about Z fast enough to fling the box — seen once at
-/// 93° — which is the adapter's business, not the link's.)
-const SCRIPT: &str = "FORM3,GRASP3,3:XTP*0.5,3:YTP*0.5,3:ZTN*0.5,FORM3,STANDBY";
+/// Grasp, all six DoF out and back, release. (After a hold the slave's target jumps to where
+/// the operator is by then; the adapter ramps to it at `GraspConfig::max_task_speed`, so a
+/// jump about Z no longer flings the box.)
+const SCRIPT: &str =
+    "FORM3,GRASP3,3:XTP*0.5,3:YTP*0.5,3:ZTN*0.5,3:XRP*0.5,3:YRP*0.5,3:ZRP*0.5,FORM3,STANDBY";
 
 #[test]
 fn a_session_survives_a_faulty_network() {
