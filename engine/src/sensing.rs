@@ -25,34 +25,42 @@ pub struct ContactPoint {
 }
 
 impl Sim {
+    /// The active contact pairs between a hand link and anything but the hand: each pair,
+    /// the link's index, and whether the link is the pair's second collider.
+    fn hand_contact_pairs(
+        &self,
+    ) -> impl Iterator<Item = (&rapier3d::geometry::ContactPair, usize, bool)> + '_ {
+        let tag = |h| {
+            self.world
+                .colliders
+                .get(h)
+                .map(|c| c.user_data)
+                .unwrap_or(0)
+        };
+        self.world
+            .narrow_phase
+            .contact_pairs()
+            .filter(|pair| pair.has_any_active_contact())
+            .filter_map(move |pair| {
+                let (a, b) = (tag(pair.collider1), tag(pair.collider2));
+                let (link, second) = match (a & TAG_MASK == TAG_HAND, b & TAG_MASK == TAG_HAND) {
+                    (true, false) => (a, false),
+                    (false, true) => (b, true),
+                    _ => return None,
+                };
+                Some((pair, (link & 0xffff_ffff) as usize, second))
+            })
+    }
+
     /// Every active contact point of a hand link, with its normal and force (for drawing
     /// contacts; [`Sim::link_contacts`] is the per-link readout the adapters use).
     pub fn contact_points(&self) -> Vec<ContactPoint> {
         let model = &self.hand.model;
         let inv_dt = 1.0 / self.last_dt.max(1e-6);
         let mut out = Vec::new();
-        for pair in self.world.narrow_phase.contact_pairs() {
-            if !pair.has_any_active_contact() {
-                continue;
-            }
-            let tag = |h| {
-                self.world
-                    .colliders
-                    .get(h)
-                    .map(|c| c.user_data)
-                    .unwrap_or(0)
-            };
-            let (a, b) = (tag(pair.collider1), tag(pair.collider2));
-            let (link, sign) = match (a & TAG_MASK == TAG_HAND, b & TAG_MASK == TAG_HAND) {
-                (true, false) => (a, -1.0),
-                (false, true) => (b, 1.0),
-                _ => continue,
-            };
-            let Some(name) = model
-                .links
-                .get((link & 0xffff_ffff) as usize)
-                .map(|l| &l.name)
-            else {
+        for (pair, link, second) in self.hand_contact_pairs() {
+            let sign = if second { 1.0 } else { -1.0 };
+            let Some(name) = model.links.get(link).map(|l| &l.name) else {
                 continue;
             };
             let Some(c1) = self.world.colliders.get(pair.collider1) else {
@@ -81,24 +89,7 @@ impl Sim {
         let mut force = vec![0.0f32; model.links.len()];
         let mut touching = vec![false; model.links.len()];
         let inv_dt = 1.0 / self.last_dt.max(1e-6);
-        for pair in self.world.narrow_phase.contact_pairs() {
-            if !pair.has_any_active_contact() {
-                continue;
-            }
-            let tag = |h| {
-                self.world
-                    .colliders
-                    .get(h)
-                    .map(|c| c.user_data)
-                    .unwrap_or(0)
-            };
-            let (a, b) = (tag(pair.collider1), tag(pair.collider2));
-            let link = match (a & TAG_MASK == TAG_HAND, b & TAG_MASK == TAG_HAND) {
-                (true, false) => a,
-                (false, true) => b,
-                _ => continue,
-            };
-            let l = (link & 0xffff_ffff) as usize;
+        for (pair, l, _) in self.hand_contact_pairs() {
             let f_pair = pair.total_impulse_magnitude() * inv_dt;
             // Speculative contacts within the prediction distance do not count as touching.
             let penetrating = pair

@@ -530,13 +530,7 @@ impl Adapter for GenericUrdf {
     }
 
     fn task_frame_pose(&self) -> Option<tasklib::adapter::FramePose> {
-        self.task_frame().map(|f| {
-            let p = f.pose();
-            tasklib::adapter::FramePose {
-                origin: p.translation.to_array(),
-                rotation: p.rotation.to_array(),
-            }
-        })
+        self.task_frame().map(|f| f.frame_pose())
     }
 
     fn reset(&mut self) {

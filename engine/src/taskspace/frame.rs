@@ -103,6 +103,14 @@ impl TaskFrame {
         self.pose
     }
 
+    /// The pose as [`tasklib::adapter::Adapter::task_frame_pose`] reports it.
+    pub fn frame_pose(&self) -> tasklib::adapter::FramePose {
+        tasklib::adapter::FramePose {
+            origin: self.pose.translation.to_array(),
+            rotation: self.pose.rotation.to_array(),
+        }
+    }
+
     /// The frame's origin in the root frame (m).
     pub fn origin(&self) -> Vec3 {
         self.pose.translation
