@@ -5,7 +5,7 @@ use engine::taskspace::{FingerSpec, HandChains, TaskFrame, TaskSpace};
 use tasklib::adapter::slave_tasks;
 use tasklib::adapter::{Adapter, CycleReport, Phase, TaskInput, TaskSupport, check_support};
 use tasklib::effector::{EndEffector, JointCommand, JointState, LinkContact};
-use tasklib::gesture::{FingerMode, Gesture};
+use tasklib::gesture::FingerMode;
 
 use crate::config::{
     ApproachPlan, FINGERS, FOLLOWERS, FingerPose, GraspConfig, JOINTS, LEADER, assigned_fingers,
@@ -13,6 +13,7 @@ use crate::config::{
 use crate::error::{Error, Result};
 use crate::grasp::{CLOSING, FingerApproach, FingerReading};
 use crate::joint_space::JointMap;
+use crate::pistol::{PistolGrip, PistolPlan};
 
 /// The point each fingertip holds the object by, in its `*_tip` link frame (m): the centre of
 /// the distal capsule's 9 mm end cap. It stays 9 mm from the face it touches whichever part
@@ -60,6 +61,8 @@ pub struct DlrHitHand {
     /// Effector joint index of each model DoF, resolved on the first cycle.
     map: Vec<usize>,
     active: Option<Active>,
+    /// The pistol grip in progress, if any.
+    pistol: Option<PistolGrip>,
     last_time: Option<f64>,
     state: Vec<JointState>,
     q: Vec<f32>,
@@ -118,6 +121,7 @@ impl DlrHitHand {
             dof_names,
             map: Vec::new(),
             active: None,
+            pistol: None,
             last_time: None,
             state: vec![JointState::default(); n],
             q: vec![0.0; n],
@@ -146,6 +150,9 @@ impl DlrHitHand {
 
     /// The current phase.
     pub fn phase(&self) -> Phase {
+        if let Some(p) = &self.pistol {
+            return p.phase();
+        }
         self.active.as_ref().map_or(Phase::Idle, |a| a.phase)
     }
 
@@ -388,18 +395,9 @@ impl DlrHitHand {
 }
 
 /// What this adapter can do: the 2-, 3- and 5-finger grasps and their manipulations (the
-/// slave never sends a 2-finger Z-rotation); the pistol grip is not implemented yet.
+/// slave never sends a 2-finger Z-rotation), and the pistol grip with its trigger.
 fn support() -> Vec<TaskSupport> {
-    slave_tasks()
-        .map(|t| match t {
-            Gesture::Grasp(k) if k.mode().is_some() => TaskSupport::supported(t),
-            Gesture::Manipulate { .. } => TaskSupport::supported(t),
-            _ => TaskSupport::refused(
-                t,
-                "the pistol grip is not implemented yet in the DLR/HIT Hand II adapter",
-            ),
-        })
-        .collect()
+    slave_tasks().map(TaskSupport::supported).collect()
 }
 
 impl Adapter for DlrHitHand {
@@ -429,6 +427,27 @@ impl Adapter for DlrHitHand {
             }
             return Err(e);
         }
+        if let tasklib::state::SlaveState::Pistol(trigger) = input.state {
+            if self.active.take().is_some() {
+                self.space.release();
+            }
+            let contacts = effector.contacts();
+            let readings: [FingerReading; 5] = [0, 1, 2, 3, 4].map(|f| self.reading(f, &contacts));
+            let grip = self
+                .pistol
+                .get_or_insert_with(|| PistolGrip::start(PistolPlan::builtin(), now));
+            let (targets, stiffness, touching) =
+                grip.cycle(trigger, &readings, now, dt, &self.config);
+            let phase = grip.phase();
+            self.send(&targets, &stiffness, effector)?;
+            return Ok(CycleReport {
+                phase,
+                assigned: crate::pistol::HOLDING_FINGERS.len() as u8,
+                in_contact: touching,
+                ik_error_mm: 0.0,
+            });
+        }
+        self.pistol = None;
         let Some(mode) = input.state.grasp_mode() else {
             if self.active.take().is_some() {
                 self.space.release();
@@ -459,6 +478,7 @@ impl Adapter for DlrHitHand {
 
     fn reset(&mut self) {
         self.active = None;
+        self.pistol = None;
         self.space.release();
         self.last_time = None;
     }

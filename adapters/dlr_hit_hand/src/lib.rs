@@ -17,15 +17,18 @@
 //!   compares against, switchable at any cycle ([`hand::DlrHitHand::joint_space_cycle`],
 //!   [`joint_space::JointMap`]).
 //!
-//! Implemented so far: 2-, 3- and 5-finger grasp and manipulation (in 5-finger mode ring and
-//! little follow the middle finger); the pistol grip is refused with a reason
-//! ([`tasklib::adapter::Adapter::supported_tasks`]).
+//! - **Pistol grip**: thumb, middle, ring and little grip the tool's handle, the index rests
+//!   on the trigger and squeezes it by flexing ([`pistol`]).
+//!
+//! Every slave task is supported: 2-, 3- and 5-finger grasp and manipulation (in 5-finger
+//! mode ring and little follow the middle finger) and the pistol grip with its trigger.
 
 pub mod config;
 pub mod dummy;
 pub mod grasp;
 pub mod hand;
 pub mod joint_space;
+pub mod pistol;
 
 pub use config::{ApproachPlan, GraspConfig};
 pub use hand::DlrHitHand;

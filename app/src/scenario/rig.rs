@@ -21,6 +21,19 @@ pub const SIM_STEPS: usize = 10;
 /// Mass of the plain objects (kg).
 pub const OBJECT_MASS: f32 = 0.1;
 
+/// The pistol-grip tool of the built-in hand's scenarios: a light trigger (0.3 N preload,
+/// 60 N/m: under 0.8 N at full travel) that the index pulls through; the tool is supported
+/// (it stays in zero gravity) — the grip holds it against the trigger, not its weight.
+pub const PISTOL: engine::PistolSpec = engine::PistolSpec {
+    name: String::new(),
+    pose: Pose::IDENTITY,
+    mass: 0.3,
+    friction: 1.0,
+    travel: 0.008,
+    spring: 60.0,
+    preload: 0.3,
+};
+
 /// The object a scenario grasps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ObjectChoice {
@@ -127,6 +140,8 @@ pub struct ScenarioRig {
     object: Option<ObjectId>,
     slave: Slave,
     gravity_on: bool,
+    /// Whether the object starts weighing at the first hold (all but the supported pistol).
+    weighs: bool,
     cycles: u64,
 }
 
@@ -140,6 +155,7 @@ impl ScenarioRig {
         object: ObjectChoice,
         mode: FingerMode,
     ) -> Result<Self> {
+        let builtin = hand == engine::builtin::DEFAULT_HAND && hand_toml.is_none();
         let (adapter, model, site) = load_adapter(hand, hand_toml, mode)?;
         let config = SimConfig {
             gravity: Vec3::ZERO,
@@ -181,6 +197,11 @@ impl ScenarioRig {
                 height: site.width,
                 ..PuckSpec::default()
             })?,
+            ObjectChoice::Pistol if builtin => sim.add_pistol(&engine::PistolSpec {
+                pose: dlr_hit_hand::pistol::pistol_pose()
+                    .map_err(|e| Error::Invalid(format!("pistol placement: {e}")))?,
+                ..PISTOL
+            })?,
             ObjectChoice::Pistol => {
                 return Err(Error::Invalid(format!(
                     "--object pistol: the {} adapter has no pistol placement",
@@ -194,6 +215,7 @@ impl ScenarioRig {
             object: Some(id),
             slave: Slave::new(),
             gravity_on: false,
+            weighs: object != ObjectChoice::Pistol,
             cycles: 0,
         })
     }
@@ -216,6 +238,7 @@ impl ScenarioRig {
         if let Ok(r) = &report
             && r.phase == Phase::Hold
             && !self.gravity_on
+            && self.weighs
         {
             self.hand
                 .inner_mut()
@@ -247,6 +270,12 @@ impl ScenarioRig {
     pub fn object_pose(&self) -> Option<Pose> {
         self.object
             .and_then(|o| self.hand.inner().object_pose(o).ok())
+    }
+
+    /// How far the pistol's trigger is pulled (m), with the pistol as the object.
+    pub fn trigger_travel(&self) -> Option<f32> {
+        self.object
+            .and_then(|o| self.hand.inner().trigger_travel(o))
     }
 
     /// The latched task frame, if any.

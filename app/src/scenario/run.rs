@@ -172,7 +172,7 @@ fn run_static(
             *grasped = None;
             r.success = last.phase == Phase::Idle;
         }
-        SlaveState::Grasp(_) | SlaveState::Pistol(_) => {
+        SlaveState::Grasp(_) => {
             let mut last: Option<CycleReport> = None;
             for _ in 0..cycles(GRASP_TIMEOUT) {
                 last = Some(rig.cycle(cmd)?);
@@ -193,7 +193,59 @@ fn run_static(
                 *grasped = start;
             }
         }
+        SlaveState::Pistol(_) => run_pistol(rig, step, cmd, r, grasped)?,
         SlaveState::Manipulate { .. } => {}
+    }
+    Ok(())
+}
+
+/// Trigger travel that counts as squeezed / released (share of the full travel).
+const SQUEEZED: f32 = 0.8;
+const RELEASED: f32 = 0.2;
+
+/// A pistol task: grip the tool (until the grip holds), squeeze or release the trigger;
+/// `achieved` is the trigger's travel (mm).
+fn run_pistol(
+    rig: &mut ScenarioRig,
+    step: &TaskStep,
+    cmd: TaskCommand,
+    r: &mut TaskResult,
+    grasped: &mut Option<Pose>,
+) -> Result<()> {
+    let mut last = rig.cycle(cmd)?;
+    for _ in 0..cycles(GRASP_TIMEOUT) {
+        if last.phase == Phase::Hold {
+            break;
+        }
+        last = rig.cycle(cmd)?;
+    }
+    for _ in 0..cycles(SETTLE) {
+        last = rig.cycle(cmd)?;
+    }
+    if grasped.is_none() {
+        *grasped = rig.object_pose();
+    }
+    let full = super::rig::PISTOL.travel;
+    let travel = rig.trigger_travel().unwrap_or(0.0);
+    r.unit = "mm";
+    r.achieved = travel * 1e3;
+    let held = last.phase == Phase::Hold && last.in_contact == last.assigned;
+    let trigger_ok = match step.task {
+        Gesture::Trigger(tasklib::gesture::Trigger::Squeeze) => {
+            r.commanded = full * 1e3;
+            travel >= SQUEEZED * full
+        }
+        _ => travel <= RELEASED * full,
+    };
+    r.success = held && trigger_ok;
+    if !held {
+        r.note = Some(format!("the grip does not hold: {last:?}"));
+    } else if !trigger_ok {
+        r.note = Some(format!(
+            "trigger at {:.1} of {:.1} mm",
+            travel * 1e3,
+            full * 1e3
+        ));
     }
     Ok(())
 }

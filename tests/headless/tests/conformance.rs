@@ -272,3 +272,32 @@ fn panda_gripper_refuses_clearly() {
         "a 1-DoF gripper cannot rotate"
     );
 }
+
+/// The pistol grip on the built-in hand: thumb, middle, ring and little grip the tool, the
+/// index pulls the trigger through its travel and lets it go, twice.
+#[test]
+fn builtin_hand_pistol_trigger_moves_through_its_travel() {
+    let mut rig = ScenarioRig::new(
+        engine::builtin::DEFAULT_HAND,
+        None,
+        ObjectChoice::Pistol,
+        FingerMode::Five,
+    )
+    .unwrap();
+    let steps = taskman::scenario::parse_tasks("GRASPPISTOL,TRIGSQ,TRIGREL,TRIGSQ,TRIGREL,STANDBY")
+        .unwrap();
+    let results = run_steps(&mut rig, &steps);
+    let travel = taskman::scenario::rig::PISTOL.travel * 1e3;
+    for r in &results {
+        println!(
+            "  {:<12} {} trigger {:.2} mm {}",
+            r.task,
+            r.success,
+            r.achieved,
+            r.note.as_deref().unwrap_or("")
+        );
+        assert!(r.success && !r.dropped, "{r:?}");
+    }
+    assert!(results[1].achieved >= 0.8 * travel, "{:?}", results[1]);
+    assert!(results[2].achieved <= 0.2 * travel, "{:?}", results[2]);
+}

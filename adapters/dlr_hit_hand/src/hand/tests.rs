@@ -73,20 +73,35 @@ fn grasps_and_manipulates_a_dummy_hand() {
 }
 
 #[test]
-fn unsupported_tasks_are_refused_and_the_hand_holds_still() {
+fn every_slave_task_is_supported_and_the_pistol_grip_squeezes_with_the_index() {
+    let a = DlrHitHand::new().unwrap();
+    let supported = tasklib::adapter::supported_codes(&a.supported_tasks());
+    assert_eq!(
+        supported.len(),
+        40,
+        "4 grasps, 34 manipulations, 2 trigger actions"
+    );
     let mut hand = crate::dummy::hand_with_box();
     let mut a = DlrHitHand::new().unwrap();
-    run(&mut a, &mut hand, &TaskInput::STANDBY, 2);
-    let before = hand.commands().to_vec();
-    let pistol = TaskInput {
-        state: SlaveState::Pistol(tasklib::state::TriggerState::Released),
+    let pistol = |t| TaskInput {
+        state: SlaveState::Pistol(t),
         targets: [0.0; 6],
     };
-    let e = a.cycle(&pistol, &mut hand).unwrap_err();
-    assert!(e.to_string().contains("GRASPPISTOL"), "{e}");
-    assert_eq!(hand.commands(), &before[..]);
-    let supported = tasklib::adapter::supported_codes(&a.supported_tasks());
-    assert_eq!(supported.len(), 37, "3 grasps and 34 manipulations");
+    use tasklib::state::TriggerState::{Released, Squeezed};
+    let r = run(&mut a, &mut hand, &pistol(Released), 1);
+    assert_eq!((r.phase, r.assigned), (Phase::Preshape, 3));
+    run(&mut a, &mut hand, &pistol(Released), 200);
+    let rest = hand.commands()[4].position;
+    let r = run(&mut a, &mut hand, &pistol(Squeezed), 1);
+    let squeezed = hand.commands()[4].position;
+    if r.phase == Phase::Hold {
+        assert!(
+            squeezed > rest + 0.2,
+            "index MCP flexes: {rest} → {squeezed}"
+        );
+    }
+    let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 1);
+    assert_eq!(r.phase, Phase::Idle, "standby lets go of the tool");
 }
 
 #[test]
