@@ -90,11 +90,7 @@ fn the_slave_drives_emulated_dynamixel_servos_within_limits() {
     let (pty, bus, stop, thread) = pty_bus(&ids);
 
     let output = format!("dynamixel:{}", pty.display());
-    let slave = Proc::spawn(&[
-        "slave",
-        "--listen",
-        "127.0.0.1:0",
-        "--json-status",
+    let (slave, addr) = common::slave(&[
         "--output",
         &output,
         "--dynamixel-map",
@@ -102,7 +98,6 @@ fn the_slave_drives_emulated_dynamixel_servos_within_limits() {
         "--duration",
         "120",
     ]);
-    let addr = slave.listening();
     let mut master = Proc::spawn(&[
         "master",
         "--connect",

@@ -40,19 +40,7 @@ fn udp_joints_output_drives_the_hand_emulator_and_reports_its_loss() {
     let mut emulator = Proc::spawn(&["hand-emulator", "--udp", "127.0.0.1:0", "--object", "box"]);
     let hand = emulator.listening();
     let output = format!("udp-joints:{hand}");
-    let slave = Proc::spawn(&[
-        "slave",
-        "--listen",
-        "127.0.0.1:0",
-        "--json-status",
-        "--output",
-        &output,
-        "--key",
-        &key,
-        "--duration",
-        "120",
-    ]);
-    let addr = slave.listening();
+    let (slave, addr) = common::slave(&["--output", &output, "--key", &key, "--duration", "120"]);
     let mut m = master(&addr, SHORT, &["--key", &key]);
     let done = m.until(|v| v["event"] == "done").pop().unwrap();
     m.wait_ok();

@@ -18,17 +18,7 @@ fn a_cyberglove_on_a_pty_drives_the_slave_through_the_master() {
     let link = dir.path().join("glove");
     let _emu = GloveEmulator::start(EmulatorConfig::new(&link, frames)).unwrap();
 
-    let slave = Proc::spawn(&[
-        "slave",
-        "--listen",
-        "127.0.0.1:0",
-        "--json-status",
-        "--idle-exit",
-        "1.0",
-        "--duration",
-        "120",
-    ]);
-    let addr = slave.listening();
+    let (slave, addr) = common::slave(&["--idle-exit", "1.0", "--duration", "120"]);
     let input = format!("cyberglove:{}", link.display());
     let mut master = Proc::spawn(&[
         "master",
@@ -48,12 +38,7 @@ fn a_cyberglove_on_a_pty_drives_the_slave_through_the_master() {
         done["input"].as_str().unwrap().starts_with("Connected"),
         "{done}"
     );
-    let states: Vec<&str> = exit["states"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| s.as_str().unwrap())
-        .collect();
+    let states = common::states(&exit);
     assert!(states.contains(&"GRASP3"), "{states:?}");
     assert!(states.contains(&"3:YTP"), "{states:?}");
     assert_eq!(exit["rejected"], serde_json::json!({}), "{exit}");

@@ -23,19 +23,8 @@ const DOF: [&str; 6] = ["XR", "XT", "YR", "YT", "ZR", "ZT"];
 
 #[test]
 fn master_and_slave_processes_complete_a_session_like_the_in_process_run() {
-    let slave = Proc::spawn(&[
-        "slave",
-        "--listen",
-        "127.0.0.1:0",
-        "--json-status",
-        "--output",
-        "sim",
-        "--idle-exit",
-        "1.0",
-        "--duration",
-        "300",
-    ]);
-    let addr = slave.listening();
+    let (slave, addr) =
+        common::slave(&["--output", "sim", "--idle-exit", "1.0", "--duration", "300"]);
     let mut master = Proc::spawn(&[
         "master",
         "--connect",
@@ -69,12 +58,7 @@ fn master_and_slave_processes_complete_a_session_like_the_in_process_run() {
     assert_eq!(exit["rejected"], serde_json::json!({}), "{exit}");
     assert!(done["rtt_p50_ms"].as_f64().unwrap() < 50.0, "{done}");
     // The slave went through exactly the in-process run's states, ending released.
-    let states: Vec<&str> = exit["states"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| s.as_str().unwrap())
-        .collect();
+    let states = common::states(exit);
     assert_eq!(states, reference.states, "slave states vs in-process");
     assert_eq!(states.last(), Some(&"STANDBY"));
     assert!(states.contains(&"GRASP3"), "{states:?}");

@@ -127,17 +127,8 @@ const SCRIPT: &str =
 
 #[test]
 fn a_session_survives_a_faulty_network() {
-    let slave = Proc::spawn(&[
-        "slave",
-        "--listen",
-        "127.0.0.1:0",
-        "--json-status",
-        "--idle-exit",
-        "1.5",
-        "--duration",
-        "120",
-    ]);
-    let slave_addr: SocketAddr = slave.listening().parse().unwrap();
+    let (slave, slave_addr) = common::slave(&["--idle-exit", "1.5", "--duration", "120"]);
+    let slave_addr: SocketAddr = slave_addr.parse().unwrap();
     let stop = Arc::new(AtomicBool::new(false));
     let (front, proxy) = proxy(slave_addr, 7, stop.clone());
     let mut master = Proc::spawn(&[
@@ -187,12 +178,7 @@ fn a_session_survives_a_faulty_network() {
     assert_eq!(done["sync"], true, "{done}");
     assert!(done["loss"].as_f64().unwrap() > 0.3, "{done}");
     assert_eq!(exit["object"]["dropped"], false, "{exit}");
-    let states: Vec<&str> = exit["states"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| s.as_str().unwrap())
-        .collect();
+    let states = common::states(&exit);
     assert!(states.contains(&"GRASP3"), "{states:?}");
     // The grasp moved the box along the commanded YT+ and ZT− nonetheless.
     let pos = exit["object"]["peak_positive"][3].as_f64().unwrap();

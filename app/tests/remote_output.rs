@@ -6,24 +6,12 @@
 
 mod common;
 
-use common::Proc;
 use taskman::trainer::{Trainer, TrainerConfig};
 
 #[test]
 fn the_trainer_drives_a_remote_slave_and_mirrors_it_locally() {
-    let slave = Proc::spawn(&[
-        "slave",
-        "--listen",
-        "127.0.0.1:0",
-        "--json-status",
-        "--output",
-        "sim",
-        "--idle-exit",
-        "1.0",
-        "--duration",
-        "120",
-    ]);
-    let addr = slave.listening();
+    let (slave, addr) =
+        common::slave(&["--output", "sim", "--idle-exit", "1.0", "--duration", "120"]);
     let mut tr = Trainer::new(TrainerConfig::default()).unwrap();
     tr.set_remote(Some(addr.parse().unwrap())).unwrap();
     let mut grasped_locally = false;
@@ -49,12 +37,7 @@ fn the_trainer_drives_a_remote_slave_and_mirrors_it_locally() {
     tr.step(0.04).unwrap();
     let exit = slave.event("exit");
     println!("slave: {exit}");
-    let states: Vec<&str> = exit["states"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| s.as_str().unwrap())
-        .collect();
+    let states = common::states(&exit);
     assert!(states.contains(&"GRASP3"), "{states:?}");
     assert!(states.iter().any(|s| s.starts_with("3:")), "{states:?}");
 }

@@ -84,6 +84,25 @@ impl Proc {
     }
 }
 
+/// `taskman slave --listen 127.0.0.1:0 --json-status EXTRA…`, and the address it listens on.
+pub fn slave(extra: &[&str]) -> (Proc, String) {
+    let mut args = vec!["slave", "--listen", "127.0.0.1:0", "--json-status"];
+    args.extend_from_slice(extra);
+    let p = Proc::spawn(&args);
+    let addr = p.listening();
+    (p, addr)
+}
+
+/// The slave states an `exit` line lists, in the order they were entered.
+pub fn states(exit: &Value) -> Vec<&str> {
+    exit["states"]
+        .as_array()
+        .expect("an exit line lists states")
+        .iter()
+        .filter_map(Value::as_str)
+        .collect()
+}
+
 impl Drop for Proc {
     fn drop(&mut self) {
         // Only our own child, by its handle.
