@@ -1,11 +1,20 @@
-//! Kinematic search for a 3-finger box grasp of the built-in hand with a large task-space
-//! workspace: how far the rigid-grasp IK can move the object along and about each task-frame
-//! axis from a candidate grasp pose (and, with `--mount`, a candidate thumb mount).
+//! Kinematic search for a box grasp of the built-in hand with a large task-space workspace:
+//! how far the rigid-grasp IK can move the object along and about each task-frame axis from a
+//! candidate grasp.
 //!
-//! `cargo run --release -p dlr_hit_hand --example workspace_search [-- --mount] [--iters N]`
+//! `cargo run --release -p dlr_hit_hand --example workspace_search -- MODE [--iters N]
+//! [--box W]`, MODE one of:
+//! - `--place [--mount]`: a 3-finger grasp by contact placement (box centre, tilt, where the
+//!   pads touch), with `--mount` also the thumb's mounting rotation (`FIX_XYZ=1` keeps the
+//!   published base position; `MOUNT="x y z roll yaw pre"` starts from a mount; `COS_MIN`
+//!   bounds how far a distal phalanx may lean on its face). It then prints the 2-finger pinch
+//!   of the same box.
+//! - `--two`: the box placement whose centred thumb–index pinch has the largest 5-DoF
+//!   workspace (a 2-finger-only placement: Y-translation ±20 mm instead of +6/−19 mm).
+//! - none: a grasp by joint values.
 //!
-//! This is the tool behind the built-in model's thumb mount and the box approach plan; it only
-//! uses kinematics (no physics), so the simulated ranges are a little smaller.
+//! This is the tool behind the built-in model's thumb mount and the box approach plan
+//! ([`engine::builtin::DLR_BOX_GRASP`]); it only uses kinematics (no physics).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::Path;
@@ -267,6 +276,10 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(0.05);
     let mut rng = ChaCha8Rng::seed_from_u64(7);
+    if args.iter().any(|a| a == "--two") {
+        two_search(&mut rng, iters, width);
+        return;
+    }
     if args.iter().any(|a| a == "--place") {
         place_search(&mut rng, iters, width, search_mount);
         return;
@@ -449,4 +462,74 @@ fn two_finger(h: &mut Hand, p: &Placement, width: f32, q0: &[f32]) {
         }
     }
     println!("2-finger score {:.3} {}", best.0, best.1);
+}
+
+/// `--two`: the box placement (centre and tilt) whose pinch through the centre by thumb and
+/// index has the largest 5-DoF workspace (no Z-rotation with two fingers).
+fn two_search(rng: &mut ChaCha8Rng, iters: usize, width: f32) {
+    let warm: Pose = [[0.0, 0.45, 0.9], [0.0, 0.4, 1.0], [0.0, 0.4, 1.0]];
+    let mut h = hand(&start_mount());
+    let g = engine::builtin::DLR_BOX_GRASP;
+    let (mut best_c, mut best_tilt) = (g.centre, [g.pitch, g.yaw]);
+    let mut best = f32::NEG_INFINITY;
+    let ik = engine::taskspace::IkParams {
+        max_iterations: 200,
+        ..Default::default()
+    };
+    for it in 0..iters {
+        let scale = if it < iters / 2 { 1.0 } else { 0.3 };
+        let (mut c, mut tilt) = (best_c, best_tilt);
+        if it > 0 {
+            for v in &mut c {
+                *v += rng.random_range(-0.01..0.01) * scale;
+            }
+            for v in &mut tilt {
+                *v = (*v + rng.random_range(-0.15..0.15) * scale).clamp(-0.9, 0.9);
+            }
+        }
+        let rot =
+            engine::Rotation::from_rotation_z(tilt[1]) * engine::Rotation::from_rotation_y(tilt[0]);
+        let a = rot * Vec3::X;
+        let centre = Vec3::from_array(c);
+        let mut q = vec![0.0; h.n];
+        for (f, w) in warm.iter().enumerate() {
+            for j in 0..3 {
+                q[h.dof[f][j]] = w[j];
+            }
+        }
+        let ri = h.space.chains().fingers()[1]
+            .chain
+            .solve(centre - a * (width / 2.0 + R), &mut q, &ik)
+            .unwrap();
+        let rt = h.space.chains().fingers()[0]
+            .chain
+            .solve(centre + a * (width / 2.0 + R), &mut q, &ik)
+            .unwrap();
+        if ri.error > 3e-4 || rt.error > 3e-4 {
+            continue;
+        }
+        h.space.latch(&[0, 1], &q).unwrap();
+        let mut score = f32::INFINITY;
+        let mut out = String::new();
+        for d in [0, 1, 2, 3, 5] {
+            let goal = 0.6 * TABLE_IV[d];
+            let pr = reach(&mut h, &q, d, 1.0, 1.6 * goal);
+            let nr = reach(&mut h, &q, d, -1.0, 1.6 * goal);
+            score = score.min(pr / goal).min(nr / goal);
+            out += &format!(
+                " {}:+{pr:.1}/-{nr:.1}",
+                ["XR", "XT", "YR", "YT", "ZR", "ZT"][d]
+            );
+        }
+        if score > best {
+            best = score;
+            best_c = c;
+            best_tilt = tilt;
+            let thumb = h.dof[0].map(|k| q[k]);
+            let index = h.dof[1].map(|k| q[k]);
+            println!(
+                "it {it}: {best:.3} centre {c:?} pitch/yaw {tilt:?} thumb {thumb:?} index {index:?}{out}"
+            );
+        }
+    }
 }
