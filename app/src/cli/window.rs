@@ -37,6 +37,13 @@ pub struct Args {
     /// Leave the 3D view out (panels only; for very slow software renderers).
     #[arg(long)]
     pub no_3d: bool,
+    /// Open in Training mode.
+    #[arg(long)]
+    pub training: bool,
+    /// The training history's SQLite file (default `$TASKMAN_HISTORY`, else
+    /// `~/.local/share/taskman/history.sqlite`).
+    #[arg(long)]
+    pub history: Option<std::path::PathBuf>,
 }
 
 impl Default for Args {
@@ -50,6 +57,8 @@ impl Default for Args {
             frames: None,
             screenshot: None,
             no_3d: false,
+            training: false,
+            history: None,
         }
     }
 }
@@ -112,6 +121,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let frames = args.frames;
     let screenshot = args.screenshot.clone();
     let no_3d = args.no_3d;
+    let training = args.training;
+    let history = args.history.clone();
     eframe::run_native(
         "taskman",
         options,
@@ -126,6 +137,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             let mut app = TrainerApp::new(trainer, has_gpu)
                 .with_camera(camera)
                 .exit_after(frames);
+            if training {
+                app = app.with_mode(crate::ui::Mode::Training);
+            }
+            if let Some(path) = history {
+                app = app.with_history(path);
+            }
             if let Some(path) = screenshot {
                 app = app.screenshot(path, frames.unwrap_or(90));
             }
