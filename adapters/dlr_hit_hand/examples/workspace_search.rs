@@ -47,19 +47,67 @@ const DEFAULT_MOUNT: Mount = Mount {
 };
 
 /// The mount to start from: `MOUNT="x y z roll yaw pre"`, else [`DEFAULT_MOUNT`].
-fn start_mount() -> Mount {
+fn start_mount() -> Result<Mount, String> {
     let Ok(text) = std::env::var("MOUNT") else {
-        return DEFAULT_MOUNT;
+        return Ok(DEFAULT_MOUNT);
     };
-    let v: Vec<f32> = text
+    let v = text
         .split_whitespace()
-        .map(|s| s.parse().unwrap())
-        .collect();
-    Mount {
-        xyz: [v[0], v[1], v[2]],
-        roll: v[3],
-        yaw: v[4],
-        pre: v[5],
+        .map(|s| s.parse::<f32>())
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| format!("MOUNT={text:?}: {e}"))?;
+    let [x, y, z, roll, yaw, pre] = v[..] else {
+        return Err(format!(
+            "MOUNT={text:?}: expected 6 numbers: x y z roll yaw pre"
+        ));
+    };
+    Ok(Mount {
+        xyz: [x, y, z],
+        roll,
+        yaw,
+        pre,
+    })
+}
+
+/// A random step of the thumb mount (`FIX_XYZ` set: the base position stays).
+fn perturb(m: &mut Mount, rng: &mut ChaCha8Rng, scale: f32) {
+    if !*FIX_XYZ.get_or_init(|| std::env::var_os("FIX_XYZ").is_some()) {
+        for v in &mut m.xyz {
+            *v += rng.random_range(-0.01..0.01) * scale;
+        }
+    }
+    m.roll += rng.random_range(-0.15..0.15) * scale;
+    m.yaw += rng.random_range(-0.15..0.15) * scale;
+    m.pre += rng.random_range(-0.15..0.15) * scale;
+}
+
+/// Whether `FIX_XYZ` is set (read once).
+static FIX_XYZ: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+
+/// `COS_MIN`, read once in `main`.
+static COS_MIN: std::sync::OnceLock<f32> = std::sync::OnceLock::new();
+
+/// An environment number, or `default` when unset; a malformed one is an error.
+fn env_f32(name: &str, default: f32) -> Result<f32, String> {
+    match std::env::var(name) {
+        Ok(v) => v.parse().map_err(|e| format!("{name}={v:?}: {e}")),
+        Err(_) => Ok(default),
+    }
+}
+
+/// A command-line value after `flag`, or `default` when the flag is absent.
+fn arg<T: std::str::FromStr>(args: &[String], flag: &str, default: T) -> Result<T, String>
+where
+    T::Err: std::fmt::Display,
+{
+    match args.iter().position(|a| a == flag) {
+        None => Ok(default),
+        Some(i) => {
+            let v = args
+                .get(i + 1)
+                .ok_or_else(|| format!("{flag} needs a value"))?;
+            v.parse().map_err(|e| format!("{flag} {v:?}: {e}"))
+        }
     }
 }
 
@@ -136,7 +184,7 @@ type Pose = [[f32; 3]; 3];
 /// Least cosine between a distal phalanx and the face normal it presses into (`COS_MIN`,
 /// default 0.5): the cap, not the capsule's side, touches.
 fn cos_min() -> f32 {
-    std::env::var("COS_MIN").map_or(0.5, |s| s.parse().unwrap())
+    COS_MIN.get().copied().unwrap_or(0.5)
 }
 
 fn box_penalty(h: &Hand, q: &[f32], width: f32) -> f32 {
@@ -260,31 +308,24 @@ fn evaluate_q(h: &mut Hand, q: &[f32], width: f32, verbose: bool) -> f32 {
     score - pen
 }
 
-fn main() {
+fn main() -> Result<(), String> {
     let args: Vec<String> = std::env::args().collect();
     let search_mount = args.iter().any(|a| a == "--mount");
-    let iters: usize = args
-        .iter()
-        .position(|a| a == "--iters")
-        .and_then(|i| args.get(i + 1))
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(4000);
-    let width: f32 = args
-        .iter()
-        .position(|a| a == "--box")
-        .and_then(|i| args.get(i + 1))
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0.05);
+    let iters: usize = arg(&args, "--iters", 4000)?;
+    let width: f32 = arg(&args, "--box", 0.05)?;
+    let cos = env_f32("COS_MIN", 0.5)?;
+    let _ = COS_MIN.set(cos);
+    let mount = start_mount()?;
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     if args.iter().any(|a| a == "--two") {
-        two_search(&mut rng, iters, width);
-        return;
+        two_search(&mut rng, iters, width, mount);
+        return Ok(());
     }
     if args.iter().any(|a| a == "--place") {
-        place_search(&mut rng, iters, width, search_mount);
-        return;
+        place_search(&mut rng, iters, width, search_mount, mount);
+        return Ok(());
     }
-    let mut best_mount = DEFAULT_MOUNT;
+    let mut best_mount = mount;
     let mut best_pose: Pose = [[0.0, 0.45, 0.9], [0.0, 0.4, 1.0], [0.0, 0.4, 1.0]];
     let mut h = hand(&best_mount);
     let mut best = evaluate(&mut h, &best_pose, width, true);
@@ -293,14 +334,7 @@ fn main() {
         let scale = if it < iters / 2 { 1.0 } else { 0.3 };
         let mut m = best_mount;
         if search_mount && rng.random_bool(0.3) {
-            if std::env::var_os("FIX_XYZ").is_none() {
-                for v in &mut m.xyz {
-                    *v += rng.random_range(-0.01..0.01) * scale;
-                }
-            }
-            m.roll += rng.random_range(-0.15..0.15) * scale;
-            m.yaw += rng.random_range(-0.15..0.15) * scale;
-            m.pre += rng.random_range(-0.15..0.15) * scale;
+            perturb(&mut m, &mut rng, scale);
         }
         let mut p = best_pose;
         for f in p.iter_mut() {
@@ -332,11 +366,12 @@ fn main() {
     }
     println!("BEST {best:.3} mount {best_mount:?} pose {best_pose:?}");
     evaluate(&mut h, &best_pose, width, true);
+    Ok(())
 }
 
-fn place_search(rng: &mut ChaCha8Rng, iters: usize, width: f32, search_mount: bool) {
+fn place_search(rng: &mut ChaCha8Rng, iters: usize, width: f32, search_mount: bool, mount: Mount) {
     let warm: Pose = [[0.0, 0.45, 0.9], [0.0, 0.4, 1.0], [0.0, 0.4, 1.0]];
-    let mut best_mount = start_mount();
+    let mut best_mount = mount;
     let mut best_p = Placement {
         c: engine::builtin::DLR_BOX_GRASP.centre,
         tilt: [
@@ -353,14 +388,7 @@ fn place_search(rng: &mut ChaCha8Rng, iters: usize, width: f32, search_mount: bo
         let scale = if it < iters / 2 { 1.0 } else { 0.3 };
         let mut m = best_mount;
         if search_mount && rng.random_bool(0.3) {
-            if std::env::var_os("FIX_XYZ").is_none() {
-                for v in &mut m.xyz {
-                    *v += rng.random_range(-0.01..0.01) * scale;
-                }
-            }
-            m.roll += rng.random_range(-0.15..0.15) * scale;
-            m.yaw += rng.random_range(-0.15..0.15) * scale;
-            m.pre += rng.random_range(-0.15..0.15) * scale;
+            perturb(&mut m, rng, scale);
         }
         let mut p = best_p;
         if best == f32::NEG_INFINITY {
@@ -466,9 +494,9 @@ fn two_finger(h: &mut Hand, p: &Placement, width: f32, q0: &[f32]) {
 
 /// `--two`: the box placement (centre and tilt) whose pinch through the centre by thumb and
 /// index has the largest 5-DoF workspace (no Z-rotation with two fingers).
-fn two_search(rng: &mut ChaCha8Rng, iters: usize, width: f32) {
+fn two_search(rng: &mut ChaCha8Rng, iters: usize, width: f32, mount: Mount) {
     let warm: Pose = [[0.0, 0.45, 0.9], [0.0, 0.4, 1.0], [0.0, 0.4, 1.0]];
-    let mut h = hand(&start_mount());
+    let mut h = hand(&mount);
     let g = engine::builtin::DLR_BOX_GRASP;
     let (mut best_c, mut best_tilt) = (g.centre, [g.pitch, g.yaw]);
     let mut best = f32::NEG_INFINITY;
