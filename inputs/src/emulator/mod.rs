@@ -16,21 +16,20 @@
 //! Every control call returns once the emulator thread has carried it out.
 
 pub mod frames;
+mod pty;
 
 pub use frames::{RawFrame, raw_from_sample, raw_from_trace, synthetic_session, test_pattern};
+use pty::{Pty, open_pty};
 
-use std::fs::File;
 use std::io::{ErrorKind, Read, Write};
-use std::os::fd::{AsFd, OwnedFd};
+use std::os::fd::AsFd;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use nix::fcntl::{FcntlArg, OFlag, fcntl};
 use nix::poll::{PollFd, PollFlags, poll};
-use nix::sys::termios::{SetArg, cfmakeraw, tcgetattr, tcsetattr};
 use tasklib::glove::sample::Sensor;
 
 use crate::error::{Error, Result};
@@ -138,45 +137,6 @@ impl std::fmt::Debug for Shared {
             .field("acked", &self.acked)
             .finish()
     }
-}
-
-/// One open pseudo-terminal: the master side the emulator talks through, and its own handle
-/// on the slave (kept open so the line stays up between driver sessions).
-struct Pty {
-    master: File,
-    _slave: OwnedFd,
-}
-
-fn pty_err(what: &'static str) -> impl FnOnce(nix::Error) -> Error {
-    move |source| Error::Pty { what, source }
-}
-
-/// Opens a raw-mode pty and atomically points `link` at its slave device.
-fn open_pty(link: &Path) -> Result<(Pty, PathBuf)> {
-    let r = nix::pty::openpty(None, None).map_err(pty_err("openpty"))?;
-    let mut t = tcgetattr(&r.slave).map_err(pty_err("tcgetattr"))?;
-    cfmakeraw(&mut t);
-    tcsetattr(&r.slave, SetArg::TCSANOW, &t).map_err(pty_err("tcsetattr"))?;
-    fcntl(r.master.as_fd(), FcntlArg::F_SETFL(OFlag::O_NONBLOCK))
-        .map_err(pty_err("fcntl O_NONBLOCK"))?;
-    let device = nix::unistd::ttyname(&r.slave).map_err(pty_err("ttyname"))?;
-    let tmp = link.with_extension("relink");
-    let _ = std::fs::remove_file(&tmp);
-    std::os::unix::fs::symlink(&device, &tmp)
-        .and_then(|()| std::fs::rename(&tmp, link))
-        .map_err(|e| {
-            Error::io(
-                format!("pointing {} at {}", link.display(), device.display()),
-                e,
-            )
-        })?;
-    Ok((
-        Pty {
-            master: File::from(r.master),
-            _slave: r.slave,
-        },
-        device,
-    ))
 }
 
 impl GloveEmulator {
