@@ -38,13 +38,8 @@ struct Active {
     offset: Vec<f32>,
     /// IK warm start / last solution, per hand DoF (model order).
     q_ik: Vec<f32>,
-    /// The solution before this cycle's (restored when the target is out of reach).
-    q_prev: Vec<f32>,
     /// Whether the last target was out of reach.
     saturated: bool,
-    /// The displacement solved for: the slave's targets, rate-limited
-    /// ([`GraspConfig::max_task_speed`]).
-    ramped: [f32; 6],
     latched: bool,
 }
 
@@ -259,9 +254,7 @@ impl DlrHitHand {
             held_since: None,
             offset: vec![0.0; self.dof_names.len()],
             q_ik: vec![0.0; self.dof_names.len()],
-            q_prev: vec![0.0; self.dof_names.len()],
             saturated: false,
-            ramped: [0.0; 6],
             latched: false,
         }
     }
@@ -340,26 +333,18 @@ impl DlrHitHand {
                 a.latched = true;
             }
             if a.latched {
-                a.q_prev.copy_from_slice(&a.q_ik);
-                let before = a.ramped;
-                engine::taskspace::grasp::ramp(
-                    &mut a.ramped,
-                    &input.targets,
-                    cfg.max_task_speed * dt,
-                );
-                let r = self
+                // Outside the grasp's workspace the fingers stay at the last reachable pose.
+                let (r, saturated) = self
                     .space
-                    .solve(&a.ramped, &mut a.q_ik)
+                    .step(
+                        &input.targets,
+                        cfg.max_task_speed * dt,
+                        cfg.ik_tolerance,
+                        &mut a.q_ik,
+                    )
                     .map_err(|e| tasklib::Error::Effector(e.to_string()))?;
                 self.last_ik_error = r.max_error;
-                if r.max_error > cfg.ik_tolerance {
-                    // Outside the grasp's workspace: stay at the last reachable pose.
-                    a.q_ik.copy_from_slice(&a.q_prev);
-                    a.ramped = before;
-                    a.saturated = true;
-                } else {
-                    a.saturated = false;
-                }
+                a.saturated = saturated;
                 for &f in assigned {
                     targets[f] = self.dof[f].map(|k| a.q_ik[k] + a.offset[k]);
                 }

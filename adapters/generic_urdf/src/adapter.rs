@@ -54,7 +54,6 @@ struct Active {
     held_since: Option<f64>,
     offset: Vec<f32>,
     q_ik: Vec<f32>,
-    q_prev: Vec<f32>,
     saturated: bool,
     latched: bool,
 }
@@ -359,7 +358,6 @@ impl GenericUrdf {
             held_since: None,
             offset: vec![0.0; n],
             q_ik: vec![0.0; n],
-            q_prev: vec![0.0; n],
             saturated: false,
             latched: false,
         }
@@ -434,16 +432,17 @@ impl GenericUrdf {
                 a.latched = true;
             }
             if a.latched {
-                a.q_prev.copy_from_slice(&a.q_ik);
-                let r = self
+                let (r, saturated) = self
                     .space
-                    .solve(&input.targets, &mut a.q_ik)
+                    .step(
+                        &input.targets,
+                        cfg.max_task_speed * dt,
+                        cfg.ik_tolerance,
+                        &mut a.q_ik,
+                    )
                     .map_err(|e| tasklib::Error::Effector(e.to_string()))?;
                 self.last_ik_error = r.max_error;
-                a.saturated = r.max_error > cfg.ik_tolerance;
-                if a.saturated {
-                    a.q_ik.copy_from_slice(&a.q_prev);
-                }
+                a.saturated = saturated;
                 for (i, &f) in a.fingers.iter().enumerate() {
                     for (j, &k) in self.fingers[f].dofs.iter().enumerate().take(N) {
                         poses[i].0[j] = a.q_ik[k] + a.offset[k];

@@ -120,6 +120,10 @@ pub struct TaskSpace {
     pub ik: IkParams,
     grasp: Option<Grasp>,
     scratch: Vec<Vec3>,
+    /// The displacement actually solved for: the targets, rate-limited ([`Self::step`]).
+    ramped: [f32; 6],
+    /// Joint values before the last [`Self::step`] (restored when it was out of reach).
+    q_before: Vec<f32>,
 }
 
 /// Result of [`TaskSpace::solve`].
@@ -140,6 +144,8 @@ impl TaskSpace {
             ik: IkParams::default(),
             grasp: None,
             scratch: Vec::new(),
+            ramped: [0.0; 6],
+            q_before: Vec::new(),
         }
     }
 
@@ -198,6 +204,7 @@ impl TaskSpace {
                 (f.chain.tip_pose(q).rotation, n)
             })
             .collect();
+        self.ramped = [0.0; 6];
         Ok(self.grasp.insert(Grasp {
             fingers: fingers.to_vec(),
             model: RigidGrasp::new(frame, contacts),
@@ -208,6 +215,7 @@ impl TaskSpace {
     /// Forgets the grasp (after a release).
     pub fn release(&mut self) {
         self.grasp = None;
+        self.ramped = [0.0; 6];
     }
 
     /// Moves the grasping fingers' DoF in `q` (a warm start, usually the last solution) so
@@ -261,6 +269,35 @@ impl TaskSpace {
             report.iterations += s.iterations;
         }
         Ok(report)
+    }
+}
+
+impl TaskSpace {
+    /// One control cycle of a latched grasp: moves the displacement solved for towards
+    /// `targets` by at most `max_step` per DoF (mm or deg, [`grasp::ramp`]: a jumping
+    /// target moves the object at a bounded speed) and [`Self::solve`]s it into `q` (the warm
+    /// start). When the IK misses by more than `tolerance` (m) the targets are out of the
+    /// grasp's reach: `q` and the ramp stay where they were. Returns the report and whether
+    /// it was out of reach.
+    pub fn step(
+        &mut self,
+        targets: &[f32; 6],
+        max_step: f32,
+        tolerance: f32,
+        q: &mut [f32],
+    ) -> Result<(SolveReport, bool)> {
+        self.q_before.clear();
+        self.q_before.extend_from_slice(q);
+        let before = self.ramped;
+        grasp::ramp(&mut self.ramped, targets, max_step);
+        let ramped = self.ramped;
+        let report = self.solve(&ramped, q)?;
+        let out_of_reach = report.max_error > tolerance;
+        if out_of_reach {
+            q.copy_from_slice(&self.q_before);
+            self.ramped = before;
+        }
+        Ok((report, out_of_reach))
     }
 }
 

@@ -232,3 +232,37 @@ fn latch_needs_one_thumb() {
     assert!(ts.latch(&[0, 7], &q).is_err(), "no finger 7");
     assert!(ts.latch(&[0, 1], &q).is_ok());
 }
+
+#[test]
+fn step_ramps_a_jumping_target_and_holds_out_of_reach() {
+    let (model, chains) = hand();
+    let mut ts = TaskSpace::new(chains, Vec3::X);
+    let q0 = grasp_q(&model);
+    ts.latch(&[0, 1, 2], &q0).unwrap();
+    let tip = |ts: &TaskSpace, q: &[f32]| ts.chains().tip(1, q).unwrap();
+    let start = tip(&ts, &q0);
+    // A 10 mm jump along X, at most 1 mm per step: one step moves the tip ~1 mm.
+    let mut q = q0.clone();
+    let (r, out) = ts
+        .step(&[0.0, 10.0, 0.0, 0.0, 0.0, 0.0], 1.0, 1e-3, &mut q)
+        .unwrap();
+    assert!(!out && r.max_error < 1e-3, "{r:?}");
+    let moved = (tip(&ts, &q) - start).length() * 1e3;
+    assert!((moved - 1.0).abs() < 0.1, "moved {moved:.2} mm");
+    for _ in 0..20 {
+        ts.step(&[0.0, 10.0, 0.0, 0.0, 0.0, 0.0], 1.0, 1e-3, &mut q)
+            .unwrap();
+    }
+    let moved = (tip(&ts, &q) - start).length() * 1e3;
+    assert!(
+        (moved - 10.0).abs() < 0.2,
+        "reaches the target: {moved:.2} mm"
+    );
+    // Far out of reach: the joints stay where they were.
+    let before = q.clone();
+    let (_, out) = ts
+        .step(&[0.0, 500.0, 0.0, 0.0, 0.0, 0.0], 500.0, 1e-3, &mut q)
+        .unwrap();
+    assert!(out);
+    assert_eq!(q, before);
+}
