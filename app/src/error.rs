@@ -8,6 +8,9 @@ pub enum Error {
     /// The task library refused something (a bad sample, an invalid configuration).
     #[error(transparent)]
     Tasklib(#[from] tasklib::Error),
+    /// HandyMan refused something (a bad glove sample or trace, a recognizer setting).
+    #[error(transparent)]
+    Handyman(#[from] handyman::Error),
     /// The engine refused something (a hand that does not load, a bad joint index).
     #[error(transparent)]
     Engine(#[from] engine::Error),

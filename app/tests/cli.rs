@@ -149,7 +149,7 @@ fn bad_input_names_file_line_and_column() {
     let dir = tempfile::tempdir().expect("tempdir");
     let csv = dir.path().join("bad.csv");
     let mut text = String::from("t");
-    for n in tasklib::Sensor::NAMES {
+    for n in handyman::Sensor::NAMES {
         text.push(',');
         text.push_str(n);
     }

@@ -6,8 +6,8 @@
 mod common;
 
 use common::Proc;
+use handyman::glove::calibration::Calibration;
 use inputs::emulator::{EmulatorConfig, GloveEmulator, raw_from_trace};
-use tasklib::glove::calibration::Calibration;
 
 #[test]
 fn a_cyberglove_on_a_pty_drives_the_slave_through_the_master() {

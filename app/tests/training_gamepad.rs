@@ -2,10 +2,10 @@
 //! The first lessons completed through the gamepad mapping (no device: the pure mapper feeds
 //! HandyMan and the master), scored like any other input.
 
+use handyman::recognizer::{CycleReport, HandymanConfig, Pipeline};
+use handyman::training::{AttemptConfig, AttemptScore, LessonRun, lessons};
 use inputs::gamepad::{Buttons, GamepadMapper, PadState};
-use tasklib::handyman::{CycleReport, HandymanConfig, Pipeline};
 use tasklib::state::MasterState;
-use tasklib::training::{AttemptConfig, AttemptScore, LessonRun, lessons};
 
 const DT: f64 = 0.01;
 

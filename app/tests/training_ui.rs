@@ -125,9 +125,9 @@ fn escape_sends_the_master_to_standby() {
 
 #[test]
 fn a_glove_that_stops_sending_sends_the_master_to_standby_and_the_ui_says_why() {
+    use handyman::glove::calibration::Calibration;
     use inputs::emulator::synthetic_session;
     use inputs::{CyberGlove, CyberGloveConfig, EmulatorConfig, GloveEmulator, GloveMode};
-    use tasklib::glove::calibration::Calibration;
 
     let dir = tempfile::tempdir().unwrap();
     let link = dir.path().join("glove");
@@ -180,7 +180,7 @@ fn a_glove_that_stops_sending_sends_the_master_to_standby_and_the_ui_says_why() 
 
 #[test]
 fn the_first_lesson_from_a_replayed_file() {
-    use tasklib::operator::SyntheticOperator;
+    use handyman::operator::SyntheticOperator;
 
     let dir = tempfile::tempdir().unwrap();
     // A recording of someone forming FORM3 and opening to standby.
@@ -188,7 +188,7 @@ fn the_first_lesson_from_a_replayed_file() {
     let (script, _) = op.gesture_script("STANDBY".parse().unwrap(), 1).unwrap();
     let trace = op.render(&script, 100.0).unwrap();
     let file = dir.path().join("standby.csv");
-    tasklib::glove::csv::write_csv(&file, &trace.samples, trace.labels.as_deref()).unwrap();
+    handyman::glove::csv::write_csv(&file, &trace.samples, trace.labels.as_deref()).unwrap();
 
     let mut h = harness(app(&dir.path().join("h.sqlite")));
     // The demo session ran for a while: the file has its own clock.
@@ -252,18 +252,18 @@ fn a_lesson_started_on_the_demo_session_switches_to_the_synthetic_operator() {
 
 /// A paced source of given samples (any values, NaN included), on the caller's clock.
 struct Scripted {
-    samples: Vec<tasklib::GloveSample>,
+    samples: Vec<handyman::GloveSample>,
     next: usize,
     clock: f64,
 }
 
-impl tasklib::glove::source::GloveSource for Scripted {
+impl handyman::glove::source::GloveSource for Scripted {
     fn describe(&self) -> String {
         "scripted glove".into()
     }
 
-    fn poll(&mut self) -> tasklib::Result<tasklib::glove::source::SourcePoll> {
-        use tasklib::glove::source::SourcePoll;
+    fn poll(&mut self) -> handyman::Result<handyman::glove::source::SourcePoll> {
+        use handyman::glove::source::SourcePoll;
         Ok(match self.samples.get(self.next) {
             Some(s) if s.t <= self.clock => {
                 self.next += 1;
@@ -280,8 +280,8 @@ impl tasklib::glove::source::GloveSource for Scripted {
 }
 
 /// A 5-finger grasp held, then `bad` applied to every sample after `at` seconds.
-fn grasp_then(bad: impl Fn(usize, &mut tasklib::GloveSample), at: f64) -> LiveInput {
-    let mut op = tasklib::operator::SyntheticOperator::new(8);
+fn grasp_then(bad: impl Fn(usize, &mut handyman::GloveSample), at: f64) -> LiveInput {
+    let mut op = handyman::operator::SyntheticOperator::new(8);
     let (script, _) = op.gesture_script("GRASP5".parse().unwrap(), 1).unwrap();
     let trace = op.render(&script, 100.0).unwrap();
     let mut samples = trace.samples;
@@ -341,7 +341,7 @@ fn nan_from_the_glove_sends_the_master_to_standby_and_the_ui_says_why() {
 #[test]
 fn spikes_from_the_glove_send_the_master_to_standby() {
     let at = 2.6;
-    let spiky = |k: usize, s: &mut tasklib::GloveSample| {
+    let spiky = |k: usize, s: &mut handyman::GloveSample| {
         if k.is_multiple_of(3) {
             s.values[7] += 0.9;
         }

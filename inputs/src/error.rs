@@ -42,6 +42,9 @@ pub enum Error {
     /// An error from the task library (calibration or trace files, bad samples).
     #[error(transparent)]
     Tasklib(#[from] tasklib::Error),
+    /// HandyMan (glove sample or calibration) error.
+    #[error(transparent)]
+    Handyman(#[from] handyman::Error),
     /// The gamepad backend failed.
     #[error("gamepad: {0}")]
     Gamepad(String),

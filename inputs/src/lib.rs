@@ -1,4 +1,4 @@
-//! Glove inputs behind [`tasklib::glove::source::GloveSource`]:
+//! Glove inputs behind [`handyman::glove::source::GloveSource`]:
 //!
 //! - [`cyberglove`]: the CyberGlove serial driver (poll/stream, 18/22 sensors, timestamp and
 //!   status bytes, error replies, resynchronisation, reconnect after unplug, calibration);

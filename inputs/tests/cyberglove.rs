@@ -7,12 +7,12 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
+use handyman::glove::calibration::Calibration;
+use handyman::glove::sample::{GloveSample, Sensor};
+use handyman::glove::source::{Connection, GloveSource, SourcePoll};
 use inputs::emulator::{EmulatorConfig, GloveEmulator, RawFrame, raw_from_trace, test_pattern};
 use inputs::protocol::{ErrorReply, SensorCount};
 use inputs::{CyberGlove, CyberGloveConfig, GloveLink, GloveMode};
-use tasklib::glove::calibration::Calibration;
-use tasklib::glove::sample::{GloveSample, Sensor};
-use tasklib::glove::source::{Connection, GloveSource, SourcePoll};
 
 /// Upper bound of every wait; tests finish far sooner.
 const LIMIT: Duration = Duration::from_secs(10);
@@ -367,7 +367,7 @@ fn real_calibration_and_recording_through_the_wire() {
         return;
     };
     let cal = Calibration::load(&dir.join("asr_GloveCalibrationRight.cal")).unwrap();
-    let trace = tasklib::glove::load_trace(&dir.join("virtualhandsharp_mock.txt"), None).unwrap();
+    let trace = handyman::glove::load_trace(&dir.join("virtualhandsharp_mock.txt"), None).unwrap();
     let frames = raw_from_trace(&trace.samples, &cal).unwrap();
     let r = rig(
         SensorCount::TwentyTwo,

@@ -5,14 +5,14 @@
 
 use std::time::{Duration, Instant};
 
+use handyman::glove::calibration::Calibration;
+use handyman::glove::source::{GloveSource, SourcePoll};
+use handyman::recognizer::{HandymanConfig, Pipeline};
 use inputs::emulator::{EmulatorConfig, GloveEmulator, raw_from_trace};
 use inputs::{CyberGlove, CyberGloveConfig};
 use tasklib::gesture::Gesture;
-use tasklib::glove::calibration::Calibration;
-use tasklib::glove::source::{GloveSource, SourcePoll};
-use tasklib::handyman::{HandymanConfig, Pipeline};
 
-fn recognized(p: &mut Pipeline, samples: &[tasklib::glove::sample::GloveSample]) -> Vec<Gesture> {
+fn recognized(p: &mut Pipeline, samples: &[handyman::glove::sample::GloveSample]) -> Vec<Gesture> {
     let mut out: Vec<Gesture> = Vec::new();
     for r in p.run(samples).unwrap() {
         if let Some(g) = r.output.gesture
@@ -28,7 +28,7 @@ fn recognized(p: &mut Pipeline, samples: &[tasklib::glove::sample::GloveSample])
 #[test]
 fn synthetic_operator_through_the_serial_driver_is_recognized() {
     let g: Gesture = "3:XTP".parse().unwrap();
-    let (trace, start) = tasklib::operator::gesture_trace(g, 1, 11, 200.0).unwrap();
+    let (trace, start) = handyman::operator::gesture_trace(g, 1, 11, 200.0).unwrap();
     let cal = Calibration::nominal_raw();
     let frames = raw_from_trace(&trace.samples, &cal).unwrap();
     let n = frames.len();

@@ -5,9 +5,9 @@
 
 use std::time::{Duration, Instant};
 
+use handyman::glove::source::{Connection, GloveSource, SourcePoll};
+use handyman::poses;
 use inputs::gamepad::{GamepadSource, MapperConfig};
-use tasklib::glove::source::{Connection, GloveSource, SourcePoll};
-use tasklib::poses;
 
 #[test]
 fn gamepad_source_samples_the_mapping() {

@@ -2,11 +2,11 @@
 //! Every one of the 43 gestures, performed through the gamepad mapping, is recognized by
 //! HandyMan and accepted by the master state machine.
 
+use handyman::recognizer::{CycleReport, HandymanConfig, Pipeline};
 use inputs::gamepad::{Buttons, GamepadMapper, PadState};
 use tasklib::gesture::{
     Direction, Dof, FingerMode, Formation, Gesture, GraspKind, Manipulation, Trigger,
 };
-use tasklib::handyman::{CycleReport, HandymanConfig, Pipeline};
 use tasklib::state::MasterState;
 
 const DT: f64 = 0.01;

@@ -38,18 +38,6 @@ pub enum Error {
         /// The underlying error.
         source: std::io::Error,
     },
-    /// A line of an input file is malformed.
-    #[error("{path}:{line}:{column}: {message}")]
-    Format {
-        /// The file (or `<memory>` for in-memory input).
-        path: PathBuf,
-        /// 1-based line number.
-        line: usize,
-        /// 1-based column (field) number; 0 when the whole line is wrong.
-        column: usize,
-        /// What is wrong.
-        message: String,
-    },
     /// A configuration file or value is invalid.
     #[error("config {path}: {message}")]
     Config {

@@ -161,7 +161,7 @@ impl DlrHitHand {
     /// Any task-space grasp is forgotten; the next task-space command starts afresh.
     pub fn joint_space_cycle(
         &mut self,
-        sample: &tasklib::GloveSample,
+        sample: &handyman::GloveSample,
         effector: &mut dyn EndEffector,
     ) -> tasklib::Result<CycleReport> {
         self.resolve(effector)?;

@@ -7,7 +7,7 @@
 //! sensors are unused) and splits the glove's between-finger spread over the robot's
 //! abduction joints, whose positive direction turns a finger towards the little-finger side.
 
-use tasklib::glove::sample::{GloveSample, Sensor};
+use handyman::glove::sample::{GloveSample, Sensor};
 
 use crate::config::FingerPose;
 

@@ -12,9 +12,9 @@ use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
+use handyman::recognizer::{HandymanConfig, Pipeline};
 use serde::Serialize;
 use tasklib::adapter::TaskInput;
-use tasklib::handyman::{HandymanConfig, Pipeline};
 use tasklib::link::{
     LinkKey, MasterLink, MasterLinkConfig, SlaveEvent, SlaveLink, SlaveLinkConfig,
 };

@@ -5,8 +5,8 @@
 use std::io::Write;
 
 use anyhow::Context;
-use tasklib::handyman::{HandymanConfig, Pipeline};
-use tasklib::operator::SyntheticOperator;
+use handyman::operator::SyntheticOperator;
+use handyman::recognizer::{HandymanConfig, Pipeline};
 use tasklib::slave::Slave;
 use tasklib::state::MasterState;
 use tasklib::wire::TaskCommand;

@@ -8,10 +8,10 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
+use handyman::glove::source::{GloveSource, SourcePoll};
+use handyman::glove::{Trace, load_trace};
+use handyman::recognizer::{HandymanConfig, Pipeline};
 use serde::Serialize;
-use tasklib::glove::source::{GloveSource, SourcePoll};
-use tasklib::glove::{Trace, load_trace};
-use tasklib::handyman::{HandymanConfig, Pipeline};
 use tasklib::link::{LinkKey, MasterLinkStats};
 use tasklib::master::Master;
 use tasklib::state::MasterState;

@@ -5,10 +5,10 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::Context;
+use handyman::glove::{TraceFormat, load_trace};
+use handyman::recognizer::eval::{Evaluation, truths_at};
+use handyman::recognizer::{CycleReport, HandymanConfig, Pipeline, RecognizerKind};
 use serde::Serialize;
-use tasklib::glove::{TraceFormat, load_trace};
-use tasklib::handyman::eval::{Evaluation, truths_at};
-use tasklib::handyman::{CycleReport, HandymanConfig, Pipeline, RecognizerKind};
 use tasklib::state::MasterState;
 use tasklib::{FingerMode, Gesture};
 

@@ -9,15 +9,15 @@ use engine::taskspace::TaskFrame;
 use engine::{HandModel, ObjectId, ObjectSpec, Pose, Sim, SimConfig, Vec3};
 use generic_urdf::GenericUrdf;
 use hand_io::{DynamixelHand, OutputHealth, UdpJoints};
+use handyman::glove::Trace;
+use handyman::operator::{Builder, Script, SyntheticOperator, Truth};
+use handyman::recognizer::{HandymanConfig, Pipeline};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use tasklib::Gesture;
 use tasklib::adapter::{Adapter, CycleReport, Phase, TaskInput};
 use tasklib::effector::{EffectorLimits, EndEffector, LimitedEffector};
-use tasklib::glove::Trace;
-use tasklib::handyman::{HandymanConfig, Pipeline};
-use tasklib::operator::{Builder, Script, SyntheticOperator, Truth};
 use tasklib::slave::Slave;
 use tasklib::state::{MasterState, SlaveState};
 

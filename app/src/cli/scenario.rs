@@ -69,7 +69,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         run_steps(&mut rig, &steps)
     } else {
         let (trace, codes) = if let Some(path) = &args.glove {
-            let t = tasklib::glove::load_trace(path, None)
+            let t = handyman::glove::load_trace(path, None)
                 .with_context(|| format!("--glove {}", path.display()))?;
             (t, String::new())
         } else if let Some(seed) = args.synthetic {

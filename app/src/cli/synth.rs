@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
-use tasklib::glove::csv::write_csv;
-use tasklib::operator::{OperatorProfile, SyntheticOperator};
+use handyman::glove::csv::write_csv;
+use handyman::operator::{OperatorProfile, SyntheticOperator};
 use tasklib::{FingerMode, Gesture};
 
 /// Arguments of `taskman synth`.

@@ -2,11 +2,11 @@
 //! chain (HandyMan → master → wire bytes → slave); one [`TaskResult`] per task.
 
 use engine::Pose;
+use handyman::glove::Trace;
+use handyman::recognizer::{HandymanConfig, Pipeline};
 use serde::Serialize;
 use tasklib::adapter::{CycleReport, Phase};
 use tasklib::gesture::{Dof, Manipulation};
-use tasklib::glove::Trace;
-use tasklib::handyman::{HandymanConfig, Pipeline};
 use tasklib::state::{MasterState, SlaveState};
 use tasklib::wire::TaskCommand;
 use tasklib::{FingerMode, Gesture};

@@ -2,7 +2,7 @@
 
 use std::collections::VecDeque;
 
-use tasklib::handyman::CycleReport;
+use handyman::recognizer::CycleReport;
 
 /// One recognition cycle as the panels need it.
 #[derive(Debug, Clone, Copy, PartialEq)]

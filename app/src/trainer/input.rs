@@ -1,12 +1,12 @@
-//! The trainer's live input sources behind tasklib's `GloveSource` — the synthetic operator
+//! The trainer's live input sources behind HandyMan's `GloveSource` — the synthetic operator
 //! (gesture picker and scripted demo), file replay, the CyberGlove on a serial port and,
 //! with the `gamepad` feature, a gamepad — and the guard that sends the master to standby when
 //! a glove stops sending or sends NaN or spikes.
 
-use tasklib::glove::replay::ReplaySource;
-use tasklib::glove::source::{Connection, GloveSource, SourceHealth};
-use tasklib::operator::live::LiveOperator;
-use tasklib::{GloveSample, SENSORS};
+use handyman::glove::replay::ReplaySource;
+use handyman::glove::source::{Connection, GloveSource, SourceHealth};
+use handyman::operator::live::LiveOperator;
+use handyman::{GloveSample, SENSORS};
 
 /// A live input with its type-specific controls.
 pub enum LiveInput {

@@ -1,8 +1,8 @@
 //! The trainer with a live input: sampling it through the guard, switching inputs,
 //! operator-commanded standby, and the lesson in progress (`impl Trainer`, continued).
 
-use tasklib::glove::source::SourcePoll;
-use tasklib::handyman::Pipeline;
+use handyman::glove::source::SourcePoll;
+use handyman::recognizer::Pipeline;
 use tasklib::slave::Slave;
 use tasklib::state::MasterState;
 
@@ -118,10 +118,10 @@ impl Trainer {
     /// Starts training `lesson` (replacing any lesson in progress).
     pub fn start_training(
         &mut self,
-        lesson: tasklib::training::Lesson,
+        lesson: handyman::training::Lesson,
         demonstrate: bool,
     ) -> Result<()> {
-        let cfg = tasklib::training::AttemptConfig::default();
+        let cfg = handyman::training::AttemptConfig::default();
         self.training = Some(Training::new(lesson, cfg, demonstrate)?);
         Ok(())
     }

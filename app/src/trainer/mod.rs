@@ -20,10 +20,10 @@ use std::time::Instant;
 
 use engine::debug_draw::DebugDraw;
 use engine::{HandModel, ObjectId, ObjectSpec, Pose, Sim};
-use tasklib::GloveSample;
-use tasklib::handyman::{CycleReport, HandymanConfig, Pipeline};
+use handyman::GloveSample;
+use handyman::operator::SyntheticOperator;
+use handyman::recognizer::{CycleReport, HandymanConfig, Pipeline};
 use tasklib::master::SyncStatus;
-use tasklib::operator::SyntheticOperator;
 use tasklib::slave::Slave;
 use tasklib::state::{MasterState, SlaveState};
 use tasklib::wire::TaskCommand;

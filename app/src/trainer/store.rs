@@ -12,8 +12,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 
+use handyman::training::AttemptScore;
 use rusqlite::{Connection, OptionalExtension, params};
-use tasklib::training::AttemptScore;
 
 use crate::error::{Error, Result};
 

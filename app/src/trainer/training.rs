@@ -3,11 +3,11 @@
 //! "demonstrate" is on), and an animated reference hand — an ideal synthetic operator looping
 //! the target gesture — for the prompt. Scored attempts queue up for the UI to store.
 
+use handyman::operator::{OperatorProfile, SyntheticOperator};
+use handyman::recognizer::CycleReport;
+use handyman::training::{AttemptConfig, AttemptScore, Lesson, LessonRun};
 use tasklib::Gesture;
-use tasklib::handyman::CycleReport;
-use tasklib::operator::{OperatorProfile, SyntheticOperator};
 use tasklib::state::MasterState;
-use tasklib::training::{AttemptConfig, AttemptScore, Lesson, LessonRun};
 
 use crate::error::Result;
 
@@ -15,7 +15,7 @@ use crate::error::Result;
 #[derive(Debug, Clone)]
 pub struct ReferenceHand {
     target: Gesture,
-    frames: Vec<[f32; tasklib::SENSORS]>,
+    frames: Vec<[f32; handyman::SENSORS]>,
     rate_hz: f64,
     clock: f64,
 }
@@ -55,12 +55,12 @@ impl ReferenceHand {
     }
 
     /// The glove values (22 sensors, rad) of the current frame.
-    pub fn values(&self) -> [f32; tasklib::SENSORS] {
+    pub fn values(&self) -> [f32; handyman::SENSORS] {
         let k = (self.clock * self.rate_hz) as usize;
         self.frames
             .get(k.min(self.frames.len().saturating_sub(1)))
             .copied()
-            .unwrap_or([0.0; tasklib::SENSORS])
+            .unwrap_or([0.0; handyman::SENSORS])
     }
 }
 

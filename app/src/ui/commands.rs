@@ -3,9 +3,9 @@
 
 use std::path::PathBuf;
 
+use handyman::glove::replay::ReplaySource;
+use handyman::operator::live::LiveOperator;
 use tasklib::Gesture;
-use tasklib::glove::replay::ReplaySource;
-use tasklib::operator::live::LiveOperator;
 
 use crate::trainer::store::{SessionSummary, Store};
 use crate::trainer::{LiveInput, Trainer};
@@ -263,7 +263,7 @@ pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Resu
                 operator,
                 demonstrate,
             } => {
-                let l = tasklib::training::lessons::by_id(lesson)
+                let l = handyman::training::lessons::by_id(lesson)
                     .ok_or_else(|| crate::Error::Invalid(format!("no lesson {lesson:?}")))?;
                 let op = hist.select(operator)?;
                 if let Some(s) = hist.session.take() {

@@ -2,8 +2,8 @@
 //! picker, file replay, CyberGlove serial, gamepad), each source's controls and status, and
 //! why the master went to standby when the glove was lost. Only queues commands.
 
+use handyman::glove::source::Connection;
 use tasklib::Gesture;
-use tasklib::glove::source::Connection;
 
 use crate::trainer::{LiveInput, Trainer};
 use crate::ui::commands::UiCommand;

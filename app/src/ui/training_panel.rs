@@ -3,7 +3,7 @@
 //! operator's progress chart from the history, and CSV export. Only queues commands.
 
 use egui_plot::{Line, Plot, PlotPoints, Points};
-use tasklib::training::lessons;
+use handyman::training::lessons;
 
 use crate::trainer::Trainer;
 use crate::ui::commands::{HistoryState, UiCommand};
@@ -36,7 +36,7 @@ impl Default for TrainingUi {
 /// Draws a schematic hand (palm view) from 22 glove values: fingers shorten and darken as
 /// they flex, spread with abduction; the thumb swings with its rotation and spread; the
 /// wrist tilts the hand.
-pub fn reference_hand(ui: &mut egui::Ui, v: &[f32; tasklib::SENSORS], size: egui::Vec2) {
+pub fn reference_hand(ui: &mut egui::Ui, v: &[f32; handyman::SENSORS], size: egui::Vec2) {
     let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
     let p = ui.painter_at(rect);
     p.rect_filled(rect, 6.0, egui::Color32::from_gray(28));

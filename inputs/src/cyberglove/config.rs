@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use tasklib::glove::calibration::Calibration;
+use handyman::glove::calibration::Calibration;
 
 use crate::error::{Error, Result};
 use crate::protocol::{RecordFormat, SensorCount};

@@ -24,8 +24,8 @@ use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use tasklib::glove::sample::GloveSample;
-use tasklib::glove::source::{Connection, GloveSource, SourceHealth, SourcePoll};
+use handyman::glove::sample::GloveSample;
+use handyman::glove::source::{Connection, GloveSource, SourceHealth, SourcePoll};
 
 use crate::error::{Error, Result};
 use crate::protocol::TIMESTAMP_BYTES;
@@ -225,7 +225,7 @@ impl GloveSource for CyberGlove {
 
     /// The next queued sample, or `Pending` (also while disconnected: watch
     /// [`GloveSource::health`]). A live glove never finishes.
-    fn poll(&mut self) -> tasklib::error::Result<SourcePoll> {
+    fn poll(&mut self) -> handyman::Result<SourcePoll> {
         match self.rx.try_recv() {
             Ok(s) => Ok(SourcePoll::Sample(s)),
             Err(TryRecvError::Empty | TryRecvError::Disconnected) => Ok(SourcePoll::Pending),

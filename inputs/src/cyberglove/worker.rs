@@ -5,8 +5,8 @@ use std::sync::mpsc::{SyncSender, TrySendError};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
+use handyman::glove::sample::GloveSample;
 use serialport::{ClearBuffer, DataBits, FlowControl, Parity, SerialPort, StopBits};
-use tasklib::glove::sample::GloveSample;
 
 use crate::cyberglove::config::{CyberGloveConfig, GloveMode};
 use crate::cyberglove::{GloveLink, GloveStatus};

@@ -1,8 +1,8 @@
 //! Raw glove frames for the emulator: from a trace through an inverse calibration, from the
 //! synthetic operator, or a deterministic test pattern.
 
-use tasklib::glove::calibration::Calibration;
-use tasklib::glove::sample::{GloveSample, SENSORS};
+use handyman::glove::calibration::Calibration;
+use handyman::glove::sample::{GloveSample, SENSORS};
 
 use crate::error::{Error, Result};
 
@@ -38,7 +38,7 @@ pub fn raw_from_trace(samples: &[GloveSample], cal: &Calibration) -> Result<Vec<
 /// A whole synthetic-operator session (all 43 gestures) by operator `seed` at `rate_hz`, as
 /// the raw bytes of a glove with `cal`.
 pub fn synthetic_session(seed: u64, rate_hz: f64, cal: &Calibration) -> Result<Vec<RawFrame>> {
-    let trace = tasklib::operator::session_trace(seed, rate_hz)?;
+    let trace = handyman::operator::session_trace(seed, rate_hz)?;
     raw_from_trace(&trace.samples, cal)
 }
 

@@ -29,8 +29,8 @@ use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use handyman::glove::sample::Sensor;
 use nix::poll::{PollFd, PollFlags, poll};
-use tasklib::glove::sample::Sensor;
 
 use crate::error::{Error, Result};
 use crate::protocol::{

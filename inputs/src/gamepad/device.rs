@@ -8,7 +8,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use gilrs::{Axis, Button, Gilrs};
-use tasklib::glove::source::{Connection, GloveSource, SourceHealth, SourcePoll};
+use handyman::glove::source::{Connection, GloveSource, SourceHealth, SourcePoll};
 
 use crate::error::{Error, Result};
 use crate::gamepad::mapping::{Buttons, GamepadMapper, MapperConfig, PadState};
@@ -143,7 +143,7 @@ impl GloveSource for GamepadSource {
     }
 
     /// One sample per elapsed sample period (at most 0.25 s of backlog is caught up).
-    fn poll(&mut self) -> tasklib::error::Result<SourcePoll> {
+    fn poll(&mut self) -> handyman::Result<SourcePoll> {
         let now = self.start.elapsed().as_secs_f64();
         let next = self.mapper.time() + self.period;
         if now < next {

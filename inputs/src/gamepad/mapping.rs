@@ -2,7 +2,7 @@
 //! that produces the 22 glove sensor values HandyMan reads, so a person without a glove can
 //! perform all 43 gestures. The full table is in `docs/gamepad.md`.
 //!
-//! - **Buttons select static poses** ([`tasklib::poses`]): the hand moves there in
+//! - **Buttons select static poses** ([`handyman::poses`]): the hand moves there in
 //!   [`MapperConfig::move_time_s`] (minimum-jerk) and is then held still, which is what the
 //!   static triggers recognize. East = standby (open hand, also releases), West = 3-finger
 //!   formation, North = 2-finger formation, South = grasp (GRASP2 from the 2-finger
@@ -10,7 +10,7 @@
 //!   pistol grip.
 //! - **Sticks, d-pad and triggers drive sensor rates** while a grasp is held: each control
 //!   moves the paper sensors a–j along its manipulation's Table I pattern
-//!   ([`tasklib::handyman::table`]) at up to [`MapperConfig::rate`] rad/s per sensor, so the
+//!   ([`handyman::recognizer::table`]) at up to [`MapperConfig::rate`] rad/s per sensor, so the
 //!   recognizer sees exactly that manipulation. Right stick X = X-translate, right stick Y =
 //!   X-rotate, d-pad left/right = Y-rotate, left stick X = Y-translate, left trigger /
 //!   right trigger = Z-rotate − / + (3- and 5-finger grasps), left stick Y = Z-translate;
@@ -19,10 +19,10 @@
 //! - **Pistol trigger**: in the pistol grip the right trigger flexes the index finger (PIP)
 //!   by up to [`MapperConfig::trigger_flex`] rad: pulling squeezes, letting go releases.
 
+use handyman::glove::sample::{GloveSample, PaperSensor, Sensor};
+use handyman::poses::{self, Pose};
+use handyman::recognizer::table;
 use tasklib::gesture::{Direction, Dof, Formation, Gesture, GraspKind, Manipulation};
-use tasklib::glove::sample::{GloveSample, PaperSensor, Sensor};
-use tasklib::handyman::table;
-use tasklib::poses::{self, Pose};
 
 /// Digital buttons, by position (Xbox letters: South = A, East = B, West = X, North = Y).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -1,5 +1,5 @@
 //! Gamepad input: the pure pad → glove mapping ([`mapping`]) and, with the `gamepad` cargo
-//! feature, a gilrs-backed [`tasklib::glove::source::GloveSource`] (`device::GamepadSource`).
+//! feature, a gilrs-backed [`handyman::glove::source::GloveSource`] (`device::GamepadSource`).
 
 pub mod mapping;
 

@@ -21,7 +21,7 @@ mod command;
 
 pub use command::{Command, CommandDecoder, period_seconds, period_words};
 
-use tasklib::glove::sample::Sensor;
+use handyman::glove::sample::Sensor;
 
 use crate::error::{Error, Result};
 

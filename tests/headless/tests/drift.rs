@@ -4,8 +4,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
 
-use tasklib::handyman::{HandymanConfig, Pipeline, RecognizerKind};
-use tasklib::operator::SyntheticOperator;
+use handyman::operator::SyntheticOperator;
+use handyman::recognizer::{HandymanConfig, Pipeline, RecognizerKind};
 use tasklib::{Dof, Gesture};
 
 /// Over 10 full-range XT cycles: largest |Y-rotate command|, the Y-rotate range, largest

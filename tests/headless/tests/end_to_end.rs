@@ -7,10 +7,10 @@
 //! success, no movement, false movement (another manipulation recognized and moving the box,
 //! or unintended motion over 10 %), or drop. Every direction must succeed ≥ 95 %.
 
+use handyman::operator::{Builder, SyntheticOperator, Truth};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use tasklib::gesture::{Formation, Manipulation};
-use tasklib::operator::{Builder, SyntheticOperator, Truth};
 use tasklib::state::MasterState;
 use tasklib::{FingerMode, Gesture};
 use taskman::scenario::{ObjectChoice, ScenarioRig, TaskResult, run_trace};

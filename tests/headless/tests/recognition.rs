@@ -4,10 +4,10 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
 
+use handyman::operator::SyntheticOperator;
+use handyman::recognizer::eval::{Evaluation, truths_at};
+use handyman::recognizer::{HandymanConfig, Pipeline, RecognizerKind};
 use tasklib::Gesture;
-use tasklib::handyman::eval::{Evaluation, truths_at};
-use tasklib::handyman::{HandymanConfig, Pipeline, RecognizerKind};
-use tasklib::operator::SyntheticOperator;
 
 const SEEDS: u64 = 20;
 

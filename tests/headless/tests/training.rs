@@ -3,12 +3,12 @@
 //! (the live gesture picker) through HandyMan and the master, scored attempt by attempt. A
 //! good operator scores high; a noisy one (a noisier `OperatorProfile`) lower.
 
-use tasklib::glove::source::{GloveSource, SourcePoll};
-use tasklib::handyman::{HandymanConfig, Pipeline};
-use tasklib::operator::live::LiveOperator;
-use tasklib::operator::{OperatorProfile, SyntheticOperator};
+use handyman::glove::source::{GloveSource, SourcePoll};
+use handyman::operator::live::LiveOperator;
+use handyman::operator::{OperatorProfile, SyntheticOperator};
+use handyman::recognizer::{HandymanConfig, Pipeline};
+use handyman::training::{AttemptConfig, LessonRun, lessons, overall_score};
 use tasklib::state::MasterState;
-use tasklib::training::{AttemptConfig, LessonRun, lessons, overall_score};
 
 /// Runs `lesson` with `op`: for each prompt the operator is asked to perform the target (it
 /// plans its own prerequisites), time advances in 20 ms steps, every recognition cycle goes to

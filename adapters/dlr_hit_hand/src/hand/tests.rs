@@ -114,8 +114,8 @@ fn joint_space_baseline_follows_the_glove_and_drops_the_grasp() {
     };
     run(&mut a, &mut hand, &grasp, 150);
     assert!(a.task_frame().is_some());
-    let mut s = tasklib::GloveSample::uniform(0.0, 0.0);
-    s.set(tasklib::Sensor::MiddleMcp, 0.6);
+    let mut s = handyman::GloveSample::uniform(0.0, 0.0);
+    s.set(handyman::Sensor::MiddleMcp, 0.6);
     let r = a.joint_space_cycle(&s, &mut hand).unwrap();
     assert_eq!(r.phase, Phase::JointSpace);
     assert!(a.task_frame().is_none());

@@ -3,12 +3,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::gesture::Gesture;
-use crate::handyman::CycleReport;
 use crate::operator::live;
-use crate::state::MasterState;
+use crate::recognizer::CycleReport;
 use crate::training::lessons::{Lesson, Prompt};
 use crate::training::score::{AttemptScore, ScoreConfig, mean_score, score_attempt};
+use tasklib::gesture::Gesture;
+use tasklib::state::MasterState;
 
 /// How long attempts last.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -198,7 +198,7 @@ pub fn overall_score(lessons: &[&[AttemptScore]]) -> Option<f32> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::handyman::CycleOutput;
+    use crate::recognizer::CycleOutput;
     use crate::training::lessons;
 
     fn report(t: f64, g: Option<Gesture>, state: MasterState) -> CycleReport {

@@ -4,12 +4,12 @@
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::gesture::{Direction, FingerMode, Gesture, Manipulation, Trigger};
 use crate::glove::sample::{PaperSensor, SENSORS, Sensor};
-use crate::handyman::table;
 use crate::operator::profile::OperatorProfile;
 use crate::poses::{self, Pose};
-use crate::state::MasterState;
+use crate::recognizer::table;
+use tasklib::gesture::{Direction, FingerMode, Gesture, Manipulation, Trigger};
+use tasklib::state::MasterState;
 
 /// Ground truth for a stretch of a trace.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -224,7 +224,7 @@ impl<'a> Builder<'a> {
         let start = self.script.current();
         self.manipulate(mode, manip, 1.0);
         self.pause(Truth::Still);
-        if manip.dof == crate::gesture::Dof::ZR {
+        if manip.dof == tasklib::gesture::Dof::ZR {
             let secs = self.vary(f64::from(self.profile.stroke_time), 0.15);
             self.script.move_to(start, secs);
         } else {

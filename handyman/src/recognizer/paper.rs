@@ -2,9 +2,9 @@
 //! clears the rate threshold. Kept for comparison; it scores a pattern and its supersets alike
 //! and produces the drift of the paper's Fig. 12.
 
-use crate::gesture::Manipulation;
-use crate::handyman::config::HandymanConfig;
-use crate::handyman::table::TABLE_I;
+use crate::recognizer::config::HandymanConfig;
+use crate::recognizer::table::TABLE_I;
+use tasklib::gesture::Manipulation;
 
 /// Eq. 1 for all 12 manipulation types: `f_w = ΣP_i − ΣN_i − Σ|Z_i|` over sensors a–j, where
 /// P/N/Z are the (normalized) rates of the sensors whose Table I entry is +/−/0. Rates inside

@@ -16,10 +16,10 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::{Error, Result};
-use crate::gesture::{FingerMode, Formation, Gesture, GraspKind, Manipulation, Trigger};
 use crate::glove::Trace;
 use crate::glove::sample::{GloveSample, SENSORS};
-use crate::state::{MasterState, TriggerState};
+use tasklib::gesture::{FingerMode, Formation, Gesture, GraspKind, Manipulation, Trigger};
+use tasklib::state::{MasterState, TriggerState};
 
 /// Sensor range assumed by the 8-bit quantization (rad), mapped onto raw values 1..=254.
 pub const QUANT_RANGE: (f32, f32) = (-0.8, 2.2);

@@ -1,8 +1,8 @@
 //! The lessons: all 43 gestures in teaching order — standby → formations → grasps → each
 //! manipulation DoF and direction per finger mode → mixed sequences → the pistol tool.
 
-use crate::gesture::{FingerMode, Formation, Gesture, GraspKind, Manipulation, Trigger};
 use crate::training::text;
+use tasklib::gesture::{FingerMode, Formation, Gesture, GraspKind, Manipulation, Trigger};
 
 /// One prompt: the gesture to perform and what the trainee reads.
 #[derive(Debug, Clone, PartialEq)]

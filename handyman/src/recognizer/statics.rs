@@ -2,11 +2,11 @@
 //! trigger. A static gesture fires when the hand is held still near its reference pose for
 //! `dwell_cycles` cycles and that pose is nearer than the pose of the current state.
 
-use crate::gesture::{Formation, Gesture, GraspKind, Trigger};
 use crate::glove::sample::{PaperSensor, SENSORS, Sensor};
-use crate::handyman::config::HandymanConfig;
 use crate::poses;
-use crate::state::{MasterState, TriggerState};
+use crate::recognizer::config::HandymanConfig;
+use tasklib::gesture::{Formation, Gesture, GraspKind, Trigger};
+use tasklib::state::{MasterState, TriggerState};
 
 /// Static gestures that may follow a master state (the state machine's legal targets).
 pub fn candidates(state: MasterState) -> &'static [Gesture] {
@@ -171,7 +171,7 @@ mod tests {
         let cfg = HandymanConfig::default();
         let pose = poses::grasp_pose(GraspKind::Three);
         let mut t = StaticTrigger::default();
-        let s = MasterState::Grasp(crate::gesture::FingerMode::Three);
+        let s = MasterState::Grasp(tasklib::gesture::FingerMode::Three);
         for _ in 0..10 {
             assert_eq!(t.step(s, &pose, true, &cfg), None);
         }

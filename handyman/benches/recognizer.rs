@@ -3,15 +3,15 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // bench code; criterion macros make undocumented fns
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use handyman::operator::SyntheticOperator;
+use handyman::recognizer::rates::{CycleInput, Resampler};
+use handyman::recognizer::{HandymanConfig, Pipeline, Recognizer, RecognizerKind};
 use std::hint::black_box;
 use tasklib::FingerMode;
 use tasklib::Gesture;
-use tasklib::handyman::rates::{CycleInput, Resampler};
-use tasklib::handyman::{HandymanConfig, Pipeline, Recognizer, RecognizerKind};
-use tasklib::operator::SyntheticOperator;
 use tasklib::state::MasterState;
 
-fn cycles_of(g: &str, rate: f64) -> (Vec<tasklib::GloveSample>, Vec<CycleInput>) {
+fn cycles_of(g: &str, rate: f64) -> (Vec<handyman::GloveSample>, Vec<CycleInput>) {
     let mut op = SyntheticOperator::new(7);
     let g: Gesture = g.parse().expect("gesture code");
     let (script, _) = op.gesture_script(g, 3).expect("script");

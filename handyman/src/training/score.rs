@@ -4,11 +4,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::gesture::{Dof, Gesture};
-use crate::handyman::CycleReport;
-use crate::handyman::table;
-use crate::state::MasterState;
+use crate::recognizer::CycleReport;
+use crate::recognizer::table;
 use crate::training::text::{self, SENSOR_NAMES};
+use tasklib::gesture::{Dof, Gesture};
+use tasklib::state::MasterState;
 
 /// Weights and scales of the score (the weights add up to 100).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -87,7 +87,7 @@ fn pattern_mask(target: Gesture) -> [bool; 10] {
     }
 }
 
-fn grasp_mode(s: MasterState) -> Option<crate::gesture::FingerMode> {
+fn grasp_mode(s: MasterState) -> Option<tasklib::gesture::FingerMode> {
     s.grasp_mode()
 }
 

@@ -4,9 +4,9 @@
 //! operator performs them and the recognizer's threshold triggers compare against features
 //! derived from them, so both always agree on what e.g. `FORM3` looks like.
 
-use crate::gesture::{Formation, Gesture, GraspKind};
 use crate::glove::sample::{SENSORS, Sensor};
-use crate::state::MasterState;
+use tasklib::gesture::{Formation, Gesture, GraspKind};
+use tasklib::state::MasterState;
 
 /// A full 22-channel hand pose.
 pub type Pose = [f32; SENSORS];

@@ -6,9 +6,9 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::gesture::Gesture;
-use crate::handyman::CycleReport;
 use crate::operator::Truth;
+use crate::recognizer::CycleReport;
+use tasklib::gesture::Gesture;
 
 /// Ground truth of each report's cycle, looked up in a labelled trace (the label of the last
 /// sample at or before the cycle time).

@@ -31,12 +31,12 @@ pub use pipeline::{CycleReport, Pipeline};
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::gesture::{Dof, FingerMode, Gesture, Manipulation};
 use crate::glove::sample::{GloveSample, PaperSensor, Sensor};
-use crate::state::MasterState;
 use rates::{CycleInput, Resampler};
 use robust::{Decision, Robust};
 use statics::StaticTrigger;
+use tasklib::gesture::{Dof, FingerMode, Gesture, Manipulation};
+use tasklib::state::MasterState;
 
 /// What the recognizer concluded in one cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -1,8 +1,8 @@
 //! The paper's Table I (sensor trend per manipulation type) and Table II (sensor per DoF for
 //! the displacement), as data — the one place they are written down.
 
-use crate::gesture::{Dof, Manipulation};
 use crate::glove::sample::PaperSensor;
+use tasklib::gesture::{Dof, Manipulation};
 
 /// Trend of one sensor in a manipulation gesture: −1, 0 or +1.
 pub type Trend = i8;

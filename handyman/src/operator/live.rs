@@ -11,13 +11,13 @@
 use std::collections::VecDeque;
 
 use crate::error::{Error, Result};
-use crate::gesture::{Formation, Gesture, GraspKind, Trigger};
 use crate::glove::sample::{GloveSample, SENSORS};
 use crate::glove::source::{GloveSource, SourcePoll};
 use crate::operator::script::{Builder, Script, Truth};
 use crate::operator::{QUANT_RANGE, SyntheticOperator};
 use crate::poses::{self, Pose};
-use crate::state::{MasterState, TriggerState};
+use tasklib::gesture::{Formation, Gesture, GraspKind, Trigger};
+use tasklib::state::{MasterState, TriggerState};
 
 /// Seconds of stillness rendered at a time while idle.
 const IDLE_CHUNK_S: f64 = 0.5;
@@ -293,8 +293,8 @@ impl GloveSource for LiveOperator {
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
-    use crate::gesture::FingerMode;
-    use crate::handyman::{HandymanConfig, Pipeline};
+    use crate::recognizer::{HandymanConfig, Pipeline};
+    use tasklib::gesture::FingerMode;
 
     fn run(op: &mut LiveOperator, secs: f64) -> Vec<GloveSample> {
         let mut out = Vec::new();

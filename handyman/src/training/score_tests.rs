@@ -1,8 +1,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use super::*;
-use crate::gesture::FingerMode;
-use crate::handyman::CycleOutput;
+use crate::recognizer::CycleOutput;
+use tasklib::gesture::FingerMode;
 
 fn cycle(t: f64, g: Option<&str>, state: MasterState) -> CycleReport {
     CycleReport {
@@ -33,7 +33,7 @@ fn window(hits: &[(f64, Option<&str>)]) -> Vec<CycleReport> {
             .find(|(ht, _)| (ht - t).abs() < 1e-6)
             .and_then(|h| h.1);
         let state = if t < 1.0 {
-            MasterState::Formation(crate::gesture::Formation::Three)
+            MasterState::Formation(tasklib::gesture::Formation::Three)
         } else {
             grasp
         };

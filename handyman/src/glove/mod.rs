@@ -19,8 +19,9 @@ use std::fmt;
 use std::path::Path;
 use std::str::FromStr;
 
-use crate::error::{Error, ParseError, Result};
+use crate::error::{Error, Result};
 use crate::glove::sample::GloveSample;
+use tasklib::ParseError;
 
 /// A loaded glove trace: samples in canonical radians with non-decreasing `t`.
 #[derive(Debug, Clone, PartialEq, Default)]

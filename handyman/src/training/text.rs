@@ -2,7 +2,7 @@
 //! `docs/gestures.md` (§2 static gestures, §3 Table I, §4 trigger), and the names of the
 //! sensors a–j used in feedback.
 
-use crate::gesture::{Dof, FingerMode, Gesture, Manipulation};
+use tasklib::gesture::{Dof, FingerMode, Gesture, Manipulation};
 
 /// One row per distinct gesture text: a static-gesture or trigger code, or a bare Table I
 /// manipulation code (the same text serves the 2-, 3- and 5-finger modes).

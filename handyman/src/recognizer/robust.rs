@@ -19,9 +19,9 @@
 //!    match it only needs `hysteresis` × the thresholds;
 //! 6. only the recognized DoF integrates (see the recognizer).
 
-use crate::gesture::Manipulation;
-use crate::handyman::config::HandymanConfig;
-use crate::handyman::table::TABLE_I;
+use crate::recognizer::config::HandymanConfig;
+use crate::recognizer::table::TABLE_I;
+use tasklib::gesture::Manipulation;
 
 /// Per-pattern match of one cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,12 +4,12 @@
 use serde::Serialize;
 
 use crate::error::Result;
-use crate::gesture::Gesture;
 use crate::glove::sample::GloveSample;
-use crate::handyman::rates::CycleInput;
-use crate::handyman::{CycleOutput, HandymanConfig, Recognizer};
-use crate::master::{Master, Rejection};
-use crate::state::MasterState;
+use crate::recognizer::rates::CycleInput;
+use crate::recognizer::{CycleOutput, HandymanConfig, Recognizer};
+use tasklib::gesture::Gesture;
+use tasklib::master::{Master, Rejection};
+use tasklib::state::MasterState;
 
 /// Everything that happened in one cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

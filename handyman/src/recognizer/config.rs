@@ -5,7 +5,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::gesture::Dof;
+use tasklib::gesture::Dof;
 
 /// Which manipulation classifier runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -20,12 +20,12 @@ pub enum RecognizerKind {
 }
 
 impl std::str::FromStr for RecognizerKind {
-    type Err = crate::error::ParseError;
+    type Err = tasklib::ParseError;
     fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
         match s.trim().to_ascii_lowercase().as_str() {
             "robust" => Ok(RecognizerKind::Robust),
             "paper" => Ok(RecognizerKind::Paper),
-            _ => Err(crate::error::ParseError::new(
+            _ => Err(tasklib::ParseError::new(
                 s,
                 "recognizer must be `robust` or `paper`",
             )),
