@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::effector::EndEffector;
 use crate::error::{Error, Result};
-use crate::gesture::{Gesture, GraspKind, Trigger};
+use crate::gesture::{FingerMode, Gesture, GraspKind, Trigger};
 use crate::slave::Slave;
 use crate::state::{SlaveState, TriggerState};
 
@@ -214,6 +214,29 @@ pub trait Adapter: Send {
     fn task_frame_pose(&self) -> Option<FramePose> {
         None
     }
+
+    /// Where an object must sit for this hand's `mode` grasp to close on it, and how wide it
+    /// may be; `None` when the hand cannot grasp in `mode` (the default).
+    fn grasp_site(&self, mode: FingerMode) -> Option<GraspSite> {
+        let _ = mode;
+        None
+    }
+
+    /// Where the pistol-grip tool must sit for this hand's pistol grip; `None` when it has
+    /// none (the default).
+    fn tool_site(&self) -> Option<FramePose> {
+        None
+    }
+}
+
+/// Where an object goes for a grasp ([`Adapter::grasp_site`]), in the hand's root frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GraspSite {
+    /// The object's pose: its x axis from the thumb towards the opposing fingers, its y axis
+    /// across the opposing fingertips (where there are several).
+    pub pose: FramePose,
+    /// The object's size between the thumb and the opposing fingers (m).
+    pub width: f32,
 }
 
 /// A rigid pose in the hand's root frame: the task frame of a latched grasp.
@@ -229,7 +252,7 @@ pub struct FramePose {
 mod tests {
     use super::*;
     use crate::effector::{DummyEffector, JointCommand, JointInfo, JointState};
-    use crate::gesture::{Dof, FingerMode, Manipulation};
+    use crate::gesture::{Dof, Manipulation};
 
     /// A one-joint gripper: grasps close it, standby opens it; it cannot rotate about Z.
     struct Gripper;

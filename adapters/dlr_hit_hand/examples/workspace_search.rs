@@ -14,7 +14,7 @@
 //! - none: a grasp by joint values.
 //!
 //! This is the tool behind the built-in model's thumb mount and the box approach plan
-//! ([`engine::builtin::DLR_BOX_GRASP`]); it only uses kinematics (no physics).
+//! ([`dlr_hit_hand::site::BOX_GRASP`]); it only uses kinematics (no physics).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::Path;
@@ -373,10 +373,10 @@ fn place_search(rng: &mut ChaCha8Rng, iters: usize, width: f32, search_mount: bo
     let warm: Pose = [[0.0, 0.45, 0.9], [0.0, 0.4, 1.0], [0.0, 0.4, 1.0]];
     let mut best_mount = mount;
     let mut best_p = Placement {
-        c: engine::builtin::DLR_BOX_GRASP.centre,
+        c: dlr_hit_hand::site::BOX_GRASP.centre,
         tilt: [
-            engine::builtin::DLR_BOX_GRASP.pitch,
-            engine::builtin::DLR_BOX_GRASP.yaw,
+            dlr_hit_hand::site::BOX_GRASP.pitch,
+            dlr_hit_hand::site::BOX_GRASP.yaw,
         ],
         half: 0.01324,
         thumb: [0.0, 0.0015],
@@ -497,7 +497,7 @@ fn two_finger(h: &mut Hand, p: &Placement, width: f32, q0: &[f32]) {
 fn two_search(rng: &mut ChaCha8Rng, iters: usize, width: f32, mount: Mount) {
     let warm: Pose = [[0.0, 0.45, 0.9], [0.0, 0.4, 1.0], [0.0, 0.4, 1.0]];
     let mut h = hand(&mount);
-    let g = engine::builtin::DLR_BOX_GRASP;
+    let g = dlr_hit_hand::site::BOX_GRASP;
     let (mut best_c, mut best_tilt) = (g.centre, [g.pitch, g.yaw]);
     let mut best = f32::NEG_INFINITY;
     let ik = engine::taskspace::IkParams {

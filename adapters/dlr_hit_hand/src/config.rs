@@ -14,6 +14,20 @@ pub const JOINTS: [&str; 3] = ["abd", "mcp", "pip"];
 /// Targets of one finger's three joints (abduction, MCP, PIP; rad).
 pub type FingerPose = [f32; 3];
 
+/// The point each fingertip holds the object by, in its `*_tip` link frame (m): the centre of
+/// the distal capsule's 9 mm end cap. It stays 9 mm from the face it touches whichever part
+/// of the cap touches, so the rigid-grasp model holds as the finger rolls on the face.
+pub const TIP_CONTACT: [f32; 3] = [0.0, 0.0, -TIP_RADIUS];
+/// Radius of the distal capsule's end cap (m): the fingertips roll on the object with it.
+pub const TIP_RADIUS: f32 = 0.009;
+
+/// The palm normal in the palm frame (palmar side is +x in the built-in model).
+pub const PALM_NORMAL: [f32; 3] = [1.0, 0.0, 0.0];
+
+/// Closing direction of a finger's abduction, MCP and PIP joints (see
+/// [`engine::taskspace::FingerReading::closing`]).
+pub const CLOSING: [f32; 3] = [0.0, 1.0, 1.0];
+
 /// How the assigned fingers approach an object: from `preshape` along a straight line in
 /// joint space towards `close`, which lies beyond the expected contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,14 +60,14 @@ fn beyond(p: FingerPose) -> FingerPose {
 }
 
 impl ApproachPlan {
-    /// The plan for the 5 cm box placed at [`engine::builtin::DLR_BOX_GRASP`] in `mode`:
+    /// The plan for the 5 cm box placed at [`crate::site::BOX_GRASP`] in `mode`:
     /// thumb, index and middle open [`PRESHAPE_OPENING`] from the contact pose and close
     /// towards [`CLOSE_OVERSHOOT`] beyond it; ring and little stay extended and spread (in
     /// 5-finger mode they follow the middle finger's flexion, [`FOLLOWERS`]); in 2-finger
     /// mode thumb and index pinch the box nearer its centre line and the middle finger stays at its preshape, clear of
     /// the box.
     pub fn box_for(mode: FingerMode) -> ApproachPlan {
-        let grasp = engine::builtin::DLR_BOX_GRASP;
+        let grasp = crate::site::BOX_GRASP;
         let mut contact = grasp.contact;
         if mode == FingerMode::Two {
             contact[0] = grasp.two[0];

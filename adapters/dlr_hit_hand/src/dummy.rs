@@ -13,9 +13,9 @@ const LIMITS: [(f32, f32, f32); 3] = [
     (0.0, 1.1345, 0.6),
 ];
 
-const C: [[f32; 3]; 3] = engine::builtin::DLR_BOX_GRASP.contact;
+const C: [[f32; 3]; 3] = crate::site::BOX_GRASP.contact;
 /// Where the thumb, index and middle flexion joints meet the box (MCP, PIP; rad): the
-/// contact pose of [`engine::builtin::DLR_BOX_GRASP`].
+/// contact pose of [`crate::site::BOX_GRASP`].
 pub const BOX_CONTACT: [[f32; 2]; 3] = [[C[0][1], C[0][2]], [C[1][1], C[1][2]], [C[2][1], C[2][2]]];
 
 /// The hand's joints in command order, as the simulated hand reports them.

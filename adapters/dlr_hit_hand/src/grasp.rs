@@ -7,6 +7,4 @@
 
 pub use engine::taskspace::grasp::{FingerApproach, FingerReading, step_towards, touches};
 
-/// Closing direction of a finger's abduction, MCP and PIP joints (see
-/// [`FingerReading::closing`]).
-pub const CLOSING: [f32; 3] = [0.0, 1.0, 1.0];
+pub use crate::config::CLOSING;

@@ -1,71 +1,54 @@
-//! [`DlrHitHand`]: the [`Adapter`] of the DLR/HIT Hand II.
+//! [`DlrHitHand`]: the [`Adapter`] of the DLR/HIT Hand II — its finger layout and approach
+//! plans on the shared grasp controller ([`GraspController`]), plus its extras: the pistol
+//! grip ([`crate::pistol`]) and the joint-space baseline ([`crate::joint_space`]).
 
 use engine::Vec3;
-use engine::taskspace::{FingerSpec, HandChains, TaskFrame, TaskSpace};
-use tasklib::adapter::slave_tasks;
-use tasklib::adapter::{Adapter, CycleReport, Phase, TaskInput, TaskSupport, check_support};
-use tasklib::effector::{EndEffector, JointCommand, JointState, LinkContact};
+use engine::taskspace::controller::N;
+use engine::taskspace::{
+    FingerLayout, FingerSpec, Follower, GraspController, GraspPlan, HandChains, JointIo, TaskFrame,
+    TaskSpace, to_frame_pose,
+};
+use tasklib::adapter::{
+    Adapter, CycleReport, FramePose, GraspSite, Phase, TaskInput, TaskSupport, check_support,
+    slave_tasks,
+};
+use tasklib::effector::{EndEffector, LinkContact};
 use tasklib::gesture::FingerMode;
+use tasklib::state::SlaveState;
 
 use crate::config::{
-    ApproachPlan, FINGERS, FOLLOWERS, FingerPose, GraspConfig, JOINTS, LEADER, assigned_fingers,
+    ApproachPlan, CLOSING, FINGERS, FOLLOWERS, FingerPose, GraspConfig, JOINTS, LEADER,
+    PALM_NORMAL, TIP_CONTACT, TIP_RADIUS, assigned_fingers,
 };
 use crate::error::{Error, Result};
-use crate::grasp::{CLOSING, FingerApproach, FingerReading};
+use crate::grasp::FingerReading;
 use crate::joint_space::JointMap;
 use crate::pistol::{PistolGrip, PistolPlan};
-
-/// The point each fingertip holds the object by, in its `*_tip` link frame (m): the centre of
-/// the distal capsule's 9 mm end cap. It stays 9 mm from the face it touches whichever part
-/// of the cap touches, so the rigid-grasp model holds as the finger rolls on the face.
-pub const TIP_CONTACT: [f32; 3] = [0.0, 0.0, -TIP_RADIUS];
-/// Radius of the distal capsule's end cap (m): the fingertips roll on the object with it.
-pub const TIP_RADIUS: f32 = 0.009;
-
-/// The palm normal in the palm frame (palmar side is +x in the built-in model).
-pub const PALM_NORMAL: [f32; 3] = [1.0, 0.0, 0.0];
-
-/// The grasp in progress.
-#[derive(Debug, Clone)]
-struct Active {
-    mode: FingerMode,
-    phase: Phase,
-    since: f64,
-    approach: [FingerApproach; 5],
-    hold: [FingerPose; 5],
-    held_since: Option<f64>,
-    /// Joint-space squeeze `hold target − measured` at latch, per hand DoF (model order).
-    offset: Vec<f32>,
-    /// IK warm start / last solution, per hand DoF (model order).
-    q_ik: Vec<f32>,
-    /// Whether the last target was out of reach.
-    saturated: bool,
-    latched: bool,
-}
+use crate::site::BOX_GRASP;
 
 /// The DLR/HIT Hand II adapter: preshape, contact-aware grasp and task-space manipulation.
 #[derive(Debug, Clone)]
 pub struct DlrHitHand {
-    config: GraspConfig,
-    plans: [ApproachPlan; 3],
-    space: TaskSpace,
+    grasp: GraspController,
+    plans: [GraspPlan; 3],
     /// Model DoF index of each finger joint, `[finger][joint]`.
     dof: [[usize; 3]; 5],
-    /// Model DoF names (model order), to map the effector's joints by name.
-    dof_names: Vec<String>,
-    /// Effector joint index of each model DoF, resolved on the first cycle.
-    map: Vec<usize>,
-    active: Option<Active>,
+    io: JointIo,
     /// The pistol grip in progress, if any.
     pistol: Option<PistolGrip>,
     last_time: Option<f64>,
-    state: Vec<JointState>,
-    q: Vec<f32>,
-    commands: Vec<JointCommand>,
-    last_ik_error: f32,
     support: Vec<TaskSupport>,
+    /// Where the tool sits for the pistol grip (palm frame).
+    tool: Option<engine::Pose>,
     /// Glove-to-robot map of the joint-space baseline.
     pub joint_map: JointMap,
+}
+
+/// A 3-joint finger pose padded to the controller's joints.
+fn padded(p: FingerPose) -> [f32; N] {
+    let mut out = [0.0; N];
+    out[..3].copy_from_slice(&p);
+    out
 }
 
 impl DlrHitHand {
@@ -92,55 +75,62 @@ impl DlrHitHand {
             })
             .collect();
         let chains = HandChains::new(&model, &specs)?;
-        let dof_names: Vec<String> = model
-            .dof_joints()
-            .iter()
-            .map(|&j| model.joints[j].name.clone())
-            .collect();
+        let io = JointIo::new(&model);
         let mut dof = [[0usize; 3]; 5];
         for (f, finger) in FINGERS.iter().enumerate() {
             for (j, joint) in JOINTS.iter().enumerate() {
                 let name = format!("{finger}_{joint}");
-                dof[f][j] = dof_names
+                dof[f][j] = io
+                    .names()
                     .iter()
                     .position(|n| *n == name)
                     .ok_or(Error::MissingJoint(name))?;
             }
         }
-        let n = dof_names.len();
+        let layout = FINGERS
+            .iter()
+            .zip(&dof)
+            .map(|(finger, dofs)| FingerLayout {
+                dofs: dofs.to_vec(),
+                closing: padded(CLOSING),
+                links: model
+                    .links
+                    .iter()
+                    .filter(|l| l.name.strip_prefix(finger).is_some_and(|r| r.starts_with('_')))
+                    .map(|l| l.name.clone())
+                    .collect(),
+            })
+            .collect();
+        let n = io.len();
+        let grasp_plans = [0, 1, 2].map(|i| grasp_plan(FingerMode::ALL[i], &plans[i], &dof, n));
+        let space = TaskSpace::new(chains, Vec3::from_array(PALM_NORMAL));
         Ok(Self {
-            config,
-            plans,
-            space: TaskSpace::new(chains, Vec3::from_array(PALM_NORMAL)),
+            grasp: GraspController::new(space, layout, config),
+            plans: grasp_plans,
             dof,
-            dof_names,
-            map: Vec::new(),
-            active: None,
+            io,
             pistol: None,
             last_time: None,
-            state: vec![JointState::default(); n],
-            q: vec![0.0; n],
-            commands: Vec::with_capacity(n),
-            last_ik_error: 0.0,
             support: support(),
+            tool: crate::pistol::pistol_pose().ok(),
             joint_map: JointMap::default(),
         })
     }
 
     /// The gains in use.
     pub fn config(&self) -> &GraspConfig {
-        &self.config
+        &self.grasp.config
     }
 
     /// The task frame of the current grasp (palm frame), once latched.
     pub fn task_frame(&self) -> Option<TaskFrame> {
-        self.space.frame().copied()
+        self.grasp.frame()
     }
 
     /// Whether the last displacement target was out of the grasp's reach (the fingers hold
     /// the last reachable pose).
     pub fn saturated(&self) -> bool {
-        self.active.as_ref().is_some_and(|a| a.saturated)
+        self.grasp.saturated()
     }
 
     /// The current phase.
@@ -148,12 +138,12 @@ impl DlrHitHand {
         if let Some(p) = &self.pistol {
             return p.phase();
         }
-        self.active.as_ref().map_or(Phase::Idle, |a| a.phase)
+        self.grasp.phase()
     }
 
     /// The task-space core (finger chains, IK settings).
     pub fn task_space(&self) -> &TaskSpace {
-        &self.space
+        self.grasp.space()
     }
 
     /// One cycle of the joint-space baseline: the glove's joint angles, mapped by
@@ -164,218 +154,100 @@ impl DlrHitHand {
         sample: &handyman::GloveSample,
         effector: &mut dyn EndEffector,
     ) -> tasklib::Result<CycleReport> {
-        self.resolve(effector)?;
-        effector.read_state(&mut self.state)?;
+        self.io.read(effector)?;
         self.last_time = Some(effector.time());
-        if self.active.take().is_some() {
-            self.space.release();
-        }
+        self.grasp.release();
+        self.pistol = None;
         let targets = self.joint_map.targets(sample);
-        self.send(&targets, &[self.config.free_stiffness; 5], effector)?;
+        self.send_fingers(&targets, &[self.config().free_stiffness; 5], effector)?;
         Ok(CycleReport::new(Phase::JointSpace))
     }
 
-    /// Maps the effector's joints to the model's DoF by name (once).
-    fn resolve(&mut self, effector: &dyn EndEffector) -> tasklib::Result<()> {
-        if self.map.len() == self.dof_names.len() {
-            return Ok(());
-        }
-        let joints = effector.joints();
-        let mut map = Vec::with_capacity(self.dof_names.len());
-        for name in &self.dof_names {
-            let i = joints.iter().position(|j| j.name == *name).ok_or_else(|| {
-                tasklib::Error::Invalid(format!("the end effector has no joint `{name}`"))
-            })?;
-            map.push(i);
-        }
-        self.map = map;
-        let n = joints.len();
-        self.state.resize(n, JointState::default());
-        Ok(())
-    }
-
-    fn reading(&self, finger: usize, contacts: &[LinkContact]) -> FingerReading {
-        let name = FINGERS[finger];
-        let (mut touching, mut force) = (false, 0.0f32);
-        let mine = |link: &str| link.strip_prefix(name).is_some_and(|r| r.starts_with('_'));
-        for c in contacts.iter().filter(|c| mine(&c.link)) {
-            touching |= c.in_contact;
-            force = force.max(c.normal_force);
-        }
+    /// What finger `f` senses, as the pistol grip reads it (its three joints).
+    fn reading(&self, f: usize, contacts: &[LinkContact]) -> FingerReading {
+        let r = self.grasp.reading(f, &self.io, contacts);
         FingerReading {
-            joints: self.dof[finger].map(|k| self.state[self.map[k]]),
+            joints: [r.joints[0], r.joints[1], r.joints[2]],
             closing: CLOSING,
-            link_force: force,
-            link_contact: touching,
+            link_force: r.link_force,
+            link_contact: r.link_contact,
         }
     }
 
-    /// Fills `self.commands` (effector order) from per-finger targets and stiffness.
-    fn send(
+    /// Sends per-finger targets and stiffness.
+    fn send_fingers(
         &mut self,
         targets: &[FingerPose; 5],
         stiffness: &[f32; 5],
         effector: &mut dyn EndEffector,
     ) -> tasklib::Result<()> {
-        let n = self.state.len();
-        self.commands.clear();
-        self.commands.resize(
-            n,
-            JointCommand {
-                position: 0.0,
-                stiffness: self.config.free_stiffness,
-                damping: self.config.damping,
-            },
-        );
-        for ((dofs, pose), &k) in self.dof.iter().zip(targets).zip(stiffness) {
-            for (&dof, &position) in dofs.iter().zip(pose) {
-                self.commands[self.map[dof]] = JointCommand {
-                    position,
-                    stiffness: k,
-                    damping: self.config.damping,
-                };
+        let n = self.io.len();
+        let (mut q, mut k) = (vec![0.0; n], vec![0.0; n]);
+        for ((dofs, pose), &s) in self.dof.iter().zip(targets).zip(stiffness) {
+            for (&d, &p) in dofs.iter().zip(pose) {
+                q[d] = p;
+                k[d] = s;
             }
         }
-        effector.command(&self.commands)
+        let cfg = *self.config();
+        self.io
+            .send(&q, &k, cfg.damping, cfg.free_stiffness, effector)
     }
 
-    fn plan(&self, mode: FingerMode) -> ApproachPlan {
-        let i = FingerMode::ALL.iter().position(|m| *m == mode).unwrap_or(1);
-        self.plans[i]
-    }
-
-    fn start(&self, mode: FingerMode, now: f64) -> Active {
-        Active {
-            mode,
-            phase: Phase::Preshape,
-            since: now,
-            approach: self.plan(mode).preshape.map(FingerApproach::start),
-            hold: self.plan(mode).preshape,
-            held_since: None,
-            offset: vec![0.0; self.dof_names.len()],
-            q_ik: vec![0.0; self.dof_names.len()],
-            saturated: false,
-            latched: false,
-        }
-    }
-
-    /// One grasp/manipulation cycle for an active grasp; returns targets and stiffness.
-    fn grasp_cycle(
+    fn pistol_cycle(
         &mut self,
-        input: &TaskInput,
+        trigger: tasklib::state::TriggerState,
         now: f64,
         dt: f32,
-        contacts: &[LinkContact],
-    ) -> tasklib::Result<([FingerPose; 5], [f32; 5], u8, u8)> {
-        let cfg = self.config;
-        let plan = match self.active.as_ref() {
-            Some(a) => self.plan(a.mode),
-            None => return Err(tasklib::Error::Invalid("no grasp in progress".into())),
-        };
-        let readings: [FingerReading; 5] = [0, 1, 2, 3, 4].map(|f| self.reading(f, contacts));
-        let Some(a) = self.active.as_mut() else {
-            return Err(tasklib::Error::Invalid("no grasp in progress".into()));
-        };
-        let assigned = assigned_fingers(a.mode);
-        let mut targets = plan.preshape;
-        let mut stiffness = [cfg.free_stiffness; 5];
-        if a.phase == Phase::Preshape {
-            let done = assigned.iter().all(|&f| {
-                readings[f]
-                    .positions()
-                    .iter()
-                    .zip(&plan.preshape[f])
-                    .all(|(q, t)| (q - t).abs() <= cfg.preshape_tolerance)
-            });
-            if done || now - a.since >= cfg.preshape_timeout {
-                a.phase = Phase::Approach;
-                a.since = now;
-            }
+        effector: &mut dyn EndEffector,
+    ) -> tasklib::Result<CycleReport> {
+        self.grasp.release();
+        let contacts = effector.contacts();
+        let readings: [FingerReading; 5] = [0, 1, 2, 3, 4].map(|f| self.reading(f, &contacts));
+        let cfg = *self.config();
+        let grip = self
+            .pistol
+            .get_or_insert_with(|| PistolGrip::start(PistolPlan::builtin(), now));
+        let (targets, stiffness, touching) = grip.cycle(trigger, &readings, now, dt, &cfg);
+        let phase = grip.phase();
+        self.send_fingers(&targets, &stiffness, effector)?;
+        Ok(CycleReport {
+            phase,
+            assigned: crate::pistol::HOLDING_FINGERS.len() as u8,
+            in_contact: touching,
+            ik_error_mm: 0.0,
+        })
+    }
+}
+
+/// The controller's plan for `mode` from the adapter's approach plan: the assigned fingers
+/// close from their preshape, every other finger stays at its preshape; in 5-finger mode the
+/// ring and little fingers follow the middle finger's flexion.
+fn grasp_plan(mode: FingerMode, plan: &ApproachPlan, dof: &[[usize; 3]; 5], n: usize) -> GraspPlan {
+    let assigned = assigned_fingers(mode);
+    let mut base = vec![0.0; n];
+    for (dofs, pose) in dof.iter().zip(&plan.preshape) {
+        for (&d, &p) in dofs.iter().zip(pose) {
+            base[d] = p;
         }
-        if a.phase == Phase::Approach {
-            for &f in assigned {
-                let (t, k) = a.approach[f].update(&readings[f], &plan.close[f], dt, &cfg);
-                targets[f] = t;
-                stiffness[f] = k;
-            }
-            if assigned.iter().all(|&f| a.approach[f].is_touching()) {
-                for &f in assigned {
-                    if let Some(h) = a.approach[f].hold_targets(&CLOSING, &cfg) {
-                        a.hold[f] = h;
-                    }
-                }
-                a.phase = Phase::Hold;
-                a.held_since = Some(now);
-            }
-        }
-        if matches!(a.phase, Phase::Hold | Phase::Manipulate) {
-            for &f in assigned {
-                targets[f] = a.hold[f];
-                stiffness[f] = cfg.hold_stiffness;
-            }
-            let settled = a.held_since.is_some_and(|t| now - t >= cfg.settle_time);
-            if settled && !a.latched {
-                for (k, q) in self.q.iter_mut().enumerate() {
-                    *q = self.state[self.map[k]].position;
-                }
-                let fingers = assigned.to_vec();
-                self.space
-                    .latch(&fingers, &self.q)
-                    .map_err(|e| tasklib::Error::Effector(e.to_string()))?;
-                a.q_ik.copy_from_slice(&self.q);
-                a.offset.iter_mut().for_each(|o| *o = 0.0);
-                for &f in assigned {
-                    for j in 0..3 {
-                        let k = self.dof[f][j];
-                        a.offset[k] = a.hold[f][j] - self.q[k];
-                    }
-                }
-                a.latched = true;
-            }
-            if a.latched {
-                // Outside the grasp's workspace the fingers stay at the last reachable pose.
-                let (r, saturated) = self
-                    .space
-                    .step(
-                        &input.targets,
-                        cfg.max_task_speed * dt,
-                        cfg.ik_tolerance,
-                        &mut a.q_ik,
-                    )
-                    .map_err(|e| tasklib::Error::Effector(e.to_string()))?;
-                self.last_ik_error = r.max_error;
-                a.saturated = saturated;
-                for &f in assigned {
-                    targets[f] = self.dof[f].map(|k| a.q_ik[k] + a.offset[k]);
-                }
-            }
-            a.phase = if matches!(input.state, tasklib::state::SlaveState::Manipulate { .. }) {
-                Phase::Manipulate
-            } else {
-                Phase::Hold
-            };
-        }
-        if a.mode == FingerMode::Five {
-            for f in FOLLOWERS {
-                targets[f] = [plan.preshape[f][0], targets[LEADER][1], targets[LEADER][2]];
-                // Soft: they follow, and must not push the object if they brush it.
-                stiffness[f] = cfg.contact_stiffness;
-            }
-        }
-        // While closing, the detector's verdict; once holding, the live contact readout (so a
-        // dropped object shows).
-        let approaching = matches!(a.phase, Phase::Preshape | Phase::Approach);
-        let touching = assigned
-            .iter()
-            .filter(|&&f| {
-                if approaching {
-                    a.approach[f].is_touching()
-                } else {
-                    readings[f].link_contact
-                }
-            })
-            .count();
-        Ok((targets, stiffness, assigned.len() as u8, touching as u8))
+    }
+    GraspPlan {
+        mode,
+        fingers: assigned.to_vec(),
+        preshape: assigned.iter().map(|&f| padded(plan.preshape[f])).collect(),
+        close: assigned.iter().map(|&f| padded(plan.close[f])).collect(),
+        base,
+        followers: if mode == FingerMode::Five {
+            FOLLOWERS
+                .iter()
+                .map(|&finger| Follower {
+                    finger,
+                    leader: LEADER,
+                })
+                .collect()
+        } else {
+            Vec::new()
+        },
     }
 }
 
@@ -399,72 +271,72 @@ impl Adapter for DlrHitHand {
         input: &TaskInput,
         effector: &mut dyn EndEffector,
     ) -> tasklib::Result<CycleReport> {
-        self.resolve(effector)?;
-        effector.read_state(&mut self.state)?;
+        self.io.read(effector)?;
         let now = effector.time();
         let dt = self.last_time.map_or(0.0, |t| (now - t).max(0.0)) as f32;
         self.last_time = Some(now);
-        self.last_ik_error = 0.0;
         if let Err(e) = check_support(&self.support, input.state) {
             // Hold still: keep the last commands.
-            if self.commands.len() == self.state.len() {
-                effector.command(&self.commands)?;
-            }
+            self.io.repeat(effector)?;
             return Err(e);
         }
-        if let tasklib::state::SlaveState::Pistol(trigger) = input.state {
-            if self.active.take().is_some() {
-                self.space.release();
-            }
-            let contacts = effector.contacts();
-            let readings: [FingerReading; 5] = [0, 1, 2, 3, 4].map(|f| self.reading(f, &contacts));
-            let grip = self
-                .pistol
-                .get_or_insert_with(|| PistolGrip::start(PistolPlan::builtin(), now));
-            let (targets, stiffness, touching) =
-                grip.cycle(trigger, &readings, now, dt, &self.config);
-            let phase = grip.phase();
-            self.send(&targets, &stiffness, effector)?;
-            return Ok(CycleReport {
-                phase,
-                assigned: crate::pistol::HOLDING_FINGERS.len() as u8,
-                in_contact: touching,
-                ik_error_mm: 0.0,
-            });
+        if let SlaveState::Pistol(trigger) = input.state {
+            return self.pistol_cycle(trigger, now, dt, effector);
         }
         self.pistol = None;
         let Some(mode) = input.state.grasp_mode() else {
-            if self.active.take().is_some() {
-                self.space.release();
-            }
+            self.grasp.release();
             let rest = [[0.0; 3]; 5];
-            self.send(&rest, &[self.config.free_stiffness; 5], effector)?;
+            self.send_fingers(&rest, &[self.config().free_stiffness; 5], effector)?;
             return Ok(CycleReport::new(Phase::Idle));
         };
-        if self.active.as_ref().is_none_or(|a| a.mode != mode) {
-            self.space.release();
-            self.active = Some(self.start(mode, now));
-        }
+        let i = FingerMode::ALL.iter().position(|m| *m == mode).unwrap_or(1);
         let contacts = effector.contacts();
-        let (targets, stiffness, assigned, in_contact) =
-            self.grasp_cycle(input, now, dt, &contacts)?;
-        self.send(&targets, &stiffness, effector)?;
+        let manipulating = matches!(input.state, SlaveState::Manipulate { .. });
+        let step = self.grasp.cycle(
+            &self.plans[i],
+            manipulating,
+            &input.targets,
+            &self.io,
+            &contacts,
+            now,
+            dt,
+        )?;
+        let cfg = *self.config();
+        self.io.send(
+            self.grasp.targets(),
+            self.grasp.stiffness(),
+            cfg.damping,
+            cfg.free_stiffness,
+            effector,
+        )?;
         Ok(CycleReport {
-            phase: self.phase(),
-            assigned,
-            in_contact,
-            ik_error_mm: self.last_ik_error * 1e3,
+            phase: step.phase,
+            assigned: step.assigned,
+            in_contact: step.in_contact,
+            ik_error_mm: step.ik_error * 1e3,
         })
     }
 
-    fn task_frame_pose(&self) -> Option<tasklib::adapter::FramePose> {
+    fn task_frame_pose(&self) -> Option<FramePose> {
         self.task_frame().map(|f| f.frame_pose())
     }
 
+    fn grasp_site(&self, _mode: FingerMode) -> Option<GraspSite> {
+        // Every mode grasps the same box: its plans differ in which fingers close on it.
+        Some(GraspSite {
+            pose: to_frame_pose(BOX_GRASP.pose()),
+            width: BOX_GRASP.size,
+        })
+    }
+
+    fn tool_site(&self) -> Option<FramePose> {
+        self.tool.map(to_frame_pose)
+    }
+
     fn reset(&mut self) {
-        self.active = None;
+        self.grasp.release();
         self.pistol = None;
-        self.space.release();
         self.last_time = None;
     }
 }

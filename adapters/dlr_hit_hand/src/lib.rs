@@ -29,6 +29,7 @@ pub mod grasp;
 pub mod hand;
 pub mod joint_space;
 pub mod pistol;
+pub mod site;
 
 pub use config::{ApproachPlan, GraspConfig};
 pub use hand::DlrHitHand;

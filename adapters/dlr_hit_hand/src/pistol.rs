@@ -35,7 +35,7 @@ impl PistolPlan {
     /// The plan for the built-in hand: the thumb as in the box grasp, middle, ring and
     /// little wrapping the grip's front face, the index touching the trigger.
     pub fn builtin() -> Self {
-        let c = engine::builtin::DLR_BOX_GRASP.contact;
+        let c = crate::site::BOX_GRASP.contact;
         let open = |p: FingerPose| [p[0], (p[1] - 0.35).max(0.0), (p[2] - 0.35).max(0.0)];
         let index = [c[1][0], c[1][1] - 0.04, c[1][2] - 0.04];
         let preshape = [
@@ -69,7 +69,7 @@ pub fn pistol_pose() -> crate::Result<engine::Pose> {
     let chain = engine::taskspace::Chain::new(
         &model,
         "index_tip",
-        Vec3::from_array(crate::hand::TIP_CONTACT),
+        Vec3::from_array(crate::config::TIP_CONTACT),
     )?;
     let names: Vec<String> = model
         .dof_joints()
@@ -100,7 +100,7 @@ pub fn pistol_pose() -> crate::Result<engine::Pose> {
     let rotation = Rotation::from_mat3(&rapier3d::math::Matrix3::from_cols(x, y, z)).normalize();
     // The trigger's front face centre in the pistol frame, 1 mm clear of the fingertip cap.
     let face = Vec3::new(0.032, 0.0, 0.025);
-    let touch = p0 + d * (crate::hand::TIP_RADIUS + 0.001);
+    let touch = p0 + d * (crate::config::TIP_RADIUS + 0.001);
     Ok(Pose::from_parts(touch - rotation * face, rotation))
 }
 

@@ -10,11 +10,17 @@
 //! A DoF shared by several fingers (the Schunk SVH's spread and opposition couplings) is
 //! commanded by the thumb first, then by the finger nearest it.
 
-use engine::taskspace::grasp::{FingerApproach, FingerReading, GraspConfig};
-use engine::taskspace::{HandChains, MAX_CHAIN_DOF, TaskFrame, TaskSpace};
-use engine::{HandModel, Vec3};
-use tasklib::adapter::{Adapter, CycleReport, Phase, TaskInput, TaskSupport, check_support};
-use tasklib::effector::{EndEffector, JointCommand, JointState, LinkContact};
+use engine::taskspace::controller::N;
+use engine::taskspace::grasp::GraspConfig;
+use engine::taskspace::{
+    FingerLayout, GraspController, GraspPlan, HandChains, JointIo, TaskFrame, TaskSpace,
+    to_frame_pose,
+};
+use engine::{HandModel, Pose, Rotation, Vec3};
+use tasklib::adapter::{
+    Adapter, CycleReport, FramePose, Phase, TaskInput, TaskSupport, check_support,
+};
+use tasklib::effector::EndEffector;
 use tasklib::gesture::FingerMode;
 use tasklib::state::SlaveState;
 
@@ -23,10 +29,7 @@ use crate::error::{Error, Result};
 use crate::overrides::Overrides;
 use crate::support::{assigned, task_support};
 
-/// Joints per finger in the shared approach (fingers are padded to it).
-const N: usize = MAX_CHAIN_DOF;
-
-/// A finger's joints for the approach.
+/// A finger's joints for the grasp search and the approach.
 #[derive(Debug, Clone)]
 struct FingerCtl {
     /// Model DoF indices of its chain.
@@ -37,25 +40,6 @@ struct FingerCtl {
     /// Joint range (lower, upper) per chain DoF.
     range: [(f32, f32); N],
     links: Vec<String>,
-}
-
-/// The grasp in progress.
-#[derive(Debug, Clone)]
-struct Active {
-    mode: FingerMode,
-    phase: Phase,
-    since: f64,
-    fingers: Vec<usize>,
-    /// Per assigned finger: its open (preshape) and closed poses for this grasp.
-    rest: Vec<[f32; N]>,
-    close: Vec<[f32; N]>,
-    approach: Vec<FingerApproach<N>>,
-    hold: Vec<[f32; N]>,
-    held_since: Option<f64>,
-    offset: Vec<f32>,
-    q_ik: Vec<f32>,
-    saturated: bool,
-    latched: bool,
 }
 
 /// Where an object fits a hand's grasp ([`GenericUrdf::grasp_site`]), in the root frame.
@@ -73,25 +57,34 @@ pub struct GraspSite {
     pub width: f32,
 }
 
+impl GraspSite {
+    /// The object's pose at this site: its x axis along the grasp axis, its y axis along the
+    /// opposing fingertips' spread (when there are several), so a box face is centred under
+    /// them.
+    pub fn pose(&self) -> Pose {
+        let axis = Vec3::from_array(self.axis);
+        let towards_axis = Rotation::from_rotation_arc(Vec3::X, axis);
+        let spread = Vec3::from_array(self.spread);
+        let rotation = if spread.length() < 0.5 {
+            towards_axis
+        } else {
+            Rotation::from_rotation_arc(towards_axis * Vec3::Y, spread) * towards_axis
+        };
+        Pose::from_parts(Vec3::from_array(self.centre), rotation)
+    }
+}
+
 /// The adapter for any analysed URDF hand.
 #[derive(Debug, Clone)]
 pub struct GenericUrdf {
     name: String,
     analysis: HandAnalysis,
-    config: GraspConfig,
-    space: TaskSpace,
-    fingers: Vec<FingerCtl>,
-    dof_names: Vec<String>,
+    grasp: GraspController,
+    io: JointIo,
     rest: Vec<f32>,
-    map: Vec<usize>,
-    state: Vec<JointState>,
-    q: Vec<f32>,
-    targets: Vec<f32>,
-    stiffness: Vec<f32>,
-    commands: Vec<JointCommand>,
-    active: Option<Active>,
+    /// The controller's plan per finger mode, where the hand can grasp in it.
+    plans: Vec<GraspPlan>,
     last_time: Option<f64>,
-    last_ik_error: f32,
     support: Vec<TaskSupport>,
     /// The grasp pose search's result per finger mode ([`site::search`]).
     sites: Vec<(FingerMode, Option<site::Found>)>,
@@ -180,10 +173,9 @@ impl GenericUrdf {
                 ctl
             })
             .collect();
-        let n = dof_joints.len();
         let support = task_support(&analysis.fingers);
         let radii: Vec<f32> = analysis.fingers.iter().map(|f| f.tip_radius).collect();
-        let sites = [FingerMode::Two, FingerMode::Three, FingerMode::Five]
+        let sites: Vec<(FingerMode, Option<site::Found>)> = FingerMode::ALL
             .into_iter()
             .map(|mode| {
                 let found = assigned(&analysis.fingers, mode)
@@ -191,28 +183,32 @@ impl GenericUrdf {
                 (mode, found)
             })
             .collect();
+        let plans = FingerMode::ALL
+            .into_iter()
+            .filter_map(|mode| {
+                let set = assigned(&analysis.fingers, mode)?;
+                let found = sites.iter().find(|(m, _)| *m == mode).and_then(|(_, f)| f.as_ref());
+                Some(plan(mode, &set, &fingers, found, &rest))
+            })
+            .collect();
+        let layout = fingers
+            .iter()
+            .map(|f| FingerLayout {
+                dofs: f.dofs.clone(),
+                closing: f.closing,
+                links: f.links.clone(),
+            })
+            .collect();
         let space = TaskSpace::new(chains, Vec3::from_array(analysis.palm_normal));
         Ok(Self {
             sites,
+            plans,
             name: model.name.clone(),
             analysis,
-            config,
-            space,
-            fingers,
-            dof_names: dof_joints
-                .iter()
-                .map(|&j| model.joints[j].name.clone())
-                .collect(),
+            grasp: GraspController::new(space, layout, config),
+            io: JointIo::new(model),
             rest,
-            map: Vec::new(),
-            state: vec![JointState::default(); n],
-            q: vec![0.0; n],
-            targets: vec![0.0; n],
-            stiffness: vec![0.0; n],
-            commands: Vec::with_capacity(n),
-            active: None,
             last_time: None,
-            last_ik_error: 0.0,
             support,
         })
     }
@@ -224,27 +220,27 @@ impl GenericUrdf {
 
     /// The gains in use.
     pub fn config(&self) -> &GraspConfig {
-        &self.config
+        &self.grasp.config
     }
 
     /// The task frame of the current grasp (root frame), once latched.
     pub fn task_frame(&self) -> Option<TaskFrame> {
-        self.space.frame().copied()
+        self.grasp.frame()
     }
 
     /// Whether the last displacement target was out of the grasp's reach.
     pub fn saturated(&self) -> bool {
-        self.active.as_ref().is_some_and(|a| a.saturated)
+        self.grasp.saturated()
     }
 
     /// The current phase.
     pub fn phase(&self) -> Phase {
-        self.active.as_ref().map_or(Phase::Idle, |a| a.phase)
+        self.grasp.phase()
     }
 
     /// The task-space core (finger chains, IK settings).
     pub fn task_space(&self) -> &TaskSpace {
-        &self.space
+        self.grasp.space()
     }
 
     /// Where an object for a `mode` grasp should sit so the assigned fingers close on it: the
@@ -252,229 +248,52 @@ impl GenericUrdf {
     /// pads press straight at each other; `width` is the gap between the tip surfaces there.
     /// `None` when the hand cannot grasp in `mode` or no such pose exists.
     pub fn grasp_site(&self, mode: FingerMode) -> Option<GraspSite> {
-        self.found(mode).map(|f| f.site)
-    }
-
-    fn found(&self, mode: FingerMode) -> Option<&site::Found> {
         self.sites
             .iter()
             .find(|(m, _)| *m == mode)
             .and_then(|(_, f)| f.as_ref())
+            .map(|f| f.site)
     }
 
-    /// Maps the effector's joints to the model's DoF by name (once).
-    fn resolve(&mut self, effector: &dyn EndEffector) -> tasklib::Result<()> {
-        if self.map.len() == self.dof_names.len() {
-            return Ok(());
-        }
-        let joints = effector.joints();
-        let mut map = Vec::with_capacity(self.dof_names.len());
-        for name in &self.dof_names {
-            let i = joints.iter().position(|j| j.name == *name).ok_or_else(|| {
-                tasklib::Error::Invalid(format!("the end effector has no joint `{name}`"))
-            })?;
-            map.push(i);
-        }
-        self.map = map;
-        self.state.resize(joints.len(), JointState::default());
-        Ok(())
+    fn send_rest(&mut self, effector: &mut dyn EndEffector) -> tasklib::Result<()> {
+        let cfg = *self.config();
+        let stiffness = vec![cfg.free_stiffness; self.rest.len()];
+        self.io
+            .send(&self.rest, &stiffness, cfg.damping, cfg.free_stiffness, effector)
     }
+}
 
-    fn reading(&self, finger: usize, contacts: &[LinkContact]) -> FingerReading<N> {
-        let ctl = &self.fingers[finger];
-        let (mut touching, mut force) = (false, 0.0f32);
-        for c in contacts.iter().filter(|c| ctl.links.contains(&c.link)) {
-            touching |= c.in_contact;
-            force = force.max(c.normal_force);
-        }
-        let mut joints = [JointState::default(); N];
-        for (s, &k) in joints.iter_mut().zip(&ctl.dofs) {
-            *s = self.state[self.map[k]];
-        }
-        FingerReading {
-            joints,
-            closing: ctl.closing,
-            link_force: force,
-            link_contact: touching,
-        }
-    }
-
-    /// Writes a finger's pose and stiffness into the per-DoF targets.
-    fn put(&mut self, finger: usize, pose: &[f32; N], k: f32) {
-        for (&dof, &p) in self.fingers[finger].dofs.iter().zip(pose) {
-            self.targets[dof] = p;
-            self.stiffness[dof] = k;
-        }
-    }
-
-    fn send(&mut self, effector: &mut dyn EndEffector) -> tasklib::Result<()> {
-        self.commands.clear();
-        self.commands.resize(
-            self.state.len(),
-            JointCommand {
-                position: 0.0,
-                stiffness: self.config.free_stiffness,
-                damping: self.config.damping,
-            },
-        );
-        for (k, &e) in self.map.iter().enumerate() {
-            self.commands[e] = JointCommand {
-                position: self.targets[k],
-                stiffness: self.stiffness[k],
-                damping: self.config.damping,
-            };
-        }
-        effector.command(&self.commands)
-    }
-
-    fn start(&self, mode: FingerMode, now: f64) -> Active {
-        let fingers = assigned(&self.analysis.fingers, mode).unwrap_or_default();
-        let n = self.dof_names.len();
-        let preshape = self.found(mode).map_or(&[][..], |f| f.preshape.as_slice());
-        let (mut rest, mut close): (Vec<[f32; N]>, Vec<[f32; N]>) = fingers
-            .iter()
-            .map(|&f| (self.fingers[f].rest, self.fingers[f].close))
-            .unzip();
-        for (i, &f) in fingers.iter().enumerate() {
-            let ctl = &self.fingers[f];
-            for (j, k) in ctl.dofs.iter().enumerate().take(N) {
-                if let Some(&(_, v)) = preshape.iter().find(|(d, _)| d == k) {
-                    rest[i][j] = v;
-                    if ctl.closing[j] == 0.0 {
-                        close[i][j] = v;
-                    }
+/// The controller's plan for `mode` with the assigned fingers `set`: each closes from its open
+/// pose, its free (non-closing) DoF at the grasp search's preshape values where it found one,
+/// towards its closed pose; every other DoF stays at rest.
+fn plan(
+    mode: FingerMode,
+    set: &[usize],
+    fingers: &[FingerCtl],
+    found: Option<&site::Found>,
+    rest: &[f32],
+) -> GraspPlan {
+    let preshape = found.map_or(&[][..], |f| f.preshape.as_slice());
+    let (mut open, mut close): (Vec<[f32; N]>, Vec<[f32; N]>) =
+        set.iter().map(|&f| (fingers[f].rest, fingers[f].close)).unzip();
+    for (i, &f) in set.iter().enumerate() {
+        let ctl = &fingers[f];
+        for (j, k) in ctl.dofs.iter().enumerate().take(N) {
+            if let Some(&(_, v)) = preshape.iter().find(|(d, _)| d == k) {
+                open[i][j] = v;
+                if ctl.closing[j] == 0.0 {
+                    close[i][j] = v;
                 }
             }
         }
-        Active {
-            mode,
-            phase: Phase::Preshape,
-            since: now,
-            approach: rest.iter().map(|r| FingerApproach::start(*r)).collect(),
-            hold: rest.clone(),
-            rest,
-            close,
-            fingers,
-            held_since: None,
-            offset: vec![0.0; n],
-            q_ik: vec![0.0; n],
-            saturated: false,
-            latched: false,
-        }
     }
-
-    /// One grasp/manipulation cycle; fills the targets; returns (assigned, in contact).
-    fn grasp_cycle(
-        &mut self,
-        input: &TaskInput,
-        now: f64,
-        dt: f32,
-        contacts: &[LinkContact],
-    ) -> tasklib::Result<(u8, u8)> {
-        let cfg = self.config;
-        let Some(mut a) = self.active.take() else {
-            return Err(tasklib::Error::Invalid("no grasp in progress".into()));
-        };
-        let readings: Vec<FingerReading<N>> = a
-            .fingers
-            .iter()
-            .map(|&f| self.reading(f, contacts))
-            .collect();
-        self.targets.copy_from_slice(&self.rest);
-        self.stiffness.fill(cfg.free_stiffness);
-        if a.phase == Phase::Preshape {
-            let done = a.fingers.iter().enumerate().all(|(i, &f)| {
-                let n = self.fingers[f].dofs.len().min(N);
-                (0..n).all(|j| {
-                    (readings[i].joints[j].position - a.rest[i][j]).abs() <= cfg.preshape_tolerance
-                })
-            });
-            if done || now - a.since >= cfg.preshape_timeout {
-                a.phase = Phase::Approach;
-                a.since = now;
-            }
-        }
-        let mut poses: Vec<([f32; N], f32)> =
-            a.rest.iter().map(|r| (*r, cfg.free_stiffness)).collect();
-        if a.phase == Phase::Approach {
-            for (i, pose) in poses.iter_mut().enumerate() {
-                *pose = a.approach[i].update(&readings[i], &a.close[i], dt, &cfg);
-            }
-            if a.approach.iter().all(FingerApproach::is_touching) {
-                for (i, &f) in a.fingers.iter().enumerate() {
-                    if let Some(h) = a.approach[i].hold_targets(&self.fingers[f].closing, &cfg) {
-                        a.hold[i] = h;
-                    }
-                }
-                a.phase = Phase::Hold;
-                a.held_since = Some(now);
-            }
-        }
-        if matches!(a.phase, Phase::Hold | Phase::Manipulate) {
-            for (i, p) in poses.iter_mut().enumerate() {
-                *p = (a.hold[i], cfg.hold_stiffness);
-            }
-            let settled = a.held_since.is_some_and(|t| now - t >= cfg.settle_time);
-            if settled && !a.latched {
-                for (k, q) in self.q.iter_mut().enumerate() {
-                    *q = self.state[self.map[k]].position;
-                }
-                self.space
-                    .latch(&a.fingers, &self.q)
-                    .map_err(|e| tasklib::Error::Effector(e.to_string()))?;
-                a.q_ik.copy_from_slice(&self.q);
-                a.offset.fill(0.0);
-                for (i, &f) in a.fingers.iter().enumerate() {
-                    for (j, &k) in self.fingers[f].dofs.iter().enumerate().take(N) {
-                        a.offset[k] = a.hold[i][j] - self.q[k];
-                    }
-                }
-                a.latched = true;
-            }
-            if a.latched {
-                let (r, saturated) = self
-                    .space
-                    .step(
-                        &input.targets,
-                        cfg.max_task_speed * dt,
-                        cfg.ik_tolerance,
-                        &mut a.q_ik,
-                    )
-                    .map_err(|e| tasklib::Error::Effector(e.to_string()))?;
-                self.last_ik_error = r.max_error;
-                a.saturated = saturated;
-                for (i, &f) in a.fingers.iter().enumerate() {
-                    for (j, &k) in self.fingers[f].dofs.iter().enumerate().take(N) {
-                        poses[i].0[j] = a.q_ik[k] + a.offset[k];
-                    }
-                }
-            }
-            a.phase = if matches!(input.state, SlaveState::Manipulate { .. }) {
-                Phase::Manipulate
-            } else {
-                Phase::Hold
-            };
-        }
-        // The thumb (first) is written last so a DoF it shares wins.
-        for (i, &f) in a.fingers.iter().enumerate().rev() {
-            self.put(f, &poses[i].0, poses[i].1);
-        }
-        let approaching = matches!(a.phase, Phase::Preshape | Phase::Approach);
-        let touching = a
-            .approach
-            .iter()
-            .zip(&readings)
-            .filter(|(ap, r)| {
-                if approaching {
-                    ap.is_touching()
-                } else {
-                    r.link_contact
-                }
-            })
-            .count();
-        let n = a.fingers.len();
-        self.active = Some(a);
-        Ok((n as u8, touching as u8))
+    GraspPlan {
+        mode,
+        fingers: set.to_vec(),
+        preshape: open,
+        close,
+        base: rest.to_vec(),
+        followers: Vec::new(),
     }
 }
 
@@ -492,49 +311,66 @@ impl Adapter for GenericUrdf {
         input: &TaskInput,
         effector: &mut dyn EndEffector,
     ) -> tasklib::Result<CycleReport> {
-        self.resolve(effector)?;
-        effector.read_state(&mut self.state)?;
+        self.io.read(effector)?;
         let now = effector.time();
         let dt = self.last_time.map_or(0.0, |t| (now - t).max(0.0)) as f32;
         self.last_time = Some(now);
-        self.last_ik_error = 0.0;
         if let Err(e) = check_support(&self.support, input.state) {
-            if self.commands.len() == self.state.len() {
-                effector.command(&self.commands)?;
-            }
+            self.io.repeat(effector)?;
             return Err(e);
         }
         let Some(mode) = input.state.grasp_mode() else {
-            if self.active.take().is_some() {
-                self.space.release();
-            }
-            self.targets.copy_from_slice(&self.rest);
-            self.stiffness.fill(self.config.free_stiffness);
-            self.send(effector)?;
+            self.grasp.release();
+            self.send_rest(effector)?;
             return Ok(CycleReport::new(Phase::Idle));
         };
-        if self.active.as_ref().is_none_or(|a| a.mode != mode) {
-            self.space.release();
-            self.active = Some(self.start(mode, now));
-        }
+        let Some(i) = self.plans.iter().position(|p| p.mode == mode) else {
+            return Err(tasklib::Error::Unsupported {
+                task: input.state.label(),
+                reason: format!("{} has no {mode}-finger grasp", self.name),
+            });
+        };
         let contacts = effector.contacts();
-        let (assigned, in_contact) = self.grasp_cycle(input, now, dt, &contacts)?;
-        self.send(effector)?;
+        let manipulating = matches!(input.state, SlaveState::Manipulate { .. });
+        let step = self.grasp.cycle(
+            &self.plans[i],
+            manipulating,
+            &input.targets,
+            &self.io,
+            &contacts,
+            now,
+            dt,
+        )?;
+        let cfg = *self.config();
+        self.io.send(
+            self.grasp.targets(),
+            self.grasp.stiffness(),
+            cfg.damping,
+            cfg.free_stiffness,
+            effector,
+        )?;
         Ok(CycleReport {
-            phase: self.phase(),
-            assigned,
-            in_contact,
-            ik_error_mm: self.last_ik_error * 1e3,
+            phase: step.phase,
+            assigned: step.assigned,
+            in_contact: step.in_contact,
+            ik_error_mm: step.ik_error * 1e3,
         })
     }
 
-    fn task_frame_pose(&self) -> Option<tasklib::adapter::FramePose> {
+    fn task_frame_pose(&self) -> Option<FramePose> {
         self.task_frame().map(|f| f.frame_pose())
     }
 
+    fn grasp_site(&self, mode: FingerMode) -> Option<tasklib::adapter::GraspSite> {
+        GenericUrdf::grasp_site(self, mode).map(|s| tasklib::adapter::GraspSite {
+            pose: to_frame_pose(s.pose()),
+            // The grasp search sized the object: its faces are where the fingertip pads meet it.
+            width: s.width,
+        })
+    }
+
     fn reset(&mut self) {
-        self.active = None;
-        self.space.release();
+        self.grasp.release();
         self.last_time = None;
     }
 }

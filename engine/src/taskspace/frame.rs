@@ -105,10 +105,7 @@ impl TaskFrame {
 
     /// The pose as [`tasklib::adapter::Adapter::task_frame_pose`] reports it.
     pub fn frame_pose(&self) -> tasklib::adapter::FramePose {
-        tasklib::adapter::FramePose {
-            origin: self.pose.translation.to_array(),
-            rotation: self.pose.rotation.to_array(),
-        }
+        to_frame_pose(self.pose)
     }
 
     /// The frame's origin in the root frame (m).
@@ -266,4 +263,20 @@ mod tests {
         assert!(((out[0] - out[1]).length() - (c[0] - c[1]).length()).abs() < 1e-6);
         assert!(((out[0] - f.origin()).length() - (c[0] - f.origin()).length()).abs() < 1e-6);
     }
+}
+
+/// An engine pose as the adapter interface carries it (plain arrays, no physics types).
+pub fn to_frame_pose(pose: Pose) -> tasklib::adapter::FramePose {
+    tasklib::adapter::FramePose {
+        origin: pose.translation.to_array(),
+        rotation: pose.rotation.to_array(),
+    }
+}
+
+/// The engine pose of an adapter-interface pose (its rotation normalised).
+pub fn from_frame_pose(pose: &tasklib::adapter::FramePose) -> Pose {
+    Pose::from_parts(
+        Vec3::from_array(pose.origin),
+        Rotation::from_array(pose.rotation).normalize(),
+    )
 }

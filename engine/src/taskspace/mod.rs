@@ -11,16 +11,21 @@
 //! hand's independent DoF in command order ([`HandModel::dof_joints`]).
 //!
 //! The contact-aware approach that precedes the latch (close, detect contact, soften, hold
-//! with a capped squeeze) is here too ([`grasp`]), for every adapter.
+//! with a capped squeeze) is here too ([`grasp`]), and the one grasp controller every adapter
+//! runs — phases, latch, squeeze offsets ([`controller`]) — with its joint I/O ([`JointIo`]).
 
 mod chain;
+pub mod controller;
 mod frame;
 pub mod grasp;
+mod io;
 
 pub use chain::{Chain, IkParams, IkSolution, MAX_CHAIN_DOF, MAX_CHAIN_JOINTS};
 
-pub use frame::{FingerPoint, RigidGrasp, TaskFrame};
+pub use frame::{FingerPoint, RigidGrasp, TaskFrame, from_frame_pose, to_frame_pose};
+pub use controller::{FingerLayout, Follower, GraspController, GraspPlan, GraspStep};
 pub use grasp::{FingerApproach, FingerReading, GraspConfig};
+pub use io::JointIo;
 
 use rapier3d::math::{Rotation, Vec3};
 

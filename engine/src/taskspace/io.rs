@@ -1,0 +1,128 @@
+//! An adapter's joint I/O: the hand model's DoF (command order of [`HandModel::dof_joints`])
+//! mapped by name onto any end effector's joints, the state read each cycle and the
+//! impedance commands sent — written once for every adapter.
+
+use tasklib::effector::{EndEffector, JointCommand, JointState};
+
+use crate::model::HandModel;
+
+/// Joint I/O between a hand model's DoF and an end effector (see the module docs).
+#[derive(Debug, Clone)]
+pub struct JointIo {
+    names: Vec<String>,
+    /// Effector joint index of each model DoF, resolved on the first read.
+    map: Vec<usize>,
+    /// The effector's joint states, in its order.
+    state: Vec<JointState>,
+    /// Measured positions per model DoF.
+    q: Vec<f32>,
+    commands: Vec<JointCommand>,
+}
+
+impl JointIo {
+    /// The I/O for `model`'s DoF (nothing resolved yet).
+    pub fn new(model: &HandModel) -> Self {
+        let names: Vec<String> = model
+            .dof_joints()
+            .iter()
+            .map(|&j| model.joints[j].name.clone())
+            .collect();
+        let n = names.len();
+        Self {
+            names,
+            map: Vec::new(),
+            state: vec![JointState::default(); n],
+            q: vec![0.0; n],
+            commands: Vec::with_capacity(n),
+        }
+    }
+
+    /// The model's DoF names, in command order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Number of model DoF.
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Whether the model has no DoF.
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+
+    /// Maps the effector's joints by name (once) and reads their state. An effector that lacks
+    /// one of the model's joints is an error naming it.
+    pub fn read(&mut self, effector: &dyn EndEffector) -> tasklib::Result<()> {
+        if self.map.len() != self.names.len() {
+            let joints = effector.joints();
+            let mut map = Vec::with_capacity(self.names.len());
+            for name in &self.names {
+                let i = joints.iter().position(|j| j.name == *name).ok_or_else(|| {
+                    tasklib::Error::Invalid(format!("the end effector has no joint `{name}`"))
+                })?;
+                map.push(i);
+            }
+            self.map = map;
+            self.state.resize(joints.len(), JointState::default());
+        }
+        effector.read_state(&mut self.state)?;
+        for (q, &e) in self.q.iter_mut().zip(&self.map) {
+            *q = self.state[e].position;
+        }
+        Ok(())
+    }
+
+    /// The measured state of model DoF `dof` (as of the last [`Self::read`]).
+    pub fn state(&self, dof: usize) -> JointState {
+        self.map
+            .get(dof)
+            .and_then(|&e| self.state.get(e))
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// The measured positions per model DoF (as of the last [`Self::read`]).
+    pub fn positions(&self) -> &[f32] {
+        &self.q
+    }
+
+    /// Sends one command per effector joint: model DoF `k` gets `targets[k]` at
+    /// `stiffness[k]`; effector joints outside the model get position 0 at `rest_stiffness`.
+    /// Every joint gets `damping`.
+    pub fn send(
+        &mut self,
+        targets: &[f32],
+        stiffness: &[f32],
+        damping: f32,
+        rest_stiffness: f32,
+        effector: &mut dyn EndEffector,
+    ) -> tasklib::Result<()> {
+        self.commands.clear();
+        self.commands.resize(
+            self.state.len(),
+            JointCommand {
+                position: 0.0,
+                stiffness: rest_stiffness,
+                damping,
+            },
+        );
+        for ((&e, &position), &k) in self.map.iter().zip(targets).zip(stiffness) {
+            self.commands[e] = JointCommand {
+                position,
+                stiffness: k,
+                damping,
+            };
+        }
+        effector.command(&self.commands)
+    }
+
+    /// Sends the last commands again (the hand holds still), if any were sent.
+    pub fn repeat(&mut self, effector: &mut dyn EndEffector) -> tasklib::Result<()> {
+        if self.commands.len() == self.state.len() && !self.commands.is_empty() {
+            effector.command(&self.commands)?;
+        }
+        Ok(())
+    }
+}
