@@ -40,6 +40,7 @@ pub mod report;
 pub mod scenes;
 mod sensing;
 pub mod sim;
+mod sim_objects;
 pub mod taskspace;
 pub mod urdf;
 mod world;

@@ -15,6 +15,7 @@ pub mod error;
 pub mod gesture;
 pub mod link;
 pub mod master;
+pub mod reject;
 pub mod slave;
 pub mod state;
 pub mod wire;

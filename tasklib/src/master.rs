@@ -24,7 +24,6 @@
 //! Per cycle: `apply`/`idle`, then [`Master::command`] builds what to send, the slave
 //! answers with its state and [`Master::on_ack`] tracks synchronization (see [`sync`]).
 
-pub mod reject;
 pub mod sync;
 
 use std::fmt;
@@ -35,7 +34,7 @@ use crate::error::{Error, Result};
 use crate::gesture::{FingerMode, Gesture, GraspKind, Trigger};
 use crate::state::{MasterState, SlaveState, TriggerState};
 
-pub use reject::{RejectCounts, RejectReason};
+pub use crate::reject::{RejectCounts, RejectReason};
 pub use sync::SyncStatus;
 
 /// The state a gesture leads to from `state`, or why it is illegal. The master's rules in one

@@ -22,7 +22,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::gesture::Dof;
-use crate::master::{RejectCounts, RejectReason};
+use crate::reject::{RejectCounts, RejectReason};
 use crate::state::{SlaveState, TriggerState};
 use crate::wire::{TaskCommand, WireError};
 

@@ -13,6 +13,7 @@
 
 pub mod adapter;
 pub mod analysis;
+pub mod findings;
 pub mod overrides;
 pub mod support;
 

@@ -10,23 +10,14 @@
 //! - The pistol grip and its trigger need five fingers and are not implemented yet here.
 
 use engine::HandModel;
-use serde::{Deserialize, Serialize};
 use tasklib::adapter::{TaskSupport, slave_tasks, supported_codes};
 use tasklib::gesture::{FingerMode, Gesture, GraspKind};
 
-use crate::analysis::{FingerAnalysis, HandAnalysis};
+pub use crate::findings::Refusal;
+use crate::findings::{FingerAnalysis, HandAnalysis};
 
 /// Most DoF a fingertip needs to reach any nearby point.
 pub const MIN_MANIPULATION_DOF: usize = 3;
-
-/// A refused task and the reason.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Refusal {
-    /// The task code.
-    pub task: String,
-    /// Why the hand cannot do it.
-    pub reason: String,
-}
 
 /// Opposing fingers a finger mode needs besides the thumb (the 5-finger mode is the whole-hand
 /// grasp: every finger, at least four).
