@@ -41,6 +41,9 @@ pub struct HandOptions {
     /// wakes when its command changes, when the mount moves, or when something touches it.
     /// Objects never sleep, so a finger holding an object is always simulated.
     pub allow_sleep: bool,
+    /// The hand's own weight is compensated, as a real hand's joint controllers do: its links
+    /// feel no gravity (objects still do).
+    pub gravity_compensated: bool,
 }
 
 impl Default for HandOptions {
@@ -51,6 +54,7 @@ impl Default for HandOptions {
             friction: 1.0,
             armature: 2e-5,
             allow_sleep: true,
+            gravity_compensated: false,
         }
     }
 }
@@ -259,7 +263,9 @@ pub(crate) fn build_hand(
         let builder = if l == root {
             RigidBodyBuilder::new(fixed_type)
         } else {
-            RigidBodyBuilder::dynamic().additional_mass_properties(mass)
+            RigidBodyBuilder::dynamic()
+                .additional_mass_properties(mass)
+                .gravity_scale(if opts.gravity_compensated { 0.0 } else { 1.0 })
         };
         let h = world.bodies.insert(
             builder

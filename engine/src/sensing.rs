@@ -3,9 +3,8 @@
 use tasklib::effector::LinkContact;
 
 use crate::sim::Sim;
-use crate::world::{TAG_HAND, TAG_OBJECT};
+use crate::world::{TAG_HAND, TAG_MASK, TAG_OBJECT};
 
-const TAG_MASK: u128 = !0xffff_ffff;
 /// A link touches when its deepest contact is within this distance (m)…
 pub const CONTACT_DIST: f32 = 1e-4;
 /// …or when it carries more than this normal force (N).

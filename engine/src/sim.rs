@@ -161,6 +161,7 @@ impl Sim {
             self.fixed_dt
         };
         self.apply_control();
+        crate::support::move_supports(&mut self.world, dt);
         self.params.dt = dt;
         self.pipeline.step(
             self.gravity,

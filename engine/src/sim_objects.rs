@@ -9,6 +9,19 @@ use crate::objects::{
     add_puck, add_table,
 };
 use crate::sim::Sim;
+use crate::support::{SupportId, SupportSpec, add_support};
+use crate::world::{TAG_ENV, TAG_HAND, TAG_MASK, TAG_OBJECT, TAG_SUPPORT};
+
+/// What an object touches (as of the last step).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ObjectContacts {
+    /// Distinct hand links touching it.
+    pub hand_links: u32,
+    /// Whether it rests on (touches) a support.
+    pub support: bool,
+    /// Whether it touches the environment (a table or the floor).
+    pub environment: bool,
+}
 
 impl Sim {
     /// Adds a plain object.
@@ -40,6 +53,124 @@ impl Sim {
     /// Adds a table.
     pub fn add_table(&mut self, spec: &TableSpec) {
         add_table(&mut self.world, spec);
+    }
+
+    /// Adds a support (a kinematic tray that carries objects; hands pass through it).
+    pub fn add_support(&mut self, spec: &SupportSpec) -> SupportId {
+        let id = self.world.supports.len();
+        let s = add_support(&mut self.world, spec, id);
+        self.world.supports.push(s);
+        SupportId(id)
+    }
+
+    /// Sends a support towards `pose`, its translation at `speed` m/s from the next step on
+    /// (its rotation at once). An unknown support is an error.
+    pub fn move_support(&mut self, id: SupportId, pose: Pose, speed: f32) -> Result<()> {
+        let s = self
+            .world
+            .supports
+            .get_mut(id.0)
+            .ok_or_else(|| Error::Unknown {
+                kind: "support",
+                name: id.0.to_string(),
+            })?;
+        s.target = pose;
+        s.speed = if speed.is_finite() {
+            speed.max(0.0)
+        } else {
+            0.0
+        };
+        Ok(())
+    }
+
+    /// Puts a support at `pose` at once (and stops it there).
+    pub fn place_support(&mut self, id: SupportId, pose: Pose) -> Result<()> {
+        self.move_support(id, pose, 0.0)?;
+        let h = self.world.supports[id.0].body;
+        if let Some(b) = self.world.bodies.get_mut(h) {
+            b.set_position(pose, true);
+            b.set_next_kinematic_position(pose);
+        }
+        Ok(())
+    }
+
+    /// A support's pose now.
+    pub fn support_pose(&self, id: SupportId) -> Result<Pose> {
+        self.world
+            .supports
+            .get(id.0)
+            .and_then(|s| self.world.bodies.get(s.body))
+            .map(|b| *b.position())
+            .ok_or_else(|| Error::Unknown {
+                kind: "support",
+                name: id.0.to_string(),
+            })
+    }
+
+    /// Every support's parts as `(support name, world pose, box size)`, for drawing.
+    pub fn support_boxes(&self) -> Vec<(String, Pose, Vec3)> {
+        let mut out = Vec::new();
+        for (_, c) in self.world.colliders.iter() {
+            let tag = c.user_data & TAG_MASK;
+            if tag != TAG_SUPPORT && tag != TAG_ENV {
+                continue;
+            }
+            let Some(b) = c.shape().as_cuboid() else {
+                continue;
+            };
+            let name = if tag == TAG_SUPPORT {
+                self.world
+                    .supports
+                    .get((c.user_data & 0xffff_ffff) as usize)
+                    .map_or_else(|| "support".to_string(), |s| s.name.clone())
+            } else {
+                "table".to_string()
+            };
+            out.push((name, *c.position(), b.half_extents * 2.0));
+        }
+        out
+    }
+
+    /// What object `id` touches now: hand links, a support, the environment.
+    pub fn object_contacts(&self, id: ObjectId) -> ObjectContacts {
+        let want = TAG_OBJECT | id.0 as u128;
+        let tag = |h| {
+            self.world
+                .colliders
+                .get(h)
+                .map(|c| c.user_data)
+                .unwrap_or(0)
+        };
+        let mut out = ObjectContacts::default();
+        let mut links: Vec<u128> = Vec::new();
+        for pair in self.world.narrow_phase.contact_pairs() {
+            if !pair.has_any_active_contact() {
+                continue;
+            }
+            let (a, b) = (tag(pair.collider1), tag(pair.collider2));
+            let other = if a == want {
+                b
+            } else if b == want {
+                a
+            } else {
+                continue;
+            };
+            let touching = pair
+                .find_deepest_contact()
+                .is_some_and(|(_, c)| c.dist <= crate::sensing::CONTACT_DIST)
+                || pair.total_impulse_magnitude() > 0.0;
+            if !touching {
+                continue;
+            }
+            match other & TAG_MASK {
+                TAG_HAND if !links.contains(&other) => links.push(other),
+                TAG_SUPPORT => out.support = true,
+                TAG_ENV => out.environment = true,
+                _ => {}
+            }
+        }
+        out.hand_links = links.len() as u32;
+        out
     }
 
     /// Number of objects.
@@ -84,6 +215,27 @@ impl Sim {
         b.set_position(pose, true);
         b.set_linvel(Vec3::ZERO, true);
         b.set_angvel(Vec3::ZERO, true);
+        Ok(())
+    }
+
+    /// Scales the gravity object `id` feels (0: weightless; the pistol's trigger too).
+    pub fn set_object_gravity_scale(&mut self, id: ObjectId, scale: f32) -> Result<()> {
+        let o = self.objects.get(id.0).ok_or_else(|| Error::Unknown {
+            kind: "object",
+            name: id.0.to_string(),
+        })?;
+        let mut bodies = vec![o.body];
+        if let ObjectKind::Pistol { trigger } = o.kind
+            && let Some((mb, lid)) = self.world.multibody_joints.get(trigger)
+            && let Some(link) = mb.link(lid)
+        {
+            bodies.push(link.rigid_body_handle());
+        }
+        for h in bodies {
+            if let Some(b) = self.world.bodies.get_mut(h) {
+                b.set_gravity_scale(scale, true);
+            }
+        }
         Ok(())
     }
 

@@ -20,31 +20,5 @@ pub use dynamixel::{DynamixelConfig, DynamixelHand};
 pub use error::{Error, Result};
 pub use udp_joints::{UdpJoints, UdpJointsConfig};
 
-use serde::Serialize;
-
-/// How a hardware output is doing, for status lines.
-#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
-pub struct OutputHealth {
-    /// Whether the hardware answers (state received within the timeout).
-    pub connected: bool,
-    /// Command cycles sent.
-    pub sent: u64,
-    /// State messages received and accepted.
-    pub received: u64,
-    /// State messages or packets dropped (malformed, bad checksum, wrong joint count, stale).
-    pub dropped: u64,
-    /// Times the connection was lost.
-    pub losses: u64,
-    /// The last error, if any.
-    pub last_error: Option<String>,
-}
-
-impl OutputHealth {
-    /// A healthy output with no traffic (the simulation).
-    pub fn ok() -> Self {
-        Self {
-            connected: true,
-            ..Self::default()
-        }
-    }
-}
+/// How a hardware output is doing, for status lines (the end-effector trait's health).
+pub use tasklib::effector::EffectorHealth as OutputHealth;

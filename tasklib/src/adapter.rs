@@ -151,6 +151,8 @@ pub enum Phase {
     Refused,
     /// Following the operator's joint angles directly (the joint-space baseline).
     JointSpace,
+    /// Letting go: the fingers back off along their approach before the hand opens.
+    Release,
 }
 
 impl fmt::Display for Phase {
@@ -164,6 +166,7 @@ impl fmt::Display for Phase {
             Phase::Pistol => "pistol",
             Phase::Refused => "refused",
             Phase::JointSpace => "joint-space",
+            Phase::Release => "release",
         };
         f.write_str(s)
     }

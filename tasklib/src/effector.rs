@@ -63,6 +63,33 @@ pub struct LinkContact {
     pub normal_force: f32,
 }
 
+/// How an end effector's hardware is doing, for status lines (a simulation is always fine).
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct EffectorHealth {
+    /// Whether the hardware answers (state received within the timeout).
+    pub connected: bool,
+    /// Command cycles sent.
+    pub sent: u64,
+    /// State messages received and accepted.
+    pub received: u64,
+    /// State messages or packets dropped (malformed, bad checksum, wrong joint count, stale).
+    pub dropped: u64,
+    /// Times the connection was lost.
+    pub losses: u64,
+    /// The last error, if any.
+    pub last_error: Option<String>,
+}
+
+impl EffectorHealth {
+    /// A healthy output with no traffic (the simulation).
+    pub fn ok() -> Self {
+        Self {
+            connected: true,
+            ..Self::default()
+        }
+    }
+}
+
 /// A hand that accepts joint impedance commands and reports its state.
 pub trait EndEffector: Send {
     /// The independently commanded joints (mimic followers excluded), in command order.
@@ -79,4 +106,36 @@ pub trait EndEffector: Send {
 
     /// The effector's clock in seconds (simulated time for a simulation).
     fn time(&self) -> f64;
+
+    /// How the hardware is doing; always fine by default (a simulation, a dummy).
+    fn health(&self) -> EffectorHealth {
+        EffectorHealth::ok()
+    }
+}
+
+/// A boxed end effector is one (a real hand chosen at run time, behind the limits).
+impl<E: EndEffector + ?Sized> EndEffector for Box<E> {
+    fn joints(&self) -> &[JointInfo] {
+        (**self).joints()
+    }
+
+    fn command(&mut self, commands: &[JointCommand]) -> Result<()> {
+        (**self).command(commands)
+    }
+
+    fn read_state(&self, out: &mut [JointState]) -> Result<()> {
+        (**self).read_state(out)
+    }
+
+    fn contacts(&self) -> Vec<LinkContact> {
+        (**self).contacts()
+    }
+
+    fn time(&self) -> f64 {
+        (**self).time()
+    }
+
+    fn health(&self) -> EffectorHealth {
+        (**self).health()
+    }
 }

@@ -96,7 +96,11 @@ impl DlrHitHand {
                 links: model
                     .links
                     .iter()
-                    .filter(|l| l.name.strip_prefix(finger).is_some_and(|r| r.starts_with('_')))
+                    .filter(|l| {
+                        l.name
+                            .strip_prefix(finger)
+                            .is_some_and(|r| r.starts_with('_'))
+                    })
                     .map(|l| l.name.clone())
                     .collect(),
             })
@@ -194,6 +198,23 @@ impl DlrHitHand {
             .send(&q, &k, cfg.damping, cfg.free_stiffness, effector)
     }
 
+    /// Sends the grasp controller's targets; reports `phase`.
+    fn send_grasp(
+        &mut self,
+        phase: Phase,
+        effector: &mut dyn EndEffector,
+    ) -> tasklib::Result<CycleReport> {
+        let cfg = *self.config();
+        self.io.send(
+            self.grasp.targets(),
+            self.grasp.stiffness(),
+            cfg.damping,
+            cfg.free_stiffness,
+            effector,
+        )?;
+        Ok(CycleReport::new(phase))
+    }
+
     fn pistol_cycle(
         &mut self,
         trigger: tasklib::state::TriggerState,
@@ -285,31 +306,24 @@ impl Adapter for DlrHitHand {
         }
         self.pistol = None;
         let Some(mode) = input.state.grasp_mode() else {
-            self.grasp.release();
+            if self.grasp.let_go(&self.plans, &self.io, now) {
+                return self.send_grasp(Phase::Release, effector);
+            }
             let rest = [[0.0; 3]; 5];
             self.send_fingers(&rest, &[self.config().free_stiffness; 5], effector)?;
             return Ok(CycleReport::new(Phase::Idle));
         };
         let i = FingerMode::ALL.iter().position(|m| *m == mode).unwrap_or(1);
         let contacts = effector.contacts();
-        let manipulating = matches!(input.state, SlaveState::Manipulate { .. });
         let step = self.grasp.cycle(
             &self.plans[i],
-            manipulating,
-            &input.targets,
+            input,
             &self.io,
             &contacts,
             now,
             dt,
         )?;
-        let cfg = *self.config();
-        self.io.send(
-            self.grasp.targets(),
-            self.grasp.stiffness(),
-            cfg.damping,
-            cfg.free_stiffness,
-            effector,
-        )?;
+        self.send_grasp(step.phase, effector)?;
         Ok(CycleReport {
             phase: step.phase,
             assigned: step.assigned,

@@ -22,7 +22,6 @@ use tasklib::adapter::{
 };
 use tasklib::effector::EndEffector;
 use tasklib::gesture::FingerMode;
-use tasklib::state::SlaveState;
 
 use crate::analysis::{HandAnalysis, rest_pose};
 use crate::error::{Error, Result};
@@ -187,7 +186,10 @@ impl GenericUrdf {
             .into_iter()
             .filter_map(|mode| {
                 let set = assigned(&analysis.fingers, mode)?;
-                let found = sites.iter().find(|(m, _)| *m == mode).and_then(|(_, f)| f.as_ref());
+                let found = sites
+                    .iter()
+                    .find(|(m, _)| *m == mode)
+                    .and_then(|(_, f)| f.as_ref());
                 Some(plan(mode, &set, &fingers, found, &rest))
             })
             .collect();
@@ -255,11 +257,33 @@ impl GenericUrdf {
             .map(|f| f.site)
     }
 
+    /// Sends the grasp controller's targets; reports `phase`.
+    fn send_grasp(
+        &mut self,
+        phase: Phase,
+        effector: &mut dyn EndEffector,
+    ) -> tasklib::Result<CycleReport> {
+        let cfg = *self.config();
+        self.io.send(
+            self.grasp.targets(),
+            self.grasp.stiffness(),
+            cfg.damping,
+            cfg.free_stiffness,
+            effector,
+        )?;
+        Ok(CycleReport::new(phase))
+    }
+
     fn send_rest(&mut self, effector: &mut dyn EndEffector) -> tasklib::Result<()> {
         let cfg = *self.config();
         let stiffness = vec![cfg.free_stiffness; self.rest.len()];
-        self.io
-            .send(&self.rest, &stiffness, cfg.damping, cfg.free_stiffness, effector)
+        self.io.send(
+            &self.rest,
+            &stiffness,
+            cfg.damping,
+            cfg.free_stiffness,
+            effector,
+        )
     }
 }
 
@@ -274,8 +298,10 @@ fn plan(
     rest: &[f32],
 ) -> GraspPlan {
     let preshape = found.map_or(&[][..], |f| f.preshape.as_slice());
-    let (mut open, mut close): (Vec<[f32; N]>, Vec<[f32; N]>) =
-        set.iter().map(|&f| (fingers[f].rest, fingers[f].close)).unzip();
+    let (mut open, mut close): (Vec<[f32; N]>, Vec<[f32; N]>) = set
+        .iter()
+        .map(|&f| (fingers[f].rest, fingers[f].close))
+        .unzip();
     for (i, &f) in set.iter().enumerate() {
         let ctl = &fingers[f];
         for (j, k) in ctl.dofs.iter().enumerate().take(N) {
@@ -320,7 +346,9 @@ impl Adapter for GenericUrdf {
             return Err(e);
         }
         let Some(mode) = input.state.grasp_mode() else {
-            self.grasp.release();
+            if self.grasp.let_go(&self.plans, &self.io, now) {
+                return self.send_grasp(Phase::Release, effector);
+            }
             self.send_rest(effector)?;
             return Ok(CycleReport::new(Phase::Idle));
         };
@@ -331,24 +359,15 @@ impl Adapter for GenericUrdf {
             });
         };
         let contacts = effector.contacts();
-        let manipulating = matches!(input.state, SlaveState::Manipulate { .. });
         let step = self.grasp.cycle(
             &self.plans[i],
-            manipulating,
-            &input.targets,
+            input,
             &self.io,
             &contacts,
             now,
             dt,
         )?;
-        let cfg = *self.config();
-        self.io.send(
-            self.grasp.targets(),
-            self.grasp.stiffness(),
-            cfg.damping,
-            cfg.free_stiffness,
-            effector,
-        )?;
+        self.send_grasp(step.phase, effector)?;
         Ok(CycleReport {
             phase: step.phase,
             assigned: step.assigned,

@@ -94,4 +94,3 @@ pub struct Refusal {
     /// Why the hand cannot do it.
     pub reason: String,
 }
-

@@ -8,9 +8,10 @@
 //! per finger mode (which fingers, their preshape and closing poses, where every other joint
 //! stays, which fingers follow another); the controller owns the phases and the latch.
 
-use tasklib::adapter::Phase;
+use tasklib::adapter::{Phase, TaskInput};
 use tasklib::effector::{JointState, LinkContact};
 use tasklib::gesture::FingerMode;
+use tasklib::state::SlaveState;
 
 use super::grasp::{FingerApproach, FingerReading, GraspConfig};
 use super::io::JointIo;
@@ -147,10 +148,58 @@ impl GraspController {
         self.active.as_ref().is_some_and(|a| a.saturated)
     }
 
-    /// Forgets the grasp (task frame, contacts, latched poses), as after a release.
+    /// Forgets the grasp (task frame, contacts, latched poses) at once.
     pub fn release(&mut self) {
         self.active = None;
         self.space.release();
+    }
+
+    /// One cycle of letting go at time `now`, when the slave no longer asks for a grasp: a
+    /// grasp that closed on the object first backs its fingers off to its plan's preshape
+    /// (`plans` holds one per mode; along their approach, away from the object) for up to
+    /// [`GraspConfig::preshape_timeout`], then is forgotten. Fills [`Self::targets`] and
+    /// returns `true` while backing off; `false` when there is nothing to let go of (the
+    /// caller sends the hand's rest pose).
+    pub fn let_go(&mut self, plans: &[GraspPlan], io: &JointIo, now: f64) -> bool {
+        let Some(a) = self.active.as_mut() else {
+            return false;
+        };
+        let Some(plan) = plans.iter().find(|p| p.mode == a.mode) else {
+            self.release();
+            return false;
+        };
+        if matches!(a.phase, Phase::Preshape) {
+            self.release();
+            return false;
+        }
+        if a.phase != Phase::Release {
+            self.space.release();
+            a.phase = Phase::Release;
+            a.since = now;
+            a.latched = false;
+        }
+        let cfg = self.config;
+        let backed_off = plan.fingers.iter().enumerate().all(|(i, &f)| {
+            self.layout[f]
+                .dofs
+                .iter()
+                .enumerate()
+                .take(N)
+                .all(|(j, &k)| {
+                    (io.positions()[k] - plan.preshape[i][j]).abs() <= cfg.preshape_tolerance
+                })
+        });
+        if backed_off || now - a.since >= cfg.preshape_timeout {
+            self.release();
+            return false;
+        }
+        let poses: Vec<([f32; N], f32)> = plan
+            .preshape
+            .iter()
+            .map(|p| (*p, cfg.free_stiffness))
+            .collect();
+        self.write(plan, &poses);
+        true
     }
 
     /// The per-DoF targets of the last cycle.
@@ -190,7 +239,11 @@ impl GraspController {
             mode: plan.mode,
             phase: Phase::Preshape,
             since: now,
-            approach: plan.preshape.iter().map(|p| FingerApproach::start(*p)).collect(),
+            approach: plan
+                .preshape
+                .iter()
+                .map(|p| FingerApproach::start(*p))
+                .collect(),
             hold: plan.preshape.clone(),
             held_since: None,
             offset: vec![0.0; n],
@@ -200,21 +253,21 @@ impl GraspController {
         });
     }
 
-    /// One cycle of `plan`'s grasp at time `now` (`dt` since the last cycle): fills the
-    /// per-DoF [`Self::targets`] and [`Self::stiffness`] to send. `manipulating`: the slave
-    /// is in a manipulation (else it holds); `displacement`: its six targets (degrees and
-    /// millimetres, DoF order). A plan for another mode than the grasp in progress starts a
-    /// new grasp.
+    /// One cycle of `plan`'s grasp for the slave's `input` at time `now` (`dt` since the last
+    /// cycle): fills the per-DoF [`Self::targets`] and [`Self::stiffness`] to send. In a
+    /// manipulation the object follows the input's six displacement targets; otherwise the
+    /// grasp holds. A plan for another mode than the grasp in progress starts a new grasp.
     pub fn cycle(
         &mut self,
         plan: &GraspPlan,
-        manipulating: bool,
-        displacement: &[f32; 6],
+        input: &TaskInput,
         io: &JointIo,
         contacts: &[LinkContact],
         now: f64,
         dt: f32,
     ) -> tasklib::Result<GraspStep> {
+        let manipulating = matches!(input.state, SlaveState::Manipulate { .. });
+        let displacement = &input.targets;
         if self.active.as_ref().is_none_or(|a| a.mode != plan.mode) {
             self.start(plan, now);
         }
@@ -341,7 +394,8 @@ impl GraspController {
             }
         }
         for fo in &plan.followers {
-            let (Some(leader), Some(follower)) = (self.layout.get(fo.leader), self.layout.get(fo.finger))
+            let (Some(leader), Some(follower)) =
+                (self.layout.get(fo.leader), self.layout.get(fo.finger))
             else {
                 continue;
             };

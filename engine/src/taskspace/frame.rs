@@ -179,6 +179,22 @@ impl RigidGrasp {
     }
 }
 
+/// An engine pose as the adapter interface carries it (plain arrays, no physics types).
+pub fn to_frame_pose(pose: Pose) -> tasklib::adapter::FramePose {
+    tasklib::adapter::FramePose {
+        origin: pose.translation.to_array(),
+        rotation: pose.rotation.to_array(),
+    }
+}
+
+/// The engine pose of an adapter-interface pose (its rotation normalised).
+pub fn from_frame_pose(pose: &tasklib::adapter::FramePose) -> Pose {
+    Pose::from_parts(
+        Vec3::from_array(pose.origin),
+        Rotation::from_array(pose.rotation).normalize(),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -263,20 +279,4 @@ mod tests {
         assert!(((out[0] - out[1]).length() - (c[0] - c[1]).length()).abs() < 1e-6);
         assert!(((out[0] - f.origin()).length() - (c[0] - f.origin()).length()).abs() < 1e-6);
     }
-}
-
-/// An engine pose as the adapter interface carries it (plain arrays, no physics types).
-pub fn to_frame_pose(pose: Pose) -> tasklib::adapter::FramePose {
-    tasklib::adapter::FramePose {
-        origin: pose.translation.to_array(),
-        rotation: pose.rotation.to_array(),
-    }
-}
-
-/// The engine pose of an adapter-interface pose (its rotation normalised).
-pub fn from_frame_pose(pose: &tasklib::adapter::FramePose) -> Pose {
-    Pose::from_parts(
-        Vec3::from_array(pose.origin),
-        Rotation::from_array(pose.rotation).normalize(),
-    )
 }

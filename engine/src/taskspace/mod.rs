@@ -22,8 +22,8 @@ mod io;
 
 pub use chain::{Chain, IkParams, IkSolution, MAX_CHAIN_DOF, MAX_CHAIN_JOINTS};
 
-pub use frame::{FingerPoint, RigidGrasp, TaskFrame, from_frame_pose, to_frame_pose};
 pub use controller::{FingerLayout, Follower, GraspController, GraspPlan, GraspStep};
+pub use frame::{FingerPoint, RigidGrasp, TaskFrame, from_frame_pose, to_frame_pose};
 pub use grasp::{FingerApproach, FingerReading, GraspConfig};
 pub use io::JointIo;
 

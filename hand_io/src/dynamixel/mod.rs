@@ -314,6 +314,10 @@ impl EndEffector for DynamixelHand {
     fn time(&self) -> f64 {
         self.start.elapsed().as_secs_f64()
     }
+
+    fn health(&self) -> OutputHealth {
+        DynamixelHand::health(self)
+    }
 }
 
 impl Drop for DynamixelHand {

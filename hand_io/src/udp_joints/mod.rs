@@ -334,4 +334,8 @@ impl EndEffector for UdpJoints {
     fn time(&self) -> f64 {
         self.start.elapsed().as_secs_f64()
     }
+
+    fn health(&self) -> OutputHealth {
+        UdpJoints::health(self)
+    }
 }

@@ -185,6 +185,10 @@ impl<E: EndEffector> EndEffector for LimitedEffector<E> {
     fn time(&self) -> f64 {
         self.inner.time()
     }
+
+    fn health(&self) -> super::EffectorHealth {
+        self.inner.health()
+    }
 }
 
 #[cfg(test)]

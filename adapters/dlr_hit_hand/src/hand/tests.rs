@@ -65,10 +65,14 @@ fn grasps_and_manipulates_a_dummy_hand() {
         .zip(&before)
         .any(|(c, b)| (c.position - b).abs() > 1e-3);
     assert!(moved);
-    // Standby releases.
+    // Standby lets go: the fingers back off to their preshape first, then the hand opens.
     let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 1);
+    assert_eq!(r.phase, Phase::Release);
+    assert!(a.task_frame().is_none(), "the task frame goes at once");
+    let preshape = crate::config::ApproachPlan::box_for(FingerMode::Three).preshape;
+    assert!((hand.commands()[1].position - preshape[0][1]).abs() < 1e-6, "thumb MCP backs off");
+    let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 60);
     assert_eq!(r.phase, Phase::Idle);
-    assert!(a.task_frame().is_none());
     assert!(hand.commands().iter().all(|c| c.position == 0.0));
 }
 

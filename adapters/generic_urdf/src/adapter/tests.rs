@@ -3,6 +3,7 @@
 
 use tasklib::effector::DummyEffector;
 use tasklib::gesture::{Direction, Dof, GraspKind, Manipulation};
+use tasklib::state::SlaveState;
 
 use super::*;
 
@@ -59,9 +60,14 @@ fn grasps_holds_and_manipulates_the_dummy_box() {
     assert!(!a.saturated() && r.ik_error_mm < 1.0, "{r:?}");
     assert_eq!(
         run(&mut a, &mut hand, &TaskInput::STANDBY, 1).phase,
-        Phase::Idle
+        Phase::Release,
+        "the fingers back off first"
     );
     assert!(a.task_frame().is_none(), "standby releases");
+    assert_eq!(
+        run(&mut a, &mut hand, &TaskInput::STANDBY, 60).phase,
+        Phase::Idle
+    );
 }
 
 #[test]

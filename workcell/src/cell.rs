@@ -1,0 +1,636 @@
+//! [`Workcell`]: the slave side, assembled once — the hand (simulated or real) behind the
+//! limit wrapper, its adapter, the object on its tray, gravity, the control period and the
+//! object tracker.
+
+use std::path::PathBuf;
+
+use engine::taskspace::{TaskFrame, from_frame_pose};
+use engine::{HandModel, HandOptions, ObjectId, Pose, Sim, SimConfig, SupportId, TableSpec, Vec3};
+use tasklib::adapter::{Adapter, CycleReport, Phase, TaskInput};
+use tasklib::effector::{EffectorHealth, EffectorLimits, EndEffector, LimitedEffector};
+use tasklib::gesture::FingerMode;
+
+use crate::error::{Error, Result};
+use crate::object::{self, ObjectKind};
+use crate::support::{self, DROP_SPEED, PLACE_SPEED, RISE_SPEED, Tray};
+use crate::tracker::{ObjectStatus, Observation, Tracker, carried, down};
+
+/// The slave's control period (s): the adapter runs at 100 Hz.
+pub const CONTROL_PERIOD: f64 = 0.01;
+/// Longest a release waits for the tray to come up under the object (cycles).
+pub const PLACE_CYCLES: u32 = 40;
+/// Standard gravity (m/s²), along the world's −z.
+pub const GRAVITY: f32 = 9.81;
+
+/// Whether objects weigh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Gravity {
+    /// Objects weigh and rest on the tray between grasps (the pistol-grip tool is held
+    /// without gravity either way).
+    #[default]
+    On,
+    /// The same as `on` (kept for scripts: objects used to weigh from the first hold on).
+    OnGrasp,
+    /// Zero gravity throughout.
+    Off,
+}
+
+/// What a workcell is made of.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkcellConfig {
+    /// The hand: `builtin:dlr_hit_hand` or a URDF path.
+    pub hand: String,
+    /// TOML overrides for the generic adapter.
+    pub hand_toml: Option<PathBuf>,
+    /// The object.
+    pub object: ObjectKind,
+    /// The grasp the object is placed for.
+    pub mode: FingerMode,
+    /// Whether objects weigh.
+    pub gravity: Gravity,
+    /// Physics step (s); the control period must be a whole number of them.
+    pub physics_dt: f32,
+}
+
+impl Default for WorkcellConfig {
+    fn default() -> Self {
+        Self {
+            hand: engine::builtin::DEFAULT_HAND.into(),
+            hand_toml: None,
+            object: ObjectKind::Box,
+            mode: FingerMode::Three,
+            gravity: Gravity::On,
+            physics_dt: 0.001,
+        }
+    }
+}
+
+/// The object in the simulation and where it belongs.
+#[derive(Debug, Clone)]
+struct Placed {
+    id: ObjectId,
+    site: Pose,
+    tray: Option<(SupportId, Tray)>,
+    tracker: Tracker,
+}
+
+/// Where the joint commands go.
+enum Hand {
+    /// The engine's simulation, with the object.
+    Sim {
+        hand: Box<LimitedEffector<Sim>>,
+        object: Option<Box<Placed>>,
+        /// Simulated time of the simulations this one replaced (s).
+        offset: f64,
+    },
+    /// A real hand's driver.
+    Real(Box<LimitedEffector<Box<dyn EndEffector>>>),
+}
+
+/// The slave side: one [`Workcell::cycle`] per control period (see the crate docs).
+pub struct Workcell {
+    config: WorkcellConfig,
+    model: HandModel,
+    adapter: Box<dyn Adapter>,
+    hand: Hand,
+    steps: usize,
+    grasping: bool,
+    /// The last grasping input, held while a release sets the object down.
+    held_input: Option<TaskInput>,
+    /// Cycles spent setting the object down (0: not setting down).
+    placing: u32,
+    last: Option<CycleReport>,
+    error: Option<String>,
+    errors: u64,
+    cycles: u64,
+}
+
+impl std::fmt::Debug for Workcell {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Workcell")
+            .field("hand", &self.config.hand)
+            .field("adapter", &self.adapter.name())
+            .field("object", &self.config.object)
+            .field("cycles", &self.cycles)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Workcell {
+    /// The simulated workcell `config` describes: the hand and its adapter, the object at the
+    /// adapter's grasp site on its tray, a floor below.
+    pub fn new(config: WorkcellConfig) -> Result<Self> {
+        let model = engine::builtin::load_hand(&config.hand, &Default::default())?;
+        Self::with_model(model, config)
+    }
+
+    /// As [`Workcell::new`], for a hand model already loaded from `config.hand`.
+    pub fn with_model(model: HandModel, config: WorkcellConfig) -> Result<Self> {
+        let steps = steps_per_cycle(config.physics_dt)?;
+        let adapter = crate::hand::adapter_for(&config.hand, &model, config.hand_toml.as_deref())?;
+        let (sim, object) = build(&model, adapter.as_ref(), &config)?;
+        Ok(Self {
+            hand: Hand::Sim {
+                hand: Box::new(LimitedEffector::new(sim, EffectorLimits::default())),
+                object,
+                offset: 0.0,
+            },
+            config,
+            model,
+            adapter,
+            steps,
+            grasping: false,
+            held_input: None,
+            placing: 0,
+            last: None,
+            error: None,
+            errors: 0,
+            cycles: 0,
+        })
+    }
+
+    /// A workcell whose joint commands go to a real hand's driver `effector` (behind the same
+    /// limits); it simulates no object.
+    pub fn with_effector(config: WorkcellConfig, effector: Box<dyn EndEffector>) -> Result<Self> {
+        let model = engine::builtin::load_hand(&config.hand, &Default::default())?;
+        let adapter = crate::hand::adapter_for(&config.hand, &model, config.hand_toml.as_deref())?;
+        Ok(Self {
+            hand: Hand::Real(Box::new(LimitedEffector::new(
+                effector,
+                EffectorLimits::default(),
+            ))),
+            steps: steps_per_cycle(config.physics_dt)?,
+            config,
+            model,
+            adapter,
+            grasping: false,
+            held_input: None,
+            placing: 0,
+            last: None,
+            error: None,
+            errors: 0,
+            cycles: 0,
+        })
+    }
+
+    /// One control cycle of `input`: re-places a lost object when a grasp begins, lets the
+    /// adapter command the hand, moves the tray (down while the grasp holds, up otherwise),
+    /// advances the simulation one [`CONTROL_PERIOD`] and measures the object. An adapter error
+    /// (an unsupported task, a lost hand) is returned and kept for [`Self::error`]; the hand
+    /// then holds its last commands.
+    pub fn cycle(&mut self, input: &TaskInput) -> Result<CycleReport> {
+        let grasping = input.state.is_grasping();
+        if grasping && !self.grasping {
+            self.replace_if_lost()?;
+        }
+        self.grasping = grasping;
+        self.cycles += 1;
+        let effective = self.setting_down(input);
+        let result = match &mut self.hand {
+            Hand::Sim { hand, .. } => self.adapter.cycle(&effective, hand.as_mut()),
+            Hand::Real(hand) => self.adapter.cycle(&effective, hand.as_mut()),
+        };
+        match &result {
+            Ok(r) => {
+                self.last = Some(*r);
+                self.error = None;
+            }
+            Err(e) => {
+                self.errors += 1;
+                self.error = Some(e.to_string());
+            }
+        }
+        let holding = self
+            .last
+            .is_some_and(|r| matches!(r.phase, Phase::Hold | Phase::Manipulate));
+        let closed = holding || self.last.is_some_and(|r| r.phase == Phase::Pistol);
+        let frame = self.task_frame();
+        let dt = (CONTROL_PERIOD / self.steps as f64) as f32;
+        let steps = self.steps;
+        let placing = self.placing > 0;
+        if let Hand::Sim { hand, object, .. } = &mut self.hand {
+            let sim = hand.inner_mut();
+            if let Some(p) = object
+                && let Some((id, tray)) = &p.tray
+            {
+                let (to, speed) = if placing {
+                    (tray.up, PLACE_SPEED)
+                } else if holding && grasping {
+                    (tray.down, DROP_SPEED)
+                } else {
+                    (tray.up, RISE_SPEED)
+                };
+                sim.move_support(*id, to, speed)?;
+            }
+            sim.step_n(steps, dt);
+            if let Some(p) = object {
+                observe(sim, p, frame, &effective, closed)?;
+            }
+        }
+        Ok(result?)
+    }
+
+    /// The input the adapter gets this cycle. A release while the hand holds the object above
+    /// its tray first sets the object down: the hand keeps holding (the last grasp, its
+    /// targets frozen) while the tray rises under the object, and opens once the object rests
+    /// on it (or after [`PLACE_CYCLES`]) — so a released object is not dropped from the height
+    /// the tray waited at.
+    fn setting_down(&mut self, input: &TaskInput) -> TaskInput {
+        if input.state.is_grasping() {
+            self.held_input = Some(*input);
+            self.placing = 0;
+            return *input;
+        }
+        let holding = self
+            .last
+            .is_some_and(|r| matches!(r.phase, Phase::Hold | Phase::Manipulate));
+        let on_tray = self.object().is_none_or(|o| o.on_support);
+        let has_tray = matches!(
+            &self.hand,
+            Hand::Sim {
+                object: Some(p),
+                ..
+            } if p.tray.is_some()
+        );
+        let hold = self.held_input.and_then(|h| {
+            h.state.grasp_mode().map(|mode| TaskInput {
+                state: tasklib::state::SlaveState::Grasp(mode),
+                targets: h.targets,
+            })
+        });
+        match hold {
+            Some(hold) if holding && has_tray && !on_tray && self.placing < PLACE_CYCLES => {
+                self.placing += 1;
+                hold
+            }
+            _ => {
+                self.held_input = None;
+                self.placing = 0;
+                *input
+            }
+        }
+    }
+
+    /// Re-places the object at its grasp site (the tray up beneath it) if it is lost, out of
+    /// reach or was missed by the last grasp; counted in [`ObjectStatus::replaced`]. Returns
+    /// whether it did.
+    pub fn replace_if_lost(&mut self) -> Result<bool> {
+        let lost = matches!(
+            &self.hand,
+            Hand::Sim { object: Some(p), .. } if p.tracker.needs_replacing()
+        );
+        if lost {
+            self.replace()?;
+        }
+        Ok(lost)
+    }
+
+    /// Re-places the object at its grasp site now, at rest, the tray up beneath it (the
+    /// window's "Re-place object"); counted in [`ObjectStatus::replaced`].
+    pub fn replace(&mut self) -> Result<()> {
+        let Hand::Sim { hand, object, .. } = &mut self.hand else {
+            return Err(Error::NoSimulation("nothing to re-place"));
+        };
+        let Some(p) = object else {
+            return Ok(());
+        };
+        let sim = hand.inner_mut();
+        if let Some((id, tray)) = &p.tray {
+            sim.place_support(*id, tray.up)?;
+        }
+        sim.set_object_pose(p.id, p.site)?;
+        p.tracker.replaced();
+        Ok(())
+    }
+
+    /// Starts over: a fresh simulation (the hand open at rest, the object at its site, the
+    /// tracker's counts at zero) on the same clock; the adapter forgets its grasp.
+    pub fn reset(&mut self) -> Result<()> {
+        self.rebuild(self.config.object)
+    }
+
+    /// Starts over with another object (see [`Workcell::reset`]).
+    pub fn replace_object(&mut self, kind: ObjectKind) -> Result<()> {
+        self.rebuild(kind)
+    }
+
+    fn rebuild(&mut self, kind: ObjectKind) -> Result<()> {
+        let Hand::Sim { hand, offset, .. } = &self.hand else {
+            return Err(Error::NoSimulation("nothing to rebuild"));
+        };
+        let now = hand.inner().time() + *offset;
+        let mut config = self.config.clone();
+        config.object = kind;
+        let (sim, object) = build(&self.model, self.adapter.as_ref(), &config)?;
+        self.adapter.reset();
+        self.hand = Hand::Sim {
+            hand: Box::new(LimitedEffector::new(sim, EffectorLimits::default())),
+            object,
+            offset: now,
+        };
+        self.config = config;
+        self.grasping = false;
+        self.held_input = None;
+        self.placing = 0;
+        self.last = None;
+        self.error = None;
+        Ok(())
+    }
+
+    /// Counts `t` seconds as already simulated, so a workcell made mid-session starts at the
+    /// caller's clock instead of catching up.
+    pub fn skip_to(&mut self, t: f64) {
+        if let Hand::Sim { hand, offset, .. } = &mut self.hand {
+            *offset = t - hand.inner().time();
+        }
+    }
+
+    /// The workcell's clock (s): simulated time, or the real hand's clock.
+    pub fn time(&self) -> f64 {
+        match &self.hand {
+            Hand::Sim { hand, offset, .. } => hand.inner().time() + offset,
+            Hand::Real(h) => h.time(),
+        }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &WorkcellConfig {
+        &self.config
+    }
+
+    /// The hand model.
+    pub fn model(&self) -> &HandModel {
+        &self.model
+    }
+
+    /// The adapter.
+    pub fn adapter(&self) -> &dyn Adapter {
+        self.adapter.as_ref()
+    }
+
+    /// The last successful cycle's report.
+    pub const fn report(&self) -> Option<CycleReport> {
+        self.last
+    }
+
+    /// Why the last cycle failed, if it did.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// Failed cycles so far.
+    pub const fn errors(&self) -> u64 {
+        self.errors
+    }
+
+    /// Control cycles run.
+    pub const fn cycles(&self) -> u64 {
+        self.cycles
+    }
+
+    /// The latched task frame, if any.
+    pub fn task_frame(&self) -> Option<TaskFrame> {
+        self.adapter
+            .task_frame_pose()
+            .map(|f| TaskFrame::from_pose(from_frame_pose(&f)))
+    }
+
+    /// Where the object belongs: its grasp site (or the pistol's place), if one was placed.
+    pub fn site(&self) -> Option<Pose> {
+        match &self.hand {
+            Hand::Sim {
+                object: Some(p), ..
+            } => Some(p.site),
+            _ => None,
+        }
+    }
+
+    /// The object's kind.
+    pub fn object_kind(&self) -> ObjectKind {
+        self.config.object
+    }
+
+    /// The object's measured state (a simulated object only).
+    pub fn object(&self) -> Option<&ObjectStatus> {
+        match &self.hand {
+            Hand::Sim {
+                object: Some(p), ..
+            } => Some(p.tracker.status()),
+            _ => None,
+        }
+    }
+
+    /// The object's pose (a simulated object only).
+    pub fn object_pose(&self) -> Option<Pose> {
+        match &self.hand {
+            Hand::Sim {
+                hand,
+                object: Some(p),
+                ..
+            } => hand.inner().object_pose(p.id).ok(),
+            _ => None,
+        }
+    }
+
+    /// The simulated object's id in [`Self::sim`].
+    pub fn object_id(&self) -> Option<ObjectId> {
+        match &self.hand {
+            Hand::Sim {
+                object: Some(p), ..
+            } => Some(p.id),
+            _ => None,
+        }
+    }
+
+    /// How far the pistol's trigger is pulled (m), with the pistol as the object.
+    pub fn trigger_travel(&self) -> Option<f32> {
+        match &self.hand {
+            Hand::Sim {
+                hand,
+                object: Some(p),
+                ..
+            } => hand.inner().trigger_travel(p.id),
+            _ => None,
+        }
+    }
+
+    /// The simulation (a simulated hand only).
+    pub fn sim(&self) -> Option<&Sim> {
+        match &self.hand {
+            Hand::Sim { hand, .. } => Some(hand.inner()),
+            Hand::Real(_) => None,
+        }
+    }
+
+    /// The simulation, mutably (benchmarks, tests).
+    pub fn sim_mut(&mut self) -> Option<&mut Sim> {
+        match &mut self.hand {
+            Hand::Sim { hand, .. } => Some(hand.inner_mut()),
+            Hand::Real(_) => None,
+        }
+    }
+
+    /// The hand's health: always fine for the simulation.
+    pub fn health(&self) -> EffectorHealth {
+        match &self.hand {
+            Hand::Sim { .. } => EffectorHealth::ok(),
+            Hand::Real(h) => h.health(),
+        }
+    }
+
+    /// Commands clamped by the limits so far.
+    pub fn clamped(&self) -> u64 {
+        match &self.hand {
+            Hand::Sim { hand, .. } => hand.clamped(),
+            Hand::Real(h) => h.clamped(),
+        }
+    }
+
+    /// Physics steps per control cycle.
+    pub const fn steps_per_cycle(&self) -> usize {
+        self.steps
+    }
+}
+
+/// Physics steps per control period for a step of `dt`, which must divide it.
+fn steps_per_cycle(dt: f32) -> Result<usize> {
+    let n = (CONTROL_PERIOD / f64::from(dt)).round();
+    if !(dt.is_finite() && dt > 0.0 && (1.0..=1000.0).contains(&n))
+        || (n * f64::from(dt) - CONTROL_PERIOD).abs() > 1e-6
+    {
+        return Err(Error::Setting {
+            field: "physics step",
+            message: format!(
+                "{dt} s does not divide the {:.0} ms control period",
+                CONTROL_PERIOD * 1e3
+            ),
+        });
+    }
+    Ok(n as usize)
+}
+
+/// One cycle's measurement of the object.
+fn observe(
+    sim: &Sim,
+    p: &mut Placed,
+    frame: Option<TaskFrame>,
+    input: &TaskInput,
+    closed: bool,
+) -> Result<()> {
+    let pose = sim.object_pose(p.id)?;
+    let (home, hand_alone) = match &p.tray {
+        Some((id, tray)) => {
+            let at = sim.support_pose(*id)?;
+            let down = (at.translation - tray.down.translation).length() < 1e-4;
+            (carried(p.site, tray.up, at), down)
+        }
+        None => (p.site, true),
+    };
+    p.tracker.update(&Observation {
+        pose,
+        speed: sim.object_velocity(p.id)?.length(),
+        contacts: sim.object_contacts(p.id),
+        home,
+        frame,
+        state: input.state,
+        hand_alone,
+        closed,
+        has_tray: p.tray.is_some(),
+    });
+    Ok(())
+}
+
+/// The simulation of `model` for `config`: gravity (the hand's own weight compensated), a
+/// floor well below the hand, the object at the adapter's site on its tray.
+fn build(
+    model: &HandModel,
+    adapter: &dyn Adapter,
+    config: &WorkcellConfig,
+) -> Result<(Sim, Option<Box<Placed>>)> {
+    let g = match config.gravity {
+        Gravity::On | Gravity::OnGrasp => Vec3::new(0.0, 0.0, -GRAVITY),
+        Gravity::Off => Vec3::ZERO,
+    };
+    let mut sim = Sim::new(
+        model,
+        &SimConfig {
+            gravity: g,
+            hand: HandOptions {
+                gravity_compensated: true,
+                ..HandOptions::default()
+            },
+            ..SimConfig::default()
+        },
+    )?;
+    let placement = |what: String, object: &str| Error::NoPlacement {
+        hand: config.hand.clone(),
+        adapter: adapter.name().to_string(),
+        what,
+        object: object.to_string(),
+    };
+    let (site, width) = match config.object {
+        ObjectKind::None => return Ok((sim, None)),
+        ObjectKind::Pistol => {
+            let pose = adapter
+                .tool_site()
+                .ok_or_else(|| placement("pistol grip".into(), "the pistol"))?;
+            (from_frame_pose(&pose), 0.05)
+        }
+        kind => {
+            let s = adapter.grasp_site(config.mode).ok_or_else(|| {
+                placement(
+                    format!("{}-finger grasp", config.mode),
+                    &format!("a {kind}"),
+                )
+            })?;
+            (from_frame_pose(&s.pose), s.width)
+        }
+    };
+    add_floor(&mut sim, site);
+    let id = match config.object {
+        ObjectKind::Pistol => {
+            let id = sim.add_pistol(&object::pistol_spec(site))?;
+            // Known limitation: the grip holds the tool against the trigger, not its weight.
+            sim.set_object_gravity_scale(id, 0.0)?;
+            id
+        }
+        ObjectKind::Spacemouse => sim.add_puck(&object::puck_spec(site, width))?,
+        kind => {
+            let spec = object::plain_spec(kind, site, width).ok_or(Error::Setting {
+                field: "object",
+                message: format!("{kind} is not a plain object"),
+            })?;
+            sim.add_object(&spec)
+        }
+    };
+    let tray = support::tray(config.object, site, width, down(g)).map(|t| {
+        let id = sim.add_support(&t.spec);
+        (id, t)
+    });
+    Ok((
+        sim,
+        Some(Box::new(Placed {
+            id,
+            site,
+            tray,
+            tracker: crate::tracker::Tracker::new(config.object, width),
+        })),
+    ))
+}
+
+/// A floor under the site, below every link of the hand at rest: where a knocked-off object
+/// lands (out of reach).
+fn add_floor(sim: &mut Sim, site: Pose) {
+    let lowest = sim
+        .link_poses()
+        .iter()
+        .map(|p| p.translation.z)
+        .fold(site.translation.z, f32::min);
+    let top = Vec3::new(site.translation.x, site.translation.y, lowest - 0.1);
+    sim.add_table(&TableSpec {
+        top,
+        size: Vec3::new(0.6, 0.6, 0.02),
+        friction: 1.0,
+    });
+}

@@ -1,0 +1,193 @@
+//! The objects a workcell can hold, one vocabulary for every command, and how each one is
+//! built at a grasp site.
+
+use std::fmt;
+
+use engine::{Matrix3, ObjectShape, ObjectSpec, PistolSpec, Pose, PuckSpec, Rotation, Vec3};
+
+/// Mass of the plain objects (kg).
+pub const OBJECT_MASS: f32 = 0.1;
+
+/// The object in front of the hand (`--object`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObjectKind {
+    /// No object: the hand closes on air.
+    None,
+    /// A cube as wide as the grasp site (5 cm for the built-in hand).
+    Box,
+    /// A cylinder across the grasp, as long as it is wide.
+    Cylinder,
+    /// A sphere as wide as the grasp site.
+    Sphere,
+    /// The pistol-grip tool with its spring-loaded trigger.
+    Pistol,
+    /// A SpaceMouse-like puck held to the world by springs.
+    Spacemouse,
+}
+
+impl ObjectKind {
+    /// Every kind, in the order `--help` lists them.
+    pub const ALL: [ObjectKind; 6] = [
+        ObjectKind::None,
+        ObjectKind::Box,
+        ObjectKind::Cylinder,
+        ObjectKind::Sphere,
+        ObjectKind::Pistol,
+        ObjectKind::Spacemouse,
+    ];
+
+    /// The name on the command line.
+    pub const fn name(self) -> &'static str {
+        match self {
+            ObjectKind::None => "none",
+            ObjectKind::Box => "box",
+            ObjectKind::Cylinder => "cylinder",
+            ObjectKind::Sphere => "sphere",
+            ObjectKind::Pistol => "pistol",
+            ObjectKind::Spacemouse => "spacemouse",
+        }
+    }
+
+    /// Whether it rests on a support under the grasp site (the puck hangs on its springs,
+    /// the pistol floats: it is held without gravity).
+    pub const fn rests_on_support(self) -> bool {
+        matches!(
+            self,
+            ObjectKind::Box | ObjectKind::Cylinder | ObjectKind::Sphere
+        )
+    }
+
+    /// How far `to` is turned from `from` (rad), counting orientations in which the object
+    /// looks the same as none: a cube's 24, a cylinder's spin about and flip of its axis, any
+    /// sphere's.
+    pub fn turned(self, from: Rotation, to: Rotation) -> f32 {
+        match self {
+            ObjectKind::Sphere => 0.0,
+            ObjectKind::Cylinder => {
+                let (a, b) = (from * Vec3::Z, to * Vec3::Z);
+                a.dot(b).abs().min(1.0).acos()
+            }
+            ObjectKind::Box => cube_rotations()
+                .map(|s| from.angle_between(to * s))
+                .fold(f32::INFINITY, f32::min),
+            _ => from.angle_between(to),
+        }
+    }
+
+    /// Its shape when it is a plain object `width` across.
+    pub fn shape(self, width: f32) -> Option<ObjectShape> {
+        let r = width / 2.0;
+        match self {
+            ObjectKind::Box => Some(ObjectShape::Box {
+                size: engine::Vec3::splat(width),
+            }),
+            ObjectKind::Cylinder => Some(ObjectShape::Cylinder {
+                radius: r,
+                length: width,
+            }),
+            ObjectKind::Sphere => Some(ObjectShape::Sphere { radius: r }),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for ObjectKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ObjectKind {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        ObjectKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                format!(
+                    "unknown object `{s}`: expected {}",
+                    ObjectKind::ALL.map(ObjectKind::name).join(", ")
+                )
+            })
+    }
+}
+
+/// The 24 rotations that map a cube onto itself.
+fn cube_rotations() -> impl Iterator<Item = Rotation> {
+    const AXES: [Vec3; 6] = [
+        Vec3::X,
+        Vec3::NEG_X,
+        Vec3::Y,
+        Vec3::NEG_Y,
+        Vec3::Z,
+        Vec3::NEG_Z,
+    ];
+    AXES.into_iter().flat_map(|x| {
+        AXES.into_iter()
+            .filter(move |y| x.dot(*y).abs() < 0.5)
+            .map(move |y| Rotation::from_mat3(&Matrix3::from_cols(x, y, x.cross(y))))
+    })
+}
+
+/// The plain object of `kind`, `width` across, at `pose` (0.1 kg, friction 1).
+pub fn plain_spec(kind: ObjectKind, pose: Pose, width: f32) -> Option<ObjectSpec> {
+    Some(ObjectSpec {
+        name: kind.name().into(),
+        shape: kind.shape(width)?,
+        mass: OBJECT_MASS,
+        friction: 1.0,
+        pose,
+    })
+}
+
+/// The puck at `pose`, `width` across and as high.
+pub fn puck_spec(pose: Pose, width: f32) -> PuckSpec {
+    PuckSpec {
+        name: ObjectKind::Spacemouse.name().into(),
+        pose,
+        radius: width / 2.0,
+        height: width,
+        ..PuckSpec::default()
+    }
+}
+
+/// The pistol-grip tool at `pose`: a light trigger (0.3 N preload, 60 N/m: under 0.8 N at full
+/// travel) that an index finger pulls through. It is held without gravity (the grip holds it
+/// against the trigger, not its weight).
+pub fn pistol_spec(pose: Pose) -> PistolSpec {
+    PistolSpec {
+        name: ObjectKind::Pistol.name().into(),
+        pose,
+        mass: 0.3,
+        friction: 1.0,
+        travel: 0.008,
+        spring: 60.0,
+        preload: 0.3,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cube_turned_a_quarter_is_where_it_was() {
+        let q = Rotation::from_rotation_z(std::f32::consts::FRAC_PI_2);
+        assert!(ObjectKind::Box.turned(Rotation::IDENTITY, q) < 1e-3);
+        let tilt = Rotation::from_rotation_x(0.3);
+        assert!((ObjectKind::Box.turned(Rotation::IDENTITY, tilt) - 0.3).abs() < 1e-3);
+        assert!((ObjectKind::Pistol.turned(Rotation::IDENTITY, q) - std::f32::consts::FRAC_PI_2).abs() < 1e-3);
+        assert_eq!(cube_rotations().count(), 24);
+        let flip = Rotation::from_rotation_x(std::f32::consts::PI);
+        assert!(ObjectKind::Cylinder.turned(Rotation::IDENTITY, flip) < 1e-3);
+        assert_eq!("box".parse::<ObjectKind>(), Ok(ObjectKind::Box));
+        assert!(
+            "cube"
+                .parse::<ObjectKind>()
+                .unwrap_err()
+                .contains("expected none, box")
+        );
+    }
+}
