@@ -14,6 +14,10 @@ pub enum Error {
     /// The engine refused something (a hand that does not load, a bad joint index).
     #[error(transparent)]
     Engine(#[from] engine::Error),
+    /// The slave side could not be assembled or run (a hand, adapter or object that does not
+    /// fit).
+    #[error(transparent)]
+    Workcell(#[from] workcell::Error),
     /// No wgpu adapter (GPU or software rasterizer) could be found.
     #[error("no wgpu adapter available: {0}")]
     NoAdapter(String),

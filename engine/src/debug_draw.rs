@@ -19,6 +19,11 @@ pub trait DebugDraw {
     fn object(&mut self, object: &str, pose: Pose, shape: &ObjectShape, color: [f32; 4]) {
         let _ = (object, pose, shape, color);
     }
+    /// Draws one box of the environment — a support tray or the floor (`what` names it) — at
+    /// `pose` (world), `size` its full edge lengths. The default draws nothing.
+    fn environment(&mut self, what: &str, pose: Pose, size: Vec3, color: [f32; 4]) {
+        let _ = (what, pose, size, color);
+    }
     /// Draws a contact of a hand link: where, its normal (into the link) and its normal force
     /// (N). The default draws the normal as a line, 5 mm per newton.
     fn contact(&mut self, point: Vec3, normal: Vec3, force: f32) {
@@ -31,6 +36,12 @@ pub const CONTACT_COLOR: [f32; 4] = [0.95, 0.2, 0.25, 1.0];
 
 /// Colour of objects.
 pub const OBJECT_COLOR: [f32; 4] = [0.85, 0.75, 0.3, 1.0];
+
+/// Colour of support trays.
+pub const SUPPORT_COLOR: [f32; 4] = [0.45, 0.55, 0.68, 1.0];
+
+/// Colour of the floor and tables.
+pub const FLOOR_COLOR: [f32; 4] = [0.32, 0.33, 0.36, 1.0];
 
 /// Default colour of shapes without a material.
 pub const DEFAULT_COLOR: [f32; 4] = [0.7, 0.7, 0.72, 1.0];
@@ -57,6 +68,14 @@ impl Sim {
         }
         for (name, pose, shape) in self.object_shapes() {
             d.object(&name, pose, &shape, OBJECT_COLOR);
+        }
+        for (name, pose, size) in self.support_boxes() {
+            let color = if name == "table" {
+                FLOOR_COLOR
+            } else {
+                SUPPORT_COLOR
+            };
+            d.environment(&name, pose, size, color);
         }
         for c in self.contact_points() {
             d.contact(c.point, c.normal, c.force);

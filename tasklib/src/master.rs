@@ -35,7 +35,7 @@ use crate::gesture::{FingerMode, Gesture, GraspKind, Trigger};
 use crate::state::{MasterState, SlaveState, TriggerState};
 
 pub use crate::reject::{RejectCounts, RejectReason};
-pub use sync::SyncStatus;
+pub use sync::{LOST_AFTER, SyncStatus};
 
 /// The state a gesture leads to from `state`, or why it is illegal. The master's rules in one
 /// place (see the module table).
@@ -219,8 +219,12 @@ impl Master {
     }
 
     /// Applies a recognized gesture: the transition, or the counted rejection (state
-    /// unchanged).
+    /// unchanged). A standby or formation gesture is an explicit release: it also lets go of a
+    /// grasp the slave inherited from another session ([`Master::inherited_grasp`]).
     pub fn apply(&mut self, gesture: Gesture) -> Result<Transition, Rejection> {
+        if matches!(gesture, Gesture::Standby | Gesture::Formation(_)) {
+            self.sync.on_explicit_release();
+        }
         let from = self.state;
         match next_state(from, gesture) {
             Ok(to) => Ok(self.enter(to)),

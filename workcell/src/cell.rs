@@ -604,10 +604,14 @@ fn build(
             sim.add_object(&spec)
         }
     };
-    let tray = support::tray(config.object, site, width, down(g)).map(|t| {
-        let id = sim.add_support(&t.spec);
-        (id, t)
-    });
+    // Without gravity nothing needs carrying.
+    let weighs = g.length() > 0.0;
+    let tray = support::tray(config.object, site, width, down(g))
+        .filter(|_| weighs)
+        .map(|t| {
+            let id = sim.add_support(&t.spec);
+            (id, t)
+        });
     Ok((
         sim,
         Some(Box::new(Placed {

@@ -178,7 +178,10 @@ mod tests {
         assert!(ObjectKind::Box.turned(Rotation::IDENTITY, q) < 1e-3);
         let tilt = Rotation::from_rotation_x(0.3);
         assert!((ObjectKind::Box.turned(Rotation::IDENTITY, tilt) - 0.3).abs() < 1e-3);
-        assert!((ObjectKind::Pistol.turned(Rotation::IDENTITY, q) - std::f32::consts::FRAC_PI_2).abs() < 1e-3);
+        assert!(
+            (ObjectKind::Pistol.turned(Rotation::IDENTITY, q) - std::f32::consts::FRAC_PI_2).abs()
+                < 1e-3
+        );
         assert_eq!(cube_rotations().count(), 24);
         let flip = Rotation::from_rotation_x(std::f32::consts::PI);
         assert!(ObjectKind::Cylinder.turned(Rotation::IDENTITY, flip) < 1e-3);

@@ -315,14 +315,9 @@ impl Adapter for DlrHitHand {
         };
         let i = FingerMode::ALL.iter().position(|m| *m == mode).unwrap_or(1);
         let contacts = effector.contacts();
-        let step = self.grasp.cycle(
-            &self.plans[i],
-            input,
-            &self.io,
-            &contacts,
-            now,
-            dt,
-        )?;
+        let step = self
+            .grasp
+            .cycle(&self.plans[i], input, &self.io, &contacts, now, dt)?;
         self.send_grasp(step.phase, effector)?;
         Ok(CycleReport {
             phase: step.phase,

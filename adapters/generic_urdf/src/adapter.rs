@@ -359,14 +359,9 @@ impl Adapter for GenericUrdf {
             });
         };
         let contacts = effector.contacts();
-        let step = self.grasp.cycle(
-            &self.plans[i],
-            input,
-            &self.io,
-            &contacts,
-            now,
-            dt,
-        )?;
+        let step = self
+            .grasp
+            .cycle(&self.plans[i], input, &self.io, &contacts, now, dt)?;
         self.send_grasp(step.phase, effector)?;
         Ok(CycleReport {
             phase: step.phase,

@@ -12,16 +12,15 @@ use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
-use handyman::recognizer::{HandymanConfig, Pipeline};
+use handyman::recognizer::HandymanConfig;
 use serde::Serialize;
-use tasklib::adapter::TaskInput;
-use tasklib::link::{
-    LinkKey, MasterLink, MasterLinkConfig, SlaveEvent, SlaveLink, SlaveLinkConfig,
-};
-use tasklib::state::MasterState;
+use tasklib::link::{LinkKey, SlaveEvent, SlaveLinkConfig};
+use workcell::{CONTROL_PERIOD, Workcell, WorkcellConfig};
 
 use super::net::{self, r3};
-use super::rig::{self, CONTROL_PERIOD, SlaveRig};
+use super::session;
+use crate::master_side::{MasterSide, SlaveEndpoint, UdpSlave};
+use crate::slave_side::SlaveSide;
 
 /// IPv4 + UDP header bytes per datagram.
 const IP_UDP: u64 = 28;
@@ -30,7 +29,7 @@ const IP_UDP: u64 = 28;
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// What the synthetic operator performs (see `taskman master --script`).
-    #[arg(long, default_value = rig::ACCEPTANCE_SCRIPT)]
+    #[arg(long, default_value = session::ACCEPTANCE_SCRIPT)]
     pub script: String,
     /// Operator seed.
     #[arg(long, default_value_t = 3)]
@@ -89,15 +88,13 @@ fn quantile(v: &mut [f64], p: f64) -> Option<f64> {
 
 /// Runs the benchmark.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let trace = rig::session_trace(&args.script, args.seed, 100.0)?;
+    let trace = session::session_trace(&args.script, args.seed, 100.0)?;
     let key = args
         .keyed
         .then(|| LinkKey::from_bytes(&[0x42; 32]))
         .transpose()?;
     let slave_socket = UdpSocket::bind("127.0.0.1:0")?;
     let slave_addr = slave_socket.local_addr()?;
-    let master_socket = UdpSocket::bind("127.0.0.1:0")?;
-    master_socket.connect(slave_addr)?;
     let end = trace.samples.last().map_or(0.0, |s| s.t) + 1.0;
     let (tx_lat, rx_lat) = mpsc::channel::<(u64, Instant)>();
     let (tx_rx, rx_rx) = mpsc::channel::<(u64, Instant)>();
@@ -109,11 +106,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let phase = Duration::from_secs_f64(args.phase_ms * 1e-3);
     let slave = std::thread::spawn(move || -> anyhow::Result<(u64, u64, Vec<f64>)> {
-        let mut rig = SlaveRig::builtin_sim()?;
-        let mut link = SlaveLink::new(SlaveLinkConfig {
-            key: slave_key,
-            ..SlaveLinkConfig::default()
-        });
+        let mut side = SlaveSide::new(
+            Workcell::new(WorkcellConfig::default())?,
+            SlaveLinkConfig {
+                key: slave_key,
+                ..SlaveLinkConfig::default()
+            },
+        );
         let period = Duration::from_secs_f64(CONTROL_PERIOD);
         let mut next_tick = start + period + phase;
         let mut pending: Vec<u64> = Vec::new();
@@ -122,14 +121,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let mut buf = [0u8; 256];
         while secs(Instant::now()) < end + 0.5 {
             if Instant::now() >= next_tick {
-                link.poll(secs(Instant::now()));
                 let began = Instant::now();
-                rig.cycle(&TaskInput::from_slave(link.slave()));
-                cycle_ms.push(began.elapsed().as_secs_f64() * 1e3);
-                if let Some(at) = rig.commanded_at() {
-                    for seq in pending.drain(..) {
-                        let _ = tx_lat.send((seq, at));
-                    }
+                // An adapter error is kept by the workcell; the joint targets went out either way.
+                let _ = side.control(secs(began));
+                let at = Instant::now();
+                cycle_ms.push(at.duration_since(began).as_secs_f64() * 1e3);
+                for seq in pending.drain(..) {
+                    let _ = tx_lat.send((seq, at));
                 }
                 next_tick += period;
                 if next_tick <= Instant::now() {
@@ -143,13 +141,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
             if let Some((n, from)) = net::recv_until(&slave_socket, &mut buf, next_tick)? {
                 let t = secs(Instant::now());
-                let r = link.receive(&buf[..n], t);
+                let r = side.receive(&buf[..n], t);
                 if let SlaveEvent::Applied { seq, .. } = r.event {
                     pending.push(seq);
                     let _ = tx_rx.send((seq, Instant::now()));
                 }
                 if r.reply {
-                    let ack = link.ack(t);
+                    let ack = side.ack(t);
                     slave_socket.send_to(&ack, from)?;
                     ack_bytes += ack.len() as u64;
                 }
@@ -158,37 +156,24 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         Ok((ack_bytes, overruns, cycle_ms))
     });
 
-    let mut pipeline = Pipeline::new(HandymanConfig::default(), MasterState::Standby)?;
-    let mut link = MasterLink::new(MasterLinkConfig {
-        key,
-        ..MasterLinkConfig::default()
-    });
+    let mut side = MasterSide::new(HandymanConfig::default())?;
+    let mut remote = UdpSlave::connect(slave_addr, key)?;
     let mut sample_at: HashMap<u64, Instant> = HashMap::new();
-    let (mut commands, mut bytes) = (0u64, 0u64);
-    let mut reports = Vec::new();
-    let mut buf = [0u8; 256];
     for s in &trace.samples {
         let due = start + Duration::from_secs_f64(s.t);
         // Take acks until the sample is due.
-        while let Some((n, _)) = net::recv_until(&master_socket, &mut buf, due)? {
-            if let Ok(ack) = link.receive_ack(&buf[..n], secs(Instant::now())) {
-                pipeline.master_mut().on_ack(ack.state);
-            }
+        while net::wait_readable(remote.socket(), due)? {
+            side.poll(secs(Instant::now()), &mut remote);
         }
         let sampled = Instant::now();
-        reports.clear();
-        pipeline.push(s, &mut reports)?;
-        for r in &reports {
-            *link.master_mut() = pipeline.master().clone();
-            let seq = u64::from(link.next_seq());
-            let d = link.command(r.output.active_dx(), secs(Instant::now()));
-            *pipeline.master_mut() = link.master().clone();
-            master_socket.send(&d)?;
+        let first = u64::from(remote.next_seq());
+        let sent = side.push(s, secs(sampled), &mut remote, None)?.len() as u64;
+        for seq in first..first + sent {
             sample_at.insert(seq, sampled);
-            commands += 1;
-            bytes += d.len() as u64;
         }
     }
+    let commands = side.commands();
+    let bytes = remote.bytes_sent();
     let (ack_bytes, overruns, mut cycle_ms) = slave
         .join()
         .map_err(|_| anyhow::anyhow!("the slave thread panicked"))?
@@ -201,7 +186,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut lat: Vec<f64> = rx_lat.try_iter().filter_map(since_sample).collect();
     let mut transport: Vec<f64> = rx_rx.try_iter().filter_map(since_sample).collect();
     let secs_run = trace.samples.last().map_or(1.0, |s| s.t).max(1e-9);
-    let stats = link.stats();
+    let stats = remote.stats(side.master());
     let report = Report {
         keyed: args.keyed,
         phase_ms: args.phase_ms,

@@ -7,13 +7,13 @@
 use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use hand_io::udp_joints::wire::{self, FLAG_HOLD, FLAG_RELAX, Frame, Kind};
 use serde::Serialize;
 use tasklib::effector::{EndEffector, JointCommand, JointState};
+use workcell::{CONTROL_PERIOD, Gravity, ObjectKind, Workcell, WorkcellConfig};
 
 use super::net::{self, r3};
-use super::rig::{CONTROL_PERIOD, SIM_STEPS, box_spec};
 
 /// Arguments of `taskman hand-emulator`.
 #[derive(Debug, clap::Args)]
@@ -24,9 +24,9 @@ pub struct Args {
     /// The hand: `builtin:dlr_hit_hand` or a URDF file.
     #[arg(long, default_value = engine::builtin::DEFAULT_HAND)]
     pub hand: String,
-    /// The object: `box` or `none`.
-    #[arg(long, default_value = "box")]
-    pub object: String,
+    /// The object, where the hand's adapter grasps it (zero gravity).
+    #[arg(long, value_enum, default_value_t = ObjectKind::Box)]
+    pub object: ObjectKind,
     /// Stop after this many seconds.
     #[arg(long)]
     pub duration: Option<f64>,
@@ -51,19 +51,19 @@ struct Status {
 
 /// Runs the subcommand.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let model = engine::builtin::load_hand(&args.hand, &Default::default())
-        .with_context(|| format!("--hand {}", args.hand))?;
-    let mut sim = engine::Sim::new(
-        &model,
-        &engine::SimConfig {
-            gravity: engine::Vec3::ZERO,
-            ..engine::SimConfig::default()
-        },
-    )?;
-    let object = match args.object.as_str() {
-        "box" => Some(sim.add_object(&box_spec())),
-        "none" => None,
-        other => bail!("--object {other:?}: expected box or none"),
+    // The workcell's scene (the hand, the object at its grasp site), in zero gravity: this
+    // process is the hand, so the commands come from outside instead of the adapter.
+    let mut cell = Workcell::new(WorkcellConfig {
+        hand: args.hand.clone(),
+        object: args.object,
+        gravity: Gravity::Off,
+        ..WorkcellConfig::default()
+    })
+    .with_context(|| format!("--hand {}", args.hand))?;
+    let object = cell.object_id();
+    let steps = cell.steps_per_cycle();
+    let Some(sim) = cell.sim_mut() else {
+        anyhow::bail!("--hand {}: no simulation", args.hand);
     };
     let n = sim.dof_info().len();
     let links = sim.link_contacts().len();
@@ -108,7 +108,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             break;
         }
         if now >= next_tick {
-            sim.step_n(SIM_STEPS, (CONTROL_PERIOD / SIM_STEPS as f64) as f32);
+            sim.step_n(steps, (CONTROL_PERIOD / steps as f64) as f32);
             if let Some(p) = peer {
                 sim.read_state(&mut state)?;
                 seq = seq.wrapping_add(1);

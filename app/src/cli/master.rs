@@ -1,8 +1,12 @@
 //! `taskman master`: the operator's side of the link as a process. Glove samples (the
-//! synthetic operator in real time, or a recorded trace) → HandyMan → the master TaskMan
-//! state machine → one command datagram per 40 ms recognition cycle over UDP through the
-//! sans-IO [`MasterLink`]; acks come back with the slave's state, hold and clock, from which
-//! sync, round-trip time, loss and the clock offset are shown.
+//! synthetic operator in real time, a recorded trace, a CyberGlove or a gamepad) → the master
+//! side ([`MasterSide`]: HandyMan → the master TaskMan state machine) → one command datagram
+//! per 40 ms recognition cycle over UDP ([`UdpSlave`]); acks come back with the slave's state,
+//! hold and clock, from which sync, round-trip time, loss and the clock offset are shown.
+//!
+//! Sync is what the slave acknowledged: with no ack for three cycles the status says "no
+//! slave" (nothing ever answered) or "lost" (a slave answered, then stopped). The command
+//! fails (non-zero exit) when the session ends with no slave ever answering, or lost.
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -10,15 +14,14 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, bail};
 use handyman::glove::source::{GloveSource, SourcePoll};
 use handyman::glove::{Trace, load_trace};
-use handyman::recognizer::{HandymanConfig, Pipeline};
+use handyman::recognizer::HandymanConfig;
 use serde::Serialize;
 use tasklib::link::{LinkKey, MasterLinkStats};
-use tasklib::master::Master;
-use tasklib::state::MasterState;
+use tasklib::master::SyncStatus;
 
 use super::net::{self, r3};
-use super::rig::session_trace;
-use crate::remote::RemoteSlave;
+use super::session::session_trace;
+use crate::master_side::{MasterSide, SlaveEndpoint, UdpSlave};
 
 /// Arguments of `taskman master`.
 #[derive(Debug, clap::Args)]
@@ -57,7 +60,11 @@ struct Status<'a> {
     event: &'a str,
     t: f64,
     state: String,
+    /// In sync with the slave's last ack.
     sync: bool,
+    /// What the master knows of the slave: `in sync`, `out of sync`, `no slave` (nothing
+    /// ever answered) or `lost` (answered, then stopped).
+    slave: &'static str,
     rtt_p50_ms: Option<f64>,
     rtt_p99_ms: Option<f64>,
     loss: f64,
@@ -129,7 +136,17 @@ pub fn input_trace(input: &str, script: &str, rate: f64) -> anyhow::Result<Trace
     load_trace(Path::new(input), None).with_context(|| format!("--input {input}"))
 }
 
-/// Runs the subcommand.
+/// The one-word status of the slave for status lines and JSON.
+fn slave_word(s: SyncStatus) -> &'static str {
+    match s {
+        SyncStatus::InSync => "in sync",
+        SyncStatus::OutOfSync { .. } => "out of sync",
+        SyncStatus::NoSlave => "no slave",
+        SyncStatus::Lost { .. } => "lost",
+    }
+}
+
+/// Runs the subcommand; fails when no slave ever answered, or the slave was lost at the end.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let start = Instant::now();
     let mut input = open_input(&args.input, &args.script, args.rate, start)?;
@@ -140,8 +157,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .transpose()
         .context("--key")?;
     let addr = net::resolve(&args.connect, "--connect")?;
-    let mut remote = RemoteSlave::connect(addr, key).context("--connect")?;
-    let mut pipeline = Pipeline::new(HandymanConfig::default(), MasterState::Standby)?;
+    let mut remote = UdpSlave::connect(addr, key).context("--connect")?;
+    let mut side = MasterSide::new(HandymanConfig::default())?;
     let end = match &input {
         Input::Trace(t) => t.samples.last().map_or(0.0, |s| s.t) + args.linger.max(0.0),
         Input::Live(_) => f64::INFINITY,
@@ -155,15 +172,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut next_tick = start;
     let mut next_status = start + Duration::from_secs(1);
     let mut last_send = start;
-    let mut reports = Vec::new();
-    let print = |event: &str, remote: &RemoteSlave, master: &Master, t: f64, input: &Input| {
-        let stats = remote.stats();
+    let print = |event: &str, remote: &UdpSlave, side: &MasterSide, t: f64, input: &Input| {
+        let stats = remote.stats(side.master());
         let bytes = remote.bytes_sent();
         let s = Status {
             event,
             t: r3(t),
-            state: master.state().label(),
+            state: side.master().state().label(),
             sync: stats.sync.is_in_sync(),
+            slave: slave_word(stats.sync),
             rtt_p50_ms: stats.rtt_p50.map(|x| r3(x * 1e3)),
             rtt_p99_ms: stats.rtt_p99.map(|x| r3(x * 1e3)),
             loss: r3(stats.loss),
@@ -184,10 +201,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             net::json_line(&s)
         } else {
             net::text_line(&format!(
-                "t {:.1} s  {}  {}  rtt p50 {} ms p99 {} ms  loss {:.1} %  offset {} ms  {:.0} B/s{}",
+                "t {:.1} s  {}  slave: {}  rtt p50 {} ms p99 {} ms  loss {:.1} %  offset {} ms  {:.0} B/s{}",
                 s.t,
                 s.state,
-                if s.sync { "in sync" } else { "OUT OF SYNC" },
+                stats.sync,
                 s.rtt_p50_ms
                     .map_or_else(|| "-".into(), |x| format!("{x:.2}")),
                 s.rtt_p99_ms
@@ -212,11 +229,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         if now >= next_tick {
             // Glove samples due by now, in real time.
-            reports.clear();
+            let mut sent = false;
             match &mut input {
                 Input::Trace(trace) => {
                     while let Some(s) = trace.samples.get(next).filter(|s| s.t <= t) {
-                        pipeline.push(s, &mut reports)?;
+                        sent |= !side
+                            .push(s, secs(Instant::now()), &mut remote, None)?
+                            .is_empty();
                         next += 1;
                     }
                     input_done = next >= trace.samples.len();
@@ -225,7 +244,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     match src.poll() {
                         Ok(SourcePoll::Sample(s)) => {
                             // A bad sample (time going back after a reconnect) is skipped.
-                            let _ = pipeline.push(&s, &mut reports);
+                            if let Ok(c) = side.push(&s, secs(Instant::now()), &mut remote, None) {
+                                sent |= !c.is_empty();
+                            }
                         }
                         Ok(SourcePoll::Pending) => break,
                         Ok(SourcePoll::Finished) => {
@@ -235,27 +256,21 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                             }
                             break;
                         }
-                        // The driver reconnects by itself; the glove is gone meanwhile:
-                        // release to standby as HandyMan does for a lost input.
+                        // The driver reconnects by itself; meanwhile the glove is gone: the
+                        // master holds (a lost glove releases nothing).
                         Err(_) => {
-                            pipeline.input_lost();
+                            side.input_lost();
                             break;
                         }
                     }
                 },
             }
-            for r in &reports {
-                // The pipeline steps the state machine; the link sends from it.
-                remote.send(
-                    pipeline.master_mut(),
-                    r.output.active_dx(),
-                    secs(Instant::now()),
-                );
+            if sent {
                 last_send = Instant::now();
             }
             // After the input ended: keep the last command flowing at the cycle rate.
             if input_done && now.duration_since(last_send) >= cycle {
-                remote.send(pipeline.master_mut(), 0.0, t);
+                side.resend(t, &mut remote, None);
                 last_send = now;
             }
             next_tick += tick;
@@ -268,18 +283,22 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             continue;
         }
         if now >= next_status {
-            print("status", &remote, pipeline.master(), t, &input)?;
+            print("status", &remote, &side, t, &input)?;
             next_status += Duration::from_secs(1);
         }
         if net::wait_readable(remote.socket(), next_tick.min(next_status))? {
-            remote.poll(pipeline.master_mut(), secs(Instant::now()));
+            side.poll(secs(Instant::now()), &mut remote);
         }
     }
-    print(
-        "done",
-        &remote,
-        pipeline.master(),
-        secs(Instant::now()),
-        &input,
-    )
+    side.poll(secs(Instant::now()), &mut remote);
+    print("done", &remote, &side, secs(Instant::now()), &input)?;
+    match side.sync() {
+        SyncStatus::NoSlave => bail!(
+            "no slave answered at {addr}: is `taskman slave --listen {addr}` running (with the same --key)?"
+        ),
+        SyncStatus::Lost { cycles } => bail!(
+            "the slave at {addr} stopped answering ({cycles} commands without an ack at the end)"
+        ),
+        _ => Ok(()),
+    }
 }

@@ -11,8 +11,8 @@ pub mod master;
 mod net;
 pub mod recognize;
 pub mod render;
-pub mod rig;
 pub mod scenario;
+pub mod session;
 pub mod slave;
 pub mod synth;
 pub mod window;
@@ -29,7 +29,7 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// The TaskMan chain in the terminal: operator → HandyMan → master → wire → slave.
+    /// The TaskMan chain in the terminal: operator → HandyMan → master → link → slave → hand.
     Demo(demo::Args),
     /// Generate synthetic glove traces (one gesture, or a whole session) as CSV.
     Synth(synth::Args),

@@ -3,10 +3,10 @@
 
 use std::path::PathBuf;
 
-use crate::render::{Camera, Frame, Offscreen};
-use crate::trainer::{self, ObjectKind};
 use anyhow::Context;
-use engine::urdf::LoadOptions;
+use workcell::{ObjectKind, Workcell, WorkcellConfig};
+
+use crate::render::{Camera, Frame, Offscreen};
 
 /// Arguments of `taskman render`.
 #[derive(Debug, clap::Args)]
@@ -14,9 +14,9 @@ pub struct Args {
     /// The hand: `builtin:dlr_hit_hand` or a URDF file.
     #[arg(long, default_value = "builtin:dlr_hit_hand")]
     pub hand: String,
-    /// The object in front of the hand: box, sphere, cylinder or none.
-    #[arg(long, default_value = "box")]
-    pub object: String,
+    /// The object in front of the hand, on its tray at the hand's grasp site.
+    #[arg(long, value_enum, default_value_t = ObjectKind::Box)]
+    pub object: ObjectKind,
     /// Image width (pixels).
     #[arg(long, default_value_t = 1280)]
     pub width: u32,
@@ -45,18 +45,23 @@ pub struct Args {
 
 /// Runs the subcommand.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let object: ObjectKind = args.object.parse()?;
     if !(args.settle.is_finite() && (0.0..=60.0).contains(&args.settle)) {
         anyhow::bail!("--settle {} outside 0..=60 s", args.settle);
     }
-    let model = engine::builtin::load_hand(&args.hand, &LoadOptions::default())
-        .with_context(|| format!("loading hand {}", args.hand))?;
-    let (mut sim, _) = trainer::build_sim(&model, object)?;
+    let mut cell = Workcell::new(WorkcellConfig {
+        hand: args.hand.clone(),
+        object: args.object,
+        ..WorkcellConfig::default()
+    })
+    .with_context(|| format!("--hand {}", args.hand))?;
+    let Some(sim) = cell.sim_mut() else {
+        anyhow::bail!("--hand {}: no simulation to render", args.hand);
+    };
     sim.step_n((args.settle / 0.001).round() as usize, 0.001);
-    let task_frame = (object != ObjectKind::None).then(|| {
-        engine::Pose::from_translation(engine::Vec3::from_array(trainer::OBJECT_POSITION))
-    });
-    let frame = Frame::from_sim(&sim, task_frame);
+    let Some(sim) = cell.sim() else {
+        anyhow::bail!("--hand {}: no simulation to render", args.hand);
+    };
+    let frame = Frame::from_sim(sim, cell.site());
     let camera = if args.hand == "builtin:dlr_hit_hand" {
         Camera::default()
     } else {

@@ -5,8 +5,10 @@ use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use tasklib::FingerMode;
+use workcell::{Gravity, ObjectKind, Workcell, WorkcellConfig};
 
-use crate::scenario::{ObjectChoice, ScenarioRig, TaskResult, parse_tasks, run_steps, run_trace};
+use crate::master_side::InProcess;
+use crate::scenario::{DirectSlave, TaskResult, parse_tasks, run_steps, run_trace};
 
 /// Arguments of `taskman scenario`.
 #[derive(Debug, Clone, clap::Args)]
@@ -17,9 +19,12 @@ pub struct Args {
     /// TOML overrides for the generic adapter (finger chains, tips, thumb, palm frame).
     #[arg(long)]
     pub hand_toml: Option<PathBuf>,
-    /// Object: box, cylinder, sphere, pistol or spacemouse.
-    #[arg(long, default_value = "box")]
-    pub object: String,
+    /// The object.
+    #[arg(long, value_enum, default_value_t = ObjectKind::Box)]
+    pub object: ObjectKind,
+    /// Whether objects weigh (the pistol-grip tool is held without gravity either way).
+    #[arg(long, value_enum, default_value_t = Gravity::On)]
+    pub gravity: Gravity,
     /// Task list, e.g. `GRASP3,3:XTP:10mm,3:ZRN:15deg,STANDBY` (the slave is driven directly).
     #[arg(long, conflicts_with_all = ["glove", "synthetic"])]
     pub tasks: Option<String>,
@@ -48,7 +53,15 @@ pub struct Args {
 fn first_mode(codes: &str) -> Option<FingerMode> {
     codes
         .split(',')
-        .filter_map(|c| c.trim().parse::<tasklib::Gesture>().ok())
+        .filter_map(|c| {
+            c.trim()
+                .split(':')
+                .take(2)
+                .collect::<Vec<_>>()
+                .join(":")
+                .parse::<tasklib::Gesture>()
+                .ok()
+        })
         .find_map(|g| match g {
             tasklib::Gesture::Grasp(k) => k.mode(),
             tasklib::Gesture::Manipulate { mode, .. } => Some(mode),
@@ -56,24 +69,37 @@ fn first_mode(codes: &str) -> Option<FingerMode> {
         })
 }
 
-/// Runs `taskman scenario`.
+impl Args {
+    fn workcell(&self, mode: FingerMode) -> anyhow::Result<Workcell> {
+        Workcell::new(WorkcellConfig {
+            hand: self.hand.clone(),
+            hand_toml: self.hand_toml.clone(),
+            object: self.object,
+            mode,
+            gravity: self.gravity,
+            ..WorkcellConfig::default()
+        })
+        .with_context(|| format!("--hand {}", self.hand))
+    }
+}
+
+/// Runs `taskman scenario`; fails (non-zero exit) when a task fails.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let object: ObjectChoice = args.object.parse()?;
     let results = if let Some(list) = &args.tasks {
         let steps = parse_tasks(list)?;
         let mode = args
             .mode
             .or_else(|| first_mode(list))
             .unwrap_or(FingerMode::Three);
-        let mut rig = ScenarioRig::new(&args.hand, args.hand_toml.as_deref(), object, mode)?;
-        run_steps(&mut rig, &steps)
+        let mut direct = DirectSlave::new(args.workcell(mode)?);
+        run_steps(&mut direct, &steps)
     } else {
         let (trace, codes) = if let Some(path) = &args.glove {
             let t = handyman::glove::load_trace(path, None)
                 .with_context(|| format!("--glove {}", path.display()))?;
             (t, String::new())
         } else if let Some(seed) = args.synthetic {
-            let t = super::rig::session_trace(&args.script, seed, 100.0)?;
+            let t = super::session::session_trace(&args.script, seed, 100.0)?;
             (t, args.script.clone())
         } else {
             bail!("give --tasks, --glove FILE or --synthetic SEED");
@@ -82,8 +108,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .mode
             .or_else(|| first_mode(&codes))
             .unwrap_or(FingerMode::Three);
-        let mut rig = ScenarioRig::new(&args.hand, args.hand_toml.as_deref(), object, mode)?;
-        run_trace(&mut rig, &trace)?
+        let mut side = InProcess::new(args.workcell(mode)?);
+        run_trace(&mut side, &trace)?
     };
     print_results(&results, args.json)
 }

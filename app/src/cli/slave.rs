@@ -1,9 +1,10 @@
 //! `taskman slave`: the hand's side of the link as a process. Command datagrams arrive over
-//! UDP → the sans-IO [`SlaveLink`] (freshness, authentication, fail-safe hold) → the slave
-//! TaskMan state machine → the hand's adapter at 100 Hz → the output end effector (the
-//! simulated hand with its object, `udp-joints`, or Dynamixel servos), behind the limits.
-//! Each intact datagram is acknowledged; while a master is known and nothing arrives, an ack
-//! goes out every 100 ms as a heartbeat.
+//! UDP → the slave side ([`SlaveSide`]: the sans-IO slave link — freshness, authentication,
+//! fail-safe hold — and the slave TaskMan state machine) → the workcell at 100 Hz: the hand's
+//! adapter and the output end effector (the simulated hand with its object on its tray,
+//! `udp-joints`, or Dynamixel servos), behind the limits. Each intact datagram is
+//! acknowledged; while a master is known and nothing arrives, an ack goes out every 100 ms as
+//! a heartbeat.
 
 use std::collections::BTreeMap;
 use std::net::{SocketAddr, UdpSocket};
@@ -12,12 +13,12 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
 use serde::Serialize;
-use tasklib::adapter::TaskInput;
-use tasklib::effector::{EffectorLimits, LimitedEffector};
-use tasklib::link::{LinkKey, SlaveLink, SlaveLinkConfig};
+use tasklib::effector::EndEffector;
+use tasklib::link::{LinkKey, SlaveLinkConfig};
+use workcell::{CONTROL_PERIOD, Gravity, ObjectKind, ObjectStatus, Workcell, WorkcellConfig};
 
 use super::net::{self, r3};
-use super::rig::{CONTROL_PERIOD, HandAdapter, ObjectStatus, Output, SlaveRig};
+use crate::slave_side::SlaveSide;
 
 /// Arguments of `taskman slave`.
 #[derive(Debug, clap::Args)]
@@ -29,9 +30,9 @@ pub struct Args {
     /// The hand: `builtin:dlr_hit_hand` or a URDF file (generic adapter).
     #[arg(long, default_value = engine::builtin::DEFAULT_HAND)]
     pub hand: String,
-    /// The object in the simulated output: `box` or `none`.
-    #[arg(long, default_value = "box")]
-    pub object: String,
+    /// The object in the simulated output.
+    #[arg(long, value_enum, default_value_t = ObjectKind::Box)]
+    pub object: ObjectKind,
     /// Where joint commands go: `sim`, `udp-joints:ADDR:PORT` or `dynamixel:/dev/PORT`.
     #[arg(long, default_value = "sim")]
     pub output: String,
@@ -50,10 +51,10 @@ pub struct Args {
     /// Stop once a master was heard and then nothing arrived for this many seconds.
     #[arg(long)]
     pub idle_exit: Option<f64>,
-    /// Gravity on the simulated object: `on-grasp` (it floats until first held, then
-    /// weighs) or `off` (zero gravity throughout, as in the trainer).
-    #[arg(long, default_value = "on-grasp")]
-    pub gravity: String,
+    /// Gravity on the simulated object: `on` (it weighs and rests on its tray between grasps;
+    /// `on-grasp` is the same) or `off` (zero gravity throughout).
+    #[arg(long, value_enum, default_value_t = Gravity::On)]
+    pub gravity: Gravity,
     /// Fail-safe hold after this many milliseconds without a fresh command.
     #[arg(long, default_value_t = 100.0)]
     pub hold_ms: f64,
@@ -98,55 +99,54 @@ struct Status<'a> {
     states: Option<&'a [String]>,
 }
 
-fn parse_output(args: &Args, model: &engine::HandModel) -> anyhow::Result<Output> {
+/// The workcell `--output` names: the simulation, or a real hand's driver.
+fn workcell(args: &Args) -> anyhow::Result<Workcell> {
+    let config = WorkcellConfig {
+        hand: args.hand.clone(),
+        object: args.object,
+        gravity: args.gravity,
+        ..WorkcellConfig::default()
+    };
     let o = args.output.as_str();
     if o == "sim" {
-        let on_grasp = match args.gravity.as_str() {
-            "on-grasp" => true,
-            "off" => false,
-            g => bail!("--gravity {g:?}: expected on-grasp or off"),
-        };
-        return Ok(Output::sim(model, &args.object)?.with_gravity_on_grasp(on_grasp));
+        return Workcell::new(config).with_context(|| format!("--hand {}", args.hand));
     }
+    let model = engine::builtin::load_hand(&args.hand, &Default::default())
+        .with_context(|| format!("--hand {}", args.hand))?;
     // The hand's commanded joints, in the order the adapter sends them.
-    let joints = || -> anyhow::Result<Vec<tasklib::effector::JointInfo>> {
-        let sim = engine::Sim::new(model, &engine::SimConfig::default())?;
-        Ok(sim.dof_info().to_vec())
-    };
-    if let Some(addr) = o.strip_prefix("udp-joints:") {
+    let sim = engine::Sim::new(&model, &engine::SimConfig::default())?;
+    let joints = sim.dof_info().to_vec();
+    let effector: Box<dyn EndEffector> = if let Some(addr) = o.strip_prefix("udp-joints:") {
         let remote = net::resolve(addr, "--output udp-joints")?;
-        let sim = engine::Sim::new(model, &engine::SimConfig::default())?;
         let config = hand_io::UdpJointsConfig {
             // The model's contact-sensing links, in the order the engine lists them.
             contact_links: sim.link_contacts().into_iter().map(|c| c.link).collect(),
             ..hand_io::UdpJointsConfig::new(remote)
         };
-        let out = hand_io::UdpJoints::connect(config, sim.dof_info().to_vec())?;
-        return Ok(Output::UdpJoints(Box::new(LimitedEffector::new(
-            out,
-            EffectorLimits::default(),
-        ))));
-    }
-    if let Some(port) = o.strip_prefix("dynamixel:") {
+        Box::new(hand_io::UdpJoints::connect(config, joints)?)
+    } else if let Some(port) = o.strip_prefix("dynamixel:") {
         let Some(map) = &args.dynamixel_map else {
             bail!("--output dynamixel:{port} needs --dynamixel-map FILE (the joint ↔ servo map)");
         };
         let config = hand_io::DynamixelConfig::load(map)?;
-        let names: Vec<String> = joints()?.into_iter().map(|j| j.name).collect();
+        let names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
         let mapped: Vec<&str> = config.joints.iter().map(|j| j.name.as_str()).collect();
-        if names.iter().map(String::as_str).ne(mapped.iter().copied()) {
+        if names != mapped {
             bail!(
-                "--dynamixel-map {}: joints {mapped:?} must be the hand's commanded joints in order: {names:?}",
-                map.display()
+                "--dynamixel-map {}: the map lists the joints {}, but the hand's commanded joints are, in order, {}",
+                map.display(),
+                mapped.join(", "),
+                names.join(", ")
             );
         }
-        let out = hand_io::DynamixelHand::open(std::path::Path::new(port), config)?;
-        return Ok(Output::Dynamixel(Box::new(LimitedEffector::new(
-            out,
-            EffectorLimits::default(),
-        ))));
-    }
-    bail!("--output {o:?}: expected sim, udp-joints:ADDR:PORT or dynamixel:/dev/PORT")
+        Box::new(hand_io::DynamixelHand::open(
+            std::path::Path::new(port),
+            config,
+        )?)
+    } else {
+        bail!("--output {o:?}: expected sim, udp-joints:ADDR:PORT or dynamixel:/dev/PORT")
+    };
+    Ok(Workcell::with_effector(config, effector)?)
 }
 
 /// Runs the subcommand.
@@ -161,10 +161,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .transpose()
         .context("--key")?;
     let keyed = key.is_some();
-    let (adapter, model) = HandAdapter::load(&args.hand)?;
-    let output = parse_output(args, &model)?;
+    let cell = workcell(args)?;
     let output_kind = args.output.split(':').next().unwrap_or("sim").to_string();
-    let mut rig = SlaveRig::new(adapter, output);
     let listen = net::resolve(&args.listen, "--listen")?;
     let socket = UdpSocket::bind(listen).with_context(|| format!("--listen {listen}"))?;
     let local = socket.local_addr()?;
@@ -172,10 +170,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "event": "listening", "addr": local.to_string(), "keyed": keyed,
         "hand": args.hand, "output": args.output,
     }))?;
-    let mut link = SlaveLink::new(SlaveLinkConfig {
-        key,
-        hold_after: args.hold_ms * 1e-3,
-    });
+    let mut side = SlaveSide::new(
+        cell,
+        SlaveLinkConfig {
+            key,
+            hold_after: args.hold_ms * 1e-3,
+        },
+    );
     let start = Instant::now();
     let secs = |i: Instant| i.duration_since(start).as_secs_f64();
     let period = Duration::from_secs_f64(CONTROL_PERIOD);
@@ -185,13 +186,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut last_ack = start;
     let (mut acks_sent, mut overruns, mut ignored) = (0u64, 0u64, 0u64);
     let mut buf = [0u8; 2048];
-    let mut states = vec![link.state().label()];
     let status = |event: &str,
-                  link: &SlaveLink,
-                  rig: &SlaveRig,
+                  side: &SlaveSide,
                   extra: (Option<SocketAddr>, u64, u64, u64),
                   states: Option<&[String]>,
                   now: Instant| {
+        let link = side.link();
+        let cell = side.cell();
         let c = link.counters();
         let mut rejected = c.dropped.by_name();
         if c.refused > 0 {
@@ -200,8 +201,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if c.held > 0 {
             rejected.insert("held", c.held);
         }
-        let report = rig.last_report();
-        let (errors, last_error) = rig.errors();
+        let report = cell.report();
         let s = Status {
             event,
             t: r3(secs(now)),
@@ -217,17 +217,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             rtt_ms: None,
             last_heard_ms: link.last_heard().map(|t| r3((secs(now) - t) * 1e3)),
             acks_sent: extra.1,
-            cycles: rig.cycles(),
+            cycles: cell.cycles(),
             overruns: extra.2,
             ignored_output_lost: extra.3,
             phase: report.map(|r| r.phase.to_string()),
             in_contact: report.map(|r| r.in_contact),
-            adapter_errors: errors,
-            last_error,
+            adapter_errors: cell.errors(),
+            last_error: cell.error(),
             output: &output_kind,
-            output_health: rig.output().health(),
-            clamped: rig.output().clamped(),
-            object: rig.object(),
+            output_health: cell.health(),
+            clamped: cell.clamped(),
+            object: cell.object(),
             states,
         };
         if args.json_status {
@@ -257,7 +257,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if args.duration.is_some_and(|d| t >= d) {
             break;
         }
-        if let (Some(idle), Some(heard)) = (args.idle_exit, link.last_heard())
+        if let (Some(idle), Some(heard)) = (args.idle_exit, side.link().last_heard())
             && t - heard >= idle
         {
             break;
@@ -265,15 +265,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         // A hand output that lost its hardware puts the link in hold too (reported to the
         // master in every ack): nothing is applied until the hand is back and a fresh
         // RESUME command arrives.
-        let output_ok = rig.output().health().connected;
+        let output_ok = side.cell().health().connected;
         if now >= next_tick {
-            link.poll(if output_ok { t } else { f64::NAN });
-            rig.cycle(&TaskInput::from_slave(link.slave()));
+            // An adapter error is kept by the workcell (and shown in the status).
+            let _ = side.control(if output_ok { t } else { f64::NAN });
             if let Some(p) = peer
                 && now.duration_since(last_ack) >= Duration::from_millis(100)
             {
                 // Heartbeat: the master sees the hold even when its commands are lost.
-                if socket.send_to(&link.ack(t), p).is_ok() {
+                if socket.send_to(&side.ack(t), p).is_ok() {
                     acks_sent += 1;
                 }
                 last_ack = now;
@@ -291,8 +291,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if now >= next_status {
             status(
                 "status",
-                &link,
-                &rig,
+                &side,
                 (peer, acks_sent, overruns, ignored),
                 None,
                 now,
@@ -306,14 +305,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
             Ok(Some((n, from))) => {
                 let t = secs(Instant::now());
-                let receipt = link.receive(&buf[..n], t);
-                let label = link.state().label();
-                if states.last() != Some(&label) && states.len() < 10_000 {
-                    states.push(label);
-                }
+                let receipt = side.receive(&buf[..n], t);
                 if receipt.reply {
                     peer = Some(from);
-                    if socket.send_to(&link.ack(t), from).is_ok() {
+                    if socket.send_to(&side.ack(t), from).is_ok() {
                         acks_sent += 1;
                     }
                     last_ack = Instant::now();
@@ -326,10 +321,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     status(
         "exit",
-        &link,
-        &rig,
+        &side,
         (peer, acks_sent, overruns, ignored),
-        Some(&states),
+        Some(side.states()),
         Instant::now(),
     )
 }

@@ -17,9 +17,9 @@ pub struct Args {
     /// Synthetic operator seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// The object in front of the hand: box, sphere, cylinder or none.
-    #[arg(long, default_value = "box")]
-    pub object: String,
+    /// The object in front of the hand, on its tray at the hand's grasp site.
+    #[arg(long, value_enum, default_value_t = ObjectKind::Box)]
+    pub object: ObjectKind,
     /// Window width (logical pixels).
     #[arg(long, default_value_t = 1280.0)]
     pub width: f32,
@@ -51,7 +51,7 @@ impl Default for Args {
         Self {
             hand: "builtin:dlr_hit_hand".into(),
             seed: 1,
-            object: "box".into(),
+            object: ObjectKind::Box,
             width: 1280.0,
             height: 720.0,
             frames: None,
@@ -79,7 +79,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if !display_available() {
         anyhow::bail!(NO_DISPLAY_HINT);
     }
-    let object: ObjectKind = args.object.parse()?;
+    let object = args.object;
     if !(args.width.is_finite()
         && args.height.is_finite()
         && args.width >= 320.0
@@ -87,23 +87,22 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     {
         anyhow::bail!("window size {}×{} below 320×240", args.width, args.height);
     }
-    let model = engine::builtin::load_hand(&args.hand, &engine::urdf::LoadOptions::default())
-        .with_context(|| format!("loading hand {}", args.hand))?;
-    let trainer = Trainer::with_model(
-        &model,
+    let trainer = Trainer::with_hand(
+        &args.hand,
         TrainerConfig {
             seed: args.seed,
             object,
             ..TrainerConfig::default()
         },
     )
-    .context("starting the trainer")?;
+    .with_context(|| format!("starting the trainer on {}", args.hand))?;
     // The default camera suits the built-in hand; frame any other.
     let camera = if args.hand == "builtin:dlr_hit_hand" {
         Camera::default()
     } else {
-        Frame::from_sim(trainer.sim(), None)
-            .bounds()
+        trainer
+            .sim()
+            .and_then(|sim| Frame::from_sim(sim, None).bounds())
             .map_or_else(Camera::default, |(lo, hi)| {
                 Camera::default().framing(lo, hi)
             })

@@ -76,6 +76,9 @@ pub struct Frame {
     pub background: [f32; 4],
     /// Draw the engine's per-link frame triads ([`DebugDraw::line`]) as thin rods.
     pub link_frames: bool,
+    /// How many of the first items are the hand and its objects; later ones are scenery (the
+    /// tray, the floor), left out of [`Frame::bounds`].
+    subject: Option<usize>,
 }
 
 impl Default for Frame {
@@ -84,6 +87,7 @@ impl Default for Frame {
             items: Vec::new(),
             background: [0.13, 0.14, 0.16, 1.0],
             link_frames: false,
+            subject: None,
         }
     }
 }
@@ -110,12 +114,14 @@ impl Frame {
         f
     }
 
-    /// Axis-aligned world bounds of every instance: mesh parts from their transformed
-    /// vertices, primitives from the corners of their scaled unit cube; `None` when empty.
+    /// Axis-aligned world bounds of every instance but the scenery (tray, floor): mesh parts
+    /// from their transformed vertices, primitives from the corners of their scaled unit
+    /// cube; `None` when empty.
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
         let mut lo = Vec3::splat(f32::INFINITY);
         let mut hi = Vec3::splat(f32::NEG_INFINITY);
-        for d in &self.items {
+        let n = self.subject.unwrap_or(self.items.len());
+        for d in &self.items[..n] {
             let i = &d.instance;
             let col = |k: usize| Vec3::new(i.rot[k][0], i.rot[k][1], i.rot[k][2]);
             let (r, t) = (Mat3::from_cols(col(0), col(1), col(2)), col_t(i));
@@ -252,6 +258,12 @@ impl DebugDraw for Frame {
         }
     }
 
+    fn environment(&mut self, _what: &str, pose: Pose, size: Vec3, color: [f32; 4]) {
+        // The engine draws the scenery after the hand and the objects.
+        self.subject.get_or_insert(self.items.len());
+        self.push(MeshRef::Prim(Prim::Box), pose, size, color);
+    }
+
     fn object(&mut self, _object: &str, pose: Pose, shape: &ObjectShape, color: [f32; 4]) {
         match *shape {
             ObjectShape::Box { size } => self.push(MeshRef::Prim(Prim::Box), pose, size, color),
@@ -277,10 +289,17 @@ mod tests {
 
     #[test]
     fn the_builtin_hand_fills_a_frame() -> engine::Result<()> {
-        let model = engine::builtin::dlr_hit_hand()?;
-        let (sim, _) = crate::trainer::build_sim(&model, crate::trainer::ObjectKind::Box)
+        let cell = workcell::Workcell::new(workcell::WorkcellConfig::default())
             .map_err(|e| engine::Error::Invalid(e.to_string()))?;
-        let f = Frame::from_sim(&sim, Some(Pose::IDENTITY));
+        let sim = cell
+            .sim()
+            .ok_or_else(|| engine::Error::Invalid("no simulation".into()))?;
+        let f = Frame::from_sim(sim, Some(Pose::IDENTITY));
+        let hand_and_box = f.subject.unwrap_or(0);
+        assert!(
+            hand_and_box > 20 && f.items.len() > hand_and_box,
+            "the tray and floor are drawn"
+        );
         assert!(f.items.len() > 20, "{} items", f.items.len());
         for it in &f.items {
             let i = it.instance;

@@ -1,19 +1,22 @@
-//! Running scenarios: a task list straight into the slave, or a glove trace through the whole
-//! chain (HandyMan → master → wire bytes → slave); one [`TaskResult`] per task.
+//! Running scenarios: a task list straight into the slave ([`run_steps`]), or a glove trace
+//! through the whole chain ([`run_trace`]: HandyMan → master → link datagrams → slave); one
+//! [`TaskResult`] per task.
 
 use engine::Pose;
 use handyman::glove::Trace;
-use handyman::recognizer::{HandymanConfig, Pipeline};
-use serde::Serialize;
+use handyman::recognizer::HandymanConfig;
 use tasklib::adapter::{CycleReport, Phase};
-use tasklib::gesture::{Dof, Manipulation};
-use tasklib::state::{MasterState, SlaveState};
+use tasklib::gesture::{Manipulation, Trigger};
+use tasklib::state::SlaveState;
 use tasklib::wire::TaskCommand;
 use tasklib::{FingerMode, Gesture};
+use workcell::{CONTROL_PERIOD, Workcell};
 
-use super::rig::{CONTROL_PERIOD, ScenarioRig};
+use super::direct::DirectSlave;
+use super::measure::{self, MOVED_ENOUGH, TaskResult, Watch};
 use super::steps::TaskStep;
 use crate::error::Result;
+use crate::master_side::{InProcess, MasterSide};
 
 /// Speed of a commanded manipulation ramp (mm/s or deg/s).
 pub const RAMP_RATE: f32 = 10.0;
@@ -21,217 +24,134 @@ pub const RAMP_RATE: f32 = 10.0;
 pub const SETTLE: f32 = 0.5;
 /// Longest a grasp may take to close and latch (s).
 pub const GRASP_TIMEOUT: f32 = 3.0;
-/// An object further than this from where it was grasped is dropped (m).
-pub const DROP_DISTANCE: f32 = 0.03;
-/// A manipulation succeeds when it moves at least this share of the commanded amount the
-/// right way…
-pub const MIN_SHARE: f32 = 0.5;
-/// …and the largest motion in the other DoF is at most this share of it (or [`NOISE_FLOOR`]).
-pub const MAX_UNINTENDED: f32 = 0.1;
-/// Unintended motion below this (mm or deg) never fails a task.
-pub const NOISE_FLOOR: f32 = 0.5;
-/// In a glove-driven run the operator may command more than the grasp can reach: a
-/// manipulation episode that moves this far the right way (mm or deg) has done its job.
-pub const MOVED_ENOUGH: f32 = 3.0;
+/// Longest a release may take to set the object down and open the hand (s).
+pub const RELEASE_TIMEOUT: f32 = 2.0;
+/// Trigger travel that counts as squeezed / released (share of the full travel).
+const SQUEEZED: f32 = 0.8;
+const RELEASED: f32 = 0.2;
 
-/// The outcome of one task.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TaskResult {
-    /// The task's code (`3:XTP`, `GRASP3`, …).
-    pub task: String,
-    /// Whether it did what it asked.
-    pub success: bool,
-    /// Motion along/about the commanded DoF (mm or deg; 0 for other tasks).
-    pub achieved: f32,
-    /// The commanded displacement (mm or deg; 0 for other tasks).
-    pub commanded: f32,
-    /// `mm`, `deg`, or empty.
-    pub unit: &'static str,
-    /// Largest motion in the other DoF of the same kind that the grasp controls (mm or deg).
-    pub unintended: f32,
-    /// Largest motion in the DoF of the other kind (deg during a translation, mm during a
-    /// rotation).
-    pub unintended_other: f32,
-    /// Whether the object left the grasp.
-    pub dropped: bool,
-    /// Simulated time the task took (s).
-    pub seconds: f32,
-    /// Why it failed or what was special, if anything.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub note: Option<String>,
+fn cycles(seconds: f32) -> usize {
+    (seconds / CONTROL_PERIOD as f32).round().max(1.0) as usize
 }
 
-impl TaskResult {
-    fn new(task: Gesture) -> Self {
-        Self {
-            task: task.code(),
-            success: false,
-            achieved: 0.0,
-            commanded: 0.0,
-            unit: "",
-            unintended: 0.0,
-            unintended_other: 0.0,
-            dropped: false,
-            seconds: 0.0,
-            note: None,
-        }
+/// The adapter's report in words: "approach, 0 of 3 fingers touching".
+fn in_words(r: Option<CycleReport>) -> String {
+    match r {
+        Some(r) if r.assigned > 0 => format!(
+            "{}, {} of {} fingers touching",
+            r.phase, r.in_contact, r.assigned
+        ),
+        Some(r) => r.phase.to_string(),
+        None => "no adapter cycle ran".into(),
     }
 }
 
-/// Object motion of one manipulation, split as [`TaskResult`] reports it.
-fn measure(
-    r: &mut TaskResult,
-    (mode, manip): (FingerMode, Manipulation),
-    commanded: f32,
-    enough: Option<f32>,
-    d: [f32; 6],
-) {
-    let i = manip.dof.index();
-    r.unit = manip.dof.unit();
-    r.commanded = commanded;
-    r.achieved = d[i];
-    for dof in Dof::ALL.into_iter().filter(|&k| k != manip.dof) {
-        let v = d[dof.index()].abs();
-        if dof.is_rotation() != manip.dof.is_rotation() {
-            r.unintended_other = r.unintended_other.max(v);
-        } else if mode.allows(dof) {
-            r.unintended = r.unintended.max(v);
-        }
-    }
-    let share = MIN_SHARE * commanded.abs();
-    let needed = enough.map_or(share, |e| e.min(share)).max(f32::EPSILON);
-    let right_way = r.achieved * manip.dir.sign() >= needed;
-    let clean = r.unintended <= (MAX_UNINTENDED * r.achieved.abs()).max(NOISE_FLOOR);
-    r.success = right_way && clean && !r.dropped;
-    if !right_way {
-        r.note = Some(format!(
-            "moved {:.1} {} of the {:.1} commanded",
-            r.achieved, r.unit, commanded
-        ));
-    } else if !clean {
-        r.note = Some(format!(
-            "unintended motion {:.1} {} is over {:.0} % of {:.1}",
-            r.unintended,
-            r.unit,
-            MAX_UNINTENDED * 100.0,
-            r.achieved.abs()
-        ));
+/// Whether a grasp holds: measured on the object when there is one, else every assigned
+/// finger touching.
+fn holds(cell: &Workcell, last: Option<CycleReport>) -> bool {
+    match cell.object() {
+        Some(o) => o.held,
+        None => last.is_some_and(|l| l.assigned > 0 && l.in_contact == l.assigned),
     }
 }
 
-/// Runs `steps` on `rig`: each static task is commanded until it is done (a grasp latched, the
+/// Runs `steps` on `d`: each static task is commanded until it is done (a grasp latched, the
 /// hand open), each manipulation is ramped to its amount at [`RAMP_RATE`] and held
 /// [`SETTLE`]. A task the slave or the adapter refuses fails with the reason and the run goes
 /// on.
-pub fn run_steps(rig: &mut ScenarioRig, steps: &[TaskStep]) -> Vec<TaskResult> {
-    let mut grasped: Option<Pose> = None;
+pub fn run_steps(d: &mut DirectSlave, steps: &[TaskStep]) -> Vec<TaskResult> {
     steps
         .iter()
         .map(|step| {
-            let t0 = rig.cycles();
+            let t0 = d.cell().cycles();
+            let watch = Watch::start(d.cell());
             let mut r = TaskResult::new(step.task);
             let outcome = match step.task {
                 Gesture::Manipulate { mode, manip } => {
-                    run_manipulation(rig, mode, manip, step.amount, &mut r)
+                    run_manipulation(d, mode, manip, step.amount, &mut r)
                 }
-                _ => run_static(rig, step, &mut r, &mut grasped),
+                _ => run_static(d, step, &mut r),
             };
             if let Err(e) = outcome {
                 r.success = false;
                 r.note = Some(e.to_string());
             }
-            if let (Some(start), Some(now)) = (grasped, rig.object_pose())
-                && (now.translation - start.translation).length() > DROP_DISTANCE
-            {
-                r.dropped = true;
-                r.success = false;
-            }
-            r.seconds = (rig.cycles() - t0) as f32 * CONTROL_PERIOD;
+            watch.finish(d.cell(), &mut r);
+            r.seconds = (d.cell().cycles() - t0) as f32 * CONTROL_PERIOD as f32;
             r
         })
         .collect()
 }
 
-fn cycles(seconds: f32) -> usize {
-    (seconds / CONTROL_PERIOD).round().max(1.0) as usize
-}
-
-fn run_static(
-    rig: &mut ScenarioRig,
-    step: &TaskStep,
-    r: &mut TaskResult,
-    grasped: &mut Option<Pose>,
-) -> Result<()> {
+fn run_static(d: &mut DirectSlave, step: &TaskStep, r: &mut TaskResult) -> Result<()> {
     let cmd = TaskCommand::new(step.slave_state());
     match step.slave_state() {
         SlaveState::Standby => {
-            let mut last = rig.cycle(cmd)?;
-            for _ in 0..cycles(SETTLE) {
-                last = rig.cycle(cmd)?;
+            let mut last = d.cycle(cmd)?;
+            for _ in 0..cycles(RELEASE_TIMEOUT) {
+                if last.phase == Phase::Idle {
+                    break;
+                }
+                last = d.cycle(cmd)?;
             }
-            *grasped = None;
+            for _ in 0..cycles(SETTLE) {
+                last = d.cycle(cmd)?;
+            }
             r.success = last.phase == Phase::Idle;
+            if !r.success {
+                r.note = Some(format!("the hand did not open: {}", in_words(Some(last))));
+            }
         }
         SlaveState::Grasp(_) => {
-            let mut last: Option<CycleReport> = None;
+            let mut last = None;
             for _ in 0..cycles(GRASP_TIMEOUT) {
-                last = Some(rig.cycle(cmd)?);
-                if rig.task_frame().is_some() {
+                last = Some(d.cycle(cmd)?);
+                if d.cell().task_frame().is_some() {
                     break;
                 }
             }
-            let start = rig.object_pose();
             for _ in 0..cycles(SETTLE) {
-                last = Some(rig.cycle(cmd)?);
+                last = Some(d.cycle(cmd)?);
             }
-            let held = last.is_some_and(|l| l.assigned > 0 && l.in_contact == l.assigned);
-            r.success = held && rig.task_frame().is_some();
+            r.success = holds(d.cell(), last) && d.cell().task_frame().is_some();
             if !r.success {
-                r.note = Some(format!("not held after {GRASP_TIMEOUT} s: {last:?}"));
-            }
-            if grasped.is_none() {
-                *grasped = start;
+                r.note = Some(format!(
+                    "not held after {GRASP_TIMEOUT} s: {}",
+                    in_words(last)
+                ));
             }
         }
-        SlaveState::Pistol(_) => run_pistol(rig, step, cmd, r, grasped)?,
+        SlaveState::Pistol(_) => run_pistol(d, step, cmd, r)?,
         SlaveState::Manipulate { .. } => {}
     }
     Ok(())
 }
 
-/// Trigger travel that counts as squeezed / released (share of the full travel).
-const SQUEEZED: f32 = 0.8;
-const RELEASED: f32 = 0.2;
-
 /// A pistol task: grip the tool (until the grip holds), squeeze or release the trigger;
 /// `achieved` is the trigger's travel (mm).
 fn run_pistol(
-    rig: &mut ScenarioRig,
+    d: &mut DirectSlave,
     step: &TaskStep,
     cmd: TaskCommand,
     r: &mut TaskResult,
-    grasped: &mut Option<Pose>,
 ) -> Result<()> {
-    let mut last = rig.cycle(cmd)?;
+    let mut last = d.cycle(cmd)?;
     for _ in 0..cycles(GRASP_TIMEOUT) {
         if last.phase == Phase::Hold {
             break;
         }
-        last = rig.cycle(cmd)?;
+        last = d.cycle(cmd)?;
     }
     for _ in 0..cycles(SETTLE) {
-        last = rig.cycle(cmd)?;
+        last = d.cycle(cmd)?;
     }
-    if grasped.is_none() {
-        *grasped = rig.object_pose();
-    }
-    let full = super::rig::PISTOL.travel;
-    let travel = rig.trigger_travel().unwrap_or(0.0);
+    let full = workcell::object::pistol_spec(Pose::IDENTITY).travel;
+    let travel = d.cell().trigger_travel().unwrap_or(0.0);
     r.unit = "mm";
     r.achieved = travel * 1e3;
-    let held = last.phase == Phase::Hold && last.in_contact == last.assigned;
+    let held = last.phase == Phase::Hold && holds(d.cell(), Some(last));
     let trigger_ok = match step.task {
-        Gesture::Trigger(tasklib::gesture::Trigger::Squeeze) => {
+        Gesture::Trigger(Trigger::Squeeze) => {
             r.commanded = full * 1e3;
             travel >= SQUEEZED * full
         }
@@ -239,7 +159,7 @@ fn run_pistol(
     };
     r.success = held && trigger_ok;
     if !held {
-        r.note = Some(format!("the grip does not hold: {last:?}"));
+        r.note = Some(format!("the grip does not hold: {}", in_words(Some(last))));
     } else if !trigger_ok {
         r.note = Some(format!(
             "trigger at {:.1} of {:.1} mm",
@@ -251,132 +171,119 @@ fn run_pistol(
 }
 
 fn run_manipulation(
-    rig: &mut ScenarioRig,
+    d: &mut DirectSlave,
     mode: FingerMode,
     manip: Manipulation,
     amount: f32,
     r: &mut TaskResult,
 ) -> Result<()> {
-    let frame = rig.task_frame();
-    let start = rig.object_pose();
-    let base = rig.slave().target(manip.dof);
+    let frame = d.cell().task_frame();
+    let start = d.cell().object_pose();
+    let base = d.slave().target(manip.dof);
     let state = SlaveState::Manipulate { mode, manip };
     let ramp = cycles(amount.abs() / RAMP_RATE);
     for i in 1..=ramp + cycles(SETTLE) {
         let share = i.min(ramp) as f32 / ramp as f32;
-        rig.cycle(TaskCommand {
+        d.cycle(TaskCommand {
             state,
             dx: base + amount * share,
         })?;
     }
-    let (Some(frame), Some(start), Some(end)) = (frame, start, rig.object_pose()) else {
+    let (Some(frame), Some(start), Some(end)) = (frame, start, d.cell().object_pose()) else {
         r.note = Some("no grasp to manipulate".into());
         return Ok(());
     };
-    r.dropped = (end.translation - start.translation).length() > DROP_DISTANCE;
-    let d = frame.displacement_of(end * start.inverse());
-    measure(r, (mode, manip), amount, None, d);
+    let moved = frame.displacement_of(end * start.inverse());
+    let held = d.cell().object().map(|o| o.held);
+    measure::manipulation(r, (mode, manip), amount, None, moved, held);
     Ok(())
 }
 
-/// One episode of the full chain: a slave state held from `start` cycles on.
+/// One episode of the full chain: a slave state held from `start_cycle` on.
 struct Episode {
     state: SlaveState,
     start_cycle: u64,
     object: Option<Pose>,
     target: f32,
+    watch: Watch,
+}
+
+impl Episode {
+    fn begin(side: &InProcess, state: SlaveState) -> Self {
+        let target = match state {
+            SlaveState::Manipulate { manip, .. } => side.slave().link().slave().target(manip.dof),
+            _ => 0.0,
+        };
+        Self {
+            state,
+            start_cycle: side.cell().cycles(),
+            object: side.cell().object_pose(),
+            target,
+            watch: Watch::start(side.cell()),
+        }
+    }
+
+    /// The episode as a task, measured now.
+    fn close(&self, side: &InProcess) -> TaskResult {
+        let cell = side.cell();
+        let mut r = TaskResult::new(tasklib::adapter::task_of(self.state));
+        r.seconds = (cell.cycles() - self.start_cycle) as f32 * CONTROL_PERIOD as f32;
+        let last = cell.report();
+        match self.state {
+            SlaveState::Manipulate { mode, manip } => {
+                let commanded = side.slave().link().slave().target(manip.dof) - self.target;
+                match (cell.task_frame(), self.object, cell.object_pose()) {
+                    (Some(frame), Some(start), Some(end)) => {
+                        let d = frame.displacement_of(end * start.inverse());
+                        let held = cell.object().map(|o| o.held);
+                        measure::manipulation(
+                            &mut r,
+                            (mode, manip),
+                            commanded,
+                            Some(MOVED_ENOUGH),
+                            d,
+                            held,
+                        );
+                    }
+                    _ => r.note = Some("no grasp to manipulate".into()),
+                }
+            }
+            SlaveState::Grasp(_) | SlaveState::Pistol(_) => {
+                r.success = holds(cell, last);
+                if !r.success {
+                    r.note = Some(format!("not held: {}", in_words(last)));
+                }
+            }
+            SlaveState::Standby => {
+                // Letting go takes a moment (setting the object down, backing off).
+                r.success = last.is_none_or(|l| matches!(l.phase, Phase::Idle | Phase::Release));
+            }
+        }
+        self.watch.finish(cell, &mut r);
+        r
+    }
 }
 
 /// Runs a glove trace through the whole chain in simulated time — HandyMan recognition and
-/// the master TaskMan every recognition cycle, its command encoded to wire bytes and decoded
-/// by the slave, the rig every control cycle — and reports every slave state it went through
-/// as a task (a manipulation episode measured like [`run_steps`]' manipulations, with the
-/// master's displacement as the commanded amount).
-pub fn run_trace(rig: &mut ScenarioRig, trace: &Trace) -> Result<Vec<TaskResult>> {
-    let cfg = HandymanConfig::default();
-    let per_cycle = (cfg.cycle_s / f64::from(CONTROL_PERIOD)).round().max(1.0) as usize;
-    let mut pipeline = Pipeline::new(cfg, MasterState::Standby)?;
-    let mut reports = Vec::new();
+/// the master TaskMan every recognition cycle ([`MasterSide`]), each command a link datagram
+/// encoded and decoded on its way to the slave ([`InProcess`]), the workcell every control
+/// cycle — and reports every slave state it went through as a task (a manipulation episode
+/// measured like [`run_steps`]' manipulations, with the master's displacement as the
+/// commanded amount).
+pub fn run_trace(side: &mut InProcess, trace: &Trace) -> Result<Vec<TaskResult>> {
+    let mut master = MasterSide::new(HandymanConfig::default())?;
     let mut results = Vec::new();
-    let mut episode = Episode {
-        state: SlaveState::Standby,
-        start_cycle: 0,
-        object: rig.object_pose(),
-        target: 0.0,
-    };
-    let mut grasped: Option<Pose> = None;
-    let mut last = None;
+    let mut episode = Episode::begin(side, SlaveState::Standby);
     for s in &trace.samples {
-        reports.clear();
-        pipeline.push(s, &mut reports)?;
-        for out in &reports {
-            let cmd = pipeline.master_mut().command(out.output.active_dx());
-            let frame = cmd.encode();
-            let _ = rig.slave_mut().receive_frame(&frame);
-            let ack = rig.slave().ack();
-            pipeline.master_mut().on_ack(ack);
-            let now = rig.slave().state();
-            if now != episode.state {
-                results.push(close_episode(rig, &episode, last, &mut grasped));
-                episode = Episode {
-                    state: now,
-                    start_cycle: rig.cycles(),
-                    object: rig.object_pose(),
-                    target: episode_target(rig, now),
-                };
-            }
-            for _ in 0..per_cycle {
-                last = rig.run_cycle().ok();
-            }
+        master.push(s, s.t, side, None)?;
+        let now = side.slave().state();
+        if now != episode.state {
+            results.push(episode.close(side));
+            episode = Episode::begin(side, now);
         }
+        side.advance_to(s.t, usize::MAX);
     }
-    results.push(close_episode(rig, &episode, last, &mut grasped));
+    results.push(episode.close(side));
     results.retain(|r| r.task != Gesture::Standby.code() || r.seconds > 0.0);
     Ok(results)
-}
-
-fn episode_target(rig: &ScenarioRig, state: SlaveState) -> f32 {
-    match state {
-        SlaveState::Manipulate { manip, .. } => rig.slave().target(manip.dof),
-        _ => 0.0,
-    }
-}
-
-fn close_episode(
-    rig: &ScenarioRig,
-    e: &Episode,
-    last: Option<CycleReport>,
-    grasped: &mut Option<Pose>,
-) -> TaskResult {
-    let mut r = TaskResult::new(tasklib::adapter::task_of(e.state));
-    r.seconds = (rig.cycles() - e.start_cycle) as f32 * CONTROL_PERIOD;
-    let now = rig.object_pose();
-    match e.state {
-        SlaveState::Manipulate { mode, manip } => {
-            let commanded = rig.slave().target(manip.dof) - e.target;
-            if let (Some(frame), Some(start), Some(end)) = (rig.task_frame(), e.object, now) {
-                let d = frame.displacement_of(end * start.inverse());
-                measure(&mut r, (mode, manip), commanded, Some(MOVED_ENOUGH), d);
-            } else {
-                r.note = Some("no grasp to manipulate".into());
-            }
-        }
-        SlaveState::Grasp(_) | SlaveState::Pistol(_) => {
-            r.success = last.is_some_and(|l| l.assigned > 0 && l.in_contact == l.assigned);
-            if grasped.is_none() {
-                *grasped = now;
-            }
-        }
-        SlaveState::Standby => {
-            r.success = last.is_none_or(|l| l.phase == Phase::Idle);
-            *grasped = None;
-        }
-    }
-    if let (Some(start), Some(now)) = (*grasped, now)
-        && (now.translation - start.translation).length() > DROP_DISTANCE
-    {
-        r.dropped = true;
-        r.success = false;
-    }
-    r
 }

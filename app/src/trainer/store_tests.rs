@@ -20,6 +20,7 @@ fn attempt(code: &str, score: f32, recognized: bool) -> AttemptScore {
         unsteady_sensor: None,
         score,
         feedback: vec!["your index knuckle bent: that reads as X-translate, \"XT\"".into()],
+        outcome: None,
     }
 }
 

@@ -5,7 +5,7 @@
 
 use handyman::operator::{OperatorProfile, SyntheticOperator};
 use handyman::recognizer::CycleReport;
-use handyman::training::{AttemptConfig, AttemptScore, Lesson, LessonRun};
+use handyman::training::{AttemptConfig, AttemptScore, Lesson, LessonRun, ObjectOutcome};
 use tasklib::Gesture;
 use tasklib::state::MasterState;
 
@@ -163,10 +163,11 @@ impl Training {
         self.needs_begin = true;
     }
 
-    /// Feeds one recognition cycle.
-    pub fn observe(&mut self, r: &CycleReport) {
+    /// Feeds one recognition cycle and what the slave side measured of the object then
+    /// (`None` when nothing measures it: no object, or a remote hand).
+    pub fn observe(&mut self, r: &CycleReport, outcome: Option<&ObjectOutcome>) {
         let i = self.run.prompt_index();
-        if let Some(s) = self.run.observe(r) {
+        if let Some(s) = self.run.observe_with(r, outcome) {
             self.scored(i, s);
         }
     }

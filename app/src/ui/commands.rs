@@ -41,6 +41,8 @@ pub enum UiCommand {
     ReplaySpeed(f64),
     /// Standby/release now (Esc).
     Standby,
+    /// Put the object back on its tray at the grasp site.
+    ReplaceObject,
     /// Start a lesson for an operator.
     StartLesson {
         /// The lesson's identifier.
@@ -258,6 +260,7 @@ pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Resu
             UiCommand::Standby => {
                 tr.standby();
             }
+            UiCommand::ReplaceObject => tr.replace_object()?,
             UiCommand::StartLesson {
                 lesson,
                 operator,

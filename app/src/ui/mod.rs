@@ -343,7 +343,9 @@ impl TrainerApp {
                 egui::ScrollArea::vertical().show(ui, |ui| self.right_panel(ui));
             });
         egui::CentralPanel::default().show(ui, |ui| {
-            let frame = Frame::from_sim(self.trainer.sim(), self.trainer.task_frame());
+            let frame = self.trainer.sim().map_or_else(Frame::default, |sim| {
+                Frame::from_sim(sim, self.trainer.task_frame())
+            });
             viewport::show(ui, &mut self.camera, self.home, frame, self.has_gpu);
         });
     }
@@ -376,6 +378,13 @@ impl TrainerApp {
             {
                 self.commands.push(UiCommand::Standby);
             }
+            if ui
+                .button("Re-place object")
+                .on_hover_text("put the object back on its tray at the grasp site (counted)")
+                .clicked()
+            {
+                self.commands.push(UiCommand::ReplaceObject);
+            }
             ui.separator();
             ui.selectable_value(&mut self.mode, Mode::Live, "Live");
             ui.selectable_value(&mut self.mode, Mode::Training, "Training");
@@ -389,10 +398,20 @@ impl TrainerApp {
                 ui.colored_label(egui::Color32::from_rgb(240, 90, 80), format!("error: {e}"));
             }
         });
-        ui.colored_label(
-            egui::Color32::from_rgb(230, 190, 90),
-            self.trainer.adapter_status(),
-        );
+        ui.horizontal_wrapped(|ui| {
+            ui.colored_label(
+                egui::Color32::from_rgb(230, 190, 90),
+                self.trainer.adapter_status(),
+            );
+            ui.separator();
+            let dropped = self.trainer.object_status().is_some_and(|o| o.dropped);
+            let color = if dropped {
+                panels::N_COLOR
+            } else {
+                egui::Color32::from_rgb(200, 200, 210)
+            };
+            ui.colored_label(color, self.trainer.object_line());
+        });
         ui.small(SHORTCUTS);
     }
 
@@ -447,17 +466,24 @@ impl TrainerApp {
             egui::Color32::from_rgb(120, 200, 250),
         );
         let sync = tr.sync();
-        let (text, color) = match sync {
-            tasklib::master::SyncStatus::InSync => ("in sync".to_string(), panels::P_COLOR),
-            tasklib::master::SyncStatus::OutOfSync { cycles } => (
-                format!("out of sync for {cycles} cycle(s)"),
-                panels::N_COLOR,
-            ),
+        let color = if sync.is_in_sync() {
+            panels::P_COLOR
+        } else {
+            panels::N_COLOR
         };
         ui.horizontal(|ui| {
-            ui.label("Sync:");
-            ui.colored_label(color, text);
+            ui.label("Slave:");
+            ui.colored_label(color, sync.to_string());
         });
+        if let Some(held) = tr.inherited_grasp() {
+            ui.colored_label(
+                panels::N_COLOR,
+                format!(
+                    "the slave holds {} from another session: it keeps holding until you release it (Standby)",
+                    held.label()
+                ),
+            );
+        }
         ui.separator();
         ui.heading("Link");
         panels::link(ui, tr);

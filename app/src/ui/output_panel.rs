@@ -40,14 +40,14 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut OutputUi, out: &mut Vec<Ui
             });
         }
         Some(r) => {
-            let s = r.stats();
+            let s = tr.link_stats();
             ui.label(format!(
                 "Output: remote slave {} (the local hand mirrors it)",
                 r.remote()
             ));
             let ms = |v: Option<f64>| v.map_or("–".into(), |v| format!("{:.2} ms", v * 1e3));
             ui.monospace(format!(
-                "sync {:?}  rtt p50 {}  loss {:.0} %  acks {}{}",
+                "slave {}  rtt p50 {}  loss {:.0} %  acks {}{}",
                 s.sync,
                 ms(s.rtt_p50),
                 s.loss * 100.0,

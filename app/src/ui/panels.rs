@@ -40,7 +40,7 @@ pub const SENSOR_NAMES: [&str; 10] = ["a", "b", "c", "d", "e", "f", "g", "h", "i
 /// coloured by its rate class.
 pub fn traces(ui: &mut egui::Ui, tr: &Trainer) {
     let zero_band = tr.handyman_config().zero_band;
-    let points: Vec<_> = tr.history().points().copied().collect();
+    let points: Vec<_> = tr.cycle_log().points().copied().collect();
     let t_end = points.last().map_or(tr.time(), |p| p.t);
     ui.label(format!(
         "Sensor rates a–j (normalized; P green, N red, Z grey, |rate| ≤ {zero_band:.2})"
@@ -53,7 +53,7 @@ pub fn traces(ui: &mut egui::Ui, tr: &Trainer) {
         .show_y(false)
         .include_y(-0.6)
         .include_y(9.6)
-        .include_x(t_end - tr.config().history_s)
+        .include_x(t_end - tr.config().log_s)
         .include_x(t_end)
         .y_axis_formatter(|m, _| {
             let k = 9 - m.value.round() as i64;
@@ -92,7 +92,7 @@ pub fn traces(ui: &mut egui::Ui, tr: &Trainer) {
 
 /// The 12 manipulation scores of the last cycle as bars, with the threshold line.
 pub fn scores(ui: &mut egui::Ui, tr: &Trainer) {
-    let Some(last) = tr.history().last() else {
+    let Some(last) = tr.cycle_log().last() else {
         ui.label("Scores: waiting for the first cycle");
         return;
     };

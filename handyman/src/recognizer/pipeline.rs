@@ -89,16 +89,27 @@ impl Pipeline {
         }
     }
 
-    /// The glove stopped sending or sent garbage: go to standby (releasing), forget input
-    /// history. Returns whether this released something.
+    /// The glove stopped sending or sent garbage: a manipulation stops and the grasp holds —
+    /// nothing is released, since the operator did not ask for it — and the input history is
+    /// forgotten. Returns whether a manipulation was stopped.
     pub fn input_lost(&mut self) -> bool {
         self.recognizer.reset_input();
+        let t = self.master.idle();
+        self.recognizer.observe_state(self.master.state());
+        t.changed()
+    }
+
+    /// The operator's explicit standby (a key, a button): the master goes to standby,
+    /// releasing any object — also one the slave holds from another session. Returns whether
+    /// something was released.
+    pub fn standby(&mut self) -> bool {
+        let inherited = self.master.inherited_grasp().is_some();
         let released = self
             .master
             .apply(Gesture::Standby)
             .is_ok_and(|t| t.released);
         self.recognizer.observe_state(self.master.state());
-        released
+        released || inherited
     }
 
     /// Runs a whole trace, returning one report per cycle.

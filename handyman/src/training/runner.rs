@@ -1,12 +1,17 @@
 //! Running a lesson: one attempt per prompt, each a window of recognition cycles that ends
-//! shortly after the target is recognized (to see what follows) or at a deadline.
+//! shortly after the target is recognized (to see what follows) or at a deadline. Where the
+//! slave side measures the object, each cycle may carry its [`ObjectOutcome`]; the window
+//! then stays open a little longer for the hand to achieve the prompt physically.
 
 use serde::{Deserialize, Serialize};
 
 use crate::operator::live;
 use crate::recognizer::CycleReport;
 use crate::training::lessons::{Lesson, Prompt};
-use crate::training::score::{AttemptScore, ScoreConfig, mean_score, score_attempt};
+use crate::training::outcome::ObjectOutcome;
+use crate::training::score::{
+    AttemptScore, ScoreConfig, attempt_outcome, mean_score, score_attempt_with,
+};
 use tasklib::gesture::Gesture;
 use tasklib::state::MasterState;
 
@@ -19,8 +24,16 @@ pub struct AttemptConfig {
     pub prerequisite_s: f64,
     /// How long the window stays open after the target is recognized (s).
     pub settle_s: f64,
+    /// With measured outcomes, how much longer than `settle_s` the window may stay open for
+    /// the slave to achieve the prompt (close on, hold, move the object) (s).
+    #[serde(default = "default_outcome_wait_s")]
+    pub outcome_wait_s: f64,
     /// How the attempt is scored.
     pub score: ScoreConfig,
+}
+
+fn default_outcome_wait_s() -> f64 {
+    1.0
 }
 
 impl Default for AttemptConfig {
@@ -29,6 +42,7 @@ impl Default for AttemptConfig {
             timeout_s: 6.0,
             prerequisite_s: 2.5,
             settle_s: 0.6,
+            outcome_wait_s: default_outcome_wait_s(),
             score: ScoreConfig::default(),
         }
     }
@@ -43,6 +57,39 @@ struct Attempt {
     deadline: f64,
     recognized_at: Option<f64>,
     cycles: Vec<CycleReport>,
+    /// The object's outcome per cycle (`outcomes[k]` with `cycles[k]`).
+    outcomes: Vec<Option<ObjectOutcome>>,
+    /// Whether any cycle carried an outcome.
+    measured: bool,
+}
+
+impl Attempt {
+    /// Whether the attempt is over at `t` (see [`LessonRun::observe_with`]).
+    fn due(&self, t: f64, cfg: &AttemptConfig) -> bool {
+        if t >= self.deadline {
+            return true;
+        }
+        let Some(t0) = self.recognized_at else {
+            return false;
+        };
+        let since = t - t0;
+        if since < cfg.settle_s {
+            return false;
+        }
+        if !self.measured || since >= cfg.settle_s + cfg.outcome_wait_s {
+            return true;
+        }
+        // Wait for the physical outcome, unless it is already met or lost to a drop.
+        attempt_outcome(
+            self.target,
+            &self.expected,
+            &self.cycles,
+            &self.outcomes,
+            self.start_t,
+            &cfg.score,
+        )
+        .is_none_or(|v| v.achieved || v.dropped)
+    }
 }
 
 /// A lesson being run (see the module doc).
@@ -117,6 +164,8 @@ impl LessonRun {
             deadline,
             recognized_at: None,
             cycles: Vec::new(),
+            outcomes: Vec::new(),
+            measured: false,
         });
         Some(plan)
     }
@@ -126,32 +175,43 @@ impl LessonRun {
         self.current.as_ref().map(|a| (a.deadline - t).max(0.0))
     }
 
-    /// Feeds one recognition cycle. When it ends the attempt (the target was recognized and
+    /// Feeds one recognition cycle without a measured object (a real hand): the attempt is
+    /// scored by recognition alone. When it ends the attempt (the target was recognized and
     /// `settle_s` passed, or the deadline), returns its score and moves to the next prompt.
     pub fn observe(&mut self, r: &CycleReport) -> Option<AttemptScore> {
+        self.observe_with(r, None)
+    }
+
+    /// Feeds one recognition cycle with what the slave measured about the object in it
+    /// (`None` for a cycle without a measurement). Once any cycle of the attempt carried an
+    /// outcome, the attempt is also scored on it (see
+    /// [`score_attempt_with`](crate::training::score_attempt_with)), and after the target's
+    /// recognition and `settle_s` its window stays open up to `outcome_wait_s` longer until
+    /// the prompt is achieved physically (or the object is dropped). Returns the score when
+    /// the cycle ends the attempt, and moves to the next prompt.
+    pub fn observe_with(
+        &mut self,
+        r: &CycleReport,
+        outcome: Option<&ObjectOutcome>,
+    ) -> Option<AttemptScore> {
         let a = self.current.as_mut()?;
         a.cycles.push(*r);
+        a.outcomes.push(outcome.copied());
+        a.measured |= outcome.is_some();
         let t = r.output.t;
         if a.recognized_at.is_none() && r.output.gesture == Some(a.target) && r.rejection.is_none()
         {
             a.recognized_at = Some(t);
         }
-        let done = a
-            .recognized_at
-            .is_some_and(|t0| t - t0 >= self.cfg.settle_s)
-            || t >= a.deadline;
-        done.then(|| self.finish())
+        a.due(t, &self.cfg).then(|| self.finish())
     }
 
     /// Lets time pass without a cycle (a source that paused or ended): at `t` past the
-    /// deadline, or `settle_s` after the recognition, the attempt ends and is scored.
+    /// deadline, or `settle_s` after the recognition (with measured outcomes: once the prompt
+    /// is achieved, or `outcome_wait_s` later), the attempt ends and is scored.
     pub fn tick(&mut self, t: f64) -> Option<AttemptScore> {
         let a = self.current.as_ref()?;
-        let done = a
-            .recognized_at
-            .is_some_and(|t0| t - t0 >= self.cfg.settle_s)
-            || t >= a.deadline;
-        done.then(|| self.finish())
+        a.due(t, &self.cfg).then(|| self.finish())
     }
 
     /// Ends the attempt in progress now and scores it (`None` with no attempt).
@@ -167,8 +227,15 @@ impl LessonRun {
 
     fn finish(&mut self) -> AttemptScore {
         let s = match self.current.take() {
-            Some(a) => score_attempt(a.target, &a.expected, &a.cycles, a.start_t, &self.cfg.score),
-            None => score_attempt(Gesture::Standby, &[], &[], 0.0, &self.cfg.score),
+            Some(a) => score_attempt_with(
+                a.target,
+                &a.expected,
+                &a.cycles,
+                &a.outcomes,
+                a.start_t,
+                &self.cfg.score,
+            ),
+            None => score_attempt_with(Gesture::Standby, &[], &[], &[], 0.0, &self.cfg.score),
         };
         self.results.push(s.clone());
         self.index += 1;
@@ -272,5 +339,99 @@ mod tests {
             s.is_some_and(|s| !s.recognized),
             "the deadline passes without cycles"
         );
+    }
+
+    fn held_at(xt: f32) -> ObjectOutcome {
+        let mut displacement = [0.0; 6];
+        displacement[tasklib::gesture::Dof::XT.index()] = xt;
+        ObjectOutcome {
+            held: true,
+            displacement,
+            dropped: false,
+        }
+    }
+
+    /// A 3:XTP attempt with the master already grasped, recognized at t = 1.0.
+    fn xtp_run() -> (LessonRun, Option<Gesture>, MasterState) {
+        let lesson = lessons::by_id("manip3").unwrap_or_else(|| lessons::all()[0].clone());
+        let mut run = LessonRun::new(lesson, AttemptConfig::default());
+        let mut xtp = None;
+        while let Some(p) = run.prompt() {
+            if p.target.code() == "3:XTP" {
+                xtp = Some(p.target);
+                break;
+            }
+            run.skip();
+        }
+        let grasp = MasterState::Grasp(tasklib::gesture::FingerMode::Three);
+        let plan = run.begin(0.0, grasp).unwrap_or_default();
+        assert_eq!(plan, xtp.into_iter().collect::<Vec<_>>(), "nothing first");
+        (run, xtp, grasp)
+    }
+
+    #[test]
+    fn with_outcomes_the_window_waits_for_the_object_to_move() {
+        let (mut run, xtp, grasp) = xtp_run();
+        let o = held_at(0.0);
+        assert!(
+            run.observe_with(&report(1.0, xtp, grasp), Some(&o))
+                .is_none()
+        );
+        assert!(
+            run.observe_with(&report(1.64, None, grasp), Some(&o))
+                .is_none(),
+            "settled, but the object has not moved yet"
+        );
+        let moved = held_at(3.0);
+        let s = run.observe_with(&report(1.9, None, grasp), Some(&moved));
+        let v = s.as_ref().and_then(|s| s.outcome);
+        assert!(v.is_some_and(|v| v.achieved), "{s:?}");
+        assert!(s.is_some_and(|s| s.score > 90.0));
+    }
+
+    #[test]
+    fn an_outcome_never_met_ends_the_window_after_the_wait_and_is_capped() {
+        let (mut run, xtp, grasp) = xtp_run();
+        let o = held_at(0.0);
+        assert!(
+            run.observe_with(&report(1.0, xtp, grasp), Some(&o))
+                .is_none()
+        );
+        assert!(run.observe_with(&report(2.0, None, grasp), None).is_none());
+        assert!(
+            run.tick(2.5).is_none(),
+            "settle_s + outcome_wait_s is 1.6 s"
+        );
+        let s = run.tick(2.6);
+        assert!(
+            s.as_ref()
+                .is_some_and(|s| s.recognized && s.outcome.is_some_and(|v| !v.achieved)),
+            "{s:?}"
+        );
+        assert!(s.is_some_and(|s| s.score <= 25.0 && s.feedback[0].contains("did not move")));
+    }
+
+    #[test]
+    fn a_drop_ends_the_window_at_once() {
+        let (mut run, xtp, grasp) = xtp_run();
+        assert!(
+            run.observe_with(&report(1.0, xtp, grasp), Some(&held_at(0.0)))
+                .is_none()
+        );
+        let lost = ObjectOutcome {
+            held: false,
+            displacement: [0.0; 6],
+            dropped: true,
+        };
+        let s = run.observe_with(&report(1.64, None, grasp), Some(&lost));
+        assert!(s.is_some_and(|s| s.outcome.is_some_and(|v| v.dropped && !v.achieved)));
+    }
+
+    #[test]
+    fn without_outcomes_the_window_settles_as_before() {
+        let (mut run, xtp, grasp) = xtp_run();
+        assert!(run.observe(&report(1.0, xtp, grasp)).is_none());
+        let s = run.observe(&report(1.64, None, grasp));
+        assert!(s.is_some_and(|s| s.recognized && s.outcome.is_none()));
     }
 }

@@ -1,11 +1,15 @@
 //! Scoring one attempt from the recognizer/master outputs over its window: recognized or not,
 //! time to recognition, false detections, unintended-DoF drift, steadiness — and feedback that
 //! says what went wrong, derived from what was recognized instead and which sensors dominated.
+//! When the slave side measured the object ([`ObjectOutcome`]), the attempt is also judged on
+//! its physical outcome: one recognized that did not hold, move or keep the object is capped
+//! well below a pass.
 
 use serde::{Deserialize, Serialize};
 
 use crate::recognizer::CycleReport;
 use crate::recognizer::table;
+use crate::training::outcome::{self, ObjectOutcome, OutcomeVerdict};
 use crate::training::text::{self, SENSOR_NAMES};
 use tasklib::gesture::{Dof, Gesture};
 use tasklib::state::MasterState;
@@ -31,6 +35,22 @@ pub struct ScoreConfig {
     pub drift_scale: f32,
     /// RMS off-pattern normalized rate that halves the steadiness.
     pub steady_scale: f32,
+    /// The motion along the commanded DoF a manipulation must give the object to achieve
+    /// its prompt (mm or degrees; with measured outcomes only).
+    #[serde(default = "default_min_motion")]
+    pub min_motion: f32,
+    /// The most an attempt that failed its physical outcome (recognized but not achieved,
+    /// or dropped) can score, as a share of `w_recognized`.
+    #[serde(default = "default_unachieved_share")]
+    pub unachieved_share: f32,
+}
+
+fn default_min_motion() -> f32 {
+    2.0
+}
+
+fn default_unachieved_share() -> f32 {
+    0.5
 }
 
 impl Default for ScoreConfig {
@@ -45,6 +65,8 @@ impl Default for ScoreConfig {
             max_time_s: 5.0,
             drift_scale: 4.0,
             steady_scale: 0.5,
+            min_motion: default_min_motion(),
+            unachieved_share: default_unachieved_share(),
         }
     }
 }
@@ -75,6 +97,10 @@ pub struct AttemptScore {
     pub score: f32,
     /// What went well or wrong, in the trainee's words.
     pub feedback: Vec<String>,
+    /// The physical outcome, when the slave side measured the object (`None`: scored by
+    /// recognition alone).
+    #[serde(default)]
+    pub outcome: Option<OutcomeVerdict>,
 }
 
 /// Which sensors a–j belong to the target's pattern (moving them is intended).
@@ -144,17 +170,14 @@ fn weakest_pattern_sensor(target: Gesture, cycles: &[CycleReport]) -> Option<(us
         .map(|(i, t, _)| (i, t))
 }
 
-/// Scores an attempt at `target` over `cycles` (every cycle of the attempt window, in order).
-/// `expected` are the prerequisites performed first (not false detections); `start_t` is when
-/// the prompt was shown.
-pub fn score_attempt(
+/// The first cycle that recognized `target` (unrejected), and when the target became
+/// performable: the last recognition of a prerequisite before it, or `start_t`.
+fn first_hit_and_ready(
     target: Gesture,
     expected: &[Gesture],
     cycles: &[CycleReport],
     start_t: f64,
-    cfg: &ScoreConfig,
-) -> AttemptScore {
-    // When the target became performable: after the last prerequisite was recognized.
+) -> (Option<usize>, f64) {
     let first_hit = cycles
         .iter()
         .position(|c| c.output.gesture == Some(target) && c.rejection.is_none());
@@ -166,6 +189,72 @@ pub fn score_attempt(
         })
         .map(|c| c.output.t)
         .fold(start_t, f64::max);
+    (first_hit, ready_t)
+}
+
+/// The physical verdict of an attempt (see [`score_attempt_with`]); `None` without outcomes.
+pub(crate) fn attempt_outcome(
+    target: Gesture,
+    expected: &[Gesture],
+    cycles: &[CycleReport],
+    outcomes: &[Option<ObjectOutcome>],
+    start_t: f64,
+    cfg: &ScoreConfig,
+) -> Option<OutcomeVerdict> {
+    let (first_hit, ready_t) = first_hit_and_ready(target, expected, cycles, start_t);
+    verdict(target, first_hit.is_some(), cycles, outcomes, ready_t, cfg)
+}
+
+fn verdict(
+    target: Gesture,
+    recognized: bool,
+    cycles: &[CycleReport],
+    outcomes: &[Option<ObjectOutcome>],
+    ready_t: f64,
+    cfg: &ScoreConfig,
+) -> Option<OutcomeVerdict> {
+    let n = outcomes.len().min(cycles.len());
+    let from = cycles[..n]
+        .iter()
+        .position(|c| c.output.t >= ready_t)
+        .unwrap_or(n);
+    outcome::judge(target, recognized, &outcomes[..n], from, cfg.min_motion)
+}
+
+/// Scores an attempt at `target` over `cycles` (every cycle of the attempt window, in order)
+/// by recognition alone. `expected` are the prerequisites performed first (not false
+/// detections); `start_t` is when the prompt was shown.
+pub fn score_attempt(
+    target: Gesture,
+    expected: &[Gesture],
+    cycles: &[CycleReport],
+    start_t: f64,
+    cfg: &ScoreConfig,
+) -> AttemptScore {
+    score_attempt_with(target, expected, cycles, &[], start_t, cfg)
+}
+
+/// [`score_attempt`] that also judges the physical outcome: `outcomes[k]` is what the slave
+/// measured about the object in `cycles[k]` (`None` for a cycle without one; a shorter slice
+/// leaves the rest unmeasured; empty, or `None` everywhere: recognition alone, as
+/// [`score_attempt`]).
+///
+/// With outcomes, a grasp must hold the object at the end; a manipulation must hold it and
+/// move it along the commanded DoF, the commanded way, by at least `cfg.min_motion` from the
+/// start of the target's window (after its prerequisites); standby, formations and the
+/// trigger have no requirement; a drop fails any prompt. An attempt that fails this — while
+/// recognized, or by a drop — scores at most `cfg.unachieved_share × cfg.w_recognized`, and its
+/// feedback says why.
+pub fn score_attempt_with(
+    target: Gesture,
+    expected: &[Gesture],
+    cycles: &[CycleReport],
+    outcomes: &[Option<ObjectOutcome>],
+    start_t: f64,
+    cfg: &ScoreConfig,
+) -> AttemptScore {
+    // When the target became performable: after the last prerequisite was recognized.
+    let (first_hit, ready_t) = first_hit_and_ready(target, expected, cycles, start_t);
     let recognized = first_hit.is_some();
     let time = first_hit
         .and_then(|k| cycles.get(k))
@@ -273,6 +362,13 @@ pub fn score_attempt(
         + cfg.w_false * 0.5f32.powi(false_detections.min(30) as i32)
         + cfg.w_drift / (1.0 + drift / cfg.drift_scale)
         + cfg.w_steady * steadiness;
+    let verdict = verdict(target, recognized, cycles, outcomes, ready_t, cfg);
+    let failed = verdict.is_some_and(|v| !v.achieved && (recognized || v.dropped));
+    let score = if failed {
+        score.min(cfg.unachieved_share * cfg.w_recognized)
+    } else {
+        score
+    };
     let score = score.clamp(0.0, 100.0);
 
     let mut s = AttemptScore {
@@ -287,6 +383,7 @@ pub fn score_attempt(
         unsteady_sensor,
         score,
         feedback: Vec::new(),
+        outcome: verdict,
     };
     let missing = expected.iter().copied().find(|g| {
         !cycles
@@ -306,6 +403,13 @@ fn feedback(
 ) -> Vec<String> {
     let name = text::gesture_name(s.target);
     let mut out = Vec::new();
+    let said = s
+        .outcome
+        .and_then(|v| outcome::feedback(s.target, s.recognized, &v));
+    let achieved = s.outcome.is_none_or(|v| v.achieved);
+    if !achieved && let Some(f) = &said {
+        out.push(f.clone());
+    }
     if let (Some(m), false) = (missing, s.recognized) {
         out.push(format!(
             "{} was never recognized, so {} could not follow: {}",
@@ -341,12 +445,15 @@ fn feedback(
             "{name} recognized after {t:.1} s: make the motion more decisive"
         )),
         Some(t) => {
-            if s.false_detections == 0 {
+            if s.false_detections == 0 && achieved {
                 out.push(format!("Well done: {name} recognized in {t:.1} s"));
             } else {
                 out.push(format!("{name} recognized in {t:.1} s"));
             }
         }
+    }
+    if achieved && let Some(f) = said {
+        out.push(f);
     }
     if let Some((d, v)) = s.worst_drift
         && v > 1.0

@@ -74,12 +74,13 @@ pub struct MasterLinkStats {
     pub dropped: DropCounts,
 }
 
-/// The master's sans-IO link endpoint, wrapping a [`Master`].
+/// The master's sans-IO link endpoint: the datagram layer under a [`Master`] the caller
+/// owns.
 ///
-/// Per cycle: drive the state machine through [`MasterLink::master_mut`] (`apply`/`idle`),
-/// then [`MasterLink::command`] gives the datagram to send; feed every received datagram to
-/// [`MasterLink::receive_ack`]. Times are the master's clock in seconds, supplied by the
-/// caller.
+/// Per cycle: the caller's master builds the command ([`Master::command`]) and
+/// [`MasterLink::command`] wraps it in the datagram to send; every received datagram goes to
+/// [`MasterLink::receive_ack`], whose fresh acks the caller hands to its master
+/// ([`Master::on_ack`]). Times are the master's clock in seconds, supplied by the caller.
 ///
 /// Acks are taken in order (the slave's clock or their last sequence must advance); an
 /// older one is dropped as stale. After a fresh ack with HOLD, commands carry RESUME until
@@ -88,7 +89,6 @@ pub struct MasterLinkStats {
 /// the sequence jumps to just after the slave's, never back.
 #[derive(Debug, Clone)]
 pub struct MasterLink {
-    master: Master,
     key: Option<LinkKey>,
     next_seq: u32,
     exhausted: bool,
@@ -107,15 +107,9 @@ pub struct MasterLink {
 }
 
 impl MasterLink {
-    /// A link endpoint around a fresh master (standby).
+    /// A link endpoint.
     pub fn new(config: MasterLinkConfig) -> Self {
-        Self::with_master(Master::new(), config)
-    }
-
-    /// A link endpoint around `master`.
-    pub fn with_master(master: Master, config: MasterLinkConfig) -> Self {
         Self {
-            master,
             key: config.key,
             next_seq: config.first_seq.max(1),
             exhausted: false,
@@ -132,16 +126,6 @@ impl MasterLink {
             dropped: DropCounts::new(),
             last_command: None,
         }
-    }
-
-    /// The wrapped state machine.
-    pub const fn master(&self) -> &Master {
-        &self.master
-    }
-
-    /// The wrapped state machine, to apply gestures.
-    pub fn master_mut(&mut self) -> &mut Master {
-        &mut self.master
     }
 
     /// The sequence number the next command gets.
@@ -165,9 +149,8 @@ impl MasterLink {
         self.resume
     }
 
-    /// This cycle's command datagram ([`Master::command`] with `dx`), sent at `now`.
-    pub fn command(&mut self, dx: f32, now: f64) -> Datagram {
-        let command = self.master.command(dx);
+    /// The datagram carrying this cycle's `command` (from [`Master::command`]), sent at `now`.
+    pub fn command(&mut self, command: TaskCommand, now: f64) -> Datagram {
         let seq = self.next_seq;
         let d = CommandDatagram {
             seq,
@@ -236,8 +219,9 @@ impl MasterLink {
         }
     }
 
-    /// Handles one received datagram at `now`: a fresh ack updates sync, hold, RTT and the
-    /// clock offset; anything else is dropped and counted.
+    /// Handles one received datagram at `now`: a fresh ack updates hold, RTT and the clock
+    /// offset and is returned (its state goes to the caller's [`Master::on_ack`]); anything
+    /// else is dropped and counted.
     pub fn receive_ack(&mut self, bytes: &[u8], now: f64) -> Result<AckDatagram, DropReason> {
         let res = datagram::decode_ack(bytes, self.key.as_ref())
             .and_then(|ack| self.freshness(&ack).map(|()| ack));
@@ -250,7 +234,6 @@ impl MasterLink {
         };
         self.best = Some((ack.last_seq, ack.slave_time_us));
         self.acks = self.acks.saturating_add(1);
-        self.master.on_ack(ack.state);
         self.slave_hold = ack.hold;
         self.resume = ack.hold;
         self.catch_up(ack.last_seq);
@@ -286,8 +269,8 @@ impl MasterLink {
         &self.rtt
     }
 
-    /// A snapshot of the link's health.
-    pub fn stats(&self) -> MasterLinkStats {
+    /// A snapshot of the link's health, with `master`'s view of the slave's sync.
+    pub fn stats(&self, master: &Master) -> MasterLinkStats {
         let best = self.offsets.iter().min_by(|a, b| a.0.total_cmp(&b.0));
         MasterLinkStats {
             sent: self.sent,
@@ -302,7 +285,7 @@ impl MasterLink {
             rtt_p99: self.rtt.p99(),
             clock_offset: best.map(|b| b.1),
             clock_offset_error: best.map(|b| b.0 / 2.0),
-            sync: self.master.sync(),
+            sync: master.sync(),
             slave_hold: self.slave_hold,
             resyncs: self.resyncs,
             dropped: self.dropped.clone(),

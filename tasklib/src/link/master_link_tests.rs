@@ -9,13 +9,51 @@ fn g(code: &str) -> Gesture {
     code.parse().unwrap()
 }
 
+/// A master with its link end, as a master process holds them.
+struct End {
+    master: Master,
+    link: MasterLink,
+}
+
+impl End {
+    fn new(config: MasterLinkConfig) -> Self {
+        Self {
+            master: Master::new(),
+            link: MasterLink::new(config),
+        }
+    }
+
+    fn master_mut(&mut self) -> &mut Master {
+        &mut self.master
+    }
+
+    fn command(&mut self, dx: f32, now: f64) -> Datagram {
+        let c = self.master.command(dx);
+        self.link.command(c, now)
+    }
+
+    fn receive_ack(&mut self, bytes: &[u8], now: f64) -> Result<AckDatagram, DropReason> {
+        let a = self.link.receive_ack(bytes, now)?;
+        self.master.on_ack(a.state);
+        Ok(a)
+    }
+
+    fn stats(&self) -> MasterLinkStats {
+        self.link.stats(&self.master)
+    }
+
+    fn resuming(&self) -> bool {
+        self.link.resuming()
+    }
+}
+
 fn key() -> LinkKey {
     LinkKey::from_bytes(&[9; 32]).unwrap()
 }
 
 /// One cycle on a perfect link: command out at `t`, arriving `one_way` later on a slave
 /// clock `offset` ahead, ack back after another `one_way`.
-fn cycle(m: &mut MasterLink, s: &mut SlaveLink, t: f64, dx: f32, one_way: f64, offset: f64) {
+fn cycle(m: &mut End, s: &mut SlaveLink, t: f64, dx: f32, one_way: f64, offset: f64) {
     let d = m.command(dx, t);
     let r = s.receive(&d, t + one_way + offset);
     assert!(r.reply);
@@ -26,7 +64,7 @@ fn cycle(m: &mut MasterLink, s: &mut SlaveLink, t: f64, dx: f32, one_way: f64, o
 #[test]
 fn in_sync_with_rtt_and_clock_offset() {
     for key in [None, Some(key())] {
-        let mut m = MasterLink::new(MasterLinkConfig {
+        let mut m = End::new(MasterLinkConfig {
             key: key.clone(),
             first_seq: 1,
         });
@@ -60,7 +98,7 @@ const HOLD: f64 = crate::link::HOLD_AFTER;
 
 #[test]
 fn stale_acks_are_dropped_and_hold_is_resumed() {
-    let mut m = MasterLink::new(MasterLinkConfig::default());
+    let mut m = End::new(MasterLinkConfig::default());
     let mut s = SlaveLink::new(SlaveLinkConfig::default());
     m.master_mut().apply(g("GRASP5")).unwrap();
     cycle(&mut m, &mut s, 0.0, 0.0, 0.001, 0.0);
@@ -105,7 +143,7 @@ fn a_restarted_master_catches_up() {
             key: key.clone(),
             hold_after: HOLD,
         });
-        let mut m = MasterLink::new(MasterLinkConfig {
+        let mut m = End::new(MasterLinkConfig {
             key: key.clone(),
             first_seq: 1,
         });
@@ -115,13 +153,13 @@ fn a_restarted_master_catches_up() {
             t += 0.04;
         }
         // An old master's sequence far ahead (e.g. 30 000 cycles), then a restart at 1.
-        let mut old = MasterLink::new(MasterLinkConfig {
+        let mut old = End::new(MasterLinkConfig {
             key: key.clone(),
             first_seq: 30_000,
         });
         cycle(&mut old, &mut s, t, 0.0, 0.001, 0.0);
         t += 0.04;
-        let mut m = MasterLink::new(MasterLinkConfig {
+        let mut m = End::new(MasterLinkConfig {
             key: key.clone(),
             first_seq: 1,
         });
@@ -146,7 +184,7 @@ fn a_restarted_master_catches_up() {
 
 #[test]
 fn unkeyed_link_recovers_after_more_than_half_the_sequence_space() {
-    let mut m = MasterLink::new(MasterLinkConfig::default());
+    let mut m = End::new(MasterLinkConfig::default());
     let mut s = SlaveLink::new(SlaveLinkConfig::default());
     m.master_mut().apply(g("GRASP5")).unwrap();
     let mut t = 0.0;

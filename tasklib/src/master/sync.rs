@@ -20,6 +20,16 @@
 //! and the slave never sees an illegal transition; after losses, the first fresh ack puts
 //! the master back on a legal path. Reordered datagrams are out of scope here (the UDP link
 //! adds sequence numbers).
+//!
+//! **Inherited grasps.** A slave may hold an object this master never told it to grasp (the
+//! master was restarted, or connected to a slave another session left holding). The master
+//! then keeps the slave holding — it sends the slave's own grasp back — until the operator
+//! releases it explicitly (a standby or formation gesture, [`Master::apply`]); it never opens
+//! that hand just because its own state machine starts in standby.
+//!
+//! **Sync is what the slave acknowledged.** [`Master::sync`] is in sync only when the last
+//! ack matched; after [`LOST_AFTER`] commands without an ack it is [`SyncStatus::NoSlave`]
+//! (nothing ever answered) or [`SyncStatus::Lost`] (a slave answered, then stopped).
 
 use serde::{Deserialize, Serialize};
 
@@ -28,7 +38,11 @@ use crate::slave;
 use crate::state::{SlaveState, TriggerState};
 use crate::wire::TaskCommand;
 
-/// Whether the slave's last acknowledged state matches the master's projection.
+/// Commands without an ack after which the slave counts as absent ([`SyncStatus::NoSlave`],
+/// [`SyncStatus::Lost`]).
+pub const LOST_AFTER: u32 = 3;
+
+/// What the master knows of the slave, from its acknowledgements.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum SyncStatus {
     /// The last ack equals the master's slave-relevant projection.
@@ -38,12 +52,36 @@ pub enum SyncStatus {
         /// Consecutive acks that differed (0 before the first ack).
         cycles: u32,
     },
+    /// No slave has ever acknowledged a command (after [`LOST_AFTER`] commands, or before
+    /// the first).
+    NoSlave,
+    /// A slave acknowledged, then stopped: no ack for [`LOST_AFTER`] commands or more.
+    Lost {
+        /// Commands sent since the last ack.
+        cycles: u32,
+    },
 }
 
 impl SyncStatus {
     /// Whether in sync.
     pub const fn is_in_sync(self) -> bool {
         matches!(self, SyncStatus::InSync)
+    }
+
+    /// Whether a slave is answering (in sync or not).
+    pub const fn is_answering(self) -> bool {
+        matches!(self, SyncStatus::InSync | SyncStatus::OutOfSync { .. })
+    }
+}
+
+impl std::fmt::Display for SyncStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SyncStatus::InSync => f.write_str("in sync"),
+            SyncStatus::OutOfSync { cycles } => write!(f, "out of sync ({cycles} acks)"),
+            SyncStatus::NoSlave => f.write_str("no slave"),
+            SyncStatus::Lost { cycles } => write!(f, "slave lost ({cycles} cycles without an ack)"),
+        }
     }
 }
 
@@ -74,8 +112,22 @@ pub(super) struct Tracker {
     out_of_sync: u32,
     release_pending: bool,
     cycles_since_ack: u32,
+    /// Whether any ack arrived.
+    acked: bool,
+    /// Whether this master sent a grasp since the slave last acked a state without one.
+    sent_grasp: bool,
+    /// A grasp the slave holds that this master never commanded (kept until released).
+    inherited: Option<SlaveState>,
     held_dx: [f32; 6],
     nonfinite_dx: u64,
+}
+
+/// The command that keeps a slave in `held` holding as it is.
+const fn keep(held: SlaveState) -> SlaveState {
+    match held {
+        SlaveState::Manipulate { mode, .. } => SlaveState::Grasp(mode),
+        other => other,
+    }
 }
 
 impl Tracker {
@@ -86,8 +138,18 @@ impl Tracker {
             out_of_sync: 0,
             release_pending: false,
             cycles_since_ack: 0,
+            acked: false,
+            sent_grasp: false,
+            inherited: None,
             held_dx: [0.0; 6],
             nonfinite_dx: 0,
+        }
+    }
+
+    /// The operator released explicitly: an inherited grasp may open now.
+    pub(super) fn on_explicit_release(&mut self) {
+        if self.inherited.take().is_some() {
+            self.release_pending = true;
         }
     }
 
@@ -116,7 +178,11 @@ impl Master {
     pub fn command(&mut self, dx: f32) -> TaskCommand {
         let t = &mut self.sync;
         t.cycles_since_ack = t.cycles_since_ack.saturating_add(1);
+        if let Some(held) = t.inherited {
+            return TaskCommand::new(keep(held));
+        }
         let state = lead(t.last_ack, self.state.slave_projection(), t.release_pending);
+        t.sent_grasp |= state.is_grasping();
         let dx = match state {
             SlaveState::Manipulate { manip, .. } => {
                 let held = &mut t.held_dx[manip.dof.index()];
@@ -139,8 +205,19 @@ impl Master {
         let t = &mut self.sync;
         t.last_ack = ack;
         t.cycles_since_ack = 0;
+        t.acked = true;
         if !ack.is_grasping() {
             t.release_pending = false;
+            t.sent_grasp = false;
+            t.inherited = None;
+        } else if !t.sent_grasp
+            && !t.release_pending
+            && t.inherited.is_none()
+            && !projection.is_grasping()
+        {
+            // The slave holds something this master never asked it to grasp, and the master
+            // is not grasping itself.
+            t.inherited = Some(ack);
         }
         t.status = if ack == projection {
             t.out_of_sync = 0;
@@ -154,9 +231,25 @@ impl Master {
         t.status
     }
 
-    /// The sync status as of the last ack.
+    /// What the master knows of the slave: in or out of sync as of the last ack, or no slave
+    /// / lost when [`LOST_AFTER`] commands went unanswered.
     pub const fn sync(&self) -> SyncStatus {
-        self.sync.status
+        let t = &self.sync;
+        if !t.acked {
+            SyncStatus::NoSlave
+        } else if t.cycles_since_ack >= LOST_AFTER {
+            SyncStatus::Lost {
+                cycles: t.cycles_since_ack,
+            }
+        } else {
+            t.status
+        }
+    }
+
+    /// A grasp the slave holds that this master never commanded, kept until the operator
+    /// releases it (see the module docs).
+    pub const fn inherited_grasp(&self) -> Option<SlaveState> {
+        self.sync.inherited
     }
 
     /// The slave state last acknowledged (standby before any ack).
@@ -329,7 +422,7 @@ mod tests {
             manip: "ZRP".parse().unwrap(),
         })
         .unwrap();
-        assert_eq!(m.sync(), SyncStatus::OutOfSync { cycles: 0 });
+        assert_eq!(m.sync(), SyncStatus::NoSlave, "nothing answered yet");
         let mut s = Slave::new();
         cycle(&mut m, &mut s, Some("3:ZRP"), 5.0, true);
         cycle(&mut m, &mut s, Some("3:ZRP"), 6.0, true);
@@ -369,5 +462,75 @@ mod tests {
         );
         assert_eq!(m.sync(), SyncStatus::InSync);
         assert_eq!(m.last_ack(), SlaveState::Grasp(FingerMode::Five));
+    }
+
+    #[test]
+    fn sync_is_what_the_slave_acknowledged() {
+        let mut m = Master::new();
+        assert_eq!(m.sync(), SyncStatus::NoSlave);
+        for _ in 0..5 {
+            m.command(0.0);
+        }
+        assert_eq!(m.sync(), SyncStatus::NoSlave, "never answered");
+        m.on_ack(SlaveState::Standby);
+        assert_eq!(m.sync(), SyncStatus::InSync);
+        m.command(0.0);
+        m.command(0.0);
+        assert_eq!(
+            m.sync(),
+            SyncStatus::InSync,
+            "two cycles late is still in sync"
+        );
+        m.command(0.0);
+        assert_eq!(m.sync(), SyncStatus::Lost { cycles: LOST_AFTER });
+        assert!(!m.sync().is_answering());
+        assert_eq!(m.sync().to_string(), "slave lost (3 cycles without an ack)");
+        m.on_ack(SlaveState::Standby);
+        assert!(m.sync().is_in_sync(), "back");
+    }
+
+    #[test]
+    fn a_restarted_master_keeps_the_slave_holding_until_an_explicit_release() {
+        // A slave left holding by an earlier session.
+        let mut s = Slave::new();
+        s.receive(TaskCommand::new(SlaveState::Grasp(FingerMode::Three)))
+            .unwrap();
+        s.receive(TaskCommand {
+            state: manip(FingerMode::Three, "XTP"),
+            dx: 8.0,
+        })
+        .unwrap();
+        let mut m = Master::new();
+        // Its first command is lost (or dropped as stale); then the slave's ack arrives.
+        let _ = m.command(0.0);
+        m.on_ack(s.ack());
+        assert_eq!(m.inherited_grasp(), Some(manip(FingerMode::Three, "XTP")));
+        for _ in 0..10 {
+            cycle(&mut m, &mut s, None, 0.0, true);
+        }
+        assert_eq!(
+            s.state(),
+            SlaveState::Grasp(FingerMode::Three),
+            "held, not released"
+        );
+        assert_eq!(s.target(Dof::XT), 8.0, "where the object was left");
+        assert!(
+            !m.sync().is_in_sync(),
+            "the master is in standby, the slave holds"
+        );
+        // A grasp of another kind does not open it either.
+        cycle(&mut m, &mut s, Some("GRASP5"), 0.0, true);
+        assert_eq!(s.state(), SlaveState::Grasp(FingerMode::Three));
+        // The operator's standby does.
+        cycle(&mut m, &mut s, Some("STANDBY"), 0.0, true);
+        assert_eq!(s.state(), SlaveState::Standby);
+        assert_eq!(m.inherited_grasp(), None);
+        cycle(&mut m, &mut s, Some("GRASP5"), 0.0, true);
+        assert_eq!(
+            s.state(),
+            SlaveState::Grasp(FingerMode::Five),
+            "a fresh grasp"
+        );
+        assert_eq!(s.rejections().total(), 0);
     }
 }

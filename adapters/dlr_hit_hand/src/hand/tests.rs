@@ -70,7 +70,10 @@ fn grasps_and_manipulates_a_dummy_hand() {
     assert_eq!(r.phase, Phase::Release);
     assert!(a.task_frame().is_none(), "the task frame goes at once");
     let preshape = crate::config::ApproachPlan::box_for(FingerMode::Three).preshape;
-    assert!((hand.commands()[1].position - preshape[0][1]).abs() < 1e-6, "thumb MCP backs off");
+    assert!(
+        (hand.commands()[1].position - preshape[0][1]).abs() < 1e-6,
+        "thumb MCP backs off"
+    );
     let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 60);
     assert_eq!(r.phase, Phase::Idle);
     assert!(hand.commands().iter().all(|c| c.position == 0.0));

@@ -1,23 +1,22 @@
-//! A remote slave for the app: the master's end of the UDP link (`docs/protocol.md`) as a
-//! small non-blocking object that a logic step calls once per cycle, so the trainer (or any
-//! other loop that owns a [`Master`]) can drive a slave process on another machine —
-//! `taskman slave` beside a real hand — while its own simulation mirrors the same commands.
+//! A slave process over UDP (`docs/protocol.md`): the master's end of the link as a small
+//! non-blocking endpoint that a loop calls once per cycle — `taskman master`, or the trainer
+//! driving `taskman slave` beside a real hand while its own simulation mirrors the commands.
 //!
-//! [`RemoteSlave::send`] builds and sends the cycle's command datagram from the caller's
-//! master; [`RemoteSlave::poll`] takes in whatever acks arrived and feeds the slave's
-//! acknowledged state back to that master (sync). Nothing blocks; times are the caller's
-//! clock in seconds. `taskman master` runs on it.
+//! [`UdpSlave::send`] wraps the cycle's command in a datagram and sends it; [`UdpSlave::acks`]
+//! takes in whatever acks arrived. Nothing blocks; times are the caller's clock in seconds.
 
 use std::net::{SocketAddr, UdpSocket};
 
-use tasklib::link::{LinkKey, MasterLink, MasterLinkConfig, MasterLinkStats};
+use tasklib::link::{AckDatagram, LinkKey, MasterLink, MasterLinkConfig, MasterLinkStats};
 use tasklib::master::Master;
+use tasklib::wire::TaskCommand;
 
+use super::SlaveEndpoint;
 use crate::error::{Error, Result};
 
 /// The master's end of the link to one remote slave.
 #[derive(Debug)]
-pub struct RemoteSlave {
+pub struct UdpSlave {
     socket: UdpSocket,
     link: MasterLink,
     remote: SocketAddr,
@@ -30,7 +29,7 @@ fn io(remote: SocketAddr, what: &str, e: &std::io::Error) -> Error {
     Error::Invalid(format!("link to {remote}: {what}: {e}"))
 }
 
-impl RemoteSlave {
+impl UdpSlave {
     /// A non-blocking socket aimed at `remote`; `key` pairs the link (HMAC tags).
     pub fn connect(remote: SocketAddr, key: Option<LinkKey>) -> Result<Self> {
         let local: SocketAddr = if remote.is_ipv4() {
@@ -58,13 +57,30 @@ impl RemoteSlave {
         })
     }
 
-    /// Sends this cycle's command, built from `master` with displacement `dx` at `now`.
-    /// `master` is updated as building a command updates it (the held Δx per DoF). Returns
-    /// the datagram's length; a failed send (nobody listening yet) is counted, not an error.
-    pub fn send(&mut self, master: &mut Master, dx: f32, now: f64) -> usize {
-        *self.link.master_mut() = master.clone();
-        let d = self.link.command(dx, now);
-        *master = self.link.master().clone();
+    /// The slave's address.
+    pub const fn remote(&self) -> SocketAddr {
+        self.remote
+    }
+
+    /// The sequence number the next command gets.
+    pub const fn next_seq(&self) -> u32 {
+        self.link.next_seq()
+    }
+
+    /// Sends that failed (the slave not listening yet, no route).
+    pub const fn send_errors(&self) -> u64 {
+        self.send_errors
+    }
+
+    /// The socket, to wait on it (`poll(2)`) between cycles.
+    pub const fn socket(&self) -> &UdpSocket {
+        &self.socket
+    }
+}
+
+impl SlaveEndpoint for UdpSlave {
+    fn send(&mut self, command: TaskCommand, now: f64) -> usize {
+        let d = self.link.command(command, now);
         match self.socket.send(&d) {
             Ok(n) => {
                 self.bytes_sent += n as u64;
@@ -77,48 +93,31 @@ impl RemoteSlave {
         }
     }
 
-    /// Takes in every ack waiting on the socket at `now`; each fresh one's slave state goes
-    /// to `master` (its sync). Returns how many were fresh.
-    pub fn poll(&mut self, master: &mut Master, now: f64) -> usize {
-        let mut fresh = 0;
+    fn acks(&mut self, now: f64, out: &mut Vec<AckDatagram>) {
         loop {
             let n = match self.socket.recv(&mut self.buf) {
                 Ok(n) => n,
                 Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
-                // An ICMP error from an earlier send: nothing arrived.
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                // An ICMP error from an earlier send (nobody listening): nothing arrived.
                 Err(_) => continue,
             };
             if let Ok(ack) = self.link.receive_ack(&self.buf[..n], now) {
-                master.on_ack(ack.state);
-                fresh += 1;
+                out.push(ack);
             }
         }
-        fresh
     }
 
-    /// Link health: sync, RTT, loss, clock offset, the slave's hold, drops.
-    pub fn stats(&self) -> MasterLinkStats {
-        self.link.stats()
+    fn stats(&self, master: &Master) -> MasterLinkStats {
+        self.link.stats(master)
     }
 
-    /// The slave's address.
-    pub const fn remote(&self) -> SocketAddr {
-        self.remote
-    }
-
-    /// UDP payload bytes sent so far.
-    pub const fn bytes_sent(&self) -> u64 {
+    fn bytes_sent(&self) -> u64 {
         self.bytes_sent
     }
 
-    /// Sends that failed (the slave not listening yet, no route).
-    pub const fn send_errors(&self) -> u64 {
-        self.send_errors
-    }
-
-    /// The socket, to wait on it (`poll(2)`) between cycles.
-    pub const fn socket(&self) -> &UdpSocket {
-        &self.socket
+    fn describe(&self) -> String {
+        format!("udp {}", self.remote)
     }
 }
 
@@ -140,7 +139,7 @@ mod tests {
             .set_read_timeout(Some(Duration::from_secs(5)))
             .unwrap();
         let mut slave = SlaveLink::new(SlaveLinkConfig::default());
-        let mut remote = RemoteSlave::connect(slave_socket.local_addr().unwrap(), None).unwrap();
+        let mut remote = UdpSlave::connect(slave_socket.local_addr().unwrap(), None).unwrap();
         let mut master = Master::new();
         master.apply(Gesture::Formation(Formation::Three)).unwrap();
         master
@@ -149,7 +148,7 @@ mod tests {
         let mut buf = [0u8; 64];
         for i in 0..5 {
             let t = f64::from(i) * 0.04;
-            assert_eq!(remote.send(&mut master, 0.0, t), 8);
+            assert_eq!(remote.send(master.command(0.0), t), 8);
             let (n, from) = slave_socket.recv_from(&mut buf).unwrap();
             let r = slave.receive(&buf[..n], t);
             assert!(r.reply);
@@ -160,10 +159,13 @@ mod tests {
                 rustix::event::PollFlags::IN,
             )];
             rustix::event::poll(&mut fds, None).unwrap();
-            assert_eq!(remote.poll(&mut master, t + 0.001), 1);
+            let mut acks = Vec::new();
+            remote.acks(t + 0.001, &mut acks);
+            assert_eq!(acks.len(), 1);
+            master.on_ack(acks[0].state);
         }
         assert_eq!(slave.state(), SlaveState::Grasp(FingerMode::Three));
-        let s = remote.stats();
+        let s = remote.stats(&master);
         assert!(s.sync.is_in_sync(), "{s:?}");
         assert_eq!((s.sent, s.acks, s.confirmed), (5, 5, 5));
         assert_eq!(remote.bytes_sent(), 40);

@@ -1,4 +1,4 @@
-//! What the panels plot: a bounded history of recognition cycles, and link statistics.
+//! What the panels plot: a bounded log of recent recognition cycles, and link statistics.
 
 use std::collections::VecDeque;
 
@@ -33,13 +33,13 @@ impl From<&CycleReport> for CyclePoint {
 
 /// The last `capacity` cycles, oldest first.
 #[derive(Debug, Clone)]
-pub struct History {
+pub struct CycleLog {
     points: VecDeque<CyclePoint>,
     capacity: usize,
 }
 
-impl History {
-    /// An empty history keeping at most `capacity` cycles (at least one).
+impl CycleLog {
+    /// An empty log keeping at most `capacity` cycles (at least one).
     pub fn new(capacity: usize) -> Self {
         let capacity = capacity.max(1);
         Self {
@@ -82,33 +82,35 @@ impl History {
     }
 }
 
-/// Statistics of the master → slave link (in-process wire round trip until the UDP link lands).
+/// Statistics of the master → slave link, as the master sends.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LinkStats {
-    /// Frames sent.
+    /// Commands sent (one per recognition cycle).
     pub frames: u64,
-    /// Bytes sent.
+    /// Link payload bytes sent (each command's datagram).
     pub bytes: u64,
     /// Bytes per second of simulated time over the last second.
     pub bytes_per_s: f64,
     /// Simulated time between the last two cycles (s).
     pub cycle_period_s: f64,
-    /// Wall-clock time the last cycle took to recognize, encode, decode and acknowledge (s).
+    /// Wall-clock time the last sample took to recognize and send, acks included (s).
     pub cycle_compute_s: f64,
-    /// Frames the slave refused (illegal transitions).
+    /// Commands the slave refused (illegal transitions), as far as this process can see.
     pub slave_rejections: u64,
-    /// Frames the slave could not decode.
+    /// Datagrams the slave dropped (corrupt, stale, duplicate), as far as this process can
+    /// see.
     pub decode_errors: u64,
-    /// The last frame on the wire.
+    /// The last task frame (task byte + displacement) sent.
     pub last_frame: [u8; 3],
     /// `(time, bytes)` of the frames of the last second, for `bytes_per_s`.
     recent: VecDeque<(f64, u64)>,
 }
 
 impl LinkStats {
-    /// Records a frame of `len` bytes sent at `t` (simulated seconds).
-    pub fn record(&mut self, t: f64, frame: [u8; 3]) {
-        let len = frame.len() as u64;
+    /// Records a command with task frame `frame`, sent in a datagram of `len` bytes at `t`
+    /// (simulated seconds).
+    pub fn record(&mut self, t: f64, frame: [u8; 3], len: usize) {
+        let len = len as u64;
         self.frames += 1;
         self.bytes += len;
         self.last_frame = frame;
@@ -138,8 +140,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn history_is_bounded() {
-        let mut h = History::new(3);
+    fn the_log_is_bounded() {
+        let mut h = CycleLog::new(3);
         for i in 0..5 {
             h.push(CyclePoint {
                 t: f64::from(i),
@@ -158,11 +160,11 @@ mod tests {
     fn bytes_per_second_of_a_steady_link() {
         let mut l = LinkStats::default();
         for k in 0..100 {
-            l.record(f64::from(k) * 0.04, [1, 2, 3]);
+            l.record(f64::from(k) * 0.04, [1, 2, 3], 8);
         }
         assert_eq!(l.frames, 100);
-        assert_eq!(l.bytes, 300);
-        assert!((l.bytes_per_s - 75.0).abs() < 1.0, "{}", l.bytes_per_s);
+        assert_eq!(l.bytes, 800);
+        assert!((l.bytes_per_s - 200.0).abs() < 2.0, "{}", l.bytes_per_s);
         assert!((l.cycle_period_s - 0.04).abs() < 1e-9);
     }
 }

@@ -1,0 +1,108 @@
+//! A slave in this process: the command datagrams are really encoded by the master's link end
+//! and decoded by the slave's ([`crate::slave_side::SlaveSide`]), as over UDP but without a
+//! socket, and the workcell beside the slave runs in simulated time ([`InProcess::advance_to`]).
+
+use tasklib::link::{AckDatagram, MasterLink, MasterLinkConfig, MasterLinkStats, SlaveLinkConfig};
+use tasklib::master::Master;
+use tasklib::wire::TaskCommand;
+use workcell::Workcell;
+
+use super::SlaveEndpoint;
+use crate::slave_side::SlaveSide;
+
+/// The master's link end and a slave side, in one process.
+#[derive(Debug)]
+pub struct InProcess {
+    link: MasterLink,
+    slave: SlaveSide,
+    acks: Vec<AckDatagram>,
+    bytes_sent: u64,
+    /// The slave side's clock (s): never goes back.
+    clock: f64,
+}
+
+impl InProcess {
+    /// A slave driving `cell`, unkeyed, with the default fail-safe hold.
+    pub fn new(cell: Workcell) -> Self {
+        let clock = cell.time();
+        Self {
+            link: MasterLink::new(MasterLinkConfig::default()),
+            slave: SlaveSide::new(cell, SlaveLinkConfig::default()),
+            acks: Vec::new(),
+            bytes_sent: 0,
+            clock,
+        }
+    }
+
+    fn tick(&mut self, t: f64) -> f64 {
+        if t.is_finite() {
+            self.clock = self.clock.max(t);
+        }
+        self.clock
+    }
+
+    /// Runs the workcell's control cycles due by `t` (its clock), at most `max_cycles`;
+    /// returns how many ran. The slave's fail-safe hold watches the same clock.
+    pub fn advance_to(&mut self, t: f64, max_cycles: usize) -> usize {
+        let period = workcell::CONTROL_PERIOD;
+        let mut n = 0;
+        while n < max_cycles && self.slave.cell().time() + 0.5 * period <= t {
+            let now = self.tick(self.slave.cell().time());
+            // An adapter error is kept by the workcell (shown by the window and the status).
+            let _ = self.slave.control(now);
+            n += 1;
+        }
+        n
+    }
+
+    /// The slave side.
+    pub const fn slave(&self) -> &SlaveSide {
+        &self.slave
+    }
+
+    /// The slave side, mutably.
+    pub fn slave_mut(&mut self) -> &mut SlaveSide {
+        &mut self.slave
+    }
+
+    /// The workcell.
+    pub const fn cell(&self) -> &Workcell {
+        self.slave.cell()
+    }
+
+    /// The workcell, mutably.
+    pub fn cell_mut(&mut self) -> &mut Workcell {
+        self.slave.cell_mut()
+    }
+}
+
+impl SlaveEndpoint for InProcess {
+    fn send(&mut self, command: TaskCommand, now: f64) -> usize {
+        let d = self.link.command(command, now);
+        self.bytes_sent += d.len() as u64;
+        let t = self.tick(now);
+        if self.slave.receive(&d, t).reply {
+            let ack = self.slave.ack(t);
+            if let Ok(a) = self.link.receive_ack(&ack, now) {
+                self.acks.push(a);
+            }
+        }
+        d.len()
+    }
+
+    fn acks(&mut self, _now: f64, out: &mut Vec<AckDatagram>) {
+        out.append(&mut self.acks);
+    }
+
+    fn stats(&self, master: &Master) -> MasterLinkStats {
+        self.link.stats(master)
+    }
+
+    fn bytes_sent(&self) -> u64 {
+        self.bytes_sent
+    }
+
+    fn describe(&self) -> String {
+        "in this process".into()
+    }
+}

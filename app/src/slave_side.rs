@@ -1,0 +1,78 @@
+//! The slave's side of the link, once: command datagrams into the sans-IO slave link
+//! (freshness, authentication, the fail-safe hold) and its state machine, whose task the
+//! workcell executes every control cycle. `taskman slave` runs it over UDP in real time, the
+//! in-process endpoint ([`crate::master_side::InProcess`]) in simulated time.
+
+use tasklib::adapter::{CycleReport, TaskInput};
+use tasklib::link::{Datagram, Receipt, SlaveLink, SlaveLinkConfig};
+use tasklib::state::SlaveState;
+use workcell::Workcell;
+
+/// Most slave states remembered in [`SlaveSide::states`].
+const MAX_STATES: usize = 10_000;
+
+/// Slave link + workcell.
+#[derive(Debug)]
+pub struct SlaveSide {
+    link: SlaveLink,
+    cell: Workcell,
+    states: Vec<String>,
+}
+
+impl SlaveSide {
+    /// The slave side of `cell` with a link configured by `config`.
+    pub fn new(cell: Workcell, config: SlaveLinkConfig) -> Self {
+        let link = SlaveLink::new(config);
+        let states = vec![link.state().label()];
+        Self { link, cell, states }
+    }
+
+    /// Takes in one datagram at `now` (the link's clock, s); returns what happened. The ack to
+    /// answer with, when the receipt asks for one, is [`Self::ack`].
+    pub fn receive(&mut self, bytes: &[u8], now: f64) -> Receipt {
+        let receipt = self.link.receive(bytes, now);
+        let label = self.link.state().label();
+        if self.states.last() != Some(&label) && self.states.len() < MAX_STATES {
+            self.states.push(label);
+        }
+        receipt
+    }
+
+    /// The ack (or heartbeat) datagram at `now`.
+    pub fn ack(&self, now: f64) -> Datagram {
+        self.link.ack(now)
+    }
+
+    /// One control cycle at `now` (the link's clock): the fail-safe hold engages if nothing
+    /// fresh arrived in time (a non-finite `now` engages it at once), then the workcell
+    /// executes the slave's task. An adapter error is returned (the workcell keeps it too).
+    pub fn control(&mut self, now: f64) -> workcell::Result<CycleReport> {
+        self.link.poll(now);
+        self.cell.cycle(&TaskInput::from_slave(self.link.slave()))
+    }
+
+    /// The slave link.
+    pub const fn link(&self) -> &SlaveLink {
+        &self.link
+    }
+
+    /// The slave's state.
+    pub const fn state(&self) -> SlaveState {
+        self.link.state()
+    }
+
+    /// The workcell.
+    pub const fn cell(&self) -> &Workcell {
+        &self.cell
+    }
+
+    /// The workcell, mutably (re-place the object, reset).
+    pub fn cell_mut(&mut self) -> &mut Workcell {
+        &mut self.cell
+    }
+
+    /// The slave states entered so far, in order (at most 10 000).
+    pub fn states(&self) -> &[String] {
+        &self.states
+    }
+}

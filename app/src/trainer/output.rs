@@ -1,0 +1,71 @@
+//! Where the trainer's commands go: the local slave and its simulated hand (always), and
+//! optionally a remote slave over UDP (`taskman slave` beside a real hand) — then the remote
+//! one acknowledges and the local hand mirrors the same commands.
+
+use std::net::SocketAddr;
+
+use workcell::Workcell;
+
+use crate::error::Result;
+use crate::master_side::{InProcess, SlaveEndpoint, UdpSlave};
+
+/// The local slave side and an optional remote slave.
+#[derive(Debug)]
+pub struct Output {
+    local: InProcess,
+    remote: Option<UdpSlave>,
+}
+
+impl Output {
+    /// Commands go to `cell`'s slave in this process.
+    pub fn new(cell: Workcell) -> Self {
+        Self {
+            local: InProcess::new(cell),
+            remote: None,
+        }
+    }
+
+    /// The endpoint whose acks the master follows, and the mirror (the local hand while a
+    /// remote slave is connected).
+    pub fn endpoints(&mut self) -> (&mut dyn SlaveEndpoint, Option<&mut dyn SlaveEndpoint>) {
+        match &mut self.remote {
+            Some(r) => (r, Some(&mut self.local)),
+            None => (&mut self.local, None),
+        }
+    }
+
+    /// The endpoint the master follows.
+    pub fn endpoint(&self) -> &dyn SlaveEndpoint {
+        match &self.remote {
+            Some(r) => r,
+            None => &self.local,
+        }
+    }
+
+    /// Sends every command also to the remote slave at `addr`, or (`None`) to the local hand
+    /// only.
+    pub fn set_remote(&mut self, addr: Option<SocketAddr>) -> Result<()> {
+        self.remote = addr.map(|a| UdpSlave::connect(a, None)).transpose()?;
+        Ok(())
+    }
+
+    /// The remote slave, when commands go there too.
+    pub const fn remote(&self) -> Option<&UdpSlave> {
+        self.remote.as_ref()
+    }
+
+    /// The local slave side.
+    pub const fn local(&self) -> &InProcess {
+        &self.local
+    }
+
+    /// The local slave side, mutably.
+    pub fn local_mut(&mut self) -> &mut InProcess {
+        &mut self.local
+    }
+
+    /// Replaces the local hand's workcell (a fresh slave too); the remote slave stays.
+    pub fn replace_local(&mut self, cell: Workcell) {
+        self.local = InProcess::new(cell);
+    }
+}
