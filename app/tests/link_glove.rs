@@ -12,7 +12,7 @@ use inputs::emulator::{EmulatorConfig, GloveEmulator, raw_from_trace};
 #[test]
 fn a_cyberglove_on_a_pty_drives_the_slave_through_the_master() {
     let script = "FORM3,GRASP3,3:YTP*0.5,FORM3,STANDBY";
-    let trace = taskman::cli::rig::session_trace(script, 3, 100.0).unwrap();
+    let trace = taskman::cli::session::session_trace(script, 3, 100.0).unwrap();
     let frames = raw_from_trace(&trace.samples, &Calibration::nominal_raw()).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let link = dir.path().join("glove");

@@ -7,7 +7,9 @@ mod common;
 
 use common::Proc;
 use serde_json::Value;
-use taskman::cli::rig::{self, ACCEPTANCE_SCRIPT, SlaveRig};
+use taskman::cli::session::{self, ACCEPTANCE_SCRIPT};
+use taskman::master_side::InProcess;
+use workcell::{Workcell, WorkcellConfig};
 
 const SEED: u64 = 3;
 
@@ -42,18 +44,16 @@ fn master_and_slave_processes_complete_a_session_like_the_in_process_run() {
     let exit = lines.last().unwrap();
     println!("master: {done}\nslave: {exit}");
 
-    // The in-process run of the same operator and script (simulated time, no link).
-    let trace = rig::session_trace(ACCEPTANCE_SCRIPT, SEED, 100.0).unwrap();
-    let (adapter, model) = rig::HandAdapter::load("builtin:dlr_hit_hand").unwrap();
-    let out = rig::Output::sim(&model, "box")
-        .unwrap()
-        .with_gravity_on_grasp(true);
-    let mut reference = SlaveRig::new(adapter, out);
-    let reference = rig::run_in_process(&trace, &mut reference).unwrap();
+    // The in-process run of the same operator and script (simulated time, the same link
+    // datagrams passed in memory).
+    let trace = session::session_trace(ACCEPTANCE_SCRIPT, SEED, 100.0).unwrap();
+    let mut side = InProcess::new(Workcell::new(WorkcellConfig::default()).unwrap());
+    let reference = session::run_in_process(&trace, &mut side).unwrap();
     println!("in-process: {}", serde_json::to_string(&reference).unwrap());
 
     // The link: in sync, nothing lost or rejected on loopback, every command applied.
     assert_eq!(done["sync"], true, "{done}");
+    assert_eq!(done["slave"], "in sync", "{done}");
     assert_eq!(done["link"]["sent"], exit["received"], "{done} {exit}");
     assert_eq!(exit["rejected"], serde_json::json!({}), "{exit}");
     assert!(done["rtt_p50_ms"].as_f64().unwrap() < 50.0, "{done}");
@@ -66,8 +66,8 @@ fn master_and_slave_processes_complete_a_session_like_the_in_process_run() {
     // in-process run, and was not dropped.
     let object = &exit["object"];
     let reference_object = reference.object.unwrap();
-    assert_eq!(object["dropped"], false, "{object}");
-    assert!(!reference_object.dropped, "{reference_object:?}");
+    assert_eq!(object["drops"], 0, "{object}");
+    assert_eq!(reference_object.drops, 0, "{reference_object:?}");
     let (pos, neg) = (
         floats(&object["peak_positive"]),
         floats(&object["peak_negative"]),
@@ -102,22 +102,17 @@ fn master_and_slave_processes_complete_a_session_like_the_in_process_run() {
 fn survey_in_process() {
     let script = std::env::var("SCRIPT").unwrap_or_else(|_| ACCEPTANCE_SCRIPT.into());
     for seed in [1u64, 2, 3, 4, 5, 6] {
-        for gravity in [true, false] {
-            let (adapter, model) = rig::HandAdapter::load("builtin:dlr_hit_hand").unwrap();
-            let out = rig::Output::sim(&model, "box")
-                .unwrap()
-                .with_gravity_on_grasp(gravity);
-            let mut r = SlaveRig::new(adapter, out);
-            let trace = rig::session_trace(&script, seed, 100.0).unwrap();
-            let run = rig::run_in_process(&trace, &mut r).unwrap();
-            let o = run.object.unwrap();
-            println!(
-                "SURVEY seed {seed} gravity {gravity}: dropped {} + {:?} - {:?} states {}",
-                o.dropped,
-                o.peak_positive,
-                o.peak_negative,
-                run.states.join(" ")
-            );
-        }
+        let mut side = InProcess::new(Workcell::new(WorkcellConfig::default()).unwrap());
+        let trace = session::session_trace(&script, seed, 100.0).unwrap();
+        let run = session::run_in_process(&trace, &mut side).unwrap();
+        let o = run.object.unwrap();
+        println!(
+            "SURVEY seed {seed}: drops {} re-placed {} + {:?} - {:?} states {}",
+            o.drops,
+            o.replaced,
+            o.peak_positive,
+            o.peak_negative,
+            run.states.join(" ")
+        );
     }
 }

@@ -23,7 +23,7 @@ fn the_trainer_drives_a_remote_slave_and_mirrors_it_locally() {
             tasklib::state::SlaveState::Grasp(_) | tasklib::state::SlaveState::Manipulate { .. }
         );
     }
-    let stats = tr.remote().unwrap().stats();
+    let stats = tr.link_stats();
     println!("link: {stats:?}");
     assert!(stats.sent > 500, "{stats:?}");
     assert!(stats.acks > 0, "the remote slave answers: {stats:?}");
@@ -40,4 +40,48 @@ fn the_trainer_drives_a_remote_slave_and_mirrors_it_locally() {
     let states = common::states(&exit);
     assert!(states.contains(&"GRASP3"), "{states:?}");
     assert!(states.iter().any(|s| s.starts_with("3:")), "{states:?}");
+}
+
+#[test]
+fn with_nothing_listening_the_trainer_says_no_slave_and_lost_when_it_dies() {
+    // A port nobody listens on.
+    let free = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let addr = free.local_addr().unwrap();
+    drop(free);
+    let mut tr = Trainer::new(TrainerConfig::default()).unwrap();
+    tr.set_remote(Some(addr)).unwrap();
+    for _ in 0..50 {
+        tr.step(0.04).unwrap();
+    }
+    assert_eq!(
+        tr.sync(),
+        tasklib::master::SyncStatus::NoSlave,
+        "{}",
+        tr.sync()
+    );
+    assert_eq!(tr.sync().to_string(), "no slave");
+    // A slave that answers, then is killed: lost.
+    let (mut slave, addr) = common::slave(&["--output", "sim", "--duration", "120"]);
+    tr.set_remote(Some(addr.parse().unwrap())).unwrap();
+    let mut answered = false;
+    for _ in 0..2000 {
+        tr.step(0.04).unwrap();
+        if tr.sync().is_answering() {
+            answered = true;
+            break;
+        }
+        // Acks come back in real time; give them a moment without sleeping blind.
+        std::thread::yield_now();
+    }
+    assert!(answered, "{}", tr.sync());
+    slave.child.kill().unwrap();
+    slave.child.wait().unwrap();
+    for _ in 0..10 {
+        tr.step(0.04).unwrap();
+    }
+    assert!(
+        matches!(tr.sync(), tasklib::master::SyncStatus::Lost { .. }),
+        "{}",
+        tr.sync()
+    );
 }

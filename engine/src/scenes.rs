@@ -1,9 +1,9 @@
-//! Benchmark and test scenes shared by `taskman bench sim` and the end-to-end tests.
+//! Benchmark scenes of `taskman bench sim`, and what they report.
 //!
-//! - [`Scene::Hand`]: every joint follows a periodic pattern inside its limits.
-//! - [`Scene::Grasp3`]: thumb, index and middle close on a 5 cm, 0.1 kg box (friction 1)
-//!   with gravity off, then hold it under gravity; reports the slip of the box relative to
-//!   the index fingertip over the last 4 s of the hold.
+//! - [`Scene::Hand`] ([`run_hand`]): every joint follows a periodic pattern inside its limits.
+//! - [`Scene::Grasp3`]: a grasp holding its object under gravity runs on a workcell (its
+//!   adapter closes the hand), in `workcell::bench`; it reports through the same
+//!   [`SceneReport`] and times its steps with the same [`StepTimer`].
 //!
 //! World frame = palm frame at rest: fingers along +z, palmar side +x, index side +y.
 //! Gravity "down" is −z (along the fingers, towards the wrist); "sideways" is −y (across them).
@@ -15,7 +15,6 @@ use serde::Serialize;
 use crate::control::Impedance;
 use crate::error::{Error, Result};
 use crate::model::HandModel;
-use crate::objects::ObjectSpec;
 use crate::sim::{Sim, SimConfig};
 use rapier3d::math::Vec3;
 
@@ -97,8 +96,8 @@ pub struct SceneReport {
     /// Steps per second of this thread's CPU time (Linux; `null` elsewhere): unlike
     /// `steps_per_s`, unaffected by other processes competing for the cores.
     pub steps_per_cpu_s: Option<f64>,
-    /// Box motion relative to the index fingertip over the last 4 s of the hold (mm); `null`
-    /// for scenes without an object.
+    /// Motion of the held object relative to the (fixed) palm over the last 4 s of the hold
+    /// (mm); `null` for scenes without an object.
     pub slip_mm: Option<f64>,
     /// Whether the box was dropped; `null` for scenes without an object.
     pub object_dropped: Option<bool>,
@@ -112,7 +111,9 @@ pub struct SceneReport {
     pub multibodies: usize,
 }
 
-struct Timer {
+/// Times physics steps: wall and thread CPU time, steps taken, largest mimic coupling error.
+#[derive(Debug, Clone, Default)]
+pub struct StepTimer {
     wall: f64,
     cpu: Option<f64>,
     steps: u64,
@@ -126,46 +127,75 @@ fn thread_cpu_seconds() -> Option<f64> {
     Some(ns * 1e-9)
 }
 
-impl Timer {
-    fn run(&mut self, sim: &mut Sim, n: usize, dt: f32) {
+impl StepTimer {
+    /// Runs `n` steps of `dt` on `sim`, timed.
+    pub fn run(&mut self, sim: &mut Sim, n: usize, dt: f32) {
+        self.time(n as u64, || {
+            for _ in 0..n {
+                sim.step(dt);
+            }
+        });
+        self.max_coupling = self.max_coupling.max(sim.max_coupling_error());
+    }
+
+    /// Times `f`, which runs `steps` physics steps (and whatever drives them).
+    pub fn time(&mut self, steps: u64, f: impl FnOnce()) {
         let c0 = thread_cpu_seconds();
         let t0 = Instant::now();
-        for _ in 0..n {
-            sim.step(dt);
-            self.max_coupling = self.max_coupling.max(sim.max_coupling_error());
-        }
+        f();
         self.wall += t0.elapsed().as_secs_f64();
         if let (Some(a), Some(b)) = (c0, thread_cpu_seconds()) {
             self.cpu = Some(self.cpu.unwrap_or(0.0) + (b - a));
         }
-        self.steps += n as u64;
+        self.steps += steps;
+    }
+
+    /// Notes a coupling error seen between timed runs.
+    pub fn note_coupling(&mut self, err: f32) {
+        self.max_coupling = self.max_coupling.max(err);
+    }
+
+    /// The report of a run of `scene` on `sim` with steps of `dt` under `gravity`.
+    pub fn report(
+        &self,
+        scene: Scene,
+        sim: &Sim,
+        dt: f32,
+        gravity: GravityDir,
+        object: Option<(f64, bool)>,
+    ) -> SceneReport {
+        let sim_seconds = self.steps as f64 * f64::from(dt);
+        let wall = self.wall.max(1e-9);
+        SceneReport {
+            scene,
+            hand: sim.model().name.clone(),
+            dt,
+            gravity,
+            steps: self.steps,
+            sim_seconds,
+            wall_seconds: self.wall,
+            steps_per_s: self.steps as f64 / wall,
+            real_time_factor: sim_seconds / wall,
+            steps_per_cpu_s: self.cpu.map(|c| self.steps as f64 / c.max(1e-9)),
+            slip_mm: object.map(|o| o.0),
+            object_dropped: object.map(|o| o.1),
+            max_coupling_error_rad: f64::from(self.max_coupling),
+            non_finite: sim.has_non_finite_state(),
+            dof: sim.dof_info().len(),
+            multibodies: sim.num_hand_multibodies(),
+        }
     }
 }
 
-fn finger_dof(sim: &Sim, finger: &str) -> Vec<usize> {
-    sim.dof_info()
-        .iter()
-        .enumerate()
-        .filter(|(_, j)| j.name.starts_with(finger))
-        .map(|(i, _)| i)
-        .collect()
-}
-
-/// How far beyond the contact configuration the grasp targets lie, `[abduction, MCP, PIP]`
-/// (rad), so each finger presses with `stiffness · overshoot`.
-const GRASP_OVERSHOOT: [f32; 3] = [0.0, 0.3, 0.15];
-/// Grasp stiffness (N·m/rad) and torque cap (N·m).
-const GRASP_STIFFNESS: f32 = 2.0;
-const GRASP_MAX_EFFORT: f32 = 0.6;
-/// Grasp damping (N·m·s/rad): slows the approach so the impact on the box does not strain the
-/// PIP/DIP coupling (0.02 gave 0.86 mrad of coupling error during closing, 0.1 gives 0.14).
-const GRASP_DAMPING: f32 = 0.1;
-/// Box centre at the start of `grasp3` (world = palm frame, metres): where the built-in hand's
-/// thumb, index and middle caps touch it ([`crate::builtin::DLR_BOX_GRASP`]).
-pub const GRASP3_BOX: [f32; 3] = crate::builtin::DLR_BOX_GRASP.centre;
-
-/// Runs a scene on `model`.
-pub fn run_scene(model: &HandModel, params: &SceneParams) -> Result<SceneReport> {
+/// Runs the hand scene ([`Scene::Hand`]) on `model`: every joint through a periodic pattern
+/// inside its limits, commands changing every 40 ms. Any other scene is an error naming where
+/// it runs.
+pub fn run_hand(model: &HandModel, params: &SceneParams) -> Result<SceneReport> {
+    if params.scene != Scene::Hand {
+        return Err(Error::Invalid(
+            "the grasp3 scene runs on a workcell (workcell::bench), not on a bare hand".into(),
+        ));
+    }
     if !(params.dt.is_finite() && params.dt > 0.0 && params.dt <= 0.05) {
         return Err(Error::Invalid(format!(
             "dt {} outside (0, 0.05] s",
@@ -180,144 +210,39 @@ pub fn run_scene(model: &HandModel, params: &SceneParams) -> Result<SceneReport>
     }
     let dt = params.dt;
     let steps = |s: f64| (s / f64::from(dt)).round() as usize;
-    let mut timer = Timer {
-        wall: 0.0,
-        cpu: None,
-        steps: 0,
-        max_coupling: 0.0,
-    };
-    let (mut sim, slip, dropped) = match params.scene {
-        Scene::Hand => {
-            let mut sim = Sim::new(
-                model,
-                &SimConfig {
-                    gravity: params.gravity.vector(),
-                    ..SimConfig::default()
-                },
-            )?;
-            let n = sim.dof_info().len();
-            let total = steps(params.seconds);
-            let chunk = steps(0.04).max(1); // a 40 ms command cycle
-            let mut done = 0;
-            while done < total {
-                let t = sim.time() as f32;
-                for i in 0..n {
-                    let j = &sim.dof_info()[i];
-                    let (lo, hi) = if j.lower.is_finite() && j.upper.is_finite() {
-                        (j.lower, j.upper)
-                    } else {
-                        (-1.0, 1.0)
-                    };
-                    let phase = i as f32 * 0.7;
-                    let s = 0.5 + 0.45 * (std::f32::consts::TAU * 0.5 * t + phase).sin();
-                    let mut c = sim.impedance(i).unwrap_or(Impedance::hold(0.0, 1.0));
-                    c.target = lo + (hi - lo) * s;
-                    sim.set_impedance(i, c)?;
-                }
-                let k = chunk.min(total - done);
-                timer.run(&mut sim, k, dt);
-                done += k;
-            }
-            (sim, None, None)
-        }
-        Scene::Grasp3 => {
-            let (sim, slip, dropped) = grasp3(model, params, &mut timer)?;
-            (sim, Some(slip), Some(dropped))
-        }
-    };
-    let non_finite = sim.has_non_finite_state();
-    let sim_seconds = timer.steps as f64 * f64::from(dt);
-    let wall = timer.wall.max(1e-9);
-    sim.pause();
-    Ok(SceneReport {
-        scene: params.scene,
-        hand: model.name.clone(),
-        dt,
-        gravity: params.gravity,
-        steps: timer.steps,
-        sim_seconds,
-        wall_seconds: timer.wall,
-        steps_per_s: timer.steps as f64 / wall,
-        real_time_factor: sim_seconds / wall,
-        steps_per_cpu_s: timer.cpu.map(|c| timer.steps as f64 / c.max(1e-9)),
-        slip_mm: slip,
-        object_dropped: dropped,
-        max_coupling_error_rad: f64::from(timer.max_coupling),
-        non_finite,
-        dof: sim.dof_info().len(),
-        multibodies: sim.num_hand_multibodies(),
-    })
-}
-
-fn grasp3(model: &HandModel, params: &SceneParams, timer: &mut Timer) -> Result<(Sim, f64, bool)> {
-    let dt = params.dt;
-    let steps = |s: f64| (s / f64::from(dt)).round() as usize;
+    let mut timer = StepTimer::default();
     let mut sim = Sim::new(
         model,
         &SimConfig {
-            gravity: Vec3::ZERO,
+            gravity: params.gravity.vector(),
             ..SimConfig::default()
         },
     )?;
-    let fingers = ["thumb", "index", "middle"];
-    for f in fingers {
-        if finger_dof(&sim, f).is_empty() {
-            return Err(Error::Invalid(format!(
-                "grasp3 needs joints named {f}_* (the built-in hand's naming); `{}` has none",
-                model.name
-            )));
+    let n = sim.dof_info().len();
+    let total = steps(params.seconds);
+    let chunk = steps(0.04).max(1); // a 40 ms command cycle
+    let mut done = 0;
+    while done < total {
+        let t = sim.time() as f32;
+        for i in 0..n {
+            let j = &sim.dof_info()[i];
+            let (lo, hi) = if j.lower.is_finite() && j.upper.is_finite() {
+                (j.lower, j.upper)
+            } else {
+                (-1.0, 1.0)
+            };
+            let phase = i as f32 * 0.7;
+            let s = 0.5 + 0.45 * (std::f32::consts::TAU * 0.5 * t + phase).sin();
+            let mut c = sim.impedance(i).unwrap_or(Impedance::hold(0.0, 1.0));
+            c.target = lo + (hi - lo) * s;
+            sim.set_impedance(i, c)?;
         }
+        let k = chunk.min(total - done);
+        timer.run(&mut sim, k, dt);
+        done += k;
     }
-    let index_tip = model
-        .link_index("index_tip")
-        .or_else(|| model.link_index("index_distal"))
-        .ok_or_else(|| Error::Unknown {
-            kind: "link",
-            name: "index_tip".into(),
-        })?;
-    let index_tip_name = model.links[index_tip].name.clone();
-    let grasp = crate::builtin::DLR_BOX_GRASP;
-    let box_pose = grasp.pose();
-    let obj = sim.add_object(&ObjectSpec::cube("box", grasp.size, 0.1, box_pose));
-    for (f, contact) in fingers.iter().zip(grasp.contact) {
-        for i in finger_dof(&sim, f) {
-            let name = sim.dof_info()[i].name.clone();
-            let target = ["_abd", "_mcp", "_pip"]
-                .iter()
-                .position(|s| name.ends_with(s))
-                .map_or(0.0, |j| contact[j] + GRASP_OVERSHOOT[j]);
-            let max_effort = sim.dof_info()[i].max_effort.clamp(0.05, GRASP_MAX_EFFORT);
-            sim.set_impedance(
-                i,
-                Impedance {
-                    target,
-                    stiffness: GRASP_STIFFNESS,
-                    damping: GRASP_DAMPING,
-                    max_effort,
-                },
-            )?;
-        }
-    }
-    // Close with gravity off.
-    timer.run(&mut sim, steps(0.6), dt);
-    // Hold under gravity.
-    sim.set_gravity(params.gravity.vector());
-    let hold = params.seconds;
-    let window = hold.min(4.0);
-    let start_box = sim.object_pose(obj)?.translation;
-    timer.run(&mut sim, steps(hold - window), dt);
-    let rel = |sim: &Sim| -> Result<Vec3> {
-        let tip = sim.link_pose(&index_tip_name)?;
-        Ok(tip.inverse_transform_point(sim.object_pose(obj)?.translation))
-    };
-    let r0 = rel(&sim)?;
-    timer.run(&mut sim, steps(window), dt);
-    let r1 = rel(&sim)?;
-    let slip_mm = f64::from((r1 - r0).length()) * 1000.0;
-    let end_box = sim.object_pose(obj)?.translation;
-    let touching = sim.link_contacts().iter().filter(|c| c.in_contact).count();
-    let dropped = (end_box - start_box).length() > 0.02 || touching < 2 || !end_box.is_finite();
-    Ok((sim, slip_mm, dropped))
+    sim.pause();
+    Ok(timer.report(Scene::Hand, &sim, dt, params.gravity, None))
 }
 
 #[cfg(test)]
@@ -325,17 +250,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn grasp3_short_run_reports() -> Result<()> {
+    fn the_hand_scene_reports_and_grasp3_is_sent_to_the_workcell() -> Result<()> {
         let m = crate::builtin::dlr_hit_hand()?;
-        let r = run_scene(
-            &m,
-            &SceneParams {
-                seconds: 1.0,
-                ..SceneParams::default()
-            },
-        )?;
-        println!("{r:?}");
-        assert!(r.slip_mm.is_some() && !r.non_finite);
+        let params = SceneParams {
+            scene: Scene::Hand,
+            seconds: 0.5,
+            ..SceneParams::default()
+        };
+        let r = run_hand(&m, &params)?;
+        assert_eq!(r.steps, 500);
+        assert!(r.slip_mm.is_none() && !r.non_finite);
+        let e = run_hand(&m, &SceneParams::default()).unwrap_err();
+        assert!(e.to_string().contains("workcell"), "{e}");
         Ok(())
     }
 }

@@ -32,6 +32,8 @@ pub enum Gravity {
     On,
     /// The same as `on` (kept for scripts: objects used to weigh from the first hold on).
     OnGrasp,
+    /// Along −y, across the fingers (the benchmarks' hardest case); the tray tilts with it.
+    Sideways,
     /// Zero gravity throughout.
     Off,
 }
@@ -550,6 +552,7 @@ fn build(
 ) -> Result<(Sim, Option<Box<Placed>>)> {
     let g = match config.gravity {
         Gravity::On | Gravity::OnGrasp => Vec3::new(0.0, 0.0, -GRAVITY),
+        Gravity::Sideways => Vec3::new(0.0, -GRAVITY, 0.0),
         Gravity::Off => Vec3::ZERO,
     };
     let mut sim = Sim::new(

@@ -21,6 +21,7 @@
 //! # Ok::<(), workcell::Error>(())
 //! ```
 
+pub mod bench;
 pub mod cell;
 pub mod error;
 pub mod hand;

@@ -1,8 +1,10 @@
 //! `taskman bench`: benchmarks (`taskman bench sim`, more to come).
 
 use anyhow::Context;
-use engine::scenes::{GravityDir, Scene, SceneParams, run_scene};
+use engine::scenes::{GravityDir, Scene, SceneParams, run_hand};
 use engine::urdf::LoadOptions;
+use tasklib::FingerMode;
+use workcell::WorkcellConfig;
 
 /// Arguments of `taskman bench`.
 #[derive(Debug, clap::Args)]
@@ -27,7 +29,8 @@ pub enum Bench {
 pub enum SceneArg {
     /// All joints through a periodic pattern.
     Hand,
-    /// Thumb, index and middle grasp and hold a 5 cm box.
+    /// The hand's adapter grasps the box from its tray (3 fingers by default, `--mode`) and
+    /// holds it under gravity.
     Grasp3,
 }
 
@@ -43,9 +46,12 @@ pub enum GravityArg {
 /// Arguments of `taskman bench sim`.
 #[derive(Debug, clap::Args)]
 pub struct SimArgs {
-    /// Hand: `builtin:dlr_hit_hand` or a URDF path.
+    /// Hand: `builtin:dlr_hit_hand` or a URDF path (any hand whose adapter grasps a box).
     #[arg(long, default_value = engine::builtin::DEFAULT_HAND)]
     pub hand: String,
+    /// The grasp of the `grasp3` scene (2, 3 or 5 fingers).
+    #[arg(long, default_value = "3")]
+    pub mode: FingerMode,
     /// Scene.
     #[arg(long, value_enum, default_value = "grasp3")]
     pub scene: SceneArg,
@@ -72,7 +78,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 }
 
 fn sim(a: &SimArgs) -> anyhow::Result<()> {
-    let model = engine::builtin::load_hand(&a.hand, &LoadOptions::default())?;
     let params = SceneParams {
         scene: match a.scene {
             SceneArg::Hand => Scene::Hand,
@@ -85,7 +90,21 @@ fn sim(a: &SimArgs) -> anyhow::Result<()> {
             GravityArg::Sideways => GravityDir::Sideways,
         },
     };
-    let r = run_scene(&model, &params).with_context(|| format!("bench sim on {}", a.hand))?;
+    let r = match params.scene {
+        Scene::Hand => {
+            let model = engine::builtin::load_hand(&a.hand, &LoadOptions::default())
+                .with_context(|| format!("--hand {}", a.hand))?;
+            run_hand(&model, &params)?
+        }
+        Scene::Grasp3 => workcell::bench::grasp_hold(
+            &WorkcellConfig {
+                hand: a.hand.clone(),
+                mode: a.mode,
+                ..WorkcellConfig::default()
+            },
+            &params,
+        )?,
+    };
     if a.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
         return Ok(());

@@ -78,7 +78,7 @@ pub struct Frame {
     pub link_frames: bool,
     /// How many of the first items are the hand and its objects; later ones are scenery (the
     /// tray, the floor), left out of [`Frame::bounds`].
-    subject: Option<usize>,
+    pub subject: Option<usize>,
 }
 
 impl Default for Frame {

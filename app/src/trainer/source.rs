@@ -65,7 +65,7 @@ impl Demo {
 #[derive(Debug)]
 enum Feed {
     Demo(Demo),
-    Live(LiveInput),
+    Live(Box<LiveInput>),
 }
 
 /// One step's next sample.
@@ -102,7 +102,7 @@ impl GuardedSource {
 
     /// A live input, starting at trainer time `now`.
     pub fn live(input: LiveInput, now: f64) -> Self {
-        Self::with(Feed::Live(input), now)
+        Self::with(Feed::Live(Box::new(input)), now)
     }
 
     fn with(feed: Feed, now: f64) -> Self {
@@ -196,7 +196,7 @@ impl GuardedSource {
     /// The live input, if this is one (not the demo).
     pub fn live_input(&self) -> Option<&LiveInput> {
         match &self.feed {
-            Feed::Live(l) => Some(l),
+            Feed::Live(l) => Some(l.as_ref()),
             Feed::Demo(_) => None,
         }
     }
@@ -204,7 +204,7 @@ impl GuardedSource {
     /// The live input, mutably.
     pub fn live_input_mut(&mut self) -> Option<&mut LiveInput> {
         match &mut self.feed {
-            Feed::Live(l) => Some(l),
+            Feed::Live(l) => Some(l.as_mut()),
             Feed::Demo(_) => None,
         }
     }
@@ -213,8 +213,10 @@ impl GuardedSource {
     pub fn operator_mut(&mut self) -> Option<&mut LiveOperator> {
         match &mut self.feed {
             Feed::Demo(d) => Some(d.op.as_mut()),
-            Feed::Live(LiveInput::Synthetic(op)) => Some(op.as_mut()),
-            Feed::Live(_) => None,
+            Feed::Live(l) => match l.as_mut() {
+                LiveInput::Synthetic(op) => Some(op.as_mut()),
+                _ => None,
+            },
         }
     }
 
@@ -222,8 +224,10 @@ impl GuardedSource {
     pub fn truth(&self) -> &str {
         match &self.feed {
             Feed::Demo(d) => d.op.label(),
-            Feed::Live(LiveInput::Synthetic(op)) => op.label(),
-            Feed::Live(_) => "",
+            Feed::Live(l) => match l.as_ref() {
+                LiveInput::Synthetic(op) => op.label(),
+                _ => "",
+            },
         }
     }
 

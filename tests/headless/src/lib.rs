@@ -15,7 +15,7 @@ pub fn corpus_dir() -> Option<PathBuf> {
 }
 
 /// The built-in DLR/HIT hand in zero gravity with the 5 cm, 0.1 kg box where its thumb, index
-/// and middle close on it ([`engine::builtin::DLR_BOX_GRASP`]): the scene the adapter tests
+/// and middle close on it ([`dlr_hit_hand::site::BOX_GRASP`]): the scene the adapter tests
 /// grasp in.
 pub fn builtin_box_scene() -> engine::Result<(HandModel, Sim, ObjectId)> {
     let model = engine::builtin::dlr_hit_hand()?;
@@ -24,7 +24,66 @@ pub fn builtin_box_scene() -> engine::Result<(HandModel, Sim, ObjectId)> {
         ..SimConfig::default()
     };
     let mut sim = Sim::new(&model, &config)?;
-    let grasp = engine::builtin::DLR_BOX_GRASP;
+    let grasp = dlr_hit_hand::site::BOX_GRASP;
     let object = sim.add_object(&ObjectSpec::cube("box", grasp.size, 0.1, grasp.pose()));
     Ok((model, sim, object))
+}
+
+/// A master with its link end, as a master process holds them: the master builds each
+/// command, the link wraps it, fresh acks go back to the master.
+pub struct MasterEnd {
+    master: tasklib::master::Master,
+    link: tasklib::link::MasterLink,
+}
+
+impl MasterEnd {
+    /// A master in standby behind a link configured by `config`.
+    pub fn new(config: tasklib::link::MasterLinkConfig) -> Self {
+        Self {
+            master: tasklib::master::Master::new(),
+            link: tasklib::link::MasterLink::new(config),
+        }
+    }
+
+    /// The master state machine.
+    pub fn master(&self) -> &tasklib::master::Master {
+        &self.master
+    }
+
+    /// The master state machine, to apply gestures.
+    pub fn master_mut(&mut self) -> &mut tasklib::master::Master {
+        &mut self.master
+    }
+
+    /// This cycle's datagram: the master's command with `dx`, sent at `now`.
+    pub fn command(&mut self, dx: f32, now: f64) -> tasklib::link::Datagram {
+        let c = self.master.command(dx);
+        self.link.command(c, now)
+    }
+
+    /// One received datagram at `now`; a fresh ack goes to the master.
+    pub fn receive_ack(
+        &mut self,
+        bytes: &[u8],
+        now: f64,
+    ) -> Result<tasklib::link::AckDatagram, tasklib::link::DropReason> {
+        let a = self.link.receive_ack(bytes, now)?;
+        self.master.on_ack(a.state);
+        Ok(a)
+    }
+
+    /// The link's health with the master's sync.
+    pub fn stats(&self) -> tasklib::link::MasterLinkStats {
+        self.link.stats(&self.master)
+    }
+
+    /// The last command sent and its sequence number.
+    pub fn last_command(&self) -> Option<(u32, tasklib::wire::TaskCommand)> {
+        self.link.last_command()
+    }
+
+    /// Whether commands carry RESUME.
+    pub fn resuming(&self) -> bool {
+        self.link.resuming()
+    }
 }

@@ -16,7 +16,21 @@ use headless::corpus_dir;
 use tasklib::adapter::TaskSupport;
 use tasklib::gesture::{Dof, GraspKind, Manipulation};
 use tasklib::{FingerMode, Gesture};
-use taskman::scenario::{ObjectChoice, ScenarioRig, TaskResult, TaskStep, run_steps};
+use taskman::scenario::{DirectSlave, TaskResult, TaskStep, run_steps};
+use workcell::{ObjectKind, Workcell, WorkcellConfig};
+
+/// The slave driven directly in front of `hand`'s workcell with `object` placed for `mode`.
+fn direct(hand: &str, object: ObjectKind, mode: FingerMode) -> DirectSlave {
+    DirectSlave::new(
+        Workcell::new(WorkcellConfig {
+            hand: hand.into(),
+            object,
+            mode,
+            ..WorkcellConfig::default()
+        })
+        .unwrap(),
+    )
+}
 
 /// Table IV of the paper: the largest task-space range of motion per DoF (deg or mm),
 /// [`Dof::index`] order (XR, XT, YR, YT, ZR, ZT).
@@ -40,8 +54,8 @@ fn run_mode(
     mode: FingerMode,
     amount: impl Fn(Manipulation) -> f32,
 ) -> Vec<DirectionRun> {
-    let probe = ScenarioRig::new(hand, None, ObjectChoice::Box, mode).unwrap();
-    let support = probe.adapter().supported_tasks();
+    let probe = direct(hand, ObjectKind::Box, mode);
+    let support = probe.cell().adapter().supported_tasks();
     let grasp_task = Gesture::Grasp(mode.grasp());
     assert!(
         supported(&support, grasp_task),
@@ -52,7 +66,7 @@ fn run_mode(
         .filter(|m| mode.allows(m.dof))
         .filter(|&manip| supported(&support, Gesture::Manipulate { mode, manip }))
         .map(|manip| {
-            let mut rig = ScenarioRig::new(hand, None, ObjectChoice::Box, mode).unwrap();
+            let mut rig = direct(hand, ObjectKind::Box, mode);
             let steps = [
                 TaskStep {
                     task: grasp_task,
@@ -195,8 +209,8 @@ fn corpus_hand(rel: &str) -> Option<String> {
 
 /// Every refused task names a reason.
 fn refusals_are_clear(hand: &str, mode: FingerMode) -> Vec<TaskSupport> {
-    let rig = ScenarioRig::new(hand, None, ObjectChoice::Box, mode).unwrap();
-    let support = rig.adapter().supported_tasks();
+    let rig = direct(hand, ObjectKind::Box, mode);
+    let support = rig.cell().adapter().supported_tasks();
     assert_eq!(support.len(), 40, "every slave task is declared");
     for s in &support {
         if let Some(reason) = &s.refusal {
@@ -239,7 +253,7 @@ fn schunk_svh_through_the_generic_adapter() {
     assert_eq!(runs.is_empty(), !manipulates);
     check_directions("Schunk SVH, 3 fingers", &runs);
     // Whatever it supports, it grasps and holds the box.
-    let mut rig = ScenarioRig::new(&hand, None, ObjectChoice::Box, FingerMode::Three).unwrap();
+    let mut rig = direct(&hand, ObjectKind::Box, FingerMode::Three);
     let grasp = TaskStep {
         task: Gesture::Grasp(GraspKind::Three),
         amount: 0.0,
@@ -277,17 +291,15 @@ fn panda_gripper_refuses_clearly() {
 /// index pulls the trigger through its travel and lets it go, twice.
 #[test]
 fn builtin_hand_pistol_trigger_moves_through_its_travel() {
-    let mut rig = ScenarioRig::new(
+    let mut rig = direct(
         engine::builtin::DEFAULT_HAND,
-        None,
-        ObjectChoice::Pistol,
+        ObjectKind::Pistol,
         FingerMode::Five,
-    )
-    .unwrap();
+    );
     let steps = taskman::scenario::parse_tasks("GRASPPISTOL,TRIGSQ,TRIGREL,TRIGSQ,TRIGREL,STANDBY")
         .unwrap();
     let results = run_steps(&mut rig, &steps);
-    let travel = taskman::scenario::rig::PISTOL.travel * 1e3;
+    let travel = workcell::object::pistol_spec(engine::Pose::IDENTITY).travel * 1e3;
     for r in &results {
         println!(
             "  {:<12} {} trigger {:.2} mm {}",

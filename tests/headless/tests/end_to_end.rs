@@ -3,7 +3,8 @@
 //! attempts per manipulation direction in 3-finger mode. Each attempt is a fresh box and a
 //! glove trace of one operator forming, grasping, performing the direction once (half a full
 //! stroke) and holding still; it runs the whole chain — HandyMan recognition → master TaskMan →
-//! wire bytes → slave → DLR/HIT adapter → simulation — and is classified like the paper:
+//! link datagrams → slave → workcell (DLR/HIT adapter, simulation) — and is classified like
+//! the paper:
 //! success, no movement, false movement (another manipulation recognized and moving the box,
 //! or unintended motion over 10 %), or drop. Every direction must succeed ≥ 95 %.
 
@@ -13,7 +14,9 @@ use rand_chacha::ChaCha8Rng;
 use tasklib::gesture::{Formation, Manipulation};
 use tasklib::state::MasterState;
 use tasklib::{FingerMode, Gesture};
-use taskman::scenario::{ObjectChoice, ScenarioRig, TaskResult, run_trace};
+use taskman::master_side::InProcess;
+use taskman::scenario::{TaskResult, run_trace};
+use workcell::{Workcell, WorkcellConfig};
 
 const ATTEMPTS: u64 = 20;
 /// The operator's stroke, as a share of a full one.
@@ -61,9 +64,12 @@ fn attempt(op: &mut SyntheticOperator, manip: Manipulation, seed: u64) -> Vec<Ta
     b.manipulate(mode, manip, STROKE);
     b.pause(Truth::Still);
     let trace = op.render(&b.script, 100.0).unwrap();
-    let mut rig =
-        ScenarioRig::new(engine::builtin::DEFAULT_HAND, None, ObjectChoice::Box, mode).unwrap();
-    run_trace(&mut rig, &trace).unwrap()
+    let cell = Workcell::new(WorkcellConfig {
+        mode,
+        ..WorkcellConfig::default()
+    })
+    .unwrap();
+    run_trace(&mut InProcess::new(cell), &trace).unwrap()
 }
 
 #[test]

@@ -13,9 +13,10 @@ use std::collections::HashMap;
 use std::net::{SocketAddr, UdpSocket};
 use std::time::Duration;
 
+use headless::MasterEnd;
 use tasklib::Gesture;
 use tasklib::link::{
-    DropReason, LinkKey, MasterLink, MasterLinkConfig, SlaveEvent, SlaveLink, SlaveLinkConfig,
+    DropReason, LinkKey, MasterLinkConfig, SlaveEvent, SlaveLink, SlaveLinkConfig,
 };
 use tasklib::state::SlaveState;
 use tasklib::wire::TaskCommand;
@@ -197,7 +198,7 @@ struct Sim {
     slave_sock: UdpSocket,
     fwd: Pipe,
     back: Pipe,
-    m: MasterLink,
+    m: MasterEnd,
     s: SlaveLink,
     t: f64,
     k: u64,
@@ -218,7 +219,7 @@ impl Sim {
             slave_sock: bind(),
             fwd: Pipe::new(seed),
             back: Pipe::new(seed ^ 0xABCD),
-            m: MasterLink::new(MasterLinkConfig {
+            m: MasterEnd::new(MasterLinkConfig {
                 key: key.clone(),
                 first_seq: 1,
             }),
@@ -443,7 +444,7 @@ fn run_scenario(key: Option<LinkKey>, seed: u64) {
     // E. Strangers and replays.
     let before = (sim.s.state(), sim.s.targets(), sim.s.counters().applied);
     let rogue_key = LinkKey::from_bytes(&[0x5A; 32]).unwrap();
-    let mut rogue = MasterLink::new(MasterLinkConfig {
+    let mut rogue = MasterEnd::new(MasterLinkConfig {
         key: Some(rogue_key),
         first_seq: 1_000_000,
     });

@@ -10,9 +10,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use tasklib::Gesture;
-use tasklib::link::{
-    LinkKey, MasterLink, MasterLinkConfig, SlaveLink, SlaveLinkConfig, decode_ack,
-};
+use tasklib::link::{LinkKey, MasterLinkConfig, SlaveLink, SlaveLinkConfig, decode_ack};
 
 fn g(code: &str) -> Gesture {
     code.parse().unwrap()
@@ -64,7 +62,7 @@ fn real_time_round_trips_and_hold_reaction() {
     let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
     sock.set_read_timeout(Some(Duration::from_millis(500)))
         .unwrap();
-    let mut m = MasterLink::new(MasterLinkConfig::keyed(key.clone()));
+    let mut m = headless::MasterEnd::new(MasterLinkConfig::keyed(key.clone()));
     m.master_mut().apply(g("GRASP5")).unwrap();
     let mut buf = [0u8; 512];
     let n = 3000;

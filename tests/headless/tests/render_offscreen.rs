@@ -5,7 +5,7 @@
 //! software Vulkan and sets it).
 
 use taskman::render::{Camera, Frame, Offscreen, RgbaImage};
-use taskman::trainer::{ObjectKind, build_sim};
+use workcell::{ObjectKind, Workcell, WorkcellConfig};
 
 const W: u32 = 320;
 const H: u32 = 240;
@@ -32,10 +32,19 @@ fn offscreen() -> Option<Offscreen> {
     }
 }
 
+/// The workcell's scene of `hand` with `object` (on its tray, the floor below).
+fn scene_of(hand: &str, object: ObjectKind) -> Frame {
+    let cell = Workcell::new(WorkcellConfig {
+        hand: hand.into(),
+        object,
+        ..WorkcellConfig::default()
+    })
+    .unwrap();
+    Frame::from_sim(cell.sim().unwrap(), None)
+}
+
 fn scene(object: ObjectKind) -> Frame {
-    let model = engine::builtin::dlr_hit_hand().unwrap();
-    let (sim, _) = build_sim(&model, object).unwrap();
-    Frame::from_sim(&sim, None)
+    scene_of(engine::builtin::DEFAULT_HAND, object)
 }
 
 fn diff(a: &RgbaImage, b: &RgbaImage) -> (u8, usize) {
@@ -174,9 +183,7 @@ fn renders_a_mesh_hand_framed() {
     };
     let Some(mut gpu) = offscreen() else { return };
     let path = dir.join("schunk_svh_hand/schunk_svh_hand_left.urdf");
-    let model = engine::urdf::load_file(&path, &engine::urdf::LoadOptions::default()).unwrap();
-    let (sim, _) = build_sim(&model, ObjectKind::None).unwrap();
-    let frame = Frame::from_sim(&sim, None);
+    let frame = scene_of(&path.to_string_lossy(), ObjectKind::None);
     let (lo, hi) = frame.bounds().unwrap();
     let camera = Camera::default().framing(lo, hi);
     let img = gpu.render(&frame, &camera, W, H).unwrap();

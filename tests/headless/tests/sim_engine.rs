@@ -1,10 +1,11 @@
-//! End-to-end checks of the simulation: the grasp3 scene holds (also sideways), stepping is
-//! deterministic, snapshots restore exactly, objects (pistol trigger, 6-DoF puck) read out,
-//! and the hand works through tasklib's `EndEffector` trait.
+//! End-to-end checks of the simulation: the grasp3 scene — the adapter grasping the box from
+//! its tray on a workcell — holds (also sideways), stepping is deterministic, snapshots restore
+//! exactly, objects (pistol trigger, 6-DoF puck) read out, and the hand works through
+//! tasklib's `EndEffector` trait.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
 
-use engine::scenes::{GravityDir, Scene, SceneParams, run_scene};
+use engine::scenes::{GravityDir, Scene, SceneParams, run_hand};
 use engine::{Impedance, ObjectSpec, PistolSpec, Pose, PuckSpec, Sim, SimConfig, TableSpec, Vec3};
 use tasklib::effector::{EndEffector, JointCommand, JointState};
 
@@ -18,9 +19,10 @@ fn hand() -> engine::HandModel {
 #[test]
 fn grasp3_holds_the_box_with_gravity_down_and_sideways() {
     let m = hand();
+    assert_eq!(m.dof_joints().len(), 15);
     for gravity in [GravityDir::Down, GravityDir::Sideways] {
-        let r = run_scene(
-            &m,
+        let r = workcell::bench::grasp_hold(
+            &workcell::WorkcellConfig::default(),
             &SceneParams {
                 scene: Scene::Grasp3,
                 gravity,
@@ -51,7 +53,7 @@ fn grasp3_holds_the_box_with_gravity_down_and_sideways() {
 
 #[test]
 fn hand_scene_moves_every_joint_without_blowing_up() {
-    let r = run_scene(
+    let r = run_hand(
         &hand(),
         &SceneParams {
             scene: Scene::Hand,
@@ -67,7 +69,7 @@ fn hand_scene_moves_every_joint_without_blowing_up() {
 
 fn scene_with_box() -> (Sim, engine::ObjectId) {
     let mut sim = Sim::new(&hand(), &SimConfig::default()).expect("sim");
-    let grasp = engine::builtin::DLR_BOX_GRASP;
+    let grasp = dlr_hit_hand::site::BOX_GRASP;
     let id = sim.add_object(&ObjectSpec::cube("box", grasp.size, 0.1, grasp.pose()));
     for i in 0..sim.dof_info().len() {
         let name = sim.dof_info()[i].name.clone();
