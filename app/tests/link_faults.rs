@@ -156,8 +156,12 @@ fn a_master_with_the_wrong_key_moves_nothing() {
     let addr = slave.listening();
     let mut m = master(&addr, SHORT, &["--key", &bad, "--duration", "4"]);
     let done = m.until(|v| v["event"] == "done").pop().unwrap();
-    m.wait_ok();
+    // No ack ever verified: the master says so and fails.
+    let status = m.child.wait().unwrap();
+    assert!(!status.success(), "{status}");
     assert_eq!(done["link"]["acks"], 0, "{done}");
+    assert_eq!(done["slave"], "no slave", "{done}");
+    assert_eq!(done["sync"], false, "{done}");
     let s = slave
         .until(|v| v["rejected"]["bad_tag"].as_u64() > Some(50))
         .pop()

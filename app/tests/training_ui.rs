@@ -329,17 +329,21 @@ fn lost_after(input: LiveInput, at: f64) -> Harness<'static, TrainerApp> {
 }
 
 #[test]
-fn nan_from_the_glove_sends_the_master_to_standby_and_the_ui_says_why() {
+fn nan_from_the_glove_makes_the_master_hold_and_the_ui_says_why() {
     let at = 2.6;
     let h = lost_after(grasp_then(|_, s| s.values[4] = f32::NAN, at), at);
-    assert_eq!(h.state().trainer().master_state(), MasterState::Standby);
+    // A lost glove releases nothing: the grasp holds until the operator releases it.
+    assert_eq!(
+        h.state().trainer().master_state(),
+        MasterState::Grasp(tasklib::FingerMode::Five)
+    );
     let why = &h.state().trainer().input_loss().unwrap().reason;
     assert!(why.contains("NaN on sensor 4"), "{why}");
     h.get_by_label_contains("NaN on sensor 4");
 }
 
 #[test]
-fn spikes_from_the_glove_send_the_master_to_standby() {
+fn spikes_from_the_glove_make_the_master_hold() {
     let at = 2.6;
     let spiky = |k: usize, s: &mut handyman::GloveSample| {
         if k.is_multiple_of(3) {
@@ -347,8 +351,11 @@ fn spikes_from_the_glove_send_the_master_to_standby() {
         }
     };
     let h = lost_after(grasp_then(spiky, at), at);
-    assert_eq!(h.state().trainer().master_state(), MasterState::Standby);
+    assert_eq!(
+        h.state().trainer().master_state(),
+        MasterState::Grasp(tasklib::FingerMode::Five)
+    );
     let why = &h.state().trainer().input_loss().unwrap().reason;
     assert!(why.contains("spikes"), "{why}");
-    h.get_by_label_contains("master to standby");
+    h.get_by_label_contains("the master holds");
 }

@@ -31,7 +31,7 @@ fn main_panels_show_the_chain() {
         "Recognition",
         "Recognized",
         "Δx",
-        "Sync:",
+        "Slave:",
         "Link",
         "Payload",
     ] {

@@ -590,7 +590,11 @@ fn build(
             (from_frame_pose(&s.pose), s.width)
         }
     };
-    add_floor(&mut sim, site);
+    // A floor only where something can fall: the pistol is held weightless, and without
+    // gravity nothing falls.
+    if g.length() > 0.0 && config.object != ObjectKind::Pistol {
+        add_floor(&mut sim, site);
+    }
     let id = match config.object {
         ObjectKind::Pistol => {
             let id = sim.add_pistol(&object::pistol_spec(site))?;

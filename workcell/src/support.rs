@@ -2,7 +2,7 @@
 //!
 //! The tray is a socket fitted to the object: a floor under the object's lowest face and four
 //! low walls around it, [`CLEARANCE`] away (a round object rests on the walls' top edges
-//! instead, which centres it). Its surfaces are slippery (friction 0.1), so an object set down
+//! instead, which centres it). Its surfaces are fairly slippery (friction 0.5), so an object set down
 //! in it slides into place; on a tilted floor it comes to rest against the downhill wall, a
 //! backstop too high to topple over. The hand passes through the tray (it collides with
 //! objects only).
@@ -25,15 +25,17 @@ pub const DROP: f32 = 0.04;
 /// How far below the object the tray's highest wall ends while it waits (m).
 pub const DROP_MARGIN: f32 = 0.02;
 /// How fast it drops (m/s).
-pub const DROP_SPEED: f32 = 0.2;
+pub const DROP_SPEED: f32 = 0.5;
 /// How fast it rises (m/s).
 pub const RISE_SPEED: f32 = 0.1;
 /// How fast it comes up under an object the hand is about to let go of (m/s).
 pub const PLACE_SPEED: f32 = 0.2;
 /// Clearance between the object and the walls of its socket (m).
 pub const CLEARANCE: f32 = 0.002;
-/// Friction of the tray's surfaces (the object gets the smaller of its own and this).
-pub const FRICTION: f32 = 0.1;
+/// Friction of the tray's surfaces (the object gets the smaller of its own and this): enough
+/// that a finger touching the object first does not slide it away before the others arrive,
+/// low enough that an object set down off-centre slides into its socket.
+pub const FRICTION: f32 = 0.5;
 /// Wall and floor thickness (m).
 const THICKNESS: f32 = 0.004;
 /// Where a round object's walls touch it: their inner faces this share of its radius from

@@ -1,6 +1,6 @@
 //! The trainer's live input sources behind HandyMan's `GloveSource` — the synthetic operator
 //! (gesture picker and scripted demo), file replay, the CyberGlove on a serial port and,
-//! with the `gamepad` feature, a gamepad — and the guard that sends the master to standby when
+//! with the `gamepad` feature, a gamepad — and the guard that makes the master hold when
 //! a glove stops sending or sends NaN or spikes.
 
 use handyman::glove::replay::ReplaySource;

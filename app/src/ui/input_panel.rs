@@ -1,6 +1,6 @@
 //! The input panel: the source selector (demo session, synthetic operator with its gesture
 //! picker, file replay, CyberGlove serial, gamepad), each source's controls and status, and
-//! why the master went to standby when the glove was lost. Only queues commands.
+//! why the master holds when the glove was lost. Only queues commands.
 
 use handyman::glove::source::Connection;
 use tasklib::Gesture;
@@ -193,7 +193,7 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut InputUi, cmds: &mut Vec<Ui
         ui.colored_label(
             panels::N_COLOR,
             format!(
-                "Input lost at t = {:.1} s, master to standby: {}{now}",
+                "Input lost at t = {:.1} s, the master holds (Esc releases): {}{now}",
                 loss.t, loss.reason
             ),
         );

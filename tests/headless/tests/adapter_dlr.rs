@@ -149,10 +149,14 @@ fn every_mode_grasps_and_holds_the_box_under_gravity() {
             sag < 2.0,
             "mode {mode}: box sagged {sag:.2} mm under gravity"
         );
-        // Release opens the hand.
-        let r = rig.cycle(TaskCommand::new(SlaveState::Standby));
-        assert_eq!(r.phase, Phase::Idle);
+        // Release: the fingers back off along their approach, then the hand opens.
+        let mut r = rig.cycle(TaskCommand::new(SlaveState::Standby));
+        assert_eq!(r.phase, Phase::Release);
         assert!(rig.adapter.task_frame().is_none());
+        for _ in 0..60 {
+            r = rig.cycle(TaskCommand::new(SlaveState::Standby));
+        }
+        assert_eq!(r.phase, Phase::Idle);
     }
 }
 
