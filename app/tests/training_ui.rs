@@ -124,7 +124,7 @@ fn escape_sends_the_master_to_standby() {
 }
 
 #[test]
-fn a_glove_that_stops_sending_sends_the_master_to_standby_and_the_ui_says_why() {
+fn a_glove_that_stops_sending_makes_the_master_hold_and_the_ui_says_why() {
     use handyman::glove::calibration::Calibration;
     use inputs::emulator::synthetic_session;
     use inputs::{CyberGlove, CyberGloveConfig, EmulatorConfig, GloveEmulator, GloveMode};
@@ -172,10 +172,12 @@ fn a_glove_that_stops_sending_sends_the_master_to_standby_and_the_ui_says_why() 
         why.contains("stopped sending") || why.contains("disconnected"),
         "{why}"
     );
+    // The glove streamed a still hand: the master was in standby and stays there (a lost
+    // glove changes nothing but a manipulation, which it stops).
     assert_eq!(h.state().trainer().master_state(), MasterState::Standby);
     h.run_steps(2);
     h.get_by_label_contains("Input lost at t =");
-    h.get_by_label_contains("master to standby");
+    h.get_by_label_contains("the master holds");
 }
 
 #[test]
