@@ -5,22 +5,22 @@
 use std::path::PathBuf;
 
 use engine::taskspace::{TaskFrame, from_frame_pose};
-use engine::{HandModel, HandOptions, ObjectId, Pose, Sim, SimConfig, SupportId, TableSpec, Vec3};
+use engine::{HandModel, ObjectId, Pose, Sim};
 use tasklib::adapter::{Adapter, CycleReport, Phase, TaskInput};
 use tasklib::effector::{EffectorHealth, EffectorLimits, EndEffector, LimitedEffector};
 use tasklib::gesture::FingerMode;
 
 use crate::error::{Error, Result};
-use crate::object::{self, ObjectKind};
-use crate::support::{self, DROP_SPEED, PLACE_SPEED, RISE_SPEED, Tray};
-use crate::tracker::{ObjectStatus, Observation, Tracker, carried, down};
+use crate::object::ObjectKind;
+use crate::recovery::{APPROACH_CYCLES, Action, Recovery};
+use crate::scene::{Placed, build, observe};
+use crate::support::{DROP_SPEED, PLACE_SPEED, RISE_SPEED};
+use crate::tracker::ObjectStatus;
 
 /// The slave's control period (s): the adapter runs at 100 Hz.
 pub const CONTROL_PERIOD: f64 = 0.01;
 /// Longest a release waits for the tray to come up under the object (cycles).
 pub const PLACE_CYCLES: u32 = 40;
-/// Standard gravity (m/s²), along the world's −z.
-pub const GRAVITY: f32 = 9.81;
 
 /// Whether objects weigh.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
@@ -68,15 +68,6 @@ impl Default for WorkcellConfig {
     }
 }
 
-/// The object in the simulation and where it belongs.
-#[derive(Debug, Clone)]
-struct Placed {
-    id: ObjectId,
-    site: Pose,
-    tray: Option<(SupportId, Tray)>,
-    tracker: Tracker,
-}
-
 /// Where the joint commands go.
 enum Hand {
     /// The engine's simulation, with the object.
@@ -98,6 +89,10 @@ pub struct Workcell {
     hand: Hand,
     steps: usize,
     grasping: bool,
+    /// A re-grasp of an object lost mid-grasp, if one is under way.
+    recovery: Recovery,
+    /// Cycles the current grasp has spent in its approach.
+    approaching: u32,
     /// The last grasping input, held while a release sets the object down.
     held_input: Option<TaskInput>,
     /// Cycles spent setting the object down (0: not setting down).
@@ -143,6 +138,8 @@ impl Workcell {
             adapter,
             steps,
             grasping: false,
+            recovery: Recovery::None,
+            approaching: 0,
             held_input: None,
             placing: 0,
             last: None,
@@ -167,6 +164,8 @@ impl Workcell {
             model,
             adapter,
             grasping: false,
+            recovery: Recovery::None,
+            approaching: 0,
             held_input: None,
             placing: 0,
             last: None,
@@ -188,11 +187,29 @@ impl Workcell {
         }
         self.grasping = grasping;
         self.cycles += 1;
-        let effective = self.setting_down(input);
+        let wanted = match self
+            .recovery
+            .step(input, self.last.map(|r| r.phase), self.lost())
+        {
+            Action::Run(i) => i,
+            Action::Replace(i) => {
+                self.replace()?;
+                if let Hand::Sim {
+                    object: Some(p), ..
+                } = &mut self.hand
+                {
+                    p.tracker.regrasped();
+                }
+                i
+            }
+        };
+        let effective = self.setting_down(&wanted);
         let result = match &mut self.hand {
             Hand::Sim { hand, .. } => self.adapter.cycle(&effective, hand.as_mut()),
             Hand::Real(hand) => self.adapter.cycle(&effective, hand.as_mut()),
         };
+        let approaching = grasping && matches!(&result, Ok(r) if r.phase == Phase::Approach);
+        self.approaching = if approaching { self.approaching + 1 } else { 0 };
         match &result {
             Ok(r) => {
                 self.last = Some(*r);
@@ -233,6 +250,13 @@ impl Workcell {
         Ok(result?)
     }
 
+    /// Whether the object was lost by a grasp that is still commanded (see [`crate::recovery`]).
+    fn lost(&self) -> bool {
+        let approach_missed = self.approaching >= APPROACH_CYCLES;
+        matches!(&self.hand, Hand::Sim { object: Some(p), .. }
+            if p.tracker.lost_in_grasp() || approach_missed)
+    }
+
     /// The input the adapter gets this cycle. A release while the hand holds the object above
     /// its tray first sets the object down: the hand keeps holding (the last grasp, its
     /// targets frozen) while the tray rises under the object, and opens once the object rests
@@ -247,7 +271,8 @@ impl Workcell {
         let holding = self
             .last
             .is_some_and(|r| matches!(r.phase, Phase::Hold | Phase::Manipulate));
-        let on_tray = self.object().is_none_or(|o| o.on_support);
+        // Nothing to set down when the hand has lost the object.
+        let on_tray = self.object().is_none_or(|o| o.on_support || !o.held);
         let has_tray = matches!(
             &self.hand,
             Hand::Sim {
@@ -333,6 +358,8 @@ impl Workcell {
         };
         self.config = config;
         self.grasping = false;
+        self.recovery = Recovery::None;
+        self.approaching = 0;
         self.held_input = None;
         self.placing = 0;
         self.last = None;
@@ -510,138 +537,4 @@ fn steps_per_cycle(dt: f32) -> Result<usize> {
         });
     }
     Ok(n as usize)
-}
-
-/// One cycle's measurement of the object.
-fn observe(
-    sim: &Sim,
-    p: &mut Placed,
-    frame: Option<TaskFrame>,
-    input: &TaskInput,
-    closed: bool,
-) -> Result<()> {
-    let pose = sim.object_pose(p.id)?;
-    let (home, hand_alone) = match &p.tray {
-        Some((id, tray)) => {
-            let at = sim.support_pose(*id)?;
-            let down = (at.translation - tray.down.translation).length() < 1e-4;
-            (carried(p.site, tray.up, at), down)
-        }
-        None => (p.site, true),
-    };
-    p.tracker.update(&Observation {
-        pose,
-        speed: sim.object_velocity(p.id)?.length(),
-        contacts: sim.object_contacts(p.id),
-        home,
-        frame,
-        state: input.state,
-        hand_alone,
-        closed,
-        has_tray: p.tray.is_some(),
-    });
-    Ok(())
-}
-
-/// The simulation of `model` for `config`: gravity (the hand's own weight compensated), a
-/// floor well below the hand, the object at the adapter's site on its tray.
-fn build(
-    model: &HandModel,
-    adapter: &dyn Adapter,
-    config: &WorkcellConfig,
-) -> Result<(Sim, Option<Box<Placed>>)> {
-    let g = match config.gravity {
-        Gravity::On | Gravity::OnGrasp => Vec3::new(0.0, 0.0, -GRAVITY),
-        Gravity::Sideways => Vec3::new(0.0, -GRAVITY, 0.0),
-        Gravity::Off => Vec3::ZERO,
-    };
-    let mut sim = Sim::new(
-        model,
-        &SimConfig {
-            gravity: g,
-            hand: HandOptions {
-                gravity_compensated: true,
-                ..HandOptions::default()
-            },
-            ..SimConfig::default()
-        },
-    )?;
-    let placement = |what: String, object: &str| Error::NoPlacement {
-        hand: config.hand.clone(),
-        adapter: adapter.name().to_string(),
-        what,
-        object: object.to_string(),
-    };
-    let (site, width) = match config.object {
-        ObjectKind::None => return Ok((sim, None)),
-        ObjectKind::Pistol => {
-            let pose = adapter
-                .tool_site()
-                .ok_or_else(|| placement("pistol grip".into(), "the pistol"))?;
-            (from_frame_pose(&pose), 0.05)
-        }
-        kind => {
-            let s = adapter.grasp_site(config.mode).ok_or_else(|| {
-                placement(
-                    format!("{}-finger grasp", config.mode),
-                    &format!("a {kind}"),
-                )
-            })?;
-            (from_frame_pose(&s.pose), s.width)
-        }
-    };
-    // A floor only where something can fall: the pistol is held weightless, and without
-    // gravity nothing falls.
-    if g.length() > 0.0 && config.object != ObjectKind::Pistol {
-        add_floor(&mut sim, site);
-    }
-    let id = match config.object {
-        ObjectKind::Pistol => {
-            let id = sim.add_pistol(&object::pistol_spec(site))?;
-            // Known limitation: the grip holds the tool against the trigger, not its weight.
-            sim.set_object_gravity_scale(id, 0.0)?;
-            id
-        }
-        ObjectKind::Spacemouse => sim.add_puck(&object::puck_spec(site, width))?,
-        kind => {
-            let spec = object::plain_spec(kind, site, width).ok_or(Error::Setting {
-                field: "object",
-                message: format!("{kind} is not a plain object"),
-            })?;
-            sim.add_object(&spec)
-        }
-    };
-    // Without gravity nothing needs carrying.
-    let weighs = g.length() > 0.0;
-    let tray = support::tray(config.object, site, width, down(g))
-        .filter(|_| weighs)
-        .map(|t| {
-            let id = sim.add_support(&t.spec);
-            (id, t)
-        });
-    Ok((
-        sim,
-        Some(Box::new(Placed {
-            id,
-            site,
-            tray,
-            tracker: crate::tracker::Tracker::new(config.object, width),
-        })),
-    ))
-}
-
-/// A floor under the site, below every link of the hand at rest: where a knocked-off object
-/// lands (out of reach).
-fn add_floor(sim: &mut Sim, site: Pose) {
-    let lowest = sim
-        .link_poses()
-        .iter()
-        .map(|p| p.translation.z)
-        .fold(site.translation.z, f32::min);
-    let top = Vec3::new(site.translation.x, site.translation.y, lowest - 0.1);
-    sim.add_table(&TableSpec {
-        top,
-        size: Vec3::new(0.6, 0.6, 0.02),
-        friction: 1.0,
-    });
 }

@@ -26,10 +26,13 @@ pub mod cell;
 pub mod error;
 pub mod hand;
 pub mod object;
+mod recovery;
+pub mod scene;
 pub mod support;
 pub mod tracker;
 
 pub use cell::{CONTROL_PERIOD, Gravity, Workcell, WorkcellConfig};
 pub use error::{Error, Result};
 pub use object::ObjectKind;
+pub use scene::GRAVITY;
 pub use tracker::ObjectStatus;

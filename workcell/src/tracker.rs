@@ -9,7 +9,8 @@
 //!   re-places it;
 //! - **in reach**: at rest on the tray (or, with no tray, anywhere off the floor) within
 //!   [`REACH_SHARE`] of its width and [`REACH_ANGLE`] of where the tray holds it at the grasp
-//!   site — not knocked off;
+//!   site — where the next grasp, closing from its preshape, still takes it (a grasp that
+//!   does not is re-grasped, see the crate's `recovery`);
 //! - **missed**: the last grasp closed on it (reached its hold) but never held it steadily:
 //!   the next grasp would close the same way, so the workcell re-places the object first.
 
@@ -28,6 +29,9 @@ pub const DROP_CYCLES: u32 = 10;
 pub const REACH_SHARE: f32 = 0.6;
 /// …and how far turned from its place (rad, 60°).
 pub const REACH_ANGLE: f32 = 1.05;
+/// Cycles a grasp may stay closed (the tray all the way down) without ever holding the
+/// object before it counts as lost (0.5 s).
+pub const MISS_CYCLES: u32 = 50;
 /// Below this speed (m/s) the object is at rest.
 pub const REST_SPEED: f32 = 0.01;
 /// Above this speed (m/s) an object the hand touches is falling, not held.
@@ -61,13 +65,16 @@ pub struct ObjectStatus {
     pub replaced: u64,
     /// Grasps that closed on it without ever holding it steadily.
     pub missed_grasps: u64,
+    /// Times the slave re-grasped it after losing it while the grasp was still commanded
+    /// (each also re-placed it).
+    pub regrasps: u64,
 }
 
 /// Follows the object cycle by cycle (see the module docs).
 #[derive(Debug, Clone)]
 pub struct Tracker {
     kind: ObjectKind,
-    reach: f32,
+    width: f32,
     status: ObjectStatus,
     /// The object's pose when the current grasp's task frame latched.
     grasp_start: Option<Pose>,
@@ -79,6 +86,8 @@ pub struct Tracker {
     missed: bool,
     held_for: u32,
     unheld: u32,
+    /// Cycles the current grasp has been closed, alone, without ever holding the object.
+    closed_empty: u32,
 }
 
 /// What one cycle's measurement needs.
@@ -111,7 +120,7 @@ impl Tracker {
     pub fn new(kind: ObjectKind, width: f32) -> Self {
         Self {
             kind,
-            reach: REACH_SHARE * width.max(0.01),
+            width: width.max(0.01),
             status: ObjectStatus {
                 in_reach: true,
                 ..ObjectStatus::default()
@@ -122,6 +131,7 @@ impl Tracker {
             missed: false,
             held_for: 0,
             unheld: 0,
+            closed_empty: 0,
         }
     }
 
@@ -136,6 +146,17 @@ impl Tracker {
         self.status.dropped || !self.status.in_reach || self.missed
     }
 
+    /// Whether a grasp still commanded has lost the object: dropped it, or stayed closed for
+    /// [`MISS_CYCLES`] without ever holding it.
+    pub fn lost_in_grasp(&self) -> bool {
+        self.status.dropped || self.closed_empty >= MISS_CYCLES
+    }
+
+    /// Records a re-grasp (the re-placement that goes with it is [`Self::replaced`]).
+    pub fn regrasped(&mut self) {
+        self.status.regrasps += 1;
+    }
+
     /// Records a re-placement at the grasp site: no longer dropped, in reach.
     pub fn replaced(&mut self) {
         self.status.replaced += 1;
@@ -146,6 +167,7 @@ impl Tracker {
         self.was_held = false;
         self.held_for = 0;
         self.unheld = 0;
+        self.closed_empty = 0;
         self.grasp_start = None;
     }
 
@@ -175,8 +197,10 @@ impl Tracker {
             s.in_reach = true;
         } else if at_rest {
             let carried = o.contacts.support || !o.has_tray;
-            s.in_reach =
-                carried && !o.contacts.environment && away <= self.reach && turned <= REACH_ANGLE;
+            s.in_reach = carried
+                && !o.contacts.environment
+                && away <= REACH_SHARE * self.width
+                && turned <= REACH_ANGLE;
         }
         match o.frame {
             Some(frame) => {
@@ -209,6 +233,8 @@ impl Tracker {
             }
             self.closed = false;
         }
+        let empty = grasping && o.hand_alone && o.closed && !held && !self.was_held;
+        self.closed_empty = if empty { self.closed_empty + 1 } else { 0 };
         if grasping && o.hand_alone {
             if held {
                 self.held_for += 1;

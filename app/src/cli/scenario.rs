@@ -8,7 +8,7 @@ use tasklib::FingerMode;
 use workcell::{Gravity, ObjectKind, Workcell, WorkcellConfig};
 
 use crate::master_side::InProcess;
-use crate::scenario::{DirectSlave, TaskResult, parse_tasks, run_steps, run_trace};
+use crate::scenario::{DirectSlave, TaskResult, parse_tasks, run_steps, run_trace, tally};
 
 /// Arguments of `taskman scenario`.
 #[derive(Debug, Clone, clap::Args)]
@@ -115,12 +115,27 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 }
 
 fn print_results(results: &[TaskResult], json: bool) -> anyhow::Result<()> {
+    let (ok, applicable) = tally(results);
     if json {
         for r in results {
             println!("{}", serde_json::to_string(r)?);
         }
-        return Ok(());
+    } else {
+        print_table(results);
+        let skipped = results.len() - applicable;
+        if skipped > 0 {
+            println!("{ok}/{applicable} tasks succeeded ({skipped} not applicable in this scene)");
+        } else {
+            println!("{ok}/{applicable} tasks succeeded");
+        }
     }
+    if ok < applicable {
+        bail!("{} of {applicable} tasks failed", applicable - ok);
+    }
+    Ok(())
+}
+
+fn print_table(results: &[TaskResult]) {
     println!(
         "{:<12} {:>7} {:>10} {:>10} {:>11} {:>8}  note",
         "task", "success", "commanded", "achieved", "unintended", "dropped"
@@ -140,7 +155,4 @@ fn print_results(results: &[TaskResult], json: bool) -> anyhow::Result<()> {
             r.note.as_deref().unwrap_or("")
         );
     }
-    let ok = results.iter().filter(|r| r.success).count();
-    println!("{ok}/{} tasks succeeded", results.len());
-    Ok(())
 }

@@ -4,8 +4,9 @@
 
 use serde::Serialize;
 use tasklib::gesture::{Dof, Manipulation};
+use tasklib::state::SlaveState;
 use tasklib::{FingerMode, Gesture};
-use workcell::Workcell;
+use workcell::{ObjectKind, Workcell};
 
 /// A manipulation succeeds when it moves at least this share of the commanded amount the
 /// right way…
@@ -44,6 +45,9 @@ pub struct TaskResult {
     pub held: Option<bool>,
     /// Times the workcell re-placed a lost object before this task's grasp.
     pub replaced: u64,
+    /// Whether the scene lets the task be done at all: a pistol task needs the pistol-grip
+    /// tool as the object. A task that is not applicable is no success and no failure.
+    pub applicable: bool,
     /// Simulated time the task took (s).
     pub seconds: f32,
     /// Why it failed or what was special, if anything.
@@ -65,10 +69,32 @@ impl TaskResult {
             dropped: false,
             held: None,
             replaced: 0,
+            applicable: true,
             seconds: 0.0,
             note: None,
         }
     }
+
+    /// Marks the task as not applicable in `cell`'s scene, if it is not (see
+    /// [`TaskResult::applicable`]); returns whether it is applicable.
+    pub fn check_applicable(&mut self, state: SlaveState, cell: &Workcell) -> bool {
+        let needs_tool = matches!(state, SlaveState::Pistol(_));
+        if needs_tool && cell.sim().is_some() && cell.object_kind() != ObjectKind::Pistol {
+            self.applicable = false;
+            self.note = Some(format!(
+                "not applicable: the scene has a {} and no pistol-grip tool (use --object pistol)",
+                cell.object_kind()
+            ));
+        }
+        self.applicable
+    }
+}
+
+/// Tasks succeeded, tasks applicable, in `results`.
+pub fn tally(results: &[TaskResult]) -> (usize, usize) {
+    let applicable = results.iter().filter(|r| r.applicable).count();
+    let ok = results.iter().filter(|r| r.applicable && r.success).count();
+    (ok, applicable)
 }
 
 /// What the object's tracker counted when a task began, to tell what happened during it.
@@ -126,11 +152,21 @@ pub fn manipulation(
             r.unintended = r.unintended.max(v);
         }
     }
+    let holds = held != Some(false);
+    if commanded.abs() < NOISE_FLOOR {
+        // Recognized for a moment, nothing commanded: the grasp only has to hold still.
+        r.success = holds;
+        r.note = Some(if holds {
+            "no displacement commanded".into()
+        } else {
+            "the hand no longer holds the object".into()
+        });
+        return;
+    }
     let share = MIN_SHARE * commanded.abs();
     let needed = enough.map_or(share, |e| e.min(share)).max(f32::EPSILON);
     let right_way = r.achieved * manip.dir.sign() >= needed;
     let clean = r.unintended <= (MAX_UNINTENDED * r.achieved.abs()).max(NOISE_FLOOR);
-    let holds = held != Some(false);
     r.success = right_way && clean && holds;
     if !holds {
         r.note = Some("the hand no longer holds the object".into());

@@ -10,6 +10,6 @@ pub mod run;
 pub mod steps;
 
 pub use direct::DirectSlave;
-pub use measure::TaskResult;
+pub use measure::{TaskResult, tally};
 pub use run::{run_steps, run_trace};
 pub use steps::{TaskStep, parse_tasks};

@@ -66,6 +66,9 @@ pub fn run_steps(d: &mut DirectSlave, steps: &[TaskStep]) -> Vec<TaskResult> {
             let t0 = d.cell().cycles();
             let watch = Watch::start(d.cell());
             let mut r = TaskResult::new(step.task);
+            if !r.check_applicable(step.slave_state(), d.cell()) {
+                return r;
+            }
             let outcome = match step.task {
                 Gesture::Manipulate { mode, manip } => {
                     run_manipulation(d, mode, manip, step.amount, &mut r)
@@ -229,6 +232,9 @@ impl Episode {
         let mut r = TaskResult::new(tasklib::adapter::task_of(self.state));
         r.seconds = (cell.cycles() - self.start_cycle) as f32 * CONTROL_PERIOD as f32;
         let last = cell.report();
+        if !r.check_applicable(self.state, cell) {
+            return r;
+        }
         match self.state {
             SlaveState::Manipulate { mode, manip } => {
                 let commanded = side.slave().link().slave().target(manip.dof) - self.target;

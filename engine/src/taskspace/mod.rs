@@ -129,6 +129,10 @@ pub struct TaskSpace {
     ramped: [f32; 6],
     /// Joint values before the last [`Self::step`] (restored when it was out of reach).
     q_before: Vec<f32>,
+    /// Scratch joint values for a one-DoF trial in [`Self::step`].
+    q_trial: Vec<f32>,
+    /// Per DoF, the command beyond the grasp's reach that [`Self::step`] does not follow.
+    windup: [f32; 6],
 }
 
 /// Result of [`TaskSpace::solve`].
@@ -151,6 +155,8 @@ impl TaskSpace {
             scratch: Vec::new(),
             ramped: [0.0; 6],
             q_before: Vec::new(),
+            q_trial: Vec::new(),
+            windup: [0.0; 6],
         }
     }
 
@@ -210,6 +216,7 @@ impl TaskSpace {
             })
             .collect();
         self.ramped = [0.0; 6];
+        self.windup = [0.0; 6];
         Ok(self.grasp.insert(Grasp {
             fingers: fingers.to_vec(),
             model: RigidGrasp::new(frame, contacts),
@@ -221,6 +228,7 @@ impl TaskSpace {
     pub fn release(&mut self) {
         self.grasp = None;
         self.ramped = [0.0; 6];
+        self.windup = [0.0; 6];
     }
 
     /// Moves the grasping fingers' DoF in `q` (a warm start, usually the last solution) so
@@ -281,9 +289,12 @@ impl TaskSpace {
     /// One control cycle of a latched grasp: moves the displacement solved for towards
     /// `targets` by at most `max_step` per DoF (mm or deg, [`grasp::ramp`]: a jumping
     /// target moves the object at a bounded speed) and [`Self::solve`]s it into `q` (the warm
-    /// start). When the IK misses by more than `tolerance` (m) the targets are out of the
-    /// grasp's reach: `q` and the ramp stay where they were. Returns the report and whether
-    /// it was out of reach.
+    /// start). When the IK misses by more than `tolerance` (m) the step is out of the grasp's
+    /// reach: each moving DoF is then tried alone, and one that still cannot move stays where
+    /// it is while the others go on. The command a DoF cannot follow is not stored up
+    /// (anti-windup): once the object stands at the edge of the grasp's workspace, the
+    /// command turning back moves it back at once. Returns the report and whether a DoF was
+    /// out of reach.
     pub fn step(
         &mut self,
         targets: &[f32; 6],
@@ -293,16 +304,38 @@ impl TaskSpace {
     ) -> Result<(SolveReport, bool)> {
         self.q_before.clear();
         self.q_before.extend_from_slice(q);
-        let before = self.ramped;
-        grasp::ramp(&mut self.ramped, targets, max_step);
-        let ramped = self.ramped;
-        let report = self.solve(&ramped, q)?;
-        let out_of_reach = report.max_error > tolerance;
-        if out_of_reach {
-            q.copy_from_slice(&self.q_before);
-            self.ramped = before;
+        let mut goal = *targets;
+        for (g, w) in goal.iter_mut().zip(self.windup) {
+            *g -= w;
         }
-        Ok((report, out_of_reach))
+        let before = self.ramped;
+        let mut wanted = before;
+        grasp::ramp(&mut wanted, &goal, max_step);
+        let report = self.solve(&wanted, q)?;
+        if report.max_error <= tolerance {
+            self.ramped = wanted;
+            return Ok((report, false));
+        }
+        // Out of reach together: one DoF at a time, from the last pose that was reached.
+        q.copy_from_slice(&self.q_before);
+        let mut trial_q = std::mem::take(&mut self.q_trial);
+        for k in 0..6 {
+            if wanted[k] == self.ramped[k] {
+                continue;
+            }
+            let mut trial = self.ramped;
+            trial[k] = wanted[k];
+            trial_q.clear();
+            trial_q.extend_from_slice(q);
+            if self.solve(&trial, &mut trial_q)?.max_error <= tolerance {
+                q.copy_from_slice(&trial_q);
+                self.ramped = trial;
+            } else if targets[k].is_finite() {
+                self.windup[k] = targets[k] - self.ramped[k];
+            }
+        }
+        self.q_trial = trial_q;
+        Ok((report, true))
     }
 }
 

@@ -266,3 +266,32 @@ fn step_ramps_a_jumping_target_and_holds_out_of_reach() {
     assert!(out);
     assert_eq!(q, before);
 }
+
+#[test]
+fn a_dof_out_of_reach_stops_alone_and_turns_back_at_once() {
+    let (model, chains) = hand();
+    let mut ts = TaskSpace::new(chains, Vec3::X);
+    let q0 = grasp_q(&model);
+    ts.latch(&[0, 1, 2], &q0).unwrap();
+    let tip = |ts: &TaskSpace, q: &[f32]| ts.chains().tip(1, q).unwrap();
+    // Tight enough that the edge pose is where the command put it.
+    const TIGHT: f32 = 2e-4;
+    let mut q = q0.clone();
+    // XT far beyond reach while ZT asks for 3 mm: ZT still moves.
+    let mut targets = [0.0, 500.0, 0.0, 0.0, 0.0, 3.0];
+    let mut saturated = false;
+    for _ in 0..400 {
+        saturated |= ts.step(&targets, 1.0, TIGHT, &mut q).unwrap().1;
+    }
+    assert!(saturated, "500 mm is out of reach");
+    let edge = tip(&ts, &q);
+    let z = (edge - tip(&ts, &q0)).dot(ts.frame().unwrap().axis(Axis::Z)) * 1e3;
+    assert!((z - 3.0).abs() < 0.3, "ZT followed: {z:.2} mm");
+    // Turning back by 2 mm moves the object back 2 mm now, not after 490 mm of command.
+    targets[1] -= 2.0;
+    for _ in 0..5 {
+        ts.step(&targets, 1.0, TIGHT, &mut q).unwrap();
+    }
+    let back = (tip(&ts, &q) - edge).length() * 1e3;
+    assert!((back - 2.0).abs() < 0.3, "moved back {back:.2} mm");
+}
