@@ -170,3 +170,107 @@ fn a_master_with_the_wrong_key_moves_nothing() {
     assert_eq!(s["state"], "STANDBY", "{s}");
     assert_eq!(s["peer"], Value::Null, "{s}");
 }
+
+/// Whether a slave status line shows a 3-finger grasp (held still or being manipulated).
+fn grasping(v: &Value) -> bool {
+    v["state"]
+        .as_str()
+        .is_some_and(|s| s.starts_with("GRASP3") || s.starts_with("3:"))
+}
+
+/// A UDP port on loopback that nothing listens on (bound, then let go).
+fn silent_addr() -> String {
+    let s = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    s.local_addr().unwrap().to_string()
+}
+
+#[test]
+fn a_master_with_no_slave_says_so_and_fails() {
+    let addr = silent_addr();
+    let mut m = Proc::spawn_capturing(&[
+        "master",
+        "--connect",
+        &addr,
+        "--input",
+        "synthetic:3",
+        "--script",
+        "FORM3,GRASP3,3:XTP,FORM3,STANDBY",
+        "--json-status",
+        "--duration",
+        "2",
+    ]);
+    let lines = m.until(|v| v["event"] == "done");
+    let (status, stderr) = m.wait_stderr();
+    println!("exit {status}; {stderr}");
+    assert!(!status.success(), "{status}");
+    assert!(stderr.contains("no slave answered at"), "{stderr}");
+    // Never "in sync": every status line says there is no slave.
+    for v in &lines {
+        assert_eq!(v["slave"], "no slave", "{v}");
+        assert_eq!(v["sync"], false, "{v}");
+    }
+}
+
+#[test]
+fn a_master_whose_slave_dies_says_lost_and_fails() {
+    let (mut slave, addr) = common::slave(&["--duration", "120"]);
+    let mut m = Proc::spawn_capturing(&[
+        "master",
+        "--connect",
+        &addr,
+        "--input",
+        "synthetic:3",
+        "--script",
+        "FORM3,GRASP3,3:YTP*0.5,3:ZTN*0.5,FORM3,STANDBY",
+        "--json-status",
+        "--duration",
+        "6",
+    ]);
+    let answered = m.until(|v| v["slave"] == "in sync").pop().unwrap();
+    assert_eq!(answered["sync"], true, "{answered}");
+    slave.child.kill().unwrap();
+    slave.child.wait().unwrap();
+    let lost = m.until(|v| v["slave"] == "lost").pop().unwrap();
+    assert_eq!(lost["sync"], false, "{lost}");
+    let done = m.until(|v| v["event"] == "done").pop().unwrap();
+    let (status, stderr) = m.wait_stderr();
+    println!("{done}\nexit {status}; {stderr}");
+    assert_eq!(done["slave"], "lost", "{done}");
+    assert!(!status.success(), "{status}");
+    assert!(stderr.contains("stopped answering"), "{stderr}");
+}
+
+#[test]
+fn a_restarted_master_leaves_the_held_object_held_until_its_operator_releases() {
+    let (slave, addr) = common::slave(&["--duration", "120"]);
+    // The first master grasps and goes away mid-grasp.
+    let mut first = master(&addr, "FORM3,GRASP3,3:YTP*0.5", &["--duration", "4"]);
+    first.until(|v| v["event"] == "done");
+    first.wait_ok();
+    let held = slave
+        .until(|v| grasping(v) && v["object"]["held"] == true)
+        .pop()
+        .unwrap();
+    let applied = held["applied"].as_u64().unwrap();
+    // A second master starts (its operator at rest, then not releasing): the slave keeps
+    // holding — what the new master sends is no release.
+    let mut second = master(&addr, "3:XTP*0.5", &["--duration", "3"]);
+    second.until(|v| v["event"] == "done");
+    second.wait_ok();
+    let still = slave
+        .until(|v| v["applied"].as_u64().is_some_and(|a| a > applied + 40))
+        .pop()
+        .unwrap();
+    assert!(grasping(&still), "{still}");
+    assert_eq!(still["object"]["held"], true, "{still}");
+    assert_eq!(still["object"]["dropped"], false, "{still}");
+    // A third master's operator releases explicitly: now it opens.
+    let mut third = master(&addr, "FORM3,STANDBY", &["--duration", "4"]);
+    third.until(|v| v["event"] == "done");
+    third.wait_ok();
+    let open = slave
+        .until(|v| v["state"] == "STANDBY" && v["object"]["on_support"] == true)
+        .pop()
+        .unwrap();
+    assert_eq!(open["object"]["dropped"], false, "{open}");
+}

@@ -349,11 +349,12 @@ impl Trainer {
             "out of reach"
         };
         format!(
-            "{}: {now}{}; dropped {} ×, re-placed {} ×",
+            "{}: {now}{}; dropped {} ×, re-placed {} ×, re-grasped {} ×",
             self.workcell().object_kind(),
             if o.dropped { " (dropped)" } else { "" },
             o.drops,
-            o.replaced
+            o.replaced,
+            o.regrasps
         )
     }
 

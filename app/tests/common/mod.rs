@@ -4,9 +4,10 @@
 
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
-use std::io::{BufRead, BufReader};
+use std::io::{BufRead, BufReader, Read};
 use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
+use std::thread::JoinHandle;
 use std::time::Duration;
 
 use serde_json::Value;
@@ -19,17 +20,39 @@ pub struct Proc {
     /// The child (killed on drop).
     pub child: Child,
     lines: mpsc::Receiver<Value>,
+    /// The reader of its stderr, when captured ([`Proc::spawn_capturing`]).
+    stderr: Option<JoinHandle<String>>,
 }
 
 impl Proc {
-    /// Runs `taskman ARGS`.
+    /// Runs `taskman ARGS` (its stderr goes to the test's).
     pub fn spawn(args: &[&str]) -> Self {
+        Self::start(args, false)
+    }
+
+    /// Runs `taskman ARGS`, keeping its stderr for [`Proc::wait_stderr`].
+    pub fn spawn_capturing(args: &[&str]) -> Self {
+        Self::start(args, true)
+    }
+
+    fn start(args: &[&str], capture: bool) -> Self {
         let mut child = Command::new(env!("CARGO_BIN_EXE_taskman"))
             .args(args)
             .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
+            .stderr(if capture {
+                Stdio::piped()
+            } else {
+                Stdio::inherit()
+            })
             .spawn()
             .expect("run taskman");
+        let stderr = child.stderr.take().map(|mut err| {
+            std::thread::spawn(move || {
+                let mut text = String::new();
+                let _ = err.read_to_string(&mut text);
+                text
+            })
+        });
         let out = child.stdout.take().unwrap();
         let (tx, lines) = mpsc::channel();
         std::thread::spawn(move || {
@@ -42,7 +65,11 @@ impl Proc {
                 }
             }
         });
-        Self { child, lines }
+        Self {
+            child,
+            lines,
+            stderr,
+        }
     }
 
     /// The next line.
@@ -75,6 +102,18 @@ impl Proc {
     /// The first line whose `event` is `event`.
     pub fn event(&self, event: &str) -> Value {
         self.until(|v| v["event"] == event).pop().unwrap()
+    }
+
+    /// Waits for the child to exit; returns its exit status and what it wrote to stderr
+    /// (captured children only; the reader ends when the pipe closes).
+    pub fn wait_stderr(&mut self) -> (std::process::ExitStatus, String) {
+        let status = self.child.wait().unwrap();
+        let text = self
+            .stderr
+            .take()
+            .map(|h| h.join().unwrap())
+            .unwrap_or_default();
+        (status, text)
     }
 
     /// Waits for the child to exit successfully.

@@ -14,6 +14,21 @@ pub fn corpus_dir() -> Option<PathBuf> {
     Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(p))
 }
 
+/// The corpus hand at `rel` (a path inside the corpus), or `None` — saying why — when the
+/// corpus is not set or lacks it.
+pub fn corpus_hand(rel: &str) -> Option<String> {
+    let Some(dir) = corpus_dir() else {
+        println!("skipped: TASKMAN_HAND_CORPUS is not set");
+        return None;
+    };
+    let p = dir.join(rel);
+    if !p.exists() {
+        println!("skipped: {} is missing", p.display());
+        return None;
+    }
+    Some(p.to_string_lossy().into_owned())
+}
+
 /// The built-in DLR/HIT hand in zero gravity with the 5 cm, 0.1 kg box where its thumb, index
 /// and middle close on it ([`dlr_hit_hand::site::BOX_GRASP`]): the scene the adapter tests
 /// grasp in.

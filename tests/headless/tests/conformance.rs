@@ -10,9 +10,7 @@
 //! Corpus hands come from `TASKMAN_HAND_CORPUS`; without it those cases print that they are
 //! skipped.
 
-use std::path::PathBuf;
-
-use headless::corpus_dir;
+use headless::corpus_hand;
 use tasklib::adapter::TaskSupport;
 use tasklib::gesture::{Dof, GraspKind, Manipulation};
 use tasklib::{FingerMode, Gesture};
@@ -192,19 +190,6 @@ fn builtin_hand_two_fingers_reaches_table_iv_but_y_translation() {
         range,
         &[(Dof::YT, 23.5)],
     );
-}
-
-fn corpus_hand(rel: &str) -> Option<String> {
-    let Some(dir) = corpus_dir() else {
-        println!("skipped: TASKMAN_HAND_CORPUS is not set");
-        return None;
-    };
-    let p: PathBuf = dir.join(rel);
-    if !p.exists() {
-        println!("skipped: {} is missing", p.display());
-        return None;
-    }
-    Some(p.to_string_lossy().into_owned())
 }
 
 /// Every refused task names a reason.

@@ -1,0 +1,266 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
+//! Whole sessions, run the way a user runs them: grasp after grasp on one object, through the
+//! real chain, on more than one hand and object — the object's life cycle (set down, picked
+//! up again, knocked off and re-placed, lost mid-grasp and re-grasped), the synthetic
+//! operator's whole session through HandyMan → master → link datagrams → workcell, and ten
+//! simulated minutes of the trainer's looping demo. Everything runs in simulated time.
+
+use engine::{Pose, Vec3};
+use tasklib::FingerMode;
+use tasklib::state::SlaveState;
+use taskman::master_side::InProcess;
+use taskman::scenario::{DirectSlave, TaskResult, parse_tasks, run_steps, run_trace, tally};
+use taskman::trainer::{Trainer, TrainerConfig};
+use workcell::{ObjectKind, Workcell, WorkcellConfig};
+
+fn direct(hand: &str, object: ObjectKind, mode: FingerMode) -> DirectSlave {
+    DirectSlave::new(
+        Workcell::new(WorkcellConfig {
+            hand: hand.into(),
+            object,
+            mode,
+            ..WorkcellConfig::default()
+        })
+        .unwrap(),
+    )
+}
+
+fn builtin(object: ObjectKind, mode: FingerMode) -> DirectSlave {
+    direct(engine::builtin::DEFAULT_HAND, object, mode)
+}
+
+fn failures(results: &[TaskResult]) -> Vec<String> {
+    results
+        .iter()
+        .filter(|r| !r.success)
+        .map(|r| format!("{}: {}", r.task, r.note.as_deref().unwrap_or("")))
+        .collect()
+}
+
+fn run(d: &mut DirectSlave, tasks: &str) -> Vec<TaskResult> {
+    run_steps(d, &parse_tasks(tasks).unwrap())
+}
+
+/// Standby cycles until the hand is open and the object has settled.
+fn rest(d: &mut DirectSlave, cycles: usize) {
+    run(d, "STANDBY");
+    for _ in 0..cycles {
+        d.run_cycle().unwrap();
+    }
+}
+
+#[test]
+fn the_issue_task_list_succeeds_grasp_after_grasp() {
+    let mut d = builtin(ObjectKind::Box, FingerMode::Three);
+    let results = run(
+        &mut d,
+        "GRASP3,STANDBY,GRASP3,3:XTP:5mm,STANDBY,GRASP5,5:ZTP:5mm,STANDBY,GRASP2,2:XTP:5mm,STANDBY",
+    );
+    assert_eq!(failures(&results), Vec::<String>::new());
+    let o = d.cell().object().unwrap();
+    assert!(o.on_support && o.in_reach && !o.dropped, "{o:?}");
+}
+
+/// Five rounds of grasp, out, back, release: every grasp holds, every manipulation moves the
+/// object the commanded way while the hand keeps it, every release puts it down in reach (how
+/// cleanly each DoF moves is the conformance suite's business).
+fn cycles(mut d: DirectSlave, mode: FingerMode, what: &str) {
+    let n = mode.fingers();
+    let round = format!("GRASP{n},{n}:XTP:5mm,{n}:XTN:5mm,STANDBY");
+    let mut worst = 0.0f32;
+    for i in 0..5 {
+        for r in run(&mut d, &round) {
+            let ok = if r.unit.is_empty() {
+                r.success
+            } else {
+                worst = worst.max(r.unintended);
+                r.held == Some(true) && r.achieved * r.commanded >= 0.5 * r.commanded.powi(2)
+            };
+            assert!(ok && !r.dropped, "{what}, round {i}: {r:?}");
+        }
+    }
+    let o = d.cell().object().unwrap();
+    println!(
+        "{what}: 5 rounds, drops {}, re-placed {}, re-grasped {}, largest unintended {worst:.1} mm",
+        o.drops, o.replaced, o.regrasps
+    );
+    assert!(o.in_reach && o.drops == 0, "{what}: {o:?}");
+}
+
+#[test]
+fn grasp_cycles_repeat_on_the_builtin_hand_with_a_box_a_sphere_and_a_cylinder() {
+    cycles(
+        builtin(ObjectKind::Box, FingerMode::Five),
+        FingerMode::Five,
+        "built-in, box, 5 fingers",
+    );
+    for object in [ObjectKind::Sphere, ObjectKind::Cylinder] {
+        cycles(
+            builtin(object, FingerMode::Three),
+            FingerMode::Three,
+            &format!("built-in, {object}, 3 fingers"),
+        );
+    }
+}
+
+#[test]
+fn grasp_cycles_repeat_on_the_allegro_hand() {
+    let Some(hand) = headless::corpus_hand("allegro_hand/allegro_hand_right.urdf") else {
+        return;
+    };
+    cycles(
+        direct(&hand, ObjectKind::Box, FingerMode::Three),
+        FingerMode::Three,
+        "Allegro, box, 3 fingers",
+    );
+}
+
+#[test]
+fn a_knocked_off_object_is_reported_dropped_and_re_placed_before_the_next_grasp() {
+    let mut d = builtin(ObjectKind::Box, FingerMode::Three);
+    assert_eq!(
+        failures(&run(&mut d, "GRASP3,STANDBY")),
+        Vec::<String>::new()
+    );
+    // Knock it off the tray: it falls to the floor, out of reach.
+    let site = d.cell().site().unwrap();
+    let id = d.cell().object_id().unwrap();
+    let aside = Pose::from_translation(site.translation + Vec3::new(0.0, 0.15, 0.0));
+    d.cell_mut()
+        .sim_mut()
+        .unwrap()
+        .set_object_pose(id, aside)
+        .unwrap();
+    rest(&mut d, 300);
+    let o = d.cell().object().unwrap().clone();
+    assert!(o.dropped && !o.in_reach && o.drops == 1, "{o:?}");
+    // The next grasp finds it back at the site and holds it.
+    let results = run(&mut d, "GRASP3,3:XTP:5mm,STANDBY");
+    assert_eq!(failures(&results), Vec::<String>::new());
+    assert_eq!(results[0].replaced, 1, "{results:?}");
+    let o = d.cell().object().unwrap();
+    assert!(!o.dropped && o.in_reach && o.replaced == 1, "{o:?}");
+}
+
+#[test]
+fn an_object_lost_mid_grasp_is_re_grasped_and_the_session_goes_on() {
+    let mut d = builtin(ObjectKind::Box, FingerMode::Three);
+    assert_eq!(
+        failures(&run(&mut d, "GRASP3,3:XTP:4mm")),
+        Vec::<String>::new()
+    );
+    // Pull the object out of the hand while the grasp is still commanded.
+    let site = d.cell().site().unwrap();
+    let id = d.cell().object_id().unwrap();
+    let below = Pose::from_translation(site.translation + Vec3::new(0.0, 0.0, -0.12));
+    d.cell_mut()
+        .sim_mut()
+        .unwrap()
+        .set_object_pose(id, below)
+        .unwrap();
+    // The grasp goes on: the slave notices, opens, gets the object back and grasps it.
+    let mut regrasped = false;
+    for _ in 0..600 {
+        d.run_cycle().unwrap();
+        let o = d.cell().object().unwrap();
+        regrasped |= o.regrasps == 1;
+        if regrasped && o.held && d.cell().task_frame().is_some() {
+            break;
+        }
+    }
+    let o = d.cell().object().unwrap().clone();
+    assert!(o.drops == 1 && o.regrasps == 1 && o.replaced == 1, "{o:?}");
+    assert!(
+        o.held && d.cell().task_frame().is_some(),
+        "held again: {o:?}"
+    );
+    assert!(matches!(d.slave().state(), SlaveState::Manipulate { .. }));
+    // The new grasp moves by what is commanded from here on, not by the old 4 mm at once.
+    let results = run(&mut d, "3:XTP:5mm,3:XTN:5mm,STANDBY");
+    assert_eq!(failures(&results), Vec::<String>::new());
+    assert!((results[0].achieved - 5.0).abs() < 1.5, "{results:?}");
+}
+
+/// Share of the applicable tasks of a synthetic session that must succeed (the issue's goal is
+/// 95 %; this floor keeps what is reached today from getting worse).
+const SESSION_FLOOR: f64 = 0.7;
+
+#[test]
+fn the_synthetic_operators_whole_session_runs_through_the_chain() {
+    for seed in [1, 2, 3] {
+        let trace = taskman::cli::session::session_trace("session", seed, 100.0).unwrap();
+        let cell = Workcell::new(WorkcellConfig::default()).unwrap();
+        let mut side = InProcess::new(cell);
+        let results = run_trace(&mut side, &trace).unwrap();
+        let (ok, applicable) = tally(&results);
+        let skipped: Vec<&str> = results
+            .iter()
+            .filter(|r| !r.applicable)
+            .map(|r| r.task.as_str())
+            .collect();
+        let o = side.cell().object().unwrap();
+        println!(
+            "seed {seed}: {ok} of {applicable} tasks succeeded ({:.1} %), {} not applicable \
+             ({skipped:?}); drops {}, re-placed {}, re-grasped {}",
+            100.0 * ok as f64 / applicable as f64,
+            skipped.len(),
+            o.drops,
+            o.replaced,
+            o.regrasps
+        );
+        assert!(
+            skipped
+                .iter()
+                .all(|t| t.contains("PISTOL") || t.starts_with("TRIG")),
+            "only pistol tasks lack their tool: {skipped:?}"
+        );
+        assert!(
+            ok as f64 >= SESSION_FLOOR * applicable as f64,
+            "seed {seed}: {ok} of {applicable}: {:#?}",
+            failures(&results)
+        );
+        // The last release puts the object down in reach.
+        assert!(o.in_reach && !o.dropped, "seed {seed}: {o:?}");
+    }
+}
+
+#[test]
+fn ten_simulated_minutes_of_the_trainers_looping_demo() {
+    let mut tr = Trainer::new(TrainerConfig::default()).unwrap();
+    let (mut attempted, mut held) = (0u32, 0u32);
+    let mut grasping = false;
+    let mut held_this = false;
+    let dt = 0.04;
+    for _ in 0..(600.0 / dt) as usize {
+        tr.step(dt).unwrap();
+        let now =
+            tr.slave_state().is_grasping() && !matches!(tr.slave_state(), SlaveState::Pistol(_));
+        if now && !grasping {
+            attempted += 1;
+            held_this = false;
+        }
+        if now && !held_this && tr.object_status().is_some_and(|o| o.held) {
+            held_this = true;
+            held += 1;
+        }
+        grasping = now;
+    }
+    let o = tr.object_status().unwrap();
+    println!(
+        "10 simulated minutes, {} demo sessions: grasps held {held} of {attempted}, drops {}, \
+         re-placed {}, re-grasped {}; {}",
+        tr.session(),
+        o.drops,
+        o.replaced,
+        o.regrasps,
+        tr.object_line()
+    );
+    assert!(
+        tr.session() >= 3,
+        "the demo loops: session {}",
+        tr.session()
+    );
+    assert!(attempted >= 2 * tr.session() - 2, "{attempted} grasps");
+    assert!(held * 10 >= attempted * 9, "held {held} of {attempted}");
+    assert!(tr.sync().is_answering(), "{}", tr.sync());
+}
