@@ -5,6 +5,13 @@
 //! session still completes: every fault is dropped and counted, nothing is refused or
 //! applied out of order, holds engage and resume, the box is never dropped, and the two
 //! state machines end in sync in standby.
+//!
+//! The outcome does not depend on this machine's speed: the faults follow a seeded schedule
+//! per direction, drawn per datagram (the k-th command meets the same fate on any machine; only
+//! the delays are wall-clock), and the slave catches up the control cycles a slow machine
+//! missed instead of letting its simulation fall behind the master. Margins: the box must move
+//! more than 2 mm along YT+ and ZT− (half strokes command about 6 mm, and a hold may swallow
+//! part of a stroke).
 
 use std::collections::BTreeMap;
 use std::net::{SocketAddr, UdpSocket};
@@ -44,7 +51,9 @@ fn proxy(
     let t = std::thread::spawn(move || {
         front.set_nonblocking(true).unwrap();
         back.set_nonblocking(true).unwrap();
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        // One fault schedule per direction, drawn per datagram in arrival order: the k-th
+        // datagram towards the slave meets the same fate however fast this machine is.
+        let mut rng = [0u64, 1].map(|dir| ChaCha8Rng::seed_from_u64(seed ^ (dir << 32)));
         let mut master: Option<SocketAddr> = None;
         // (release time, direction 0 = to slave / 1 = to master, bytes)
         let mut queue: BTreeMap<(Instant, u64), (usize, Vec<u8>)> = BTreeMap::new();
@@ -63,40 +72,61 @@ fn proxy(
             let now = Instant::now();
             for (dir, mut d) in got {
                 let f = &mut faults[dir];
-                if rng.random_bool(0.30) {
+                let rng = &mut rng[dir];
+                // Every draw is made for every datagram, so one fate never shifts the next.
+                let drop = rng.random_bool(0.30);
+                let corrupt = (
+                    rng.random_bool(0.05),
+                    rng.random::<u32>() as usize,
+                    rng.random_range(1..=255u8),
+                );
+                let truncate = (rng.random_bool(0.03), rng.random::<u32>() as usize);
+                let duplicate = rng.random_bool(0.10);
+                let delays = [0, 1].map(|_| {
+                    (
+                        rng.random_bool(0.20),
+                        Duration::from_millis(rng.random_range(0..=200)),
+                    )
+                });
+                let garbage = (
+                    rng.random_bool(0.02),
+                    rng.random_range(0..40usize),
+                    rng.random::<u64>(),
+                );
+                if drop {
                     f.dropped += 1;
                     continue;
                 }
-                if rng.random_bool(0.05) && !d.is_empty() {
-                    let i = rng.random_range(0..d.len());
-                    d[i] ^= rng.random_range(1..=255u8);
+                if corrupt.0 && !d.is_empty() {
+                    let i = corrupt.1 % d.len();
+                    d[i] ^= corrupt.2;
                     f.corrupted += 1;
                 }
-                if rng.random_bool(0.03) && d.len() > 1 {
-                    d.truncate(rng.random_range(0..d.len()));
+                if truncate.0 && d.len() > 1 {
+                    d.truncate(truncate.1 % d.len());
                     f.truncated += 1;
                 }
-                let copies = if rng.random_bool(0.10) {
+                let copies = if duplicate {
                     f.duplicated += 1;
                     2
                 } else {
                     1
                 };
-                for _ in 0..copies {
-                    let delay = if rng.random_bool(0.20) {
+                for &(delayed, by) in delays.iter().take(copies) {
+                    let delay = if delayed {
                         f.delayed += 1;
-                        Duration::from_millis(rng.random_range(0..=200))
+                        by
                     } else {
                         Duration::ZERO
                     };
                     n += 1;
                     queue.insert((now + delay, n), (dir, d.clone()));
                 }
-                if rng.random_bool(0.02) {
-                    let len = rng.random_range(0..40);
-                    let g: Vec<u8> = (0..len).map(|_| rng.random()).collect();
+                if garbage.0 {
+                    let mut g = ChaCha8Rng::seed_from_u64(garbage.2);
+                    let bytes: Vec<u8> = (0..garbage.1).map(|_| g.random()).collect();
                     n += 1;
-                    queue.insert((now, n), (dir, g));
+                    queue.insert((now, n), (dir, bytes));
                     f.garbage += 1;
                 }
             }

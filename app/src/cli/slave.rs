@@ -149,6 +149,9 @@ fn workcell(args: &Args) -> anyhow::Result<Workcell> {
     Ok(Workcell::with_effector(config, effector)?)
 }
 
+/// Control cycles a slave that fell behind runs back to back before it skips (0.1 s).
+const CATCH_UP: u32 = 10;
+
 /// Runs the subcommand.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     if !(args.hold_ms.is_finite() && args.hold_ms > 0.0) {
@@ -279,9 +282,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 last_ack = now;
             }
             next_tick += period;
-            if next_tick <= Instant::now() {
+            // A cycle or a few missed (a slow machine, a busy moment) are caught up at once, so
+            // the simulation keeps up with the master's clock; further behind, the missed
+            // cycles are skipped (counted), staying on the grid.
+            if next_tick + period * CATCH_UP <= Instant::now() {
                 overruns += 1;
-                // Skip the missed ticks but stay on the grid (a fixed phase).
                 while next_tick <= Instant::now() {
                     next_tick += period;
                 }
