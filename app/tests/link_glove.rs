@@ -35,7 +35,7 @@ fn a_cyberglove_on_a_pty_drives_the_slave_through_the_master() {
     let exit = slave.event("exit");
     println!("master: {done}\nslave: {exit}");
     assert!(
-        done["input"].as_str().unwrap().starts_with("Connected"),
+        done["input"].as_str().unwrap().starts_with("connected"),
         "{done}"
     );
     let states = common::states(&exit);

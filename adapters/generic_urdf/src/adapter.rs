@@ -246,7 +246,7 @@ impl GenericUrdf {
     }
 
     /// Where an object for a `mode` grasp should sit so the assigned fingers close on it: the
-    /// pose the grasp search found ([`site`]), where the thumb's and the opposing fingertips'
+    /// pose the grasp search found (`site.rs`), where the thumb's and the opposing fingertips'
     /// pads press straight at each other; `width` is the gap between the tip surfaces there.
     /// `None` when the hand cannot grasp in `mode` or no such pose exists.
     pub fn grasp_site(&self, mode: FingerMode) -> Option<GraspSite> {

@@ -110,14 +110,17 @@ fn sim(a: &SimArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     println!(
-        "{} on {} (dt {} s, gravity {:?}): {} steps, {:.0} steps/s, real-time factor {:.1}",
+        "{} on {} (dt {} s, gravity {}): {} steps, {:.0} steps/s, real-time factor {:.1}",
         match a.scene {
             SceneArg::Hand => "hand",
             SceneArg::Grasp3 => "grasp3",
         },
         r.hand,
         r.dt,
-        a.gravity,
+        match a.gravity {
+            GravityArg::Down => "down",
+            GravityArg::Sideways => "sideways",
+        },
         r.steps,
         r.steps_per_s,
         r.real_time_factor

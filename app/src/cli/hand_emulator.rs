@@ -166,7 +166,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             Ok(f) => {
                 st.dropped += 1;
                 st.last_error = Some(format!(
-                    "{:?} with {} joints (this hand has {n})",
+                    "{} with {} joints (this hand has {n})",
                     f.kind,
                     f.joints.len()
                 ));

@@ -191,7 +191,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             input: match input {
                 Input::Live(src) => {
                     let h = src.health();
-                    Some(format!("{:?}: {}", h.connection, h.detail))
+                    Some(format!("{}: {}", h.connection, h.detail))
                 }
                 Input::Trace(_) => None,
             },

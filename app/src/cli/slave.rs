@@ -237,12 +237,20 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             net::json_line(&s)
         } else {
             net::text_line(&format!(
-                "t {:.1} s  state {}  received {} applied {} rejected {:?}  hold {}  peer {}  phase {}  output {}",
+                "t {:.1} s  state {}  received {} applied {} rejected {}  hold {}  peer {}  phase {}  output {}",
                 s.t,
                 s.state,
                 s.received,
                 s.applied,
-                s.rejected,
+                if s.rejected.is_empty() {
+                    "none".to_string()
+                } else {
+                    s.rejected
+                        .iter()
+                        .map(|(k, n)| format!("{k} {n}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                },
                 s.hold,
                 s.peer.map_or_else(|| "-".into(), |p| p.to_string()),
                 s.phase.as_deref().unwrap_or("-"),

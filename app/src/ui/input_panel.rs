@@ -112,7 +112,7 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut InputUi, cmds: &mut Vec<Ui
                 }
             });
             ui.label(format!(
-                "Synthetic operator: {:.1} s queued, plans {}, doing {:?}",
+                "Synthetic operator: {:.1} s queued, plans {}, doing {}",
                 op.queued_s(),
                 op.planned_state().label(),
                 op.label()
@@ -180,7 +180,7 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut InputUi, cmds: &mut Vec<Ui
             ui.label("Status:");
             ui.colored_label(
                 color,
-                format!("{:?}: {} ({} errors)", h.connection, h.detail, h.errors),
+                format!("{}: {} ({} errors)", h.connection, h.detail, h.errors),
             );
         });
     }

@@ -59,6 +59,15 @@ pub enum Kind {
     State = 2,
 }
 
+impl std::fmt::Display for Kind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Command => "a command",
+            Self::State => "a state report",
+        })
+    }
+}
+
 /// One decoded datagram: header fields and one triple per joint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {

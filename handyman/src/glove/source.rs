@@ -26,6 +26,16 @@ pub enum Connection {
     Disconnected,
 }
 
+impl std::fmt::Display for Connection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Connected => "connected",
+            Self::Connecting => "connecting",
+            Self::Disconnected => "disconnected",
+        })
+    }
+}
+
 /// A source's health: connection, a one-line reason and an error count.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SourceHealth {

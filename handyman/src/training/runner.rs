@@ -185,7 +185,7 @@ impl LessonRun {
     /// Feeds one recognition cycle with what the slave measured about the object in it
     /// (`None` for a cycle without a measurement). Once any cycle of the attempt carried an
     /// outcome, the attempt is also scored on it (see
-    /// [`score_attempt_with`](crate::training::score_attempt_with)), and after the target's
+    /// [`score_attempt_with`]), and after the target's
     /// recognition and `settle_s` its window stays open up to `outcome_wait_s` longer until
     /// the prompt is achieved physically (or the object is dropped). Returns the score when
     /// the cycle ends the attempt, and moves to the next prompt.
