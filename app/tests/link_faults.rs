@@ -19,6 +19,11 @@ fn key_file(dir: &tempfile::TempDir, name: &str, byte: u8) -> String {
 const SHORT: &str = "FORM3,GRASP3,3:YTP*0.5,FORM3,STANDBY";
 
 fn master(addr: &str, script: &str, extra: &[&str]) -> Proc {
+    Proc::spawn(&master_args(addr, script, extra))
+}
+
+/// `taskman master` on the synthetic operator performing `script`, JSON status lines.
+fn master_args<'a>(addr: &'a str, script: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
     let mut args = vec![
         "master",
         "--connect",
@@ -30,7 +35,7 @@ fn master(addr: &str, script: &str, extra: &[&str]) -> Proc {
         "--json-status",
     ];
     args.extend_from_slice(extra);
-    Proc::spawn(&args)
+    args
 }
 
 #[test]
@@ -187,18 +192,11 @@ fn silent_addr() -> String {
 #[test]
 fn a_master_with_no_slave_says_so_and_fails() {
     let addr = silent_addr();
-    let mut m = Proc::spawn_capturing(&[
-        "master",
-        "--connect",
+    let mut m = Proc::spawn_capturing(&master_args(
         &addr,
-        "--input",
-        "synthetic:3",
-        "--script",
         "FORM3,GRASP3,3:XTP,FORM3,STANDBY",
-        "--json-status",
-        "--duration",
-        "2",
-    ]);
+        &["--duration", "2"],
+    ));
     let lines = m.until(|v| v["event"] == "done");
     let (status, stderr) = m.wait_stderr();
     println!("exit {status}; {stderr}");
@@ -214,18 +212,11 @@ fn a_master_with_no_slave_says_so_and_fails() {
 #[test]
 fn a_master_whose_slave_dies_says_lost_and_fails() {
     let (mut slave, addr) = common::slave(&["--duration", "120"]);
-    let mut m = Proc::spawn_capturing(&[
-        "master",
-        "--connect",
+    let mut m = Proc::spawn_capturing(&master_args(
         &addr,
-        "--input",
-        "synthetic:3",
-        "--script",
         "FORM3,GRASP3,3:YTP*0.5,3:ZTN*0.5,FORM3,STANDBY",
-        "--json-status",
-        "--duration",
-        "6",
-    ]);
+        &["--duration", "6"],
+    ));
     let answered = m.until(|v| v["slave"] == "in sync").pop().unwrap();
     assert_eq!(answered["sync"], true, "{answered}");
     slave.child.kill().unwrap();

@@ -9,8 +9,7 @@ use engine::taskspace::{
     TaskSpace, to_frame_pose,
 };
 use tasklib::adapter::{
-    Adapter, CycleReport, FramePose, GraspSite, Phase, TaskInput, TaskSupport, check_support,
-    slave_tasks,
+    Adapter, CycleReport, FramePose, GraspSite, Phase, TaskInput, TaskSupport, slave_tasks,
 };
 use tasklib::effector::{EndEffector, LinkContact};
 use tasklib::gesture::FingerMode;
@@ -36,7 +35,6 @@ pub struct DlrHitHand {
     io: JointIo,
     /// The pistol grip in progress, if any.
     pistol: Option<PistolGrip>,
-    last_time: Option<f64>,
     support: Vec<TaskSupport>,
     /// Where the tool sits for the pistol grip (palm frame).
     tool: Option<engine::Pose>,
@@ -114,7 +112,6 @@ impl DlrHitHand {
             dof,
             io,
             pistol: None,
-            last_time: None,
             support: support(),
             tool: crate::pistol::pistol_pose().ok(),
             joint_map: JointMap::default(),
@@ -159,7 +156,7 @@ impl DlrHitHand {
         effector: &mut dyn EndEffector,
     ) -> tasklib::Result<CycleReport> {
         self.io.read(effector)?;
-        self.last_time = Some(effector.time());
+        self.io.mark_time(effector.time());
         self.grasp.release();
         self.pistol = None;
         let targets = self.joint_map.targets(sample);
@@ -204,14 +201,7 @@ impl DlrHitHand {
         phase: Phase,
         effector: &mut dyn EndEffector,
     ) -> tasklib::Result<CycleReport> {
-        let cfg = *self.config();
-        self.io.send(
-            self.grasp.targets(),
-            self.grasp.stiffness(),
-            cfg.damping,
-            cfg.free_stiffness,
-            effector,
-        )?;
+        self.grasp.send(&mut self.io, effector)?;
         Ok(CycleReport::new(phase))
     }
 
@@ -292,15 +282,7 @@ impl Adapter for DlrHitHand {
         input: &TaskInput,
         effector: &mut dyn EndEffector,
     ) -> tasklib::Result<CycleReport> {
-        self.io.read(effector)?;
-        let now = effector.time();
-        let dt = self.last_time.map_or(0.0, |t| (now - t).max(0.0)) as f32;
-        self.last_time = Some(now);
-        if let Err(e) = check_support(&self.support, input.state) {
-            // Hold still: keep the last commands.
-            self.io.repeat(effector)?;
-            return Err(e);
-        }
+        let (now, dt) = self.io.begin(effector, &self.support, input.state)?;
         if let SlaveState::Pistol(trigger) = input.state {
             return self.pistol_cycle(trigger, now, dt, effector);
         }
@@ -319,12 +301,7 @@ impl Adapter for DlrHitHand {
             .grasp
             .cycle(&self.plans[i], input, &self.io, &contacts, now, dt)?;
         self.send_grasp(step.phase, effector)?;
-        Ok(CycleReport {
-            phase: step.phase,
-            assigned: step.assigned,
-            in_contact: step.in_contact,
-            ik_error_mm: step.ik_error * 1e3,
-        })
+        Ok(step.report())
     }
 
     fn task_frame_pose(&self) -> Option<FramePose> {
@@ -346,7 +323,7 @@ impl Adapter for DlrHitHand {
     fn reset(&mut self) {
         self.grasp.release();
         self.pistol = None;
-        self.last_time = None;
+        self.io.forget_time();
     }
 }
 

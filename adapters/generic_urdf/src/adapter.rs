@@ -17,9 +17,7 @@ use engine::taskspace::{
     to_frame_pose,
 };
 use engine::{HandModel, Pose, Rotation, Vec3};
-use tasklib::adapter::{
-    Adapter, CycleReport, FramePose, Phase, TaskInput, TaskSupport, check_support,
-};
+use tasklib::adapter::{Adapter, CycleReport, FramePose, Phase, TaskInput, TaskSupport};
 use tasklib::effector::EndEffector;
 use tasklib::gesture::FingerMode;
 
@@ -83,7 +81,6 @@ pub struct GenericUrdf {
     rest: Vec<f32>,
     /// The controller's plan per finger mode, where the hand can grasp in it.
     plans: Vec<GraspPlan>,
-    last_time: Option<f64>,
     support: Vec<TaskSupport>,
     /// The grasp pose search's result per finger mode ([`site::search`]).
     sites: Vec<(FingerMode, Option<site::Found>)>,
@@ -210,7 +207,6 @@ impl GenericUrdf {
             grasp: GraspController::new(space, layout, config),
             io: JointIo::new(model),
             rest,
-            last_time: None,
             support,
         })
     }
@@ -263,14 +259,7 @@ impl GenericUrdf {
         phase: Phase,
         effector: &mut dyn EndEffector,
     ) -> tasklib::Result<CycleReport> {
-        let cfg = *self.config();
-        self.io.send(
-            self.grasp.targets(),
-            self.grasp.stiffness(),
-            cfg.damping,
-            cfg.free_stiffness,
-            effector,
-        )?;
+        self.grasp.send(&mut self.io, effector)?;
         Ok(CycleReport::new(phase))
     }
 
@@ -337,14 +326,7 @@ impl Adapter for GenericUrdf {
         input: &TaskInput,
         effector: &mut dyn EndEffector,
     ) -> tasklib::Result<CycleReport> {
-        self.io.read(effector)?;
-        let now = effector.time();
-        let dt = self.last_time.map_or(0.0, |t| (now - t).max(0.0)) as f32;
-        self.last_time = Some(now);
-        if let Err(e) = check_support(&self.support, input.state) {
-            self.io.repeat(effector)?;
-            return Err(e);
-        }
+        let (now, dt) = self.io.begin(effector, &self.support, input.state)?;
         let Some(mode) = input.state.grasp_mode() else {
             if self.grasp.let_go(&self.plans, &self.io, now) {
                 return self.send_grasp(Phase::Release, effector);
@@ -363,12 +345,7 @@ impl Adapter for GenericUrdf {
             .grasp
             .cycle(&self.plans[i], input, &self.io, &contacts, now, dt)?;
         self.send_grasp(step.phase, effector)?;
-        Ok(CycleReport {
-            phase: step.phase,
-            assigned: step.assigned,
-            in_contact: step.in_contact,
-            ik_error_mm: step.ik_error * 1e3,
-        })
+        Ok(step.report())
     }
 
     fn task_frame_pose(&self) -> Option<FramePose> {
@@ -385,7 +362,7 @@ impl Adapter for GenericUrdf {
 
     fn reset(&mut self) {
         self.grasp.release();
-        self.last_time = None;
+        self.io.forget_time();
     }
 }
 

@@ -9,7 +9,7 @@
 //! stays, which fingers follow another); the controller owns the phases and the latch.
 
 use tasklib::adapter::{Phase, TaskInput};
-use tasklib::effector::{JointState, LinkContact};
+use tasklib::effector::{EndEffector, JointState, LinkContact};
 use tasklib::gesture::FingerMode;
 use tasklib::state::SlaveState;
 
@@ -87,6 +87,18 @@ pub struct GraspStep {
     pub in_contact: u8,
     /// Largest fingertip target the IK missed this cycle (m; 0 before the latch).
     pub ik_error: f32,
+}
+
+impl GraspStep {
+    /// The step as the adapter reports it to the slave.
+    pub const fn report(&self) -> tasklib::adapter::CycleReport {
+        tasklib::adapter::CycleReport {
+            phase: self.phase,
+            assigned: self.assigned,
+            in_contact: self.in_contact,
+            ik_error_mm: self.ik_error * 1e3,
+        }
+    }
 }
 
 /// The shared grasp controller (see the module docs).
@@ -200,6 +212,19 @@ impl GraspController {
             .collect();
         self.write(plan, &poses);
         true
+    }
+
+    /// Sends the last cycle's targets and stiffness through `io` (with the configured damping;
+    /// the free stiffness for any DoF it does not set).
+    pub fn send(&self, io: &mut JointIo, effector: &mut dyn EndEffector) -> tasklib::Result<()> {
+        let cfg = self.config;
+        io.send(
+            &self.targets,
+            &self.stiffness,
+            cfg.damping,
+            cfg.free_stiffness,
+            effector,
+        )
     }
 
     /// The per-DoF targets of the last cycle.

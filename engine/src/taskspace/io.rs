@@ -2,7 +2,9 @@
 //! mapped by name onto any end effector's joints, the state read each cycle and the
 //! impedance commands sent — written once for every adapter.
 
+use tasklib::adapter::{TaskSupport, check_support};
 use tasklib::effector::{EndEffector, JointCommand, JointState};
+use tasklib::state::SlaveState;
 
 use crate::model::HandModel;
 
@@ -17,6 +19,8 @@ pub struct JointIo {
     /// Measured positions per model DoF.
     q: Vec<f32>,
     commands: Vec<JointCommand>,
+    /// The effector's clock at the last [`JointIo::begin`] (s).
+    last_time: Option<f64>,
 }
 
 impl JointIo {
@@ -34,7 +38,38 @@ impl JointIo {
             state: vec![JointState::default(); n],
             q: vec![0.0; n],
             commands: Vec::with_capacity(n),
+            last_time: None,
         }
+    }
+
+    /// The start of every adapter cycle: reads the hand ([`Self::read`]) and refuses a task
+    /// `support` declares unsupported (the hand then holds its last commands). Returns the
+    /// effector's clock and the time since the last cycle (0 on the first).
+    pub fn begin(
+        &mut self,
+        effector: &mut dyn EndEffector,
+        support: &[TaskSupport],
+        state: SlaveState,
+    ) -> tasklib::Result<(f64, f32)> {
+        self.read(effector)?;
+        let now = effector.time();
+        let dt = self.last_time.map_or(0.0, |t| (now - t).max(0.0)) as f32;
+        self.last_time = Some(now);
+        if let Err(e) = check_support(support, state) {
+            self.repeat(effector)?;
+            return Err(e);
+        }
+        Ok((now, dt))
+    }
+
+    /// Marks `now` as the last cycle's time (a cycle that did not go through [`Self::begin`]).
+    pub fn mark_time(&mut self, now: f64) {
+        self.last_time = Some(now);
+    }
+
+    /// Forgets the last cycle's time (after a reset the next cycle's step is 0).
+    pub fn forget_time(&mut self) {
+        self.last_time = None;
     }
 
     /// The model's DoF names, in command order.

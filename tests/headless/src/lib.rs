@@ -102,3 +102,26 @@ impl MasterEnd {
         self.link.resuming()
     }
 }
+
+/// The slave driven directly (no master, no link) in front of `hand`'s workcell, with
+/// `object` placed for a `mode` grasp.
+///
+/// # Panics
+///
+/// When the workcell cannot be built (a test failure).
+#[allow(clippy::expect_used)] // test helper: a panic is the failure report
+pub fn direct(
+    hand: &str,
+    object: workcell::ObjectKind,
+    mode: tasklib::FingerMode,
+) -> taskman::scenario::DirectSlave {
+    taskman::scenario::DirectSlave::new(
+        workcell::Workcell::new(workcell::WorkcellConfig {
+            hand: hand.into(),
+            object,
+            mode,
+            ..workcell::WorkcellConfig::default()
+        })
+        .expect("a workcell for the test"),
+    )
+}

@@ -11,24 +11,12 @@
 //! skipped.
 
 use headless::corpus_hand;
+use headless::direct;
 use tasklib::adapter::TaskSupport;
 use tasklib::gesture::{Dof, GraspKind, Manipulation};
 use tasklib::{FingerMode, Gesture};
-use taskman::scenario::{DirectSlave, TaskResult, TaskStep, run_steps};
-use workcell::{ObjectKind, Workcell, WorkcellConfig};
-
-/// The slave driven directly in front of `hand`'s workcell with `object` placed for `mode`.
-fn direct(hand: &str, object: ObjectKind, mode: FingerMode) -> DirectSlave {
-    DirectSlave::new(
-        Workcell::new(WorkcellConfig {
-            hand: hand.into(),
-            object,
-            mode,
-            ..WorkcellConfig::default()
-        })
-        .unwrap(),
-    )
-}
+use taskman::scenario::{TaskResult, TaskStep, run_steps};
+use workcell::ObjectKind;
 
 /// Table IV of the paper: the largest task-space range of motion per DoF (deg or mm),
 /// [`Dof::index`] order (XR, XT, YR, YT, ZR, ZT).

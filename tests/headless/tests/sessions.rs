@@ -6,24 +6,13 @@
 //! simulated minutes of the trainer's looping demo. Everything runs in simulated time.
 
 use engine::{Pose, Vec3};
+use headless::direct;
 use tasklib::FingerMode;
 use tasklib::state::SlaveState;
 use taskman::master_side::InProcess;
 use taskman::scenario::{DirectSlave, TaskResult, parse_tasks, run_steps, run_trace, tally};
 use taskman::trainer::{Trainer, TrainerConfig};
 use workcell::{ObjectKind, Workcell, WorkcellConfig};
-
-fn direct(hand: &str, object: ObjectKind, mode: FingerMode) -> DirectSlave {
-    DirectSlave::new(
-        Workcell::new(WorkcellConfig {
-            hand: hand.into(),
-            object,
-            mode,
-            ..WorkcellConfig::default()
-        })
-        .unwrap(),
-    )
-}
 
 fn builtin(object: ObjectKind, mode: FingerMode) -> DirectSlave {
     direct(engine::builtin::DEFAULT_HAND, object, mode)
