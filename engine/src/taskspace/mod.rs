@@ -316,9 +316,14 @@ impl TaskSpace {
             self.ramped = wanted;
             return Ok((report, false));
         }
-        // Out of reach together: one DoF at a time, from the last pose that was reached.
+        // Out of reach together: one DoF at a time, from the last pose that was reached. A
+        // step that misses by no more than that pose does (it may itself be marginal) is
+        // taken: it does not go further out of reach.
         q.copy_from_slice(&self.q_before);
         let mut trial_q = std::mem::take(&mut self.q_trial);
+        trial_q.clear();
+        trial_q.extend_from_slice(q);
+        let mut miss = self.solve(&before, &mut trial_q)?.max_error;
         for k in 0..6 {
             if wanted[k] == self.ramped[k] {
                 continue;
@@ -327,7 +332,9 @@ impl TaskSpace {
             trial[k] = wanted[k];
             trial_q.clear();
             trial_q.extend_from_slice(q);
-            if self.solve(&trial, &mut trial_q)?.max_error <= tolerance {
+            let e = self.solve(&trial, &mut trial_q)?.max_error;
+            if e <= tolerance.max(miss) {
+                miss = e;
                 q.copy_from_slice(&trial_q);
                 self.ramped = trial;
             } else if targets[k].is_finite() {
