@@ -124,29 +124,14 @@ impl Workcell {
 
     /// As [`Workcell::new`], for a hand model already loaded from `config.hand`.
     pub fn with_model(model: HandModel, config: WorkcellConfig) -> Result<Self> {
-        let steps = steps_per_cycle(config.physics_dt)?;
         let adapter = crate::hand::adapter_for(&config.hand, &model, config.hand_toml.as_deref())?;
         let (sim, object) = build(&model, adapter.as_ref(), &config)?;
-        Ok(Self {
-            hand: Hand::Sim {
-                hand: Box::new(LimitedEffector::new(sim, EffectorLimits::default())),
-                object,
-                offset: 0.0,
-            },
-            config,
-            model,
-            adapter,
-            steps,
-            grasping: false,
-            recovery: Recovery::None,
-            approaching: 0,
-            held_input: None,
-            placing: 0,
-            last: None,
-            error: None,
-            errors: 0,
-            cycles: 0,
-        })
+        let hand = Hand::Sim {
+            hand: Box::new(LimitedEffector::new(sim, EffectorLimits::default())),
+            object,
+            offset: 0.0,
+        };
+        Self::assemble(config, model, adapter, hand)
     }
 
     /// A workcell whose joint commands go to a real hand's driver `effector` (behind the same
@@ -154,12 +139,22 @@ impl Workcell {
     pub fn with_effector(config: WorkcellConfig, effector: Box<dyn EndEffector>) -> Result<Self> {
         let model = engine::builtin::load_hand(&config.hand, &Default::default())?;
         let adapter = crate::hand::adapter_for(&config.hand, &model, config.hand_toml.as_deref())?;
+        let hand = Hand::Real(Box::new(LimitedEffector::new(
+            effector,
+            EffectorLimits::default(),
+        )));
+        Self::assemble(config, model, adapter, hand)
+    }
+
+    fn assemble(
+        config: WorkcellConfig,
+        model: HandModel,
+        adapter: Box<dyn Adapter>,
+        hand: Hand,
+    ) -> Result<Self> {
         Ok(Self {
-            hand: Hand::Real(Box::new(LimitedEffector::new(
-                effector,
-                EffectorLimits::default(),
-            ))),
             steps: steps_per_cycle(config.physics_dt)?,
+            hand,
             config,
             model,
             adapter,
