@@ -124,15 +124,13 @@ impl TaskFrame {
     }
 
     /// The object's motion in the root frame for slave targets `targets` (degrees and
-    /// millimetres, Dof order): `F·D·F⁻¹`. Non-finite targets count as 0.
+    /// millimetres, Dof order): `F·D·F⁻¹` with `D` from [`displacement_pose`].
     pub fn object_motion(&self, targets: &[f32; 6]) -> Pose {
-        let g = |i: usize| {
-            let v = targets[i];
-            if v.is_finite() { v } else { 0.0 }
-        };
-        let r = Vec3::new(g(0), g(2), g(4)) * (std::f32::consts::PI / 180.0);
-        let t = Vec3::new(g(1), g(3), g(5)) * 1e-3;
-        let d = Pose::from_parts(t, Rotation::from_scaled_axis(r));
+        self.motion(displacement_pose(targets))
+    }
+
+    /// The root-frame motion `F·D·F⁻¹` of a displacement `d` in the task frame.
+    pub fn motion(&self, d: Pose) -> Pose {
         self.pose * d * self.pose.inverse()
     }
 
@@ -144,6 +142,31 @@ impl TaskFrame {
         let t = d.translation * 1e3;
         [r.x, t.x, r.y, t.y, r.z, t.z]
     }
+}
+
+/// The displacement `D = translate(t) · rotate(r)` of six targets (degrees and millimetres,
+/// Dof order) taken as one rotation vector and one translation. Non-finite targets count as 0.
+pub fn displacement_pose(targets: &[f32; 6]) -> Pose {
+    advance(Pose::IDENTITY, &[0.0; 6], targets)
+}
+
+/// Displacement `d` moved on by the change of the slave's targets from `from` to `to`
+/// (degrees and millimetres, Dof order): the translation by the change along the task
+/// frame's axes, the rotation by the change about them, applied after what `d` has turned
+/// already. A rotation gesture thus always turns the object about the frame's own axis —
+/// however far the other rotations have gone — where one rotation vector of all three
+/// targets would turn it about a tilted axis. Non-finite targets change nothing.
+pub fn advance(d: Pose, from: &[f32; 6], to: &[f32; 6]) -> Pose {
+    let delta = |i: usize| {
+        let v = to[i] - from[i];
+        if v.is_finite() { v } else { 0.0 }
+    };
+    let r = Vec3::new(delta(0), delta(2), delta(4)) * (std::f32::consts::PI / 180.0);
+    let t = Vec3::new(delta(1), delta(3), delta(5)) * 1e-3;
+    Pose::from_parts(
+        d.translation + t,
+        (Rotation::from_scaled_axis(r) * d.rotation).normalize(),
+    )
 }
 
 /// The rigid-grasp model: initial contacts that move with the object.
@@ -172,7 +195,13 @@ impl RigidGrasp {
     /// Where each contact must go for displacement `targets`; writes one point per contact
     /// into `out` (extra entries of `out` are left alone).
     pub fn contact_targets(&self, targets: &[f32; 6], out: &mut [Vec3]) {
-        let m = self.frame.object_motion(targets);
+        self.contacts_moved(displacement_pose(targets), out);
+    }
+
+    /// Where each contact must go for displacement `d` in the task frame; writes one point
+    /// per contact into `out` (extra entries of `out` are left alone).
+    pub fn contacts_moved(&self, d: Pose, out: &mut [Vec3]) {
+        let m = self.frame.motion(d);
         for (o, p) in out.iter_mut().zip(&self.contacts) {
             *o = m.transform_point(*p);
         }
@@ -278,5 +307,33 @@ mod tests {
         let c = g.contacts();
         assert!(((out[0] - out[1]).length() - (c[0] - c[1]).length()).abs() < 1e-6);
         assert!(((out[0] - f.origin()).length() - (c[0] - f.origin()).length()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_rotation_turns_about_the_frames_own_axis_however_far_the_others_went() {
+        let f = TaskFrame::from_pose(Pose::from_parts(
+            Vec3::new(0.01, 0.0, 0.15),
+            Rotation::from_scaled_axis(Vec3::new(0.2, 0.4, -0.1)),
+        ));
+        let turned = [0.0, 5.0, 30.0, 0.0, -20.0, 0.0];
+        let start = advance(Pose::IDENTITY, &[0.0; 6], &turned);
+        let mut more = turned;
+        more[0] = 15.0;
+        let end = advance(start, &turned, &more);
+        let d = f.displacement_of(f.motion(end) * f.motion(start).inverse());
+        assert!((d[0] - 15.0).abs() < 1e-3, "{d:?}");
+        assert!(
+            d[2].abs() < 1e-3 && d[4].abs() < 1e-3,
+            "only X turned: {d:?}"
+        );
+        // One rotation vector of all three targets would have turned it about a tilted axis.
+        let tilted = f.displacement_of(f.object_motion(&more) * f.object_motion(&turned).inverse());
+        assert!(tilted[2].abs().max(tilted[4].abs()) > 1.0, "{tilted:?}");
+        // Translation adds along the frame's axes; non-finite targets change nothing.
+        let mut nan = more;
+        nan[3] = f32::NAN;
+        let same = advance(end, &more, &nan);
+        assert!(same.translation.abs_diff_eq(end.translation, 1e-7));
+        assert!(same.rotation.abs_diff_eq(end.rotation, 1e-6));
     }
 }

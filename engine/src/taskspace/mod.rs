@@ -23,11 +23,13 @@ mod io;
 pub use chain::{Chain, IkParams, IkSolution, MAX_CHAIN_DOF, MAX_CHAIN_JOINTS};
 
 pub use controller::{FingerLayout, Follower, GraspController, GraspPlan, GraspStep};
-pub use frame::{FingerPoint, RigidGrasp, TaskFrame, from_frame_pose, to_frame_pose};
+pub use frame::{
+    FingerPoint, RigidGrasp, TaskFrame, advance, displacement_pose, from_frame_pose, to_frame_pose,
+};
 pub use grasp::{FingerApproach, FingerReading, GraspConfig};
 pub use io::JointIo;
 
-use rapier3d::math::{Rotation, Vec3};
+use rapier3d::math::{Pose, Rotation, Vec3};
 
 use crate::error::{Error, Result};
 use crate::model::HandModel;
@@ -125,8 +127,11 @@ pub struct TaskSpace {
     pub ik: IkParams,
     grasp: Option<Grasp>,
     scratch: Vec<Vec3>,
-    /// The displacement actually solved for: the targets, rate-limited ([`Self::step`]).
+    /// The targets as far as [`Self::step`] has followed them (rate-limited, per DoF).
     ramped: [f32; 6],
+    /// The displacement actually solved for: `ramped`'s path, each change applied about the
+    /// task frame's axes ([`frame::advance`]).
+    moved: Pose,
     /// Joint values before the last [`Self::step`] (restored when it was out of reach).
     q_before: Vec<f32>,
     /// Scratch joint values for a one-DoF trial in [`Self::step`].
@@ -154,6 +159,7 @@ impl TaskSpace {
             grasp: None,
             scratch: Vec::new(),
             ramped: [0.0; 6],
+            moved: Pose::IDENTITY,
             q_before: Vec::new(),
             q_trial: Vec::new(),
             windup: [0.0; 6],
@@ -216,6 +222,7 @@ impl TaskSpace {
             })
             .collect();
         self.ramped = [0.0; 6];
+        self.moved = Pose::IDENTITY;
         self.windup = [0.0; 6];
         Ok(self.grasp.insert(Grasp {
             fingers: fingers.to_vec(),
@@ -228,6 +235,7 @@ impl TaskSpace {
     pub fn release(&mut self) {
         self.grasp = None;
         self.ramped = [0.0; 6];
+        self.moved = Pose::IDENTITY;
         self.windup = [0.0; 6];
     }
 
@@ -235,6 +243,16 @@ impl TaskSpace {
     /// their tips follow the object displaced by `targets` (degrees and millimetres, Dof
     /// order). Errors without a latched grasp or on a `q` of the wrong length.
     pub fn solve(&mut self, targets: &[f32; 6], q: &mut [f32]) -> Result<SolveReport> {
+        self.solve_displacement(frame::displacement_pose(targets), q)
+    }
+
+    /// The displacement [`Self::step`] has moved the object by so far (task frame).
+    pub fn displacement(&self) -> Pose {
+        self.moved
+    }
+
+    /// [`Self::solve`] for a displacement `d` in the task frame.
+    fn solve_displacement(&mut self, d: Pose, q: &mut [f32]) -> Result<SolveReport> {
         let grasp = self
             .grasp
             .as_ref()
@@ -248,8 +266,8 @@ impl TaskSpace {
         }
         self.scratch.clear();
         self.scratch.resize(grasp.fingers.len(), Vec3::ZERO);
-        grasp.model.contact_targets(targets, &mut self.scratch);
-        let object = grasp.model.frame().object_motion(targets).rotation;
+        grasp.model.contacts_moved(d, &mut self.scratch);
+        let object = grasp.model.frame().motion(d).rotation;
         let turned = object.to_scaled_axis();
         let mut report = SolveReport {
             max_error: 0.0,
@@ -288,13 +306,16 @@ impl TaskSpace {
 impl TaskSpace {
     /// One control cycle of a latched grasp: moves the displacement solved for towards
     /// `targets` by at most `max_step` per DoF (mm or deg, [`grasp::ramp`]: a jumping
-    /// target moves the object at a bounded speed) and [`Self::solve`]s it into `q` (the warm
-    /// start). When the IK misses by more than `tolerance` (m) the step is out of the grasp's
-    /// reach: each moving DoF is then tried alone, and one that still cannot move stays where
-    /// it is while the others go on. The command a DoF cannot follow is not stored up
-    /// (anti-windup): once the object stands at the edge of the grasp's workspace, the
-    /// command turning back moves it back at once. Returns the report and whether a DoF was
-    /// out of reach.
+    /// target moves the object at a bounded speed), each change about the task frame's own
+    /// axes ([`frame::advance`]), and [`Self::solve`]s it into `q` (the warm start).
+    ///
+    /// When the IK misses by more than `tolerance` (m) the step is out of the grasp's reach:
+    /// each moving DoF is then tried alone — and, if that misses too, with every DoF already
+    /// held at the workspace's edge giving way by one step towards the inside — and one that
+    /// still cannot move stays where it is while the others go on. The command a DoF cannot
+    /// follow is not stored up (anti-windup): once the object stands at the edge of the
+    /// grasp's workspace, the command turning back moves it back at once. Returns the report
+    /// and whether a DoF was out of reach.
     pub fn step(
         &mut self,
         targets: &[f32; 6],
@@ -311,9 +332,11 @@ impl TaskSpace {
         let before = self.ramped;
         let mut wanted = before;
         grasp::ramp(&mut wanted, &goal, max_step);
-        let report = self.solve(&wanted, q)?;
+        let moved = frame::advance(self.moved, &before, &wanted);
+        let report = self.solve_displacement(moved, q)?;
         if report.max_error <= tolerance {
             self.ramped = wanted;
+            self.moved = moved;
             return Ok((report, false));
         }
         // Out of reach together: one DoF at a time, from the last pose that was reached. A
@@ -323,21 +346,48 @@ impl TaskSpace {
         let mut trial_q = std::mem::take(&mut self.q_trial);
         trial_q.clear();
         trial_q.extend_from_slice(q);
-        let mut miss = self.solve(&before, &mut trial_q)?.max_error;
+        let mut miss = self.solve_displacement(self.moved, &mut trial_q)?.max_error;
         for k in 0..6 {
             if wanted[k] == self.ramped[k] {
                 continue;
             }
             let mut trial = self.ramped;
             trial[k] = wanted[k];
-            trial_q.clear();
-            trial_q.extend_from_slice(q);
-            let e = self.solve(&trial, &mut trial_q)?.max_error;
-            if e <= tolerance.max(miss) {
-                miss = e;
-                q.copy_from_slice(&trial_q);
-                self.ramped = trial;
-            } else if targets[k].is_finite() {
+            let mut accepted = false;
+            for yield_edges in [false, true] {
+                if yield_edges {
+                    // A DoF already held at the edge of the workspace gives way by one step
+                    // towards the inside, so the others can still move there.
+                    let mut any = false;
+                    for j in (0..6).filter(|&j| j != k && self.windup[j] != 0.0) {
+                        trial[j] = self.ramped[j] - self.windup[j].signum() * max_step;
+                        any = true;
+                    }
+                    if !any {
+                        break;
+                    }
+                }
+                trial_q.clear();
+                trial_q.extend_from_slice(q);
+                let trial_moved = frame::advance(self.moved, &self.ramped, &trial);
+                let e = self
+                    .solve_displacement(trial_moved, &mut trial_q)?
+                    .max_error;
+                if e <= tolerance.max(miss) {
+                    miss = e;
+                    q.copy_from_slice(&trial_q);
+                    for j in (0..6).filter(|&j| j != k && trial[j] != self.ramped[j]) {
+                        if targets[j].is_finite() {
+                            self.windup[j] = targets[j] - trial[j];
+                        }
+                    }
+                    self.ramped = trial;
+                    self.moved = trial_moved;
+                    accepted = true;
+                    break;
+                }
+            }
+            if !accepted && targets[k].is_finite() {
                 self.windup[k] = targets[k] - self.ramped[k];
             }
         }

@@ -295,3 +295,40 @@ fn a_dof_out_of_reach_stops_alone_and_turns_back_at_once() {
     let back = (tip(&ts, &q) - edge).length() * 1e3;
     assert!((back - 2.0).abs() < 0.3, "moved back {back:.2} mm");
 }
+
+#[test]
+fn a_dof_held_at_the_edge_gives_way_so_another_still_moves() {
+    let (model, chains) = hand();
+    let mut ts = TaskSpace::new(chains, Vec3::X);
+    let q0 = grasp_q(&model);
+    ts.latch(&[0, 1, 2], &q0).unwrap();
+    const TIGHT: f32 = 2e-4;
+    let mut q = q0.clone();
+    // XT first, far beyond reach: the object parks at the edge.
+    let mut targets = [0.0, 500.0, 0.0, 0.0, 0.0, 0.0];
+    for _ in 0..400 {
+        ts.step(&targets, 1.0, TIGHT, &mut q).unwrap();
+    }
+    let at_edge = ts.displacement();
+    // Then YR: it turns its 3° from there, XT giving way by no more than it must (without
+    // giving way YR stops at 2°).
+    targets[2] = -3.0;
+    for _ in 0..10 {
+        ts.step(&targets, 1.0, TIGHT, &mut q).unwrap();
+    }
+    let frame = *ts.frame().unwrap();
+    let d =
+        frame.displacement_of(frame.motion(ts.displacement()) * frame.motion(at_edge).inverse());
+    assert!(
+        (d[2] + 3.0).abs() < 0.1,
+        "YR followed from the XT edge: {d:?}"
+    );
+    assert!(
+        d[1] <= 0.0 && d[1] > -2.0,
+        "XT gave way inwards, a little: {d:?}"
+    );
+    let r = ts
+        .solve_displacement(ts.displacement(), &mut q.clone())
+        .unwrap();
+    assert!(r.max_error <= TIGHT, "still within reach: {r:?}");
+}
