@@ -19,6 +19,7 @@ pub mod controller;
 mod frame;
 pub mod grasp;
 mod io;
+mod reach;
 
 pub use chain::{Chain, IkParams, IkSolution, MAX_CHAIN_DOF, MAX_CHAIN_JOINTS};
 
@@ -28,6 +29,7 @@ pub use frame::{
 };
 pub use grasp::{FingerApproach, FingerReading, GraspConfig};
 pub use io::JointIo;
+use reach::Reach;
 
 use rapier3d::math::{Pose, Rotation, Vec3};
 
@@ -127,17 +129,12 @@ pub struct TaskSpace {
     pub ik: IkParams,
     grasp: Option<Grasp>,
     scratch: Vec<Vec3>,
-    /// The targets as far as [`Self::step`] has followed them (rate-limited, per DoF).
-    ramped: [f32; 6],
-    /// The displacement actually solved for: `ramped`'s path, each change applied about the
-    /// task frame's axes ([`frame::advance`]).
-    moved: Pose,
+    /// How far [`Self::step`] has followed the targets.
+    reach: Reach,
     /// Joint values before the last [`Self::step`] (restored when it was out of reach).
     q_before: Vec<f32>,
     /// Scratch joint values for a one-DoF trial in [`Self::step`].
     q_trial: Vec<f32>,
-    /// Per DoF, the command beyond the grasp's reach that [`Self::step`] does not follow.
-    windup: [f32; 6],
 }
 
 /// Result of [`TaskSpace::solve`].
@@ -158,11 +155,9 @@ impl TaskSpace {
             ik: IkParams::default(),
             grasp: None,
             scratch: Vec::new(),
-            ramped: [0.0; 6],
-            moved: Pose::IDENTITY,
+            reach: Reach::default(),
             q_before: Vec::new(),
             q_trial: Vec::new(),
-            windup: [0.0; 6],
         }
     }
 
@@ -221,9 +216,7 @@ impl TaskSpace {
                 (f.chain.tip_pose(q).rotation, n)
             })
             .collect();
-        self.ramped = [0.0; 6];
-        self.moved = Pose::IDENTITY;
-        self.windup = [0.0; 6];
+        self.reach = Reach::default();
         Ok(self.grasp.insert(Grasp {
             fingers: fingers.to_vec(),
             model: RigidGrasp::new(frame, contacts),
@@ -234,9 +227,7 @@ impl TaskSpace {
     /// Forgets the grasp (after a release).
     pub fn release(&mut self) {
         self.grasp = None;
-        self.ramped = [0.0; 6];
-        self.moved = Pose::IDENTITY;
-        self.windup = [0.0; 6];
+        self.reach = Reach::default();
     }
 
     /// Moves the grasping fingers' DoF in `q` (a warm start, usually the last solution) so
@@ -248,7 +239,7 @@ impl TaskSpace {
 
     /// The displacement [`Self::step`] has moved the object by so far (task frame).
     pub fn displacement(&self) -> Pose {
-        self.moved
+        self.reach.moved
     }
 
     /// [`Self::solve`] for a displacement `d` in the task frame.
@@ -300,99 +291,6 @@ impl TaskSpace {
             report.iterations += s.iterations;
         }
         Ok(report)
-    }
-}
-
-impl TaskSpace {
-    /// One control cycle of a latched grasp: moves the displacement solved for towards
-    /// `targets` by at most `max_step` per DoF (mm or deg, [`grasp::ramp`]: a jumping
-    /// target moves the object at a bounded speed), each change about the task frame's own
-    /// axes ([`frame::advance`]), and [`Self::solve`]s it into `q` (the warm start).
-    ///
-    /// When the IK misses by more than `tolerance` (m) the step is out of the grasp's reach:
-    /// each moving DoF is then tried alone — and, if that misses too, with every DoF already
-    /// held at the workspace's edge giving way by one step towards the inside — and one that
-    /// still cannot move stays where it is while the others go on. The command a DoF cannot
-    /// follow is not stored up (anti-windup): once the object stands at the edge of the
-    /// grasp's workspace, the command turning back moves it back at once. Returns the report
-    /// and whether a DoF was out of reach.
-    pub fn step(
-        &mut self,
-        targets: &[f32; 6],
-        max_step: f32,
-        tolerance: f32,
-        q: &mut [f32],
-    ) -> Result<(SolveReport, bool)> {
-        self.q_before.clear();
-        self.q_before.extend_from_slice(q);
-        let mut goal = *targets;
-        for (g, w) in goal.iter_mut().zip(self.windup) {
-            *g -= w;
-        }
-        let before = self.ramped;
-        let mut wanted = before;
-        grasp::ramp(&mut wanted, &goal, max_step);
-        let moved = frame::advance(self.moved, &before, &wanted);
-        let report = self.solve_displacement(moved, q)?;
-        if report.max_error <= tolerance {
-            self.ramped = wanted;
-            self.moved = moved;
-            return Ok((report, false));
-        }
-        // Out of reach together: one DoF at a time, from the last pose that was reached. A
-        // step that misses by no more than that pose does (it may itself be marginal) is
-        // taken: it does not go further out of reach.
-        q.copy_from_slice(&self.q_before);
-        let mut trial_q = std::mem::take(&mut self.q_trial);
-        trial_q.clear();
-        trial_q.extend_from_slice(q);
-        let mut miss = self.solve_displacement(self.moved, &mut trial_q)?.max_error;
-        for k in 0..6 {
-            if wanted[k] == self.ramped[k] {
-                continue;
-            }
-            let mut trial = self.ramped;
-            trial[k] = wanted[k];
-            let mut accepted = false;
-            for yield_edges in [false, true] {
-                if yield_edges {
-                    // A DoF already held at the edge of the workspace gives way by one step
-                    // towards the inside, so the others can still move there.
-                    let mut any = false;
-                    for j in (0..6).filter(|&j| j != k && self.windup[j] != 0.0) {
-                        trial[j] = self.ramped[j] - self.windup[j].signum() * max_step;
-                        any = true;
-                    }
-                    if !any {
-                        break;
-                    }
-                }
-                trial_q.clear();
-                trial_q.extend_from_slice(q);
-                let trial_moved = frame::advance(self.moved, &self.ramped, &trial);
-                let e = self
-                    .solve_displacement(trial_moved, &mut trial_q)?
-                    .max_error;
-                if e <= tolerance.max(miss) {
-                    miss = e;
-                    q.copy_from_slice(&trial_q);
-                    for j in (0..6).filter(|&j| j != k && trial[j] != self.ramped[j]) {
-                        if targets[j].is_finite() {
-                            self.windup[j] = targets[j] - trial[j];
-                        }
-                    }
-                    self.ramped = trial;
-                    self.moved = trial_moved;
-                    accepted = true;
-                    break;
-                }
-            }
-            if !accepted && targets[k].is_finite() {
-                self.windup[k] = targets[k] - self.ramped[k];
-            }
-        }
-        self.q_trial = trial_q;
-        Ok((report, true))
     }
 }
 

@@ -287,13 +287,44 @@ fn a_dof_out_of_reach_stops_alone_and_turns_back_at_once() {
     let edge = tip(&ts, &q);
     let z = (edge - tip(&ts, &q0)).dot(ts.frame().unwrap().axis(Axis::Z)) * 1e3;
     assert!((z - 3.0).abs() < 0.3, "ZT followed: {z:.2} mm");
-    // Turning back by 2 mm moves the object back 2 mm now, not after 490 mm of command.
+    // Turning back by 2 mm moves the object back now, not after 490 mm of command (slowly
+    // while the huge excess bleeds off).
     targets[1] -= 2.0;
     for _ in 0..5 {
         ts.step(&targets, 1.0, TIGHT, &mut q).unwrap();
     }
     let back = (tip(&ts, &q) - edge).length() * 1e3;
-    assert!((back - 2.0).abs() < 0.3, "moved back {back:.2} mm");
+    assert!(back > 0.4 && back < 2.2, "moved back {back:.2} mm");
+}
+
+#[test]
+fn going_too_far_and_coming_back_as_far_ends_where_it_started() {
+    let (model, chains) = hand();
+    let mut ts = TaskSpace::new(chains, Vec3::X);
+    let q0 = grasp_q(&model);
+    ts.latch(&[0, 1, 2], &q0).unwrap();
+    const TIGHT: f32 = 2e-4;
+    let mut q = q0.clone();
+    let mut run = |ts: &mut TaskSpace, from: f32, to: f32| {
+        for i in 1..=100 {
+            let t = from + (to - from) * i as f32 / 100.0;
+            ts.step(&[0.0, t, 0.0, 0.0, 0.0, 0.0], 1.0, TIGHT, &mut q)
+                .unwrap();
+        }
+    };
+    let xt = |ts: &TaskSpace| ts.displacement().translation.x * 1e3;
+    run(&mut ts, 0.0, 60.0);
+    let edge = xt(&ts);
+    assert!(
+        edge > 5.0 && edge < 50.0,
+        "stopped at the edge: {edge:.1} mm"
+    );
+    run(&mut ts, 60.0, 0.0);
+    assert!(
+        xt(&ts).abs() < 0.5,
+        "back at the start, not at the other edge: {:.1} mm",
+        xt(&ts)
+    );
 }
 
 #[test]

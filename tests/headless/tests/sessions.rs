@@ -172,7 +172,7 @@ fn an_object_lost_mid_grasp_is_re_grasped_and_the_session_goes_on() {
 
 /// Share of the applicable tasks of a synthetic session that must succeed (the goal is
 /// 95 %; this floor keeps what is reached today from getting worse).
-const SESSION_FLOOR: f64 = 0.7;
+const SESSION_FLOOR: f64 = 0.78;
 
 #[test]
 fn the_synthetic_operators_whole_session_runs_through_the_chain() {
