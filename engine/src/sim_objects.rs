@@ -64,7 +64,7 @@ impl Sim {
     }
 
     /// Sends a support towards `pose`, its translation at `speed` m/s from the next step on
-    /// (its rotation at once). An unknown support is an error.
+    /// (turning on the way). An unknown support is an error.
     pub fn move_support(&mut self, id: SupportId, pose: Pose, speed: f32) -> Result<()> {
         let s = self
             .world

@@ -74,8 +74,12 @@ pub(crate) fn add_support(world: &mut World, spec: &SupportSpec, index: usize) -
     }
 }
 
-/// Moves every support one step of `dt` towards its target (translation along a straight
-/// line at its speed; the rotation is set at once).
+/// How far (m) a moving support travels per radian it turns on its way.
+const TRAVEL_PER_RADIAN: f32 = 0.05;
+
+/// Moves every support one step of `dt` towards its target: the translation along a straight
+/// line at its speed, the rotation turning with it ([`TRAVEL_PER_RADIAN`]), so whatever
+/// rests on it is carried, not flung.
 pub(crate) fn move_supports(world: &mut World, dt: f32) {
     for s in &world.supports {
         let Some(b) = world.bodies.get_mut(s.body) else {
@@ -90,8 +94,15 @@ pub(crate) fn move_supports(world: &mut World, dt: f32) {
         } else {
             at.translation + to * (step / d)
         };
-        if next != at.translation || at.rotation != s.target.rotation {
-            b.set_next_kinematic_position(Pose::from_parts(next, s.target.rotation));
+        let turn = at.rotation.angle_between(s.target.rotation);
+        let max_turn = step / TRAVEL_PER_RADIAN;
+        let rotation = if turn <= max_turn || !turn.is_finite() {
+            s.target.rotation
+        } else {
+            at.rotation.slerp(s.target.rotation, max_turn / turn)
+        };
+        if next != at.translation || at.rotation != rotation {
+            b.set_next_kinematic_position(Pose::from_parts(next, rotation));
         }
     }
 }

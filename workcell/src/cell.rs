@@ -13,12 +13,14 @@ use tasklib::gesture::FingerMode;
 use crate::error::{Error, Result};
 use crate::object::ObjectKind;
 use crate::recovery::{APPROACH_CYCLES, Action, Recovery};
-use crate::scene::{Placed, build, observe};
+use crate::scene::{Placed, SetDown, build, observe};
 use crate::support::{DROP_SPEED, PLACE_SPEED, RISE_SPEED};
-use crate::tracker::ObjectStatus;
+use crate::tracker::{ObjectStatus, carried};
 
 /// The slave's control period (s): the adapter runs at 100 Hz.
 pub const CONTROL_PERIOD: f64 = 0.01;
+/// How close (m) the tray must be to where it sets the object down to have arrived.
+const ARRIVED: f32 = 5e-4;
 /// Longest a release waits for the tray to come up under the object (cycles).
 pub const PLACE_CYCLES: u32 = 40;
 
@@ -228,8 +230,25 @@ impl Workcell {
             if let Some(p) = object
                 && let Some((id, tray)) = &p.tray
             {
-                let (to, speed) = if placing {
-                    (tray.up, PLACE_SPEED)
+                if !placing {
+                    p.set_down = None;
+                } else if p.set_down.is_none() {
+                    let at = sim.object_pose(p.id)?;
+                    p.set_down = Some(SetDown {
+                        beneath: carried(tray.down, p.site, at),
+                        at: carried(tray.up, p.site, at),
+                        lined_up: false,
+                    });
+                }
+                if let Some(s) = &mut p.set_down
+                    && !s.lined_up
+                {
+                    let now = sim.support_pose(*id)?;
+                    s.lined_up = (now.translation - s.beneath.translation).length() < ARRIVED
+                        && now.rotation.angle_between(s.beneath.rotation) < 1e-3;
+                }
+                let (to, speed) = if let Some(s) = p.set_down {
+                    (if s.lined_up { s.at } else { s.beneath }, PLACE_SPEED)
                 } else if holding && grasping {
                     (tray.down, DROP_SPEED)
                 } else {
@@ -266,8 +285,12 @@ impl Workcell {
         let holding = self
             .last
             .is_some_and(|r| matches!(r.phase, Phase::Hold | Phase::Manipulate));
-        // Nothing to set down when the hand has lost the object.
-        let on_tray = self.object().is_none_or(|o| o.on_support || !o.held);
+        // Nothing to set down when the hand has lost the object; set down once the tray,
+        // fitted around it, has arrived beneath it (touching a wall on the way is not yet).
+        let on_tray = self.object().is_none_or(|o| {
+            let lost = !o.held && !o.on_support;
+            lost || (o.on_support && self.tray_arrived())
+        });
         let has_tray = matches!(
             &self.hand,
             Hand::Sim {
@@ -291,6 +314,29 @@ impl Workcell {
                 self.placing = 0;
                 *input
             }
+        }
+    }
+
+    /// Whether the tray has arrived where it comes up to set the object down.
+    fn tray_arrived(&self) -> bool {
+        let Hand::Sim {
+            hand,
+            object: Some(p),
+            ..
+        } = &self.hand
+        else {
+            return true;
+        };
+        match (&p.tray, p.set_down) {
+            (Some((id, _)), Some(s)) => {
+                s.lined_up
+                    && hand
+                        .inner()
+                        .support_pose(*id)
+                        .is_ok_and(|now| (now.translation - s.at.translation).length() < ARRIVED)
+            }
+            (None, _) => true,
+            (Some(_), None) => false,
         }
     }
 

@@ -22,6 +22,23 @@ pub(crate) struct Placed {
     pub(crate) site: Pose,
     pub(crate) tray: Option<(SupportId, Tray)>,
     pub(crate) tracker: Tracker,
+    /// Where the tray comes up to while the hand sets the object down (chosen when setting
+    /// down begins).
+    pub(crate) set_down: Option<SetDown>,
+}
+
+/// The tray's way up under an object the hand is about to let go of: first beneath it, at
+/// the tray's waiting depth along its own axis (however the object is turned in the hand),
+/// then straight up its axis into place — fitted around the object where the hand holds it,
+/// so the object is set down into its socket, not onto a wall.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SetDown {
+    /// Beneath the object, the socket lined up with it.
+    pub(crate) beneath: Pose,
+    /// Around the object.
+    pub(crate) at: Pose,
+    /// Whether the tray has been beneath it.
+    pub(crate) lined_up: bool,
 }
 
 /// One cycle's measurement of the object.
@@ -138,6 +155,7 @@ pub(crate) fn build(
             site,
             tray,
             tracker: Tracker::new(config.object, width),
+            set_down: None,
         })),
     ))
 }

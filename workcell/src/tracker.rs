@@ -21,8 +21,8 @@ use serde::Serialize;
 use tasklib::gesture::Direction;
 use tasklib::state::SlaveState;
 
-/// Control cycles without a hold, while a grasp that held the object is still commanded,
-/// after which it counts as dropped (0.1 s).
+/// Control cycles without a hold, while a grasp that held the object is still commanded, or
+/// at rest out of reach, after which the object counts as dropped (0.1 s).
 pub const DROP_CYCLES: u32 = 10;
 /// How far from where it belongs (as a share of its width) the object may rest and still be
 /// within the grasp's reach…
@@ -88,6 +88,8 @@ pub struct Tracker {
     unheld: u32,
     /// Cycles the current grasp has been closed, alone, without ever holding the object.
     closed_empty: u32,
+    /// Cycles in a row the object has rested out of reach.
+    away: u32,
 }
 
 /// What one cycle's measurement needs.
@@ -132,6 +134,7 @@ impl Tracker {
             held_for: 0,
             unheld: 0,
             closed_empty: 0,
+            away: 0,
         }
     }
 
@@ -254,7 +257,10 @@ impl Tracker {
             self.held_for = 0;
             self.unheld = 0;
         }
-        if lost_at_rest {
+        // Out of reach for a moment (a contact missed for a cycle while the tray comes up) is
+        // not yet lost.
+        self.away = if lost_at_rest { self.away + 1 } else { 0 };
+        if self.away >= DROP_CYCLES {
             self.drop_now();
         }
     }
@@ -342,6 +348,33 @@ mod tests {
         t.update(&falling);
         assert!(!t.status().dropped, "not judged while it falls");
         t.update(&obs(far, floor, SlaveState::Standby));
+        assert!(
+            !t.status().dropped && !t.status().in_reach,
+            "out of reach for a moment"
+        );
+        for _ in 1..DROP_CYCLES {
+            t.update(&obs(far, floor, SlaveState::Standby));
+        }
         assert!(t.status().dropped && !t.status().in_reach);
+    }
+
+    #[test]
+    fn a_contact_missed_for_a_cycle_is_no_drop() {
+        let mut t = Tracker::new(ObjectKind::Box, 0.05);
+        let home = Pose::IDENTITY;
+        for i in 0..3 * DROP_CYCLES {
+            // Resting on the tray, its contact missed every few cycles.
+            let c = if i % 3 == 0 {
+                ObjectContacts::default()
+            } else {
+                RESTING
+            };
+            t.update(&obs(home, c, SlaveState::Standby));
+        }
+        assert!(
+            !t.status().dropped && t.status().in_reach,
+            "{:?}",
+            t.status()
+        );
     }
 }

@@ -101,6 +101,11 @@ impl GraspStep {
     }
 }
 
+/// How long a releasing finger opens off the object before it goes to its preshape (s).
+const BACK_OFF_TIME: f64 = 0.15;
+/// How far it opens along its closing joints meanwhile (rad).
+const BACK_OFF: f32 = 0.25;
+
 /// The shared grasp controller (see the module docs).
 #[derive(Debug, Clone)]
 pub struct GraspController {
@@ -189,6 +194,13 @@ impl GraspController {
             a.phase = Phase::Release;
             a.since = now;
             a.latched = false;
+            // Where each finger lets go from: it first opens from here, off the object.
+            let q = io.positions();
+            for (i, &f) in plan.fingers.iter().enumerate() {
+                for (j, &k) in self.layout[f].dofs.iter().enumerate().take(N) {
+                    a.hold[i][j] = q[k];
+                }
+            }
         }
         let cfg = self.config;
         let backed_off = plan.fingers.iter().enumerate().all(|(i, &f)| {
@@ -201,14 +213,26 @@ impl GraspController {
                     (io.positions()[k] - plan.preshape[i][j]).abs() <= cfg.preshape_tolerance
                 })
         });
-        if backed_off || now - a.since >= cfg.preshape_timeout {
+        // Off the object first — each finger opening along its own closing direction — and
+        // only then to the preshape, so no fingertip drags the object across its tray.
+        let opening = now - a.since < BACK_OFF_TIME;
+        if (backed_off && !opening) || now - a.since >= cfg.preshape_timeout.max(BACK_OFF_TIME) {
             self.release();
             return false;
         }
         let poses: Vec<([f32; N], f32)> = plan
             .preshape
             .iter()
-            .map(|p| (*p, cfg.free_stiffness))
+            .enumerate()
+            .map(|(i, p)| {
+                let pose = if opening {
+                    let closing = &self.layout[plan.fingers[i]].closing;
+                    std::array::from_fn(|j| a.hold[i][j] - closing[j] * BACK_OFF)
+                } else {
+                    *p
+                };
+                (pose, cfg.free_stiffness)
+            })
             .collect();
         self.write(plan, &poses);
         true

@@ -65,14 +65,29 @@ fn grasps_and_manipulates_a_dummy_hand() {
         .zip(&before)
         .any(|(c, b)| (c.position - b).abs() > 1e-3);
     assert!(moved);
-    // Standby lets go: the fingers back off to their preshape first, then the hand opens.
+    // Standby lets go: the fingers first open off the object along their closing joints,
+    // then back off to their preshape, then the hand opens.
+    let held = hand.commands()[1].position;
     let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 1);
     assert_eq!(r.phase, Phase::Release);
     assert!(a.task_frame().is_none(), "the task frame goes at once");
-    let preshape = crate::config::ApproachPlan::box_for(FingerMode::Three).preshape;
+    let opened = hand.commands()[1].position;
     assert!(
-        (hand.commands()[1].position - preshape[0][1]).abs() < 1e-6,
-        "thumb MCP backs off"
+        opened < held - 0.15,
+        "thumb MCP opens off the object: {held} → {opened}"
+    );
+    let preshape = crate::config::ApproachPlan::box_for(FingerMode::Three).preshape;
+    let mut backed_off = false;
+    for _ in 0..50 {
+        let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 1);
+        if (hand.commands()[1].position - preshape[0][1]).abs() < 1e-6 {
+            backed_off = r.phase == Phase::Release;
+            break;
+        }
+    }
+    assert!(
+        backed_off,
+        "thumb MCP backs off to its preshape, still releasing"
     );
     let r = run(&mut a, &mut hand, &TaskInput::STANDBY, 60);
     assert_eq!(r.phase, Phase::Idle);
