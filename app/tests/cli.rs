@@ -251,3 +251,93 @@ fn check_urdf_reports_fingers_and_supported_tasks() {
     assert!(!tasks.contains(&"2:ZRN"));
     assert_eq!(v["links"].as_u64().map(|n| n > 0), Some(true));
 }
+
+/// The corpus folder from `TASKMAN_HAND_CORPUS` (relative to the workspace), if set.
+fn corpus() -> Option<PathBuf> {
+    let Some(dir) = std::env::var_os("TASKMAN_HAND_CORPUS") else {
+        println!("skipped the corpus hands: TASKMAN_HAND_CORPUS is not set");
+        return None;
+    };
+    Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(dir))
+}
+
+fn json_of(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+fn codes(v: &serde_json::Value) -> Vec<String> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .filter_map(|t| t.as_str().map(String::from))
+        .collect()
+}
+
+#[test]
+fn check_urdf_verify_declares_only_what_it_measured() {
+    let v = json_of(&taskman(&[
+        "check-urdf",
+        "builtin:dlr_hit_hand",
+        "--verify",
+        "--json",
+    ]));
+    let verified = v["verified"].as_object().expect("verified");
+    let supported = codes(&v["supported_tasks"]);
+    // The built-in hand's own adapter declares its pistol grip, and it works.
+    for t in [
+        "GRASP2",
+        "GRASP3",
+        "GRASP5",
+        "GRASPPISTOL",
+        "TRIGSQ",
+        "3:XTP",
+        "5:ZRN",
+    ] {
+        assert!(
+            supported.iter().any(|s| s == t),
+            "{t} missing from {supported:?}"
+        );
+    }
+    for t in &supported {
+        assert_eq!(verified[t]["ok"], true, "{t}: {}", verified[t]);
+    }
+    let xtp = &verified["3:XTP"];
+    assert_eq!(xtp["unit"], "mm");
+    let achieved = xtp["achieved"].as_f64().unwrap();
+    assert!((achieved - 5.0).abs() < 1.0, "{xtp}");
+    assert!(xtp["unintended"].as_f64().unwrap() < 0.5, "{xtp}");
+    // Every verified task was declared; nothing else was run.
+    assert_eq!(verified.len(), supported.len(), "{verified:?}");
+
+    // A hand whose declared grasp does not close on the box: refused with what was measured.
+    let Some(dir) = corpus() else { return };
+    let panda = dir.join("panda_gripper/panda_gripper_glb.urdf");
+    let v = json_of(&taskman(&[
+        "check-urdf",
+        panda.to_str().unwrap(),
+        "--verify",
+        "--json",
+    ]));
+    let supported = codes(&v["supported_tasks"]);
+    for t in &supported {
+        assert_eq!(v["verified"][t]["ok"], true, "{t}");
+    }
+    for r in v["refused"].as_array().unwrap() {
+        let task = r["task"].as_str().unwrap();
+        if let Some(d) = v["verified"].get(task) {
+            assert_eq!(d["ok"], false, "{task}");
+            assert!(
+                r["reason"]
+                    .as_str()
+                    .unwrap()
+                    .contains("verification failed"),
+                "{r}"
+            );
+        }
+    }
+}

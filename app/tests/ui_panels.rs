@@ -76,7 +76,14 @@ fn the_hand_panel_opens_a_urdf_and_shows_its_findings() {
     h.run_steps(2);
     h.get_by_label_contains("dlr_hit_hand: palm palm, 5 fingers");
     h.get_by_label_contains("thumb (thumb):");
-    h.get_by_label_contains("supported tasks (");
+    h.get_by_label_contains("declared tasks (");
+    // Verifying runs every declared task in the workcell, off the window's thread.
+    h.get_by_label("Verify tasks").click();
+    h.run_steps(1);
+    h.state_mut().wait_for_verification();
+    h.run_steps(2);
+    h.get_by_label_contains("verified 40 of 40 declared");
+    h.get_by_label("3:XTP");
     // A bad path: the error is shown and the hand stays.
     h.state_mut().send(taskman::ui::UiCommand::OpenHand(
         "/nonexistent/hand.urdf".into(),

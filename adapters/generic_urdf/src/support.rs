@@ -19,13 +19,13 @@ use crate::findings::{FingerAnalysis, HandAnalysis};
 /// Most DoF a fingertip needs to reach any nearby point.
 pub const MIN_MANIPULATION_DOF: usize = 3;
 
-/// Opposing fingers a finger mode needs besides the thumb (the 5-finger mode is the whole-hand
-/// grasp: every finger, at least four).
+/// Opposing fingers a finger mode needs besides the thumb: a 5-finger grasp is five fingers
+/// (a four-finger hand such as the Allegro has no 5-finger mode).
 pub const fn opposing_needed(mode: FingerMode) -> usize {
     match mode {
         FingerMode::Two => 1,
         FingerMode::Three => 2,
-        FingerMode::Five => 3,
+        FingerMode::Five => 4,
     }
 }
 

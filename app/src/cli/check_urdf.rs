@@ -1,8 +1,16 @@
-//! `taskman check-urdf`: load a URDF hand and report what was found.
+//! `taskman check-urdf`: load a URDF hand and report what was found, what its adapter
+//! declares, and — with `--verify` — what of that measurably works.
+
+use std::io::IsTerminal;
 
 use anyhow::Context;
 use engine::report::UrdfReport;
 use engine::urdf::LoadOptions;
+use generic_urdf::findings::Refusal;
+use tasklib::adapter::TaskSupport;
+use workcell::WorkcellConfig;
+
+use crate::scenario::{Verification, verify};
 
 /// Arguments of `taskman check-urdf`.
 #[derive(Debug, clap::Args)]
@@ -19,6 +27,71 @@ pub struct Args {
     /// docs/new-hand.md.
     #[arg(long = "hand-toml", value_name = "FILE")]
     pub hand_toml: Option<std::path::PathBuf>,
+    /// Run every declared task in the simulated workcell (a fresh grasp; 5 mm / 5° in each
+    /// direction; the pistol's trigger) and declare only those that work.
+    #[arg(long)]
+    pub verify: bool,
+}
+
+/// What the hand declares, split as the report shows it: supported codes and refusals (a
+/// declared task that failed verification is refused with what was measured).
+fn declaration(
+    declared: &[TaskSupport],
+    verification: Option<&Verification>,
+) -> (Vec<String>, Vec<Refusal>) {
+    let mut supported = Vec::new();
+    let mut refused = Vec::new();
+    for s in declared {
+        let code = s.code();
+        let failed = verification
+            .and_then(|v| v.verdicts.get(&code))
+            .filter(|v| !v.ok);
+        match (&s.refusal, failed) {
+            (Some(reason), _) => refused.push(Refusal {
+                task: code,
+                reason: reason.clone(),
+            }),
+            (None, Some(v)) => refused.push(Refusal {
+                task: code,
+                reason: format!("declared, but verification failed: {}", v.note),
+            }),
+            (None, None) => supported.push(code),
+        }
+    }
+    (supported, refused)
+}
+
+/// Verifies `declared` on `model`, with a progress bar when standard error is a terminal.
+fn run_verification(
+    args: &Args,
+    model: &engine::HandModel,
+    declared: &[TaskSupport],
+) -> anyhow::Result<Verification> {
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let b = indicatif::ProgressBar::new(0);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("verifying {bar:30} {pos}/{len} {msg}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let base = WorkcellConfig {
+        hand: args.path.clone(),
+        hand_toml: args.hand_toml.clone(),
+        ..WorkcellConfig::default()
+    };
+    let v = verify(model, &base, declared, &mut |done, total, task| {
+        if let Some(b) = &bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+            b.set_message(task.to_string());
+        }
+    })
+    .with_context(|| format!("{}: verifying its tasks", args.path))?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    Ok(v)
 }
 
 /// Runs the subcommand.
@@ -37,19 +110,28 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     engine::Sim::new(&model, &engine::SimConfig::default())
         .with_context(|| format!("{}: cannot be simulated", args.path))?;
     let r = UrdfReport::new(&model);
-    // Fingers, thumb and the task library this hand supports (the generic adapter's view).
+    // Fingers and thumb as the generic analysis finds them; the tasks as the adapter the
+    // workcell runs for this hand declares them (the built-in hand's own adapter).
     let hand = generic_urdf::analyse_with_toml(&model, args.hand_toml.as_deref())?;
+    let adapter = workcell::hand::adapter_for(&args.path, &model, args.hand_toml.as_deref())?;
+    let declared = adapter.supported_tasks();
+    let verification = if args.verify {
+        Some(run_verification(args, &model, &declared)?)
+    } else {
+        None
+    };
+    let (supported, refused) = declaration(&declared, verification.as_ref());
     if args.json {
         let mut v = serde_json::to_value(&r)?;
         if let Some(obj) = v.as_object_mut() {
             obj.insert("fingers".into(), serde_json::to_value(&hand.fingers)?);
             obj.insert("thumb".into(), serde_json::to_value(&hand.thumb)?);
-            obj.insert(
-                "supported_tasks".into(),
-                serde_json::to_value(&hand.supported_tasks)?,
-            );
-            obj.insert("refused".into(), serde_json::to_value(&hand.refused)?);
+            obj.insert("supported_tasks".into(), serde_json::to_value(&supported)?);
+            obj.insert("refused".into(), serde_json::to_value(&refused)?);
             obj.insert("problems".into(), serde_json::to_value(&hand.problems)?);
+            if let Some(ver) = &verification {
+                obj.insert("verified".into(), serde_json::to_value(&ver.verdicts)?);
+            }
         }
         println!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
@@ -104,11 +186,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     for w in &r.warnings {
         println!("  warning: {w}");
     }
-    print_hand(&hand);
+    print_hand(&hand, &supported, &refused, verification.as_ref());
     Ok(())
 }
 
-fn print_hand(hand: &generic_urdf::HandAnalysis) {
+fn print_hand(
+    hand: &generic_urdf::HandAnalysis,
+    supported: &[String],
+    refused: &[Refusal],
+    verification: Option<&Verification>,
+) {
     println!("  palm: {}   fingers: {}", hand.palm, hand.fingers.len());
     for f in &hand.fingers {
         let thumb = if f.is_thumb { " (thumb)" } else { "" };
@@ -119,12 +206,23 @@ fn print_hand(hand: &generic_urdf::HandAnalysis) {
             f.tip_link
         );
     }
-    println!(
-        "  supported tasks ({}): {}",
-        hand.supported_tasks.len(),
-        hand.supported_tasks.join(" ")
-    );
-    for r in &hand.refused {
+    let what = if verification.is_some() {
+        "verified tasks"
+    } else {
+        "supported tasks (declared, not verified: add --verify)"
+    };
+    println!("  {what} ({}): {}", supported.len(), supported.join(" "));
+    if let Some(v) = verification {
+        for code in supported {
+            if let Some(d) = v.verdicts.get(code).filter(|d| !d.unit.is_empty()) {
+                println!(
+                    "    {code}: {:.1} {} (unintended {:.1})",
+                    d.achieved, d.unit, d.unintended
+                );
+            }
+        }
+    }
+    for r in refused {
         println!("  refused {}: {}", r.task, r.reason);
     }
     for p in &hand.problems {

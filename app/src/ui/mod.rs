@@ -175,6 +175,12 @@ impl TrainerApp {
         }
     }
 
+    /// Blocks until a task verification started in the Hand panel has finished (scripted
+    /// runs and tests); the panel shows it on the next frame.
+    pub fn wait_for_verification(&mut self) {
+        self.hand_ui.wait_for_verification();
+    }
+
     /// Keeps the training history in `path` (default: [`HistoryState::default_path`]).
     pub fn with_history(mut self, path: PathBuf) -> Self {
         self.history = HistoryState::new(path);

@@ -97,7 +97,8 @@ impl TaskSpace {
     /// cannot move stays where it is while the others go on. The command a DoF cannot follow
     /// is not stored up (anti-windup): once the object stands at the edge of the grasp's
     /// workspace, the command turning back moves it back at once, and the excess bleeds off
-    /// on the way ([`Reach::goal`]). Returns the report and whether a DoF was out of reach.
+    /// in proportion on the way, so the object is back at the grasp's zero when the command
+    /// is. Returns the report and whether a DoF was out of reach.
     pub fn step(
         &mut self,
         targets: &[f32; 6],

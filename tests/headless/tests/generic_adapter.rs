@@ -104,8 +104,15 @@ fn allegro_has_four_fingers_and_a_thumb() {
             .unwrap();
         println!("{rel}: GRASP3 site {site:?}");
         assert!(site.width > 0.04 && site.width < 0.1, "{rel}: {site:?}");
-        for code in ["GRASP2", "GRASP3", "GRASP5", "2:XTP", "3:YRN", "5:ZTP"] {
+        for code in ["GRASP2", "GRASP3", "2:XTP", "3:YRN"] {
             assert!(supports(&a, code), "{rel}: {code}: {:?}", a.refused);
+        }
+        // Four fingers: no 5-finger grasp, no pistol grip.
+        for code in ["GRASP5", "5:ZTP"] {
+            assert!(
+                refusal(&a, code).contains("4 opposing fingers"),
+                "{rel}: {code}"
+            );
         }
         assert!(refusal(&a, "GRASPPISTOL").contains("five fingers"), "{rel}");
         smoke(&model, FingerMode::Three, 3);

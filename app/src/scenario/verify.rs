@@ -1,0 +1,301 @@
+//! Verifying what a hand declares (`taskman check-urdf --verify`, the Hand panel): every task
+//! the hand's adapter declares is run in a fresh workcell — a grasp is closed, released and
+//! closed again; a manipulation is a fresh grasp, then a small command ([`PROBE_MM`] /
+//! [`PROBE_DEG`]); the pistol grip squeezes and releases the trigger of the tool — and kept
+//! only when it measurably did what it asked.
+
+use std::collections::BTreeMap;
+
+use engine::HandModel;
+use serde::Serialize;
+use tasklib::adapter::TaskSupport;
+use tasklib::gesture::{GraspKind, Trigger};
+use tasklib::{FingerMode, Gesture};
+use workcell::{ObjectKind, Workcell, WorkcellConfig};
+
+use super::direct::DirectSlave;
+use super::measure::TaskResult;
+use super::run::run_steps;
+use super::steps::TaskStep;
+use crate::error::Result;
+
+/// The translation a manipulation is verified with (mm).
+pub const PROBE_MM: f32 = 5.0;
+/// The rotation a manipulation is verified with (degrees).
+pub const PROBE_DEG: f32 = 5.0;
+
+/// What running one declared task measured.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Verdict {
+    /// Whether the task did what it asked.
+    pub ok: bool,
+    /// Motion along/about the commanded DoF (mm or deg), the trigger's travel (mm) for a
+    /// pistol task, 0 for a grasp.
+    pub achieved: f32,
+    /// `mm`, `deg`, or empty.
+    pub unit: &'static str,
+    /// Largest motion in the other controlled DoF of the same kind (mm or deg).
+    pub unintended: f32,
+    /// What happened, in words.
+    pub note: String,
+}
+
+/// The hand's declaration and what verifying it found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Verification {
+    /// Per declared task code, the verdict.
+    pub verdicts: BTreeMap<String, Verdict>,
+}
+
+impl Verification {
+    /// The declared tasks that were verified, in `declared` order.
+    pub fn verified<'a>(
+        &'a self,
+        declared: &'a [TaskSupport],
+    ) -> impl Iterator<Item = String> + 'a {
+        declared
+            .iter()
+            .filter(|s| s.is_supported())
+            .map(TaskSupport::code)
+            .filter(|c| self.verdicts.get(c).is_some_and(|v| v.ok))
+    }
+
+    /// The declared tasks that failed verification, with the measured reason.
+    pub fn failed(&self) -> impl Iterator<Item = (&String, &Verdict)> {
+        self.verdicts.iter().filter(|(_, v)| !v.ok)
+    }
+}
+
+/// One run of steps in a fresh workcell: the config for it and the tasks it verifies.
+struct Probe {
+    mode: FingerMode,
+    object: ObjectKind,
+    steps: Vec<TaskStep>,
+    /// Index into `steps` of each task this probe verifies, and its code.
+    judged: Vec<(usize, String)>,
+}
+
+/// The probes that verify `declared` (grasps first, so a manipulation whose grasp fails is
+/// told so without running).
+fn probes(declared: &[TaskSupport]) -> Vec<Probe> {
+    let step = |task: Gesture, amount: f32| TaskStep { task, amount };
+    let supported: Vec<Gesture> = declared
+        .iter()
+        .filter(|s| s.is_supported())
+        .map(|s| s.task)
+        .collect();
+    let mut out = Vec::new();
+    for g in &supported {
+        match *g {
+            Gesture::Grasp(GraspKind::Pistol) => {
+                let squeeze = Gesture::Trigger(Trigger::Squeeze);
+                let release = Gesture::Trigger(Trigger::Release);
+                let mut judged = vec![(0, g.code())];
+                for (i, t) in [(1, squeeze), (2, release)] {
+                    if supported.contains(&t) {
+                        judged.push((i, t.code()));
+                    }
+                }
+                out.push(Probe {
+                    mode: FingerMode::Five,
+                    object: ObjectKind::Pistol,
+                    steps: vec![step(*g, 0.0), step(squeeze, 0.0), step(release, 0.0)],
+                    judged,
+                });
+            }
+            Gesture::Grasp(k) => {
+                let Some(mode) = k.mode() else { continue };
+                // Closed, released and closed again: a grasp that works once only is no use.
+                out.push(Probe {
+                    mode,
+                    object: ObjectKind::Box,
+                    steps: vec![
+                        step(*g, 0.0),
+                        step(Gesture::Standby, 0.0),
+                        step(*g, 0.0),
+                        step(Gesture::Standby, 0.0),
+                    ],
+                    judged: vec![(0, g.code())],
+                });
+            }
+            _ => {}
+        }
+    }
+    for g in &supported {
+        if let Gesture::Manipulate { mode, manip } = *g {
+            let amount = if manip.dof.is_rotation() {
+                PROBE_DEG
+            } else {
+                PROBE_MM
+            } * manip.dir.sign();
+            out.push(Probe {
+                mode,
+                object: ObjectKind::Box,
+                steps: vec![step(Gesture::Grasp(mode.grasp()), 0.0), step(*g, amount)],
+                judged: vec![(1, g.code())],
+            });
+        }
+    }
+    out
+}
+
+fn verdict(r: &TaskResult) -> Verdict {
+    let note = r.note.clone().unwrap_or_else(|| {
+        if r.unit.is_empty() {
+            "done".into()
+        } else {
+            format!(
+                "moved {:.1} {} of {:.1}, unintended {:.1}",
+                r.achieved, r.unit, r.commanded, r.unintended
+            )
+        }
+    });
+    Verdict {
+        ok: r.success && r.applicable,
+        achieved: r.achieved,
+        unit: r.unit,
+        unintended: r.unintended,
+        note,
+    }
+}
+
+/// Runs every task `declared` supports on `model`, the hand of `base` (its object and mode
+/// are set per probe), in a fresh workcell per probe, calling `progress(done, total, task)` before each probe.
+pub fn verify(
+    model: &HandModel,
+    base: &WorkcellConfig,
+    declared: &[TaskSupport],
+    progress: &mut dyn FnMut(usize, usize, &str),
+) -> Result<Verification> {
+    let probes = probes(declared);
+    let mut verdicts = BTreeMap::new();
+    for (n, p) in probes.iter().enumerate() {
+        let name = p.judged.first().map_or("", |(_, c)| c.as_str());
+        progress(n, probes.len(), name);
+        // A manipulation starts from its grasp: if that grasp failed, say so and skip it.
+        let grasp = Gesture::Grasp(p.mode.grasp()).code();
+        if p.judged.iter().all(|(i, _)| *i > 0)
+            && let Some(why) = verdicts
+                .get(&grasp)
+                .filter(|v: &&Verdict| !v.ok)
+                .map(|v| v.note.clone())
+        {
+            for (_, code) in &p.judged {
+                verdicts.insert(
+                    code.clone(),
+                    Verdict {
+                        ok: false,
+                        achieved: 0.0,
+                        unit: "",
+                        unintended: 0.0,
+                        note: format!("its grasp {grasp} does not hold: {why}"),
+                    },
+                );
+            }
+            continue;
+        }
+        let config = WorkcellConfig {
+            object: p.object,
+            mode: p.mode,
+            ..base.clone()
+        };
+        let results = match Workcell::with_model(model.clone(), config) {
+            Ok(cell) => run_steps(&mut DirectSlave::new(cell), &p.steps),
+            Err(e) => {
+                for (_, code) in &p.judged {
+                    verdicts.insert(
+                        code.clone(),
+                        Verdict {
+                            ok: false,
+                            achieved: 0.0,
+                            unit: "",
+                            unintended: 0.0,
+                            note: format!("no scene for it: {e}"),
+                        },
+                    );
+                }
+                continue;
+            }
+        };
+        for (i, code) in &p.judged {
+            let mut v = verdict(&results[*i]);
+            if *i == 0 {
+                // A grasp moves nothing: what its task measured (a pistol's trigger) is not its.
+                v.achieved = 0.0;
+                v.unit = "";
+            }
+            // A grasp is verified by the whole close–release–close cycle.
+            if *i == 0
+                && let Some(bad) = results.iter().find(|r| !r.success)
+                && v.ok
+            {
+                v.ok = false;
+                v.note = format!(
+                    "{} in the grasp–release–grasp cycle failed: {}",
+                    bad.task,
+                    bad.note.as_deref().unwrap_or("no reason given")
+                );
+            }
+            // A manipulation needs its grasp to have held first.
+            if *i > 0
+                && let Some(g) = results.first().filter(|g| !g.success)
+            {
+                v.ok = false;
+                v.note = format!(
+                    "its grasp {} does not hold: {}",
+                    g.task,
+                    g.note.as_deref().unwrap_or("no reason given")
+                );
+            }
+            verdicts.insert(code.clone(), v);
+        }
+    }
+    progress(probes.len(), probes.len(), "");
+    Ok(Verification { verdicts })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn support(codes: &[&str]) -> Vec<TaskSupport> {
+        tasklib::adapter::slave_tasks()
+            .map(|t| {
+                if codes.contains(&t.code().as_str()) {
+                    TaskSupport::supported(t)
+                } else {
+                    TaskSupport::refused(t, "not this hand")
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn each_declared_task_gets_one_probe_grasps_first() {
+        let p = probes(&support(&[
+            "GRASP3",
+            "3:XTN",
+            "3:ZRP",
+            "GRASPPISTOL",
+            "TRIGSQ",
+        ]));
+        let judged: Vec<&str> = p
+            .iter()
+            .flat_map(|p| p.judged.iter().map(|(_, c)| c.as_str()))
+            .collect();
+        assert_eq!(
+            judged,
+            ["GRASP3", "GRASPPISTOL", "TRIGSQ", "3:XTN", "3:ZRP"]
+        );
+        // A grasp closes, lets go and closes again; a manipulation is a small command from a
+        // fresh grasp, signed by its direction; the pistol runs with the tool.
+        assert_eq!(p[0].steps.len(), 4);
+        assert_eq!(p[1].object, ObjectKind::Pistol);
+        assert_eq!(p[2].steps[1].amount, -PROBE_MM);
+        assert_eq!(p[3].steps[1].amount, PROBE_DEG);
+        assert!(
+            probes(&support(&[])).is_empty(),
+            "nothing declared, nothing run"
+        );
+    }
+}
