@@ -126,7 +126,8 @@ fn sim(a: &SimArgs) -> anyhow::Result<()> {
         r.real_time_factor
     );
     if let (Some(s), Some(d)) = (r.slip_mm, r.object_dropped) {
-        println!("  slip {s:.4} mm over the last 4 s, dropped: {d}");
+        let window = a.seconds.min(workcell::bench::SLIP_WINDOW);
+        println!("  slip {s:.4} mm over the last {window} s of the hold, dropped: {d}");
     }
     println!(
         "  max mimic coupling error {:.2e} rad",

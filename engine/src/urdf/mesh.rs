@@ -1,5 +1,6 @@
-//! Mesh file loading: STL, OBJ (+MTL colours) and DAE through `mesh-loader`, GLB/glTF through
-//! `gltf` (node transforms applied). URDF `scale` is applied to every vertex.
+//! Mesh file loading: STL and DAE through `mesh-loader`, OBJ (+MTL colours) through `tobj`
+//! ([`super::obj`]), GLB/glTF through `gltf` (node transforms applied). URDF `scale` is applied
+//! to every vertex.
 
 use std::path::Path;
 
@@ -18,7 +19,8 @@ pub fn load_mesh(path: &Path, scale: Vec3) -> Result<MeshData, String> {
         .unwrap_or_default();
     let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
     let mut parts = match format.as_str() {
-        "stl" | "obj" | "dae" => load_with_mesh_loader(&bytes, path, &format)?,
+        "obj" => super::obj::load_obj(&bytes, path)?,
+        "stl" | "dae" => load_with_mesh_loader(&bytes, path, &format)?,
         "glb" | "gltf" => load_gltf(&bytes, path)?,
         other => return Err(format!("unsupported mesh format `{other}`")),
     };
@@ -50,7 +52,6 @@ fn load_with_mesh_loader(bytes: &[u8], path: &Path, format: &str) -> Result<Vec<
     let loader = mesh_loader::Loader::default();
     let scene = match format {
         "stl" => loader.load_stl_from_slice(bytes, path),
-        "obj" => loader.load_obj_from_slice(bytes, path),
         _ => loader.load_collada_from_slice(bytes, path),
     }
     .map_err(|e| e.to_string())?;

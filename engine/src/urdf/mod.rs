@@ -1,5 +1,5 @@
 //! URDF loading: parsing and validation ([`load`]), mesh URI resolution ([`resolve`]) and mesh
-//! files ([`mesh`]).
+//! files ([`mesh`], OBJ in [`obj`]).
 //!
 //! Mass fallback: a link whose `<inertial>` is missing, has zero mass or an all-zero inertia
 //! tensor gets its mass properties from its collision shapes (else its visual shapes) at the
@@ -9,6 +9,7 @@
 
 pub mod load;
 pub mod mesh;
+pub mod obj;
 pub mod resolve;
 
 pub use load::{LoadOptions, load_file, load_str};

@@ -198,6 +198,52 @@ fn unreadable_mesh_file() {
 }
 
 #[test]
+fn a_blender_style_obj_loads_and_a_broken_one_names_its_line() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    // Several objects, texture coordinates and normals whose counts differ from the vertices',
+    // a quad and a pentagon: what a Blender export looks like.
+    std::fs::write(
+        tmp.path().join("blender.obj"),
+        "mtllib blender.mtl\no palm\nusemtl grey\nv 0 0 0\nv 10 0 0\nv 10 10 0\nv 0 10 0\n\
+         vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\nvn 0 0 1\nf 1/1/1 2/2/1 3/3/1 4/4/1\n\
+         o pad\nv 0 0 5\nv 10 0 5\nv 12 5 5\nv 10 10 5\nv 0 10 5\nvn 0 0 -1\n\
+         f 5//2 6//2 7//2 8//2 9//2\n",
+    )
+    .expect("write");
+    std::fs::write(
+        tmp.path().join("blender.mtl"),
+        "newmtl grey\nKd 0.5 0.5 0.5\n",
+    )
+    .expect("write");
+    let p = write(tmp.path(), "blender.urdf", &mesh_link("blender.obj"));
+    let model = load_file(&p, &LoadOptions::default()).expect("a valid OBJ loads");
+    let link = &model.links[0];
+    let engine::model::Geometry::Mesh(mesh) = &link.collisions[0].geometry else {
+        panic!("a mesh: {:?}", link.collisions[0].geometry);
+    };
+    assert_eq!(mesh.parts.len(), 2, "one part per object");
+    let triangles: usize = mesh.parts.iter().map(|p| p.triangles.len()).sum();
+    assert_eq!(
+        triangles,
+        2 + 3,
+        "the quad and the pentagon are triangulated"
+    );
+    assert_eq!(mesh.parts[0].color, Some([0.5, 0.5, 0.5, 1.0]));
+    let top = mesh.all_vertices().fold(0.0f32, |m, v| m.max(v.x));
+    assert!((top - 0.012).abs() < 1e-6, "scaled: {top}");
+    // A face corner pointing past the texture coordinates: the file, its line, the index.
+    std::fs::write(
+        tmp.path().join("broken.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/3\n",
+    )
+    .expect("write");
+    let p = write(tmp.path(), "broken_obj.urdf", &mesh_link("broken.obj"));
+    let e = expect_error(&p, "broken.obj:5:");
+    assert!(matches!(e, Error::BadMesh { .. }), "{e:?}");
+    assert!(e.to_string().contains("`vt` index `2`"), "{e}");
+}
+
+#[test]
 fn unknown_mimic_leader() {
     let tmp = tempfile::tempdir().expect("tmp");
     let body = format!(
