@@ -323,22 +323,20 @@ fn clamp(v: f32, lo: f32, hi: f32) -> f32 {
     if hi.is_finite() { v.min(hi) } else { v }
 }
 
-/// One damped-least-squares step over the `free` columns: `Δq = Jᵀ(JJᵀ + λ²I)⁻¹e`.
+/// One damped-least-squares step over the `free` columns: `Δq = Jᵀ(JJᵀ + λ²I)⁻¹e` (the
+/// damped matrix is symmetric positive definite for `λ > 0`: Cholesky). A step that cannot be
+/// solved is no step.
 fn dls_step(cols: &[Vec3], free: &[bool], e: Vec3, lambda2: f32, dq: &mut [f32]) {
-    // A = Σ cᵢcᵢᵀ + λ²I (symmetric 3×3).
-    let mut a = [[0.0f32; 3]; 3];
+    let mut a = nalgebra::Matrix3::<f32>::identity() * lambda2;
     for (c, _) in cols.iter().zip(free).filter(|(_, f)| **f) {
-        let v = [c.x, c.y, c.z];
-        for r in 0..3 {
-            for s in 0..3 {
-                a[r][s] += v[r] * v[s];
-            }
-        }
+        let v = nalgebra::Vector3::new(c.x, c.y, c.z);
+        a += v * v.transpose();
     }
-    for (r, row) in a.iter_mut().enumerate() {
-        row[r] += lambda2;
-    }
-    let y = solve3(&a, [e.x, e.y, e.z]).unwrap_or([0.0; 3]);
+    let y = a
+        .cholesky()
+        .map(|ch| ch.solve(&nalgebra::Vector3::new(e.x, e.y, e.z)))
+        .filter(|y| y.iter().all(|v| v.is_finite()))
+        .unwrap_or_else(nalgebra::Vector3::zeros);
     for ((d, c), f) in dq.iter_mut().zip(cols).zip(free) {
         *d = if *f {
             c.x * y[0] + c.y * y[1] + c.z * y[2]
@@ -346,26 +344,4 @@ fn dls_step(cols: &[Vec3], free: &[bool], e: Vec3, lambda2: f32, dq: &mut [f32])
             0.0
         };
     }
-}
-
-/// Solves `a·x = b` by Cramer's rule; `None` when `a` is (nearly) singular.
-fn solve3(a: &[[f32; 3]; 3], b: [f32; 3]) -> Option<[f32; 3]> {
-    let det3 = |m: &[[f32; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det3(a);
-    if !d.is_finite() || d.abs() < 1e-30 {
-        return None;
-    }
-    let mut x = [0.0f32; 3];
-    for (col, xi) in x.iter_mut().enumerate() {
-        let mut m = *a;
-        for r in 0..3 {
-            m[r][col] = b[r];
-        }
-        *xi = det3(&m) / d;
-    }
-    Some(x)
 }

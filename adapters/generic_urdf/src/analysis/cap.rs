@@ -135,44 +135,37 @@ fn fit_cap(vertices: &[Vec3], tip: Vec3, dir: Vec3) -> Option<Cap> {
     (round && cap.len() >= MIN_CAP_VERTICES).then_some(Cap { centre, radius })
 }
 
-/// The least-squares sphere through `points` (algebraic fit: `|p|² = 2 c·p + d`), as centre
-/// and radius; `None` when the points do not span a sphere.
+/// The least-squares sphere through `points` (algebraic fit: `|p|² = 2 c·p + d`, solved by
+/// SVD), as centre and radius; `None` when the points do not span a sphere.
 fn fit_sphere(points: &[Vec3]) -> Option<(Vec3, f32)> {
     if points.len() < 4 {
         return None;
     }
     // Relative to the mean, in f64, for conditioning.
     let mean = points.iter().fold(Vec3::ZERO, |s, p| s + *p) / points.len() as f32;
-    let mut m = [[0.0f64; 5]; 4];
-    for p in points {
-        let v = *p - mean;
-        let row = [2.0 * v.x as f64, 2.0 * v.y as f64, 2.0 * v.z as f64, 1.0];
-        let b = v.length_squared() as f64;
-        for (i, ri) in row.iter().enumerate() {
-            for (j, rj) in row.iter().enumerate() {
-                m[i][j] += ri * rj;
-            }
-            m[i][4] += ri * b;
-        }
+    let n = points.len();
+    let mut a = nalgebra::DMatrix::<f64>::zeros(n, 4);
+    let mut b = nalgebra::DVector::<f64>::zeros(n);
+    for (i, p) in points.iter().enumerate() {
+        let v = (*p - mean).as_dvec3();
+        a.set_row(
+            i,
+            &nalgebra::RowVector4::new(2.0 * v.x, 2.0 * v.y, 2.0 * v.z, 1.0),
+        );
+        b[i] = v.length_squared();
     }
-    // Gaussian elimination with partial pivoting.
-    for c in 0..4 {
-        let pivot = (c..4).max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))?;
-        m.swap(c, pivot);
-        if m[c][c].abs() < 1e-18 {
-            return None;
-        }
-        let pivot_row = m[c];
-        for (r, row) in m.iter_mut().enumerate() {
-            if r != c {
-                let f = row[c] / pivot_row[c];
-                for (x, p) in row.iter_mut().zip(&pivot_row).skip(c) {
-                    *x -= f * p;
-                }
-            }
-        }
+    let svd = a.svd(true, true);
+    // Points on a plane or a line do not span a sphere: a vanishing singular value.
+    let (lo, hi) = svd
+        .singular_values
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
+            (lo.min(*s), hi.max(*s))
+        });
+    if !(hi > 0.0 && lo > hi * 1e-9) {
+        return None;
     }
-    let x: Vec<f64> = (0..4).map(|i| m[i][4] / m[i][i]).collect();
+    let x = svd.solve(&b, 0.0).ok()?;
     let c = Vec3::new(x[0] as f32, x[1] as f32, x[2] as f32);
     let r2 = x[3] + (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
     (r2 > 0.0 && r2.is_finite()).then(|| (mean + c, r2.sqrt() as f32))
