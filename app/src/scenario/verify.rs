@@ -1,8 +1,8 @@
 //! Verifying what a hand declares (`taskman check-urdf --verify`, the Hand panel): every task
 //! the hand's adapter declares is run in a fresh workcell — a grasp is closed, released and
 //! closed again; a manipulation is a fresh grasp, then a small command ([`PROBE_MM`] /
-//! [`PROBE_DEG`]); the pistol grip squeezes and releases the trigger of the tool — and kept
-//! only when it measurably did what it asked.
+//! [`PROBE_DEG`]), back, and the command once more; the pistol grip squeezes and releases the
+//! trigger of the tool — and kept only when it measurably did what it asked every time.
 
 use std::collections::BTreeMap;
 
@@ -128,11 +128,21 @@ fn probes(declared: &[TaskSupport]) -> Vec<Probe> {
             } else {
                 PROBE_MM
             } * manip.dir.sign();
+            // Out, back and out again: a task that works only once is no use to an operator.
+            let back = Gesture::Manipulate {
+                mode,
+                manip: manip.opposite(),
+            };
             out.push(Probe {
                 mode,
                 object: ObjectKind::Box,
-                steps: vec![step(Gesture::Grasp(mode.grasp()), 0.0), step(*g, amount)],
-                judged: vec![(1, g.code())],
+                steps: vec![
+                    step(Gesture::Grasp(mode.grasp()), 0.0),
+                    step(*g, amount),
+                    step(back, -amount),
+                    step(*g, amount),
+                ],
+                judged: vec![(1, g.code()), (3, g.code())],
             });
         }
     }
@@ -226,6 +236,7 @@ pub fn verify(
             }
             // A grasp is verified by the whole close–release–close cycle.
             if *i == 0
+                && p.object == ObjectKind::Box
                 && let Some(bad) = results.iter().find(|r| !r.success)
                 && v.ok
             {
@@ -246,6 +257,14 @@ pub fn verify(
                     g.task,
                     g.note.as_deref().unwrap_or("no reason given")
                 );
+            }
+            // A task judged twice in its sequence must pass both times: the first failure
+            // stands.
+            if verdicts.get(code).is_some_and(|d: &Verdict| !d.ok) {
+                continue;
+            }
+            if *i > 1 && !v.ok {
+                v.note = format!("the second time, after going back: {}", v.note);
             }
             verdicts.insert(code.clone(), v);
         }
@@ -285,13 +304,23 @@ mod tests {
             .collect();
         assert_eq!(
             judged,
-            ["GRASP3", "GRASPPISTOL", "TRIGSQ", "3:XTN", "3:ZRP"]
+            [
+                "GRASP3",
+                "GRASPPISTOL",
+                "TRIGSQ",
+                "3:XTN",
+                "3:XTN",
+                "3:ZRP",
+                "3:ZRP"
+            ]
         );
         // A grasp closes, lets go and closes again; a manipulation is a small command from a
-        // fresh grasp, signed by its direction; the pistol runs with the tool.
+        // fresh grasp, signed by its direction, back and again; the pistol runs with the tool.
         assert_eq!(p[0].steps.len(), 4);
         assert_eq!(p[1].object, ObjectKind::Pistol);
         assert_eq!(p[2].steps[1].amount, -PROBE_MM);
+        assert_eq!(p[2].steps[2].amount, PROBE_MM, "back the other way");
+        assert_eq!(p[2].judged, [(1, "3:XTN".into()), (3, "3:XTN".into())]);
         assert_eq!(p[3].steps[1].amount, PROBE_DEG);
         assert!(
             probes(&support(&[])).is_empty(),
