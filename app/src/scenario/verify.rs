@@ -169,6 +169,22 @@ fn verdict(r: &TaskResult) -> Verdict {
     }
 }
 
+/// Records every task `p` verifies as failed, without running it, for `why`.
+fn refuse(verdicts: &mut BTreeMap<String, Verdict>, p: &Probe, why: &str) {
+    for (_, code) in &p.judged {
+        verdicts.insert(
+            code.clone(),
+            Verdict {
+                ok: false,
+                achieved: 0.0,
+                unit: "",
+                unintended: 0.0,
+                note: why.to_string(),
+            },
+        );
+    }
+}
+
 /// Runs every task `declared` supports on `model`, the hand of `base` (its object and mode
 /// are set per probe), in a fresh workcell per probe, calling `progress(done, total, task)` before each probe.
 pub fn verify(
@@ -190,18 +206,11 @@ pub fn verify(
                 .filter(|v: &&Verdict| !v.ok)
                 .map(|v| v.note.clone())
         {
-            for (_, code) in &p.judged {
-                verdicts.insert(
-                    code.clone(),
-                    Verdict {
-                        ok: false,
-                        achieved: 0.0,
-                        unit: "",
-                        unintended: 0.0,
-                        note: format!("its grasp {grasp} does not hold: {why}"),
-                    },
-                );
-            }
+            refuse(
+                &mut verdicts,
+                p,
+                &format!("its grasp {grasp} does not hold: {why}"),
+            );
             continue;
         }
         let config = WorkcellConfig {
@@ -212,18 +221,7 @@ pub fn verify(
         let results = match Workcell::with_model(model.clone(), config) {
             Ok(cell) => run_steps(&mut DirectSlave::new(cell), &p.steps),
             Err(e) => {
-                for (_, code) in &p.judged {
-                    verdicts.insert(
-                        code.clone(),
-                        Verdict {
-                            ok: false,
-                            achieved: 0.0,
-                            unit: "",
-                            unintended: 0.0,
-                            note: format!("no scene for it: {e}"),
-                        },
-                    );
-                }
+                refuse(&mut verdicts, p, &format!("no scene for it: {e}"));
                 continue;
             }
         };

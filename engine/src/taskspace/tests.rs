@@ -267,15 +267,23 @@ fn step_ramps_a_jumping_target_and_holds_out_of_reach() {
     assert_eq!(q, before);
 }
 
-#[test]
-fn a_dof_out_of_reach_stops_alone_and_turns_back_at_once() {
+/// Tight enough that an edge pose is where the command put it (m).
+const TIGHT: f32 = 2e-4;
+
+/// A three-finger grasp of the built-in hand, latched at [`grasp_q`]: the task space and the
+/// joint values it latched at.
+fn latched_three() -> (TaskSpace, Vec<f32>) {
     let (model, chains) = hand();
     let mut ts = TaskSpace::new(chains, Vec3::X);
     let q0 = grasp_q(&model);
     ts.latch(&[0, 1, 2], &q0).unwrap();
+    (ts, q0)
+}
+
+#[test]
+fn a_dof_out_of_reach_stops_alone_and_turns_back_at_once() {
+    let (mut ts, q0) = latched_three();
     let tip = |ts: &TaskSpace, q: &[f32]| ts.chains().tip(1, q).unwrap();
-    // Tight enough that the edge pose is where the command put it.
-    const TIGHT: f32 = 2e-4;
     let mut q = q0.clone();
     // XT far beyond reach while ZT asks for 3 mm: ZT still moves.
     let mut targets = [0.0, 500.0, 0.0, 0.0, 0.0, 3.0];
@@ -299,12 +307,7 @@ fn a_dof_out_of_reach_stops_alone_and_turns_back_at_once() {
 
 #[test]
 fn going_too_far_and_coming_back_as_far_ends_where_it_started() {
-    let (model, chains) = hand();
-    let mut ts = TaskSpace::new(chains, Vec3::X);
-    let q0 = grasp_q(&model);
-    ts.latch(&[0, 1, 2], &q0).unwrap();
-    const TIGHT: f32 = 2e-4;
-    let mut q = q0.clone();
+    let (mut ts, mut q) = latched_three();
     let mut run = |ts: &mut TaskSpace, from: f32, to: f32| {
         for i in 1..=100 {
             let t = from + (to - from) * i as f32 / 100.0;
@@ -329,12 +332,7 @@ fn going_too_far_and_coming_back_as_far_ends_where_it_started() {
 
 #[test]
 fn a_dof_held_at_the_edge_gives_way_so_another_still_moves() {
-    let (model, chains) = hand();
-    let mut ts = TaskSpace::new(chains, Vec3::X);
-    let q0 = grasp_q(&model);
-    ts.latch(&[0, 1, 2], &q0).unwrap();
-    const TIGHT: f32 = 2e-4;
-    let mut q = q0.clone();
+    let (mut ts, mut q) = latched_three();
     // XT first, far beyond reach: the object parks at the edge.
     let mut targets = [0.0, 500.0, 0.0, 0.0, 0.0, 0.0];
     for _ in 0..400 {
