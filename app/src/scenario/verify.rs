@@ -5,6 +5,8 @@
 //! trigger of the tool — and kept only when it measurably did what it asked every time.
 
 use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc;
 
 use engine::HandModel;
 use serde::Serialize;
@@ -185,8 +187,113 @@ fn refuse(verdicts: &mut BTreeMap<String, Verdict>, p: &Probe, why: &str) {
     }
 }
 
+/// One probe's run in its own fresh workcell: the results of its steps, or why there was no
+/// scene for it.
+fn run_probe(
+    model: &HandModel,
+    base: &WorkcellConfig,
+    p: &Probe,
+) -> std::result::Result<Vec<TaskResult>, String> {
+    let config = WorkcellConfig {
+        object: p.object,
+        mode: p.mode,
+        ..base.clone()
+    };
+    let cell = Workcell::with_model(model.clone(), config).map_err(|e| e.to_string())?;
+    Ok(run_steps(&mut DirectSlave::new(cell), &p.steps))
+}
+
+/// Runs `probes` on every core (each in its own workcell: they are independent and each is
+/// deterministic), calling `progress(finished, task)` as they finish; the results in probe
+/// order.
+fn run_all(
+    model: &HandModel,
+    base: &WorkcellConfig,
+    probes: &[&Probe],
+    progress: &mut dyn FnMut(usize, &str),
+) -> Vec<std::result::Result<Vec<TaskResult>, String>> {
+    let workers = std::thread::available_parallelism()
+        .map_or(1, std::num::NonZeroUsize::get)
+        .min(probes.len())
+        .max(1);
+    let next = AtomicUsize::new(0);
+    let mut out: Vec<Option<std::result::Result<Vec<TaskResult>, String>>> =
+        (0..probes.len()).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let (tx, rx) = mpsc::channel();
+        for _ in 0..workers {
+            let (tx, next) = (tx.clone(), &next);
+            scope.spawn(move || {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(p) = probes.get(i) else { break };
+                    if tx.send((i, run_probe(model, base, p))).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
+        drop(tx);
+        for (finished, (i, r)) in rx.into_iter().enumerate() {
+            let name = probes[i].judged.first().map_or("", |(_, c)| c.as_str());
+            progress(finished + 1, name);
+            out[i] = Some(r);
+        }
+    });
+    out.into_iter()
+        .map(|r| r.unwrap_or_else(|| Err("the probe did not run".into())))
+        .collect()
+}
+
+/// Turns probe `p`'s `results` into verdicts for the tasks it verifies.
+fn judge(verdicts: &mut BTreeMap<String, Verdict>, p: &Probe, results: &[TaskResult]) {
+    for (i, code) in &p.judged {
+        let mut v = verdict(&results[*i]);
+        if *i == 0 {
+            // A grasp moves nothing: what its task measured (a pistol's trigger) is not its.
+            v.achieved = 0.0;
+            v.unit = "";
+        }
+        // A grasp is verified by the whole close–release–close cycle.
+        if *i == 0
+            && p.object == ObjectKind::Box
+            && let Some(bad) = results.iter().find(|r| !r.success)
+            && v.ok
+        {
+            v.ok = false;
+            v.note = format!(
+                "{} in the grasp–release–grasp cycle failed: {}",
+                bad.task,
+                bad.note.as_deref().unwrap_or("no reason given")
+            );
+        }
+        // A manipulation needs its grasp to have held first.
+        if *i > 0
+            && let Some(g) = results.first().filter(|g| !g.success)
+        {
+            v.ok = false;
+            v.note = format!(
+                "its grasp {} does not hold: {}",
+                g.task,
+                g.note.as_deref().unwrap_or("no reason given")
+            );
+        }
+        // A task judged twice in its sequence must pass both times: the first failure
+        // stands.
+        if verdicts.get(code).is_some_and(|d: &Verdict| !d.ok) {
+            continue;
+        }
+        if *i > 1 && !v.ok {
+            v.note = format!("the second time, after going back: {}", v.note);
+        }
+        verdicts.insert(code.clone(), v);
+    }
+}
+
 /// Runs every task `declared` supports on `model`, the hand of `base` (its object and mode
-/// are set per probe), in a fresh workcell per probe, calling `progress(done, total, task)` before each probe.
+/// are set per probe), each probe in a fresh workcell, on every core — the grasps first, so a
+/// manipulation whose grasp failed is told so without running — calling `progress(done,
+/// total, task)` as probes finish.
 pub fn verify(
     model: &HandModel,
     base: &WorkcellConfig,
@@ -194,80 +301,53 @@ pub fn verify(
     progress: &mut dyn FnMut(usize, usize, &str),
 ) -> Result<Verification> {
     let probes = probes(declared);
+    let total = probes.len();
     let mut verdicts = BTreeMap::new();
-    for (n, p) in probes.iter().enumerate() {
-        let name = p.judged.first().map_or("", |(_, c)| c.as_str());
-        progress(n, probes.len(), name);
-        // A manipulation starts from its grasp: if that grasp failed, say so and skip it.
-        let grasp = Gesture::Grasp(p.mode.grasp()).code();
-        if p.judged.iter().all(|(i, _)| *i > 0)
-            && let Some(why) = verdicts
-                .get(&grasp)
-                .filter(|v: &&Verdict| !v.ok)
-                .map(|v| v.note.clone())
-        {
-            refuse(
-                &mut verdicts,
-                p,
-                &format!("its grasp {grasp} does not hold: {why}"),
-            );
-            continue;
+    let mut done = 0;
+    progress(0, total, "");
+    let (grasps, manipulations): (Vec<&Probe>, Vec<&Probe>) = probes
+        .iter()
+        .partition(|p| p.judged.iter().any(|(i, _)| *i == 0));
+    for phase in [grasps, manipulations] {
+        let mut todo = Vec::with_capacity(phase.len());
+        for p in phase {
+            // A manipulation starts from its grasp: if that grasp failed, say so and skip it.
+            let grasp = Gesture::Grasp(p.mode.grasp()).code();
+            let failed = p
+                .judged
+                .iter()
+                .all(|(i, _)| *i > 0)
+                .then(|| {
+                    verdicts
+                        .get(&grasp)
+                        .filter(|v: &&Verdict| !v.ok)
+                        .map(|v| v.note.clone())
+                })
+                .flatten();
+            match failed {
+                Some(why) => {
+                    refuse(
+                        &mut verdicts,
+                        p,
+                        &format!("its grasp {grasp} does not hold: {why}"),
+                    );
+                    done += 1;
+                }
+                None => todo.push(p),
+            }
         }
-        let config = WorkcellConfig {
-            object: p.object,
-            mode: p.mode,
-            ..base.clone()
-        };
-        let results = match Workcell::with_model(model.clone(), config) {
-            Ok(cell) => run_steps(&mut DirectSlave::new(cell), &p.steps),
-            Err(e) => {
-                refuse(&mut verdicts, p, &format!("no scene for it: {e}"));
-                continue;
+        let results = run_all(model, base, &todo, &mut |n, task| {
+            progress(done + n, total, task);
+        });
+        for (p, r) in todo.iter().zip(results) {
+            match r {
+                Ok(results) => judge(&mut verdicts, p, &results),
+                Err(e) => refuse(&mut verdicts, p, &format!("no scene for it: {e}")),
             }
-        };
-        for (i, code) in &p.judged {
-            let mut v = verdict(&results[*i]);
-            if *i == 0 {
-                // A grasp moves nothing: what its task measured (a pistol's trigger) is not its.
-                v.achieved = 0.0;
-                v.unit = "";
-            }
-            // A grasp is verified by the whole close–release–close cycle.
-            if *i == 0
-                && p.object == ObjectKind::Box
-                && let Some(bad) = results.iter().find(|r| !r.success)
-                && v.ok
-            {
-                v.ok = false;
-                v.note = format!(
-                    "{} in the grasp–release–grasp cycle failed: {}",
-                    bad.task,
-                    bad.note.as_deref().unwrap_or("no reason given")
-                );
-            }
-            // A manipulation needs its grasp to have held first.
-            if *i > 0
-                && let Some(g) = results.first().filter(|g| !g.success)
-            {
-                v.ok = false;
-                v.note = format!(
-                    "its grasp {} does not hold: {}",
-                    g.task,
-                    g.note.as_deref().unwrap_or("no reason given")
-                );
-            }
-            // A task judged twice in its sequence must pass both times: the first failure
-            // stands.
-            if verdicts.get(code).is_some_and(|d: &Verdict| !d.ok) {
-                continue;
-            }
-            if *i > 1 && !v.ok {
-                v.note = format!("the second time, after going back: {}", v.note);
-            }
-            verdicts.insert(code.clone(), v);
         }
+        done += todo.len();
     }
-    progress(probes.len(), probes.len(), "");
+    progress(total, total, "");
     Ok(Verification { verdicts })
 }
 
