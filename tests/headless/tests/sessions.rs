@@ -208,8 +208,24 @@ fn the_synthetic_operators_whole_session_runs_through_the_chain() {
             "seed {seed}: {ok} of {applicable}: {:#?}",
             failures(&results)
         );
-        // The last release puts the object down in reach.
-        assert!(o.in_reach && !o.dropped, "seed {seed}: {o:?}");
+        // After the session the object is where the tracker says: in reach, or (knocked off
+        // the tray, e.g. by the pistol grip closing beside it) reported dropped — and the next
+        // grasp takes it again, re-placed first if it was lost.
+        assert_eq!(o.in_reach, !o.dropped, "seed {seed}: {o:?}");
+        let was_dropped = o.dropped;
+        let replaced = o.replaced;
+        let mut again = DirectSlave::new(std::mem::replace(
+            side.cell_mut(),
+            Workcell::new(WorkcellConfig::default()).unwrap(),
+        ));
+        let r = run_steps(&mut again, &parse_tasks("GRASP3").unwrap());
+        assert!(r[0].success, "seed {seed}: {r:?}");
+        let o = again.cell().object().unwrap();
+        assert_eq!(
+            o.replaced,
+            replaced + u64::from(was_dropped),
+            "seed {seed}: {o:?}"
+        );
     }
 }
 
