@@ -1,10 +1,12 @@
 //! Every hand of `$TASKMAN_HAND_CORPUS/MANIFEST.json` through `check-urdf --verify`'s
-//! verification: what it keeps as supported is really what works — each kept task passes
-//! again as the scenario a user would run for it (`taskman scenario --tasks
-//! "GRASP3,3:XTP:5mm"`: a fresh grasp, then the task; a grasp after a grasp–release) — and the
-//! hand × task-family table is printed for the record, with how many kept manipulations still
-//! pass a third round out and back (one round more than the verification runs; printed, not
-//! asserted: it measures how a hand's grasp wears over a longer sequence).
+//! verification: each kept task passes again as the scenario a user would run for it
+//! (`taskman scenario --tasks "GRASP3,3:XTP:5mm"`: a fresh grasp, then the task; a grasp
+//! after a grasp–release), and the verification of all 17 hands runs without error. The
+//! re-run repeats the verification's first stroke in a workcell built the way the scenario
+//! builds its own, so it checks that the two agree (same scene, same judgement, deterministic
+//! on every core), not that the task works more widely. That harder measure — how many kept
+//! manipulations still pass a third round out and back, one more than the verification runs —
+//! is printed with the hand × task-family table, not asserted (the right Allegro: 14 of 15).
 //!
 //! Unset, the test says so and passes (the corpus is third-party data, never copied here).
 
