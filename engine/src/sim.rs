@@ -77,6 +77,9 @@ pub struct Sim {
     gravity: Vec3,
     pub(crate) hand: SimHand,
     pub(crate) objects: Vec<SimObject>,
+    /// The object [`EndEffector::object_pose`](tasklib::effector::EndEffector::object_pose)
+    /// reports, if any.
+    pub(crate) tracked: Option<crate::objects::ObjectId>,
     time: f64,
     steps: u64,
     pub(crate) last_dt: f32,
@@ -134,6 +137,7 @@ impl Sim {
             gravity: config.gravity,
             hand,
             objects: Vec::new(),
+            tracked: None,
             time: 0.0,
             steps: 0,
             last_dt: 0.001,

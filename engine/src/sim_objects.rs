@@ -193,6 +193,22 @@ impl Sim {
             })
     }
 
+    /// Makes `id` the object the simulated hand measures for its adapter
+    /// ([`EndEffector::object_pose`](tasklib::effector::EndEffector::object_pose)), or none.
+    /// Errors on an unknown id.
+    pub fn track_object(&mut self, id: Option<ObjectId>) -> Result<()> {
+        if let Some(id) = id {
+            self.object_body(id)?;
+        }
+        self.tracked = id;
+        Ok(())
+    }
+
+    /// The object [`Self::track_object`] chose, if any.
+    pub fn tracked_object(&self) -> Option<ObjectId> {
+        self.tracked
+    }
+
     /// World pose of an object.
     pub fn object_pose(&self, id: ObjectId) -> Result<Pose> {
         Ok(*self.object_body(id)?.position())

@@ -12,6 +12,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::effector::EndEffector;
+pub use crate::effector::FramePose;
 use crate::error::{Error, Result};
 use crate::gesture::{FingerMode, Gesture, GraspKind, Trigger};
 use crate::slave::Slave;
@@ -240,15 +241,6 @@ pub struct GraspSite {
     pub pose: FramePose,
     /// The object's size between the thumb and the opposing fingers (m).
     pub width: f32,
-}
-
-/// A rigid pose in the hand's root frame: the task frame of a latched grasp.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FramePose {
-    /// Origin (m).
-    pub origin: [f32; 3],
-    /// Orientation as a unit quaternion `[x, y, z, w]`.
-    pub rotation: [f32; 4],
 }
 
 #[cfg(test)]

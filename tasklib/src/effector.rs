@@ -90,6 +90,16 @@ impl EffectorHealth {
     }
 }
 
+/// A rigid pose in the hand's root frame: the task frame of a latched grasp, or a measured
+/// object's pose ([`EndEffector::object_pose`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FramePose {
+    /// Origin (m).
+    pub origin: [f32; 3],
+    /// Orientation as a unit quaternion `[x, y, z, w]`.
+    pub rotation: [f32; 4],
+}
+
 /// A hand that accepts joint impedance commands and reports its state.
 pub trait EndEffector: Send {
     /// The independently commanded joints (mimic followers excluded), in command order.
@@ -110,6 +120,13 @@ pub trait EndEffector: Send {
     /// How the hardware is doing; always fine by default (a simulation, a dummy).
     fn health(&self) -> EffectorHealth {
         EffectorHealth::ok()
+    }
+
+    /// The measured pose of the object the hand handles (hand root frame), where the effector
+    /// can measure one — a simulation, or a real hand with an object tracker; `None` (the
+    /// default) where it cannot. A latched grasp closes its loop on it.
+    fn object_pose(&self) -> Option<FramePose> {
+        None
     }
 }
 
@@ -137,5 +154,9 @@ impl<E: EndEffector + ?Sized> EndEffector for Box<E> {
 
     fn health(&self) -> EffectorHealth {
         (**self).health()
+    }
+
+    fn object_pose(&self) -> Option<FramePose> {
+        (**self).object_pose()
     }
 }

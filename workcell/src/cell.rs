@@ -55,6 +55,10 @@ pub struct WorkcellConfig {
     pub gravity: Gravity,
     /// Physics step (s); the control period must be a whole number of them.
     pub physics_dt: f32,
+    /// Whether a latched grasp closes its loop on the simulated object's measured pose
+    /// ([`engine::taskspace::Feedback`]), or runs open loop as the paper's hand did (a real
+    /// hand runs open loop unless its driver measures the object).
+    pub object_feedback: bool,
 }
 
 impl Default for WorkcellConfig {
@@ -66,6 +70,7 @@ impl Default for WorkcellConfig {
             mode: FingerMode::Three,
             gravity: Gravity::On,
             physics_dt: 0.001,
+            object_feedback: true,
         }
     }
 }

@@ -140,6 +140,9 @@ pub(crate) fn build(
             sim.add_object(&spec)
         }
     };
+    if config.object_feedback {
+        sim.track_object(Some(id))?;
+    }
     // Without gravity nothing needs carrying.
     let weighs = g.length() > 0.0;
     let tray = support::tray(config.object, site, width, down(g))

@@ -13,7 +13,7 @@
 use engine::taskspace::controller::N;
 use engine::taskspace::grasp::GraspConfig;
 use engine::taskspace::{
-    FingerLayout, GraspController, GraspPlan, HandChains, JointIo, TaskFrame, TaskSpace,
+    Feedback, FingerLayout, GraspController, GraspPlan, HandChains, JointIo, TaskFrame, TaskSpace,
     to_frame_pose,
 };
 use engine::{HandModel, Pose, Rotation, Vec3};
@@ -104,6 +104,10 @@ impl GenericUrdf {
             hold_squeeze: 0.06,
             max_grip_torque: 0.6,
             damping: 0.05,
+            feedback: Feedback {
+                rate: 0.0,
+                ..Feedback::default()
+            },
             ..GraspConfig::default()
         }
     }

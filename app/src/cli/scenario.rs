@@ -47,6 +47,10 @@ pub struct Args {
     /// One JSON object per task on its own line.
     #[arg(long)]
     pub json: bool,
+    /// Grasps run open loop, as the paper's hand did: the fingertips follow the targets
+    /// without correcting for where the simulated object really is (by default they do).
+    #[arg(long)]
+    pub open_loop: bool,
 }
 
 /// The finger mode of the first grasp in `codes`, if any.
@@ -77,6 +81,7 @@ impl Args {
             object: self.object,
             mode,
             gravity: self.gravity,
+            object_feedback: !self.open_loop,
             ..WorkcellConfig::default()
         })
         .with_context(|| format!("--hand {}", self.hand))

@@ -58,6 +58,10 @@ pub struct Args {
     /// Fail-safe hold after this many milliseconds without a fresh command.
     #[arg(long, default_value_t = 100.0)]
     pub hold_ms: f64,
+    /// Grasps run open loop, as the paper's hand did: the fingertips follow the targets
+    /// without correcting for where the simulated object really is (by default they do).
+    #[arg(long)]
+    pub open_loop: bool,
 }
 
 /// One status line.
@@ -105,6 +109,7 @@ fn workcell(args: &Args) -> anyhow::Result<Workcell> {
         hand: args.hand.clone(),
         object: args.object,
         gravity: args.gravity,
+        object_feedback: !args.open_loop,
         ..WorkcellConfig::default()
     };
     let o = args.output.as_str();

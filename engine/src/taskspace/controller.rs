@@ -10,7 +10,7 @@
 
 use tasklib::adapter::{Phase, TaskInput};
 use tasklib::effector::{EndEffector, JointState, LinkContact};
-use tasklib::gesture::FingerMode;
+use tasklib::gesture::{Dof, FingerMode};
 use tasklib::state::SlaveState;
 
 use super::grasp::{FingerApproach, FingerReading, GraspConfig};
@@ -73,6 +73,8 @@ struct Active {
     q_ik: Vec<f32>,
     saturated: bool,
     latched: bool,
+    /// The object's measured pose at the latch (root frame), where the effector measures it.
+    object_at_latch: Option<rapier3d::math::Pose>,
 }
 
 /// What one controller cycle commands and reports.
@@ -299,6 +301,7 @@ impl GraspController {
             q_ik: vec![0.0; n],
             saturated: false,
             latched: false,
+            object_at_latch: None,
         });
     }
 
@@ -380,8 +383,22 @@ impl GraspController {
                     }
                 }
                 a.latched = true;
+                a.object_at_latch = io.object();
             }
             if a.latched {
+                // Where the object is measured, the fingertips are aimed so it ends on target
+                // (while every assigned finger still touches it).
+                let measured = match (a.object_at_latch, io.object(), self.space.frame()) {
+                    (Some(at), Some(now_at), Some(frame))
+                        if readings.iter().all(|r| r.link_contact) && !a.saturated =>
+                    {
+                        let f = frame.pose();
+                        Some(f.inverse() * now_at * at.inverse() * f)
+                    }
+                    _ => None,
+                };
+                let free = [Dof::XR, Dof::YR, Dof::ZR].map(|d| !a.mode.allows(d));
+                self.space.correct(measured, free, &cfg.feedback, dt);
                 // Outside the grasp's workspace the fingers stay at the last reachable pose.
                 let (r, saturated) = self
                     .space

@@ -9,6 +9,8 @@
 
 use tasklib::effector::JointState;
 
+use super::feedback::Feedback;
+
 /// Gains and thresholds of the contact-aware grasp.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GraspConfig {
@@ -47,6 +49,9 @@ pub struct GraspConfig {
     /// DoF, [`ramp`]): a target that jumps — a link resuming after a hold, a saturated
     /// command coming back into reach — moves the object at this speed, never at once.
     pub max_task_speed: f32,
+    /// How a latched grasp corrects for the object where the effector measures it
+    /// ([`TaskSpace::correct`](super::TaskSpace::correct)).
+    pub feedback: Feedback,
 }
 
 /// Moves `current` towards `goal` by at most `max_step` per DoF (mm or deg): the displacement
@@ -80,6 +85,7 @@ impl Default for GraspConfig {
             settle_time: 0.2,
             ik_tolerance: 1e-3,
             max_task_speed: 60.0,
+            feedback: Feedback::default(),
         }
     }
 }

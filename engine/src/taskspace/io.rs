@@ -6,6 +6,9 @@ use tasklib::adapter::{TaskSupport, check_support};
 use tasklib::effector::{EndEffector, JointCommand, JointState};
 use tasklib::state::SlaveState;
 
+use rapier3d::math::Pose;
+
+use super::from_frame_pose;
 use crate::model::HandModel;
 
 /// Joint I/O between a hand model's DoF and an end effector (see the module docs).
@@ -21,6 +24,8 @@ pub struct JointIo {
     commands: Vec<JointCommand>,
     /// The effector's clock at the last [`JointIo::begin`] (s).
     last_time: Option<f64>,
+    /// The object's pose as the effector measured it at the last read, if it can.
+    object: Option<Pose>,
 }
 
 impl JointIo {
@@ -39,6 +44,7 @@ impl JointIo {
             q: vec![0.0; n],
             commands: Vec::with_capacity(n),
             last_time: None,
+            object: None,
         }
     }
 
@@ -106,7 +112,14 @@ impl JointIo {
         for (q, &e) in self.q.iter_mut().zip(&self.map) {
             *q = self.state[e].position;
         }
+        self.object = effector.object_pose().map(|p| from_frame_pose(&p));
         Ok(())
+    }
+
+    /// The object's pose in the hand's root frame as of the last [`Self::read`], where the
+    /// effector measures one ([`EndEffector::object_pose`]).
+    pub fn object(&self) -> Option<Pose> {
+        self.object
     }
 
     /// The measured state of model DoF `dof` (as of the last [`Self::read`]).

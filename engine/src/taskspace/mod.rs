@@ -16,6 +16,7 @@
 
 mod chain;
 pub mod controller;
+mod feedback;
 mod frame;
 pub mod grasp;
 mod io;
@@ -24,6 +25,8 @@ mod reach;
 pub use chain::{Chain, IkParams, IkSolution, MAX_CHAIN_DOF, MAX_CHAIN_JOINTS};
 
 pub use controller::{FingerLayout, Follower, GraspController, GraspPlan, GraspStep};
+pub use feedback::Feedback;
+use feedback::Tracking;
 pub use frame::{
     FingerPoint, RigidGrasp, TaskFrame, advance, displacement_pose, from_frame_pose, to_frame_pose,
 };
@@ -135,6 +138,8 @@ pub struct TaskSpace {
     q_before: Vec<f32>,
     /// Scratch joint values for a one-DoF trial in [`Self::step`].
     q_trial: Vec<f32>,
+    /// The object feedback over the latched grasp ([`Self::correct`]).
+    tracking: Tracking,
 }
 
 /// Result of [`TaskSpace::solve`].
@@ -158,6 +163,7 @@ impl TaskSpace {
             reach: Reach::default(),
             q_before: Vec::new(),
             q_trial: Vec::new(),
+            tracking: Tracking::default(),
         }
     }
 
@@ -217,6 +223,7 @@ impl TaskSpace {
             })
             .collect();
         self.reach = Reach::default();
+        self.tracking = Tracking::default();
         Ok(self.grasp.insert(Grasp {
             fingers: fingers.to_vec(),
             model: RigidGrasp::new(frame, contacts),
@@ -228,6 +235,7 @@ impl TaskSpace {
     pub fn release(&mut self) {
         self.grasp = None;
         self.reach = Reach::default();
+        self.tracking = Tracking::default();
     }
 
     /// Moves the grasping fingers' DoF in `q` (a warm start, usually the last solution) so
@@ -257,6 +265,7 @@ impl TaskSpace {
         }
         self.scratch.clear();
         self.scratch.resize(grasp.fingers.len(), Vec3::ZERO);
+        let d = self.tracking.correction * d;
         grasp.model.contacts_moved(d, &mut self.scratch);
         let object = grasp.model.frame().motion(d).rotation;
         let turned = object.to_scaled_axis();

@@ -98,7 +98,9 @@ impl TaskSpace {
     /// is not stored up (anti-windup): once the object stands at the edge of the grasp's
     /// workspace, the command turning back moves it back at once, and the excess bleeds off
     /// in proportion on the way, so the object is back at the grasp's zero when the command
-    /// is. Returns the report and whether a DoF was out of reach.
+    /// is. While the measured object does not follow ([`Self::correct`]) no DoF moves further
+    /// out; when it has not followed for long, the command beyond is dropped as at the edge.
+    /// Returns the report and whether a DoF was out of reach.
     pub fn step(
         &mut self,
         targets: &[f32; 6],
@@ -112,6 +114,21 @@ impl TaskSpace {
         let before = self.reach.ramped;
         let mut wanted = before;
         grasp::ramp(&mut wanted, &goal, max_step);
+        let gave_up = std::mem::take(&mut self.tracking.gave_up);
+        if self.tracking.lagging || gave_up {
+            // The object does not follow (it lags, it slips, it is held back): no DoF goes
+            // further out until it does. Once it has not followed for long, what the command
+            // asked meanwhile is dropped, as beyond the workspace's edge.
+            for k in 0..6 {
+                if wanted[k].abs() > before[k].abs() && targets[k].is_finite() {
+                    if gave_up {
+                        self.reach.windup[k] = targets[k] - before[k];
+                        self.reach.edge[k] = (wanted[k] - before[k]).signum();
+                    }
+                    wanted[k] = before[k];
+                }
+            }
+        }
         let moved = frame::advance(self.reach.moved, &before, &wanted);
         let report = self.solve_displacement(moved, q)?;
         if report.max_error <= tolerance {

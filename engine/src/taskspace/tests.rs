@@ -1,6 +1,6 @@
 //! Task-space core on the built-in DLR/HIT Hand II model.
 
-use rapier3d::math::{Pose, Vec3};
+use rapier3d::math::{Pose, Rotation, Vec3};
 use tasklib::gesture::Axis;
 
 use super::*;
@@ -360,4 +360,135 @@ fn a_dof_held_at_the_edge_gives_way_so_another_still_moves() {
         .solve_displacement(ts.displacement(), &mut q.clone())
         .unwrap();
     assert!(r.max_error <= TIGHT, "still within reach: {r:?}");
+}
+
+/// One control cycle of object feedback (s).
+const DT: f32 = 0.01;
+
+/// The object turned `deg` about the task frame's X axis from its target (the latch).
+fn turned_x(deg: f32) -> Pose {
+    Pose::from_rotation(Rotation::from_scaled_axis(Vec3::X * deg.to_radians()))
+}
+
+#[test]
+fn feedback_aims_the_fingertips_against_where_the_object_lags() {
+    let (mut ts, mut q) = latched_three();
+    let fb = Feedback {
+        accept_after: f32::INFINITY,
+        ..Feedback::default()
+    };
+    let before: Vec<Vec3> = (0..3).map(|f| ts.chains().tip(f, &q).unwrap()).collect();
+    // The object sits 2° about X past its target, and stays there.
+    for _ in 0..20 {
+        ts.correct(Some(turned_x(2.0)), [false; 3], &fb, DT);
+        ts.step(&[0.0; 6], 1.0, TIGHT, &mut q).unwrap();
+    }
+    let c = ts.correction();
+    let turn = c.rotation.to_scaled_axis().x.to_degrees();
+    // Each cycle adds `rate · dt` of the 2° error, against it: 20 cycles 1.2°.
+    let expected = -2.0 * fb.rate * DT * 20.0;
+    assert!(
+        (turn - expected).abs() < 0.1 && c.translation.length() < 1e-4,
+        "correction {turn:.2}° (expected {expected:.2}°), shift {:?}",
+        c.translation
+    );
+    // The fingertips moved as the corrected object would.
+    let frame = *ts.frame().unwrap();
+    let m = frame.motion(c);
+    for (f, b) in before.iter().enumerate() {
+        let tip = ts.chains().tip(f, &q).unwrap();
+        let miss = (tip - m.transform_point(*b)).length() * 1e3;
+        assert!(
+            miss < 0.5,
+            "finger {f} is {miss:.2} mm off the corrected contact"
+        );
+    }
+}
+
+#[test]
+fn an_object_that_lags_holds_the_command_back_and_one_that_never_follows_is_accepted() {
+    let fb = Feedback::default();
+    let xt = |ts: &TaskSpace| ts.displacement().translation.x * 1e3;
+    let xtp = |mm: f32| [0.0, mm, 0.0, 0.0, 0.0, 0.0];
+    // A brief lag: the command waits, then goes on in full.
+    let (mut ts, mut q) = latched_three();
+    ts.correct(Some(turned_x(2.0)), [false; 3], &fb, DT);
+    assert!(ts.lagging());
+    for _ in 0..5 {
+        ts.step(&xtp(5.0), 1.0, TIGHT, &mut q).unwrap();
+    }
+    assert!(
+        xt(&ts).abs() < 1e-3,
+        "moved out while lagging: {:.2} mm",
+        xt(&ts)
+    );
+    for _ in 0..10 {
+        ts.correct(Some(ts.displacement()), [false; 3], &fb, DT);
+        ts.step(&xtp(5.0), 1.0, TIGHT, &mut q).unwrap();
+    }
+    assert!((xt(&ts) - 5.0).abs() < 0.01, "went on: {:.2} mm", xt(&ts));
+    // It never follows: after `accept_after` its offset is taken as its place in the grasp,
+    // what was asked meanwhile is dropped (as beyond the workspace's edge), and the command
+    // moves it on from there.
+    let (mut ts, mut q) = latched_three();
+    for _ in 0..=(fb.accept_after / DT).ceil() as usize {
+        ts.correct(Some(turned_x(2.0)), [false; 3], &fb, DT);
+        ts.step(&xtp(5.0), 1.0, TIGHT, &mut q).unwrap();
+    }
+    assert!(!ts.lagging() && xt(&ts).abs() < 1e-3);
+    for target in [5.0, 10.0] {
+        for _ in 0..10 {
+            ts.correct(Some(ts.displacement() * turned_x(2.0)), [false; 3], &fb, DT);
+            ts.step(&xtp(target), 1.0, TIGHT, &mut q).unwrap();
+        }
+    }
+    assert!((xt(&ts) - 5.0).abs() < 0.1, "moved on: {:.2} mm", xt(&ts));
+}
+
+#[test]
+fn the_correction_stays_within_its_bounds_and_fades_when_the_object_is_lost() {
+    let (mut ts, _) = latched_three();
+    let fb = Feedback {
+        accept_after: f32::INFINITY,
+        ..Feedback::default()
+    };
+    let turn = |ts: &TaskSpace| {
+        ts.correction()
+            .rotation
+            .to_scaled_axis()
+            .length()
+            .to_degrees()
+    };
+    for _ in 0..1000 {
+        ts.correct(Some(turned_x(3.5)), [false; 3], &fb, DT);
+    }
+    let bound = fb.max_turn.to_degrees();
+    assert!(
+        turn(&ts) <= bound + 1e-3 && turn(&ts) > bound - 0.05,
+        "{:.2}° of at most {bound}°",
+        turn(&ts)
+    );
+    // 20° off: the grasp lost hold of it; the correction fades instead of chasing.
+    let held = turn(&ts);
+    for _ in 0..50 {
+        ts.correct(Some(turned_x(20.0)), [false; 3], &fb, DT);
+    }
+    assert!(turn(&ts) < 0.5 * held, "faded to {:.2}°", turn(&ts));
+}
+
+#[test]
+fn an_uncontrolled_twist_and_a_missing_measurement_change_nothing() {
+    let (mut ts, _) = latched_three();
+    let fb = Feedback::default();
+    let twist = Pose::from_rotation(Rotation::from_scaled_axis(Vec3::Z * 0.3));
+    for _ in 0..50 {
+        ts.correct(Some(twist), [false, false, true], &fb, DT);
+    }
+    assert!(!ts.lagging());
+    assert!(ts.correction().rotation.angle_between(Rotation::IDENTITY) < 1e-6);
+    ts.correct(Some(turned_x(2.0)), [false; 3], &fb, DT);
+    let c = ts.correction();
+    assert!(ts.lagging());
+    ts.correct(None, [false; 3], &fb, DT);
+    assert!(!ts.lagging() && ts.correction() == c);
 }

@@ -189,6 +189,10 @@ impl<E: EndEffector> EndEffector for LimitedEffector<E> {
     fn health(&self) -> super::EffectorHealth {
         self.inner.health()
     }
+
+    fn object_pose(&self) -> Option<super::FramePose> {
+        self.inner.object_pose()
+    }
 }
 
 #[cfg(test)]

@@ -171,8 +171,62 @@ fn an_object_lost_mid_grasp_is_re_grasped_and_the_session_goes_on() {
 }
 
 /// Share of the applicable tasks of a synthetic session that must succeed (the goal is
-/// 95 %; this floor keeps what is reached today from getting worse).
-const SESSION_FLOOR: f64 = 0.78;
+/// 95 %; seeds 1–3 reach 93.6, 97.4 and 94.4 % today, and this floor keeps that from getting
+/// worse).
+const SESSION_FLOOR: f64 = 0.90;
+
+/// The synthetic operator's whole session (`seed`) through the chain on a default workcell
+/// with `object_feedback` as given: tasks succeeded and applicable.
+fn session(seed: u64, object_feedback: bool) -> (usize, usize) {
+    let trace = taskman::cli::session::session_trace("session", seed, 100.0).unwrap();
+    let cell = Workcell::new(WorkcellConfig {
+        object_feedback,
+        ..WorkcellConfig::default()
+    })
+    .unwrap();
+    let mut side = InProcess::new(cell);
+    tally(&run_trace(&mut side, &trace).unwrap())
+}
+
+#[test]
+fn closing_the_loop_on_the_object_makes_more_of_a_session_succeed() {
+    let (closed, n) = session(1, true);
+    let (open, m) = session(1, false);
+    println!("seed 1: closed loop {closed} of {n}, open loop {open} of {m}");
+    assert_eq!(n, m, "the same tasks either way");
+    assert!(
+        closed as f64 >= open as f64 + 0.05 * n as f64,
+        "closed loop {closed} of {n}, open loop {open}"
+    );
+}
+
+#[test]
+fn a_stroke_after_a_stroke_stays_on_its_dof_with_the_loop_closed() {
+    for tasks in [
+        "GRASP3,3:XTP:15mm,3:ZRP:10deg",
+        "GRASP5,5:XTN:10mm,5:YRP:10deg",
+    ] {
+        let stroke = |object_feedback: bool| {
+            let mut d = DirectSlave::new(
+                Workcell::new(WorkcellConfig {
+                    object_feedback,
+                    ..WorkcellConfig::default()
+                })
+                .unwrap(),
+            );
+            run(&mut d, tasks)
+        };
+        let (closed, open) = (stroke(true), stroke(false));
+        assert_eq!(failures(&closed), Vec::<String>::new(), "{tasks}");
+        for (c, o) in closed.iter().zip(&open).skip(1) {
+            println!(
+                "{}: closed {:.2} (unintended {:.2}), open {:.2} (unintended {:.2})",
+                c.task, c.achieved, c.unintended, o.achieved, o.unintended
+            );
+            assert!(c.unintended <= o.unintended + 0.05, "{c:?} vs {o:?}");
+        }
+    }
+}
 
 #[test]
 fn the_synthetic_operators_whole_session_runs_through_the_chain() {
