@@ -341,3 +341,26 @@ fn check_urdf_verify_declares_only_what_it_measured() {
         }
     }
 }
+
+#[test]
+fn scenario_runs_the_grasp_closed_loop_or_open_loop_as_asked() {
+    let tasks = "GRASP3,3:XTP:15mm,3:ZRP:10deg";
+    let rows = |extra: &[&str]| -> Vec<serde_json::Value> {
+        let mut args = vec!["scenario", "--tasks", tasks, "--json"];
+        args.extend_from_slice(extra);
+        let out = taskman(&args);
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter_map(|l| serde_json::from_str(l).ok())
+            .collect()
+    };
+    let (closed, open) = (rows(&[]), rows(&["--open-loop"]));
+    assert_eq!((closed.len(), open.len()), (3, 3), "{closed:?} {open:?}");
+    assert!(closed.iter().all(|r| r["success"] == true), "{closed:?}");
+    // Open loop the Z-rotation after the X-translation leaks into the other rotations.
+    let unintended = |r: &serde_json::Value| r["unintended"].as_f64().unwrap();
+    assert!(
+        unintended(&closed[2]) < unintended(&open[2]),
+        "{closed:?} {open:?}"
+    );
+}
