@@ -364,3 +364,46 @@ fn scenario_runs_the_grasp_closed_loop_or_open_loop_as_asked() {
         "{closed:?} {open:?}"
     );
 }
+
+/// The example outputs in `docs/new-hand.md`: each block after an `<!-- output of: taskman
+/// ARGS -->` line, its lines (but `…`) found in that order in what the command prints.
+#[test]
+fn the_new_hand_guides_example_output_is_what_the_cli_prints() {
+    let Some(corpus) = corpus() else { return };
+    let doc_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/new-hand.md");
+    let doc = std::fs::read_to_string(&doc_path).unwrap();
+    let mut lines = doc.lines();
+    let mut checked = 0;
+    while let Some(line) = lines.next() {
+        let Some(cmd) = line
+            .strip_prefix("<!-- output of: taskman ")
+            .and_then(|c| c.strip_suffix(" -->"))
+        else {
+            continue;
+        };
+        assert_eq!(lines.next(), Some("```text"), "a text block follows {line}");
+        let expected: Vec<&str> = lines.by_ref().take_while(|l| *l != "```").collect();
+        let corpus_dir = corpus.to_string_lossy().into_owned();
+        let args: Vec<String> = cmd
+            .split_whitespace()
+            .map(|a| a.replacen("../shared/hands", &corpus_dir, 1))
+            .collect();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = taskman(&args);
+        assert!(out.status.success(), "taskman {cmd}: {out:?}");
+        let printed = String::from_utf8_lossy(&out.stdout).replace(&corpus_dir, "../shared/hands");
+        let mut rest = printed.lines();
+        for want in expected.iter().filter(|l| l.trim() != "…") {
+            assert!(
+                rest.any(|got| got == *want),
+                "taskman {cmd}: `{want}` is not printed (in this order):\n{printed}"
+            );
+        }
+        checked += 1;
+    }
+    assert!(
+        checked >= 1,
+        "no example output found in {}",
+        doc_path.display()
+    );
+}
