@@ -67,6 +67,9 @@ pub struct SimArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// `grasp3`: hold the grasp open loop (no object feedback), to compare.
+    #[arg(long)]
+    pub open_loop: bool,
 }
 
 /// Runs the subcommand.
@@ -100,6 +103,7 @@ fn sim(a: &SimArgs) -> anyhow::Result<()> {
             &WorkcellConfig {
                 hand: a.hand.clone(),
                 mode: a.mode,
+                object_feedback: !a.open_loop,
                 ..WorkcellConfig::default()
             },
             &params,
