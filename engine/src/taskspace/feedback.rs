@@ -68,7 +68,6 @@ pub(super) struct Tracking {
     pub gave_up: bool,
     /// How long it has not followed (s).
     lag_time: f32,
-
     /// The offset accepted as the object's place in the grasp (on the measurement's right).
     accepted: Pose,
 }

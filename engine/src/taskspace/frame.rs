@@ -134,10 +134,16 @@ impl TaskFrame {
         self.pose * d * self.pose.inverse()
     }
 
+    /// The inverse of [`TaskFrame::motion`]: a root-frame motion as a displacement in the task
+    /// frame, `F⁻¹·M·F`.
+    pub fn in_frame(&self, motion: Pose) -> Pose {
+        self.pose.inverse() * motion * self.pose
+    }
+
     /// The inverse of [`TaskFrame::object_motion`]: the six displacements (degrees and
     /// millimetres, Dof order) of a root-frame motion, e.g. an object's measured pose change.
     pub fn displacement_of(&self, motion: Pose) -> [f32; 6] {
-        let d = self.pose.inverse() * motion * self.pose;
+        let d = self.in_frame(motion);
         let r = d.rotation.to_scaled_axis() * (180.0 / std::f32::consts::PI);
         let t = d.translation * 1e3;
         [r.x, t.x, r.y, t.y, r.z, t.z]
@@ -292,6 +298,13 @@ mod tests {
         for (a, b) in targets.iter().zip(back) {
             assert!((a - b).abs() < 1e-3, "{targets:?} vs {back:?}");
         }
+        let d = displacement_pose(&targets);
+        let again = f.in_frame(f.motion(d));
+        assert!(
+            close(again.translation, d.translation),
+            "{again:?} vs {d:?}"
+        );
+        assert!(again.rotation.angle_between(d.rotation) < 1e-3, "{again:?}");
         // Pure XT moves every contact by 10 mm along the frame's X.
         let g = RigidGrasp::new(
             f,
