@@ -26,6 +26,12 @@ pub const FALLBACK_DENSITY: f32 = 1000.0;
 /// Smallest mass any link gets (kg).
 pub const MIN_LINK_MASS: f32 = 0.001;
 
+/// Default torsional friction length of fingertip contacts (m): 0, Rapier's point contacts.
+/// 1–2 mm (a firm rubber pad's ~1.5–3 mm patch) cut a pinched box's turn as it closes from
+/// 17.7° to 2–6°, but flipped chaotic suite outcomes both ways (Table III's 3:ZRP 100 → 90 %
+/// at 2 mm; a cylinder's 3:XTP at 1 mm), so it is opt-in until those are understood.
+pub const TORSIONAL_FRICTION: f32 = 0.0;
+
 /// Options for building the hand.
 #[derive(Debug, Clone)]
 pub struct HandOptions {
@@ -35,6 +41,9 @@ pub struct HandOptions {
     pub kinematic_mount: bool,
     /// Friction coefficient of the hand's colliders.
     pub friction: f32,
+    /// Soft-finger contact: each contact with an object resists spin about its normal with a
+    /// torque of up to this length (m) times its normal force; 0 gives Rapier's point contacts.
+    pub torsional_friction: f32,
     /// Reflected rotor inertia added to every joint (kg·m² or kg); stabilises light links.
     pub armature: f32,
     /// Let fingers that are at rest and touch no awake object sleep (Rapier islands); a finger
@@ -52,6 +61,7 @@ impl Default for HandOptions {
             mount: Pose::IDENTITY,
             kinematic_mount: false,
             friction: 1.0,
+            torsional_friction: TORSIONAL_FRICTION,
             armature: 2e-5,
             allow_sleep: true,
             gravity_compensated: false,

@@ -41,6 +41,7 @@ pub mod scenes;
 mod sensing;
 pub mod sim;
 mod sim_objects;
+mod soft_contact;
 pub mod support;
 pub mod taskspace;
 pub mod urdf;

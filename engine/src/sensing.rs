@@ -26,7 +26,7 @@ pub struct ContactPoint {
 impl Sim {
     /// The active contact pairs between a hand link and anything but the hand: each pair,
     /// the link's index, and whether the link is the pair's second collider.
-    fn hand_contact_pairs(
+    pub(crate) fn hand_contact_pairs(
         &self,
     ) -> impl Iterator<Item = (&rapier3d::geometry::ContactPair, usize, bool)> + '_ {
         let tag = |h| {

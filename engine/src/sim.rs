@@ -87,6 +87,8 @@ pub struct Sim {
     run: RunControl,
     /// Fixed step used by [`Sim::advance`].
     pub fixed_dt: f32,
+    /// Torsional friction length of the hand's contacts (m; [`HandOptions::torsional_friction`]).
+    pub(crate) torsional_friction: f32,
 }
 
 impl std::fmt::Debug for Sim {
@@ -144,6 +146,7 @@ impl Sim {
             dof_info,
             run: RunControl::default(),
             fixed_dt: 0.001,
+            torsional_friction: config.hand.torsional_friction,
         })
     }
 
@@ -182,6 +185,7 @@ impl Sim {
             &(),
             &(),
         );
+        self.apply_torsional_friction();
         self.last_dt = dt;
         self.time += f64::from(dt);
         self.steps += 1;

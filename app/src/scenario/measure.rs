@@ -185,3 +185,59 @@ pub fn manipulation(
         ));
     }
 }
+
+/// A manipulation commanded `commanded` that has no task frame to be measured in. `held`:
+/// whether the hand holds the object. Held, the grasp was still settling (its frame is
+/// latched once the hold settles): a blip with nothing commanded only had to hold still, and
+/// does; anything more did not move. Not held, there was no grasp to manipulate.
+pub fn without_frame(r: &mut TaskResult, commanded: f32, held: Option<bool>) {
+    r.commanded = commanded;
+    let note = match held {
+        Some(true) if commanded.abs() < NOISE_FLOOR => {
+            r.success = true;
+            "no displacement commanded (the grasp was still settling)"
+        }
+        Some(true) => "the grasp was still settling: it had no task frame to move the object in",
+        _ => "no grasp to manipulate",
+    };
+    r.note = Some(note.into());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn manipulation() -> TaskResult {
+        TaskResult::new("2:YTN".parse::<Gesture>().unwrap())
+    }
+
+    #[test]
+    fn a_blip_while_the_grasp_settles_holds_still_and_succeeds() {
+        let mut r = manipulation();
+        without_frame(&mut r, 0.0, Some(true));
+        assert!(r.success, "{r:?}");
+        assert!(r.note.as_deref().unwrap().contains("still settling"));
+    }
+
+    #[test]
+    fn a_real_command_while_the_grasp_settles_fails_and_says_why() {
+        let mut r = manipulation();
+        without_frame(&mut r, -4.0, Some(true));
+        assert!(!r.success);
+        assert_eq!(r.commanded, -4.0);
+        assert!(
+            r.note.as_deref().unwrap().contains("no task frame"),
+            "{r:?}"
+        );
+    }
+
+    #[test]
+    fn with_nothing_held_there_is_no_grasp_to_manipulate() {
+        for held in [Some(false), None] {
+            let mut r = manipulation();
+            without_frame(&mut r, 0.0, held);
+            assert!(!r.success);
+            assert_eq!(r.note.as_deref(), Some("no grasp to manipulate"));
+        }
+    }
+}

@@ -193,7 +193,7 @@ fn run_manipulation(
         })?;
     }
     let (Some(frame), Some(start), Some(end)) = (frame, start, d.cell().object_pose()) else {
-        r.note = Some("no grasp to manipulate".into());
+        measure::without_frame(r, amount, d.cell().object().map(|o| o.held));
         return Ok(());
     };
     let moved = frame.displacement_of(end * start.inverse());
@@ -251,7 +251,7 @@ impl Episode {
                             held,
                         );
                     }
-                    _ => r.note = Some("no grasp to manipulate".into()),
+                    _ => measure::without_frame(&mut r, commanded, cell.object().map(|o| o.held)),
                 }
             }
             SlaveState::Grasp(_) | SlaveState::Pistol(_) => {
