@@ -27,9 +27,10 @@ pub const FALLBACK_DENSITY: f32 = 1000.0;
 pub const MIN_LINK_MASS: f32 = 0.001;
 
 /// Default torsional friction length of fingertip contacts (m): 0, Rapier's point contacts.
-/// 1–2 mm (a firm rubber pad's ~1.5–3 mm patch) cut a pinched box's turn as it closes from
-/// 17.7° to 2–6°, but flipped chaotic suite outcomes both ways (Table III's 3:ZRP 100 → 90 %
-/// at 2 mm; a cylinder's 3:XTP at 1 mm), so it is opt-in until those are understood.
+/// 1–2 mm (a firm rubber pad's ~1.5–3 mm patch) cut the built-in hand's pinched box's turn
+/// as the pinch closes from 14–17° to 1–6° (`sessions::soft_fingertips_…`), but flipped
+/// chaotic suite outcomes both ways (Table III's 3:ZRP 100 → 90 % at 2 mm; a cylinder's
+/// 3:XTP at 1 mm), so it is opt-in until those are understood.
 pub const TORSIONAL_FRICTION: f32 = 0.0;
 
 /// Options for building the hand.
@@ -490,7 +491,7 @@ pub(crate) fn build_hand(
 mod tests {
     use super::*;
     use crate::sim::{Sim, SimConfig};
-    use crate::urdf::{LoadOptions, load_str};
+    use crate::urdf::load::load_test_str;
 
     /// Follower declared before its leader, negative multiplier, an offset, and follower limits
     /// that the coupling leaves (followers are not clamped).
@@ -509,12 +510,7 @@ mod tests {
 
     #[test]
     fn mimic_follows_exactly_with_negative_multiplier_and_no_clamping() -> crate::Result<()> {
-        let m = load_str(
-            MIMIC,
-            std::path::Path::new("mimic.urdf"),
-            std::path::Path::new("."),
-            &LoadOptions::default(),
-        )?;
+        let m = load_test_str(MIMIC, "mimic.urdf")?;
         assert!(
             m.warnings.iter().any(|w| w.contains("normalised")),
             "{:?}",
@@ -554,12 +550,7 @@ mod tests {
     #[test]
     fn mass_fallback_uses_shapes_at_water_density() -> crate::Result<()> {
         let urdf = r#"<robot name="f"><link name="l"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link></robot>"#;
-        let m = load_str(
-            urdf,
-            std::path::Path::new("f.urdf"),
-            std::path::Path::new("."),
-            &LoadOptions::default(),
-        )?;
+        let m = load_test_str(urdf, "f.urdf")?;
         let mp = link_mass(&m.links[0]);
         assert!(
             (mp.mass() - 1.0).abs() < 1e-4,

@@ -87,8 +87,8 @@ pub struct Sim {
     run: RunControl,
     /// Fixed step used by [`Sim::advance`].
     pub fixed_dt: f32,
-    /// Torsional friction length of the hand's contacts (m; [`HandOptions::torsional_friction`]).
-    pub(crate) torsional_friction: f32,
+    /// The hand's soft-finger contacts ([`HandOptions::torsional_friction`]).
+    pub(crate) soft: crate::soft_contact::SoftContacts,
 }
 
 impl std::fmt::Debug for Sim {
@@ -146,7 +146,7 @@ impl Sim {
             dof_info,
             run: RunControl::default(),
             fixed_dt: 0.001,
-            torsional_friction: config.hand.torsional_friction,
+            soft: crate::soft_contact::SoftContacts::new(config.hand.torsional_friction),
         })
     }
 

@@ -14,6 +14,25 @@ use rapier3d::prelude::*;
 use crate::sim::Sim;
 use crate::world::{TAG_MASK, TAG_OBJECT};
 
+/// The soft-finger contact model of a simulation: its torsional friction length and the
+/// contacts of the step being processed (kept to reuse their allocation every step).
+#[derive(Default)]
+pub(crate) struct SoftContacts {
+    /// Torsional friction length (m; [`crate::HandOptions::torsional_friction`]).
+    pub length: f32,
+    patches: Vec<Patch>,
+}
+
+impl SoftContacts {
+    /// The model with torsional friction length `length` (m).
+    pub fn new(length: f32) -> Self {
+        Self {
+            length,
+            patches: Vec::new(),
+        }
+    }
+}
+
 /// One contact's spin resistance: the object's body, the hand link's body, the contact
 /// normal (world) and the normal impulse it carried over the last step (N·s).
 struct Patch {
@@ -26,11 +45,12 @@ struct Patch {
 impl Sim {
     /// Applies the soft-finger torsional friction of the last step's hand–object contacts.
     pub(crate) fn apply_torsional_friction(&mut self) {
-        let length = self.torsional_friction;
+        let length = self.soft.length;
         if !(length.is_finite() && length > 0.0) {
             return;
         }
-        let mut patches = Vec::new();
+        let mut patches = std::mem::take(&mut self.soft.patches);
+        patches.clear();
         for (pair, _, second) in self.hand_contact_pairs() {
             let (hand, other) = if second {
                 (pair.collider2, pair.collider1)
@@ -61,7 +81,7 @@ impl Sim {
                 }
             }
         }
-        for p in patches {
+        for p in &patches {
             let link_spin = self
                 .world
                 .bodies
@@ -84,6 +104,7 @@ impl Sim {
             let resist = (spin / inv_inertia).clamp(-bound, bound);
             body.apply_torque_impulse(-resist * p.normal, true);
         }
+        self.soft.patches = patches;
     }
 }
 
@@ -91,7 +112,7 @@ impl Sim {
 mod tests {
     use super::*;
     use crate::objects::{ObjectShape, ObjectSpec};
-    use crate::urdf::{LoadOptions, load_str};
+    use crate::urdf::load::load_test_str;
     use crate::{HandOptions, SimConfig};
 
     /// A ball spinning at 10 rad/s about the vertical, resting on a flat fixed palm: its one
@@ -101,12 +122,7 @@ mod tests {
         let urdf = r#"<robot name="flat"><link name="palm"><inertial><mass value="1"/>
             <inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>
             <collision><geometry><box size="0.2 0.2 0.02"/></geometry></collision></link></robot>"#;
-        let model = load_str(
-            urdf,
-            std::path::Path::new("flat.urdf"),
-            std::path::Path::new("."),
-            &LoadOptions::default(),
-        )?;
+        let model = load_test_str(urdf, "flat.urdf")?;
         let mut sim = Sim::new(
             &model,
             &SimConfig {

@@ -59,6 +59,10 @@ pub struct WorkcellConfig {
     /// ([`engine::taskspace::Feedback`]), or runs open loop as the paper's hand did (a real
     /// hand runs open loop unless its driver measures the object).
     pub object_feedback: bool,
+    /// Soft-finger contacts of a simulated hand: each fingertip contact resists spin about
+    /// its normal with up to this length (m) times its normal force
+    /// ([`engine::HandOptions::torsional_friction`]; 0, the default, is point contacts).
+    pub torsional_friction: f32,
 }
 
 impl Default for WorkcellConfig {
@@ -71,6 +75,7 @@ impl Default for WorkcellConfig {
             gravity: Gravity::On,
             physics_dt: 0.001,
             object_feedback: true,
+            torsional_friction: engine::hand::TORSIONAL_FRICTION,
         }
     }
 }

@@ -90,6 +90,7 @@ pub(crate) fn build(
             gravity: g,
             hand: HandOptions {
                 gravity_compensated: true,
+                torsional_friction: config.torsional_friction,
                 ..HandOptions::default()
             },
             ..SimConfig::default()

@@ -31,6 +31,17 @@ pub fn load_file(path: &Path, options: &LoadOptions) -> Result<HandModel> {
     load_str(&text, path, &dir, options)
 }
 
+/// URDF text written in a test, loaded as `name` with default options (meshes against `.`).
+#[cfg(test)]
+pub(crate) fn load_test_str(text: &str, name: &str) -> Result<HandModel> {
+    load_str(
+        text,
+        Path::new(name),
+        Path::new("."),
+        &LoadOptions::default(),
+    )
+}
+
 /// Loads and validates URDF text. `source` names it in errors; meshes resolve against `dir`.
 pub fn load_str(text: &str, source: &Path, dir: &Path, options: &LoadOptions) -> Result<HandModel> {
     // roxmltree first: its errors carry line and column, urdf-rs's often do not.

@@ -323,3 +323,64 @@ fn ten_simulated_minutes_of_the_trainers_looping_demo() {
     assert!(held * 10 >= attempted * 9, "held {held} of {attempted}");
     assert!(tr.sync().is_answering(), "{}", tr.sync());
 }
+
+/// Two rounds of a 2-finger pinch (grasp, six strokes out and back, release) on `hand` with
+/// torsional friction `length` (m): per round, how far the box turned about the pinch axis
+/// (the task frame's Z-rotation) while the pinch closed and settled (deg).
+fn pinch_twists(hand: &str, length: f32) -> Vec<f32> {
+    let mut d = DirectSlave::new(
+        Workcell::new(WorkcellConfig {
+            hand: hand.into(),
+            mode: FingerMode::Two,
+            torsional_friction: length,
+            ..WorkcellConfig::default()
+        })
+        .unwrap(),
+    );
+    (0..2)
+        .map(|round| {
+            let before = d.cell().object_pose().unwrap();
+            let grasp = run(&mut d, "GRASP2");
+            assert_eq!(failures(&grasp), Vec::<String>::new(), "{hand}, {round}");
+            let (frame, held) = (
+                d.cell().task_frame().unwrap(),
+                d.cell().object_pose().unwrap(),
+            );
+            for r in run(
+                &mut d,
+                "2:XTP:5mm,2:XTN:5mm,2:YTN:5mm,2:YTP:5mm,2:ZTP:5mm,2:ZTN:5mm",
+            ) {
+                assert!(r.held == Some(true) && !r.dropped, "{hand}, {round}: {r:?}");
+            }
+            rest(&mut d, 100);
+            frame.displacement_of(held * before.inverse())[4]
+        })
+        .collect()
+}
+
+#[test]
+fn soft_fingertips_keep_a_pinched_box_from_turning_about_the_pinch_axis() {
+    // Point contacts resist no spin about their normal, so a box pinched by two tips turns
+    // about the line through them as the pinch closes (the built-in hand: 17° and 14°); soft
+    // fingertips (1 mm) hold it, grasp after grasp (5° and 1°). The Allegro's pinch hardly
+    // turns the box either way (~3°): there soft contacts must only not make it worse.
+    let mut hands = vec![engine::builtin::DEFAULT_HAND.to_string()];
+    hands.extend(headless::corpus_hand(
+        "allegro_hand/allegro_hand_right.urdf",
+    ));
+    for hand in hands {
+        let (point, soft) = (pinch_twists(&hand, 0.0), pinch_twists(&hand, 0.001));
+        println!("{hand}: turned {point:.1?}° with point contacts, {soft:.1?}° with soft ones");
+        let worst = |t: &[f32]| t.iter().fold(0.0f32, |m, v| m.max(v.abs()));
+        assert!(
+            worst(&soft) <= worst(&point) + 1.0,
+            "{hand}: {soft:?} vs {point:?}"
+        );
+        if hand == engine::builtin::DEFAULT_HAND {
+            assert!(
+                worst(&point) > 10.0 && worst(&soft) < 8.0,
+                "{point:?} / {soft:?}"
+            );
+        }
+    }
+}
