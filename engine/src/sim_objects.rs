@@ -285,6 +285,48 @@ mod tests {
     use super::*;
     use crate::sim::SimConfig;
 
+    /// A tray told to turn to a rotation written as the negated quaternion (the same
+    /// rotation) carries the box resting on it there without flinging it.
+    #[test]
+    fn a_support_turning_to_a_negated_quaternion_carries_what_rests_on_it() -> Result<()> {
+        let m = crate::builtin::dlr_hit_hand()?;
+        let mut sim = Sim::new(&m, &SimConfig::default())?;
+        let at = Pose::from_translation(Vec3::new(0.5, 0.0, 0.0));
+        let tray = sim.add_support(&crate::SupportSpec {
+            name: "tray".into(),
+            pose: at,
+            // A floor and four walls around the box, 2 mm clear of it.
+            parts: [
+                (Vec3::new(0.0, 0.0, -0.03), Vec3::new(0.035, 0.035, 0.005)),
+                (Vec3::new(0.03, 0.0, -0.015), Vec3::new(0.003, 0.035, 0.01)),
+                (Vec3::new(-0.03, 0.0, -0.015), Vec3::new(0.003, 0.035, 0.01)),
+                (Vec3::new(0.0, 0.03, -0.015), Vec3::new(0.035, 0.003, 0.01)),
+                (Vec3::new(0.0, -0.03, -0.015), Vec3::new(0.035, 0.003, 0.01)),
+            ]
+            .map(|(c, h)| crate::SupportPart {
+                pose: Pose::from_translation(c),
+                half_extents: h,
+            })
+            .to_vec(),
+            friction: 1.0,
+        });
+        let id = sim.add_object(&ObjectSpec::cube("box", 0.05, 0.1, at));
+        for _ in 0..300 {
+            sim.step(0.001);
+        }
+        let turned = Rotation::from_rotation_z(0.2);
+        sim.move_support(tray, Pose::from_parts(at.translation, -turned), 0.05)?;
+        let mut fastest = 0.0f32;
+        for _ in 0..600 {
+            sim.step(0.001);
+            fastest = fastest.max(sim.object_velocity(id)?.length());
+        }
+        let now = sim.support_pose(tray)?;
+        assert!(now.rotation.angle_between(turned) < 1e-3);
+        assert!(fastest < 0.1, "the box was flung at {fastest} m/s");
+        Ok(())
+    }
+
     #[test]
     fn squeezed_trigger_travels_against_its_spring() -> Result<()> {
         let m = crate::builtin::dlr_hit_hand()?;

@@ -94,12 +94,20 @@ pub(crate) fn move_supports(world: &mut World, dt: f32) {
         } else {
             at.translation + to * (step / d)
         };
-        let turn = at.rotation.angle_between(s.target.rotation);
+        // The target's quaternion on the same side as the current one: q and −q are the
+        // same rotation, but a kinematic body told to go from q to −q turns a full turn in
+        // one step, flinging whatever rests on it.
+        let target = if at.rotation.dot(s.target.rotation) < 0.0 {
+            -s.target.rotation
+        } else {
+            s.target.rotation
+        };
+        let turn = at.rotation.angle_between(target);
         let max_turn = step / TRAVEL_PER_RADIAN;
         let rotation = if turn <= max_turn || !turn.is_finite() {
-            s.target.rotation
+            target
         } else {
-            at.rotation.slerp(s.target.rotation, max_turn / turn)
+            at.rotation.slerp(target, max_turn / turn)
         };
         if next != at.translation || at.rotation != rotation {
             b.set_next_kinematic_position(Pose::from_parts(next, rotation));

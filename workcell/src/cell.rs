@@ -15,12 +15,15 @@ use crate::object::ObjectKind;
 use crate::recovery::{APPROACH_CYCLES, Action, Recovery};
 use crate::scene::{Placed, SetDown, build, observe};
 use crate::support::{DROP_SPEED, PLACE_SPEED, RISE_SPEED};
-use crate::tracker::{ObjectStatus, carried};
+use crate::tracker::ObjectStatus;
 
 /// The slave's control period (s): the adapter runs at 100 Hz.
 pub const CONTROL_PERIOD: f64 = 0.01;
 /// How close (m) the tray must be to where it sets the object down to have arrived.
 const ARRIVED: f32 = 5e-4;
+/// How close (rad) the tray's turn must be to the set-down's to be lined up beneath the
+/// object: well above what an `f32` quaternion's angle resolves near zero (~1e-3).
+const LINED_UP: f32 = 0.01;
 /// Longest a release waits for the tray to come up under the object (cycles).
 pub const PLACE_CYCLES: u32 = 40;
 
@@ -244,18 +247,14 @@ impl Workcell {
                     p.set_down = None;
                 } else if p.set_down.is_none() {
                     let at = sim.object_pose(p.id)?;
-                    p.set_down = Some(SetDown {
-                        beneath: carried(tray.down, p.site, at),
-                        at: carried(tray.up, p.site, at),
-                        lined_up: false,
-                    });
+                    p.set_down = Some(SetDown::new(p.tracker.kind(), tray, p.site, at));
                 }
                 if let Some(s) = &mut p.set_down
                     && !s.lined_up
                 {
                     let now = sim.support_pose(*id)?;
                     s.lined_up = (now.translation - s.beneath.translation).length() < ARRIVED
-                        && now.rotation.angle_between(s.beneath.rotation) < 1e-3;
+                        && now.rotation.angle_between(s.beneath.rotation) < LINED_UP;
                 }
                 let (to, speed) = if let Some(s) = p.set_down {
                     (if s.lined_up { s.at } else { s.beneath }, PLACE_SPEED)

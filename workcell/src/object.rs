@@ -62,16 +62,30 @@ impl ObjectKind {
     /// looks the same as none: a cube's 24, a cylinder's spin about and flip of its axis, any
     /// sphere's.
     pub fn turned(self, from: Rotation, to: Rotation) -> f32 {
+        from.angle_between(self.looks_like(to, from))
+    }
+
+    /// Of the orientations in which the object looks as it does turned `actual`, the one
+    /// nearest `reference` (see [`Self::turned`]): `actual` itself for an object without
+    /// symmetries.
+    pub fn looks_like(self, actual: Rotation, reference: Rotation) -> Rotation {
         match self {
-            ObjectKind::Sphere => 0.0,
+            ObjectKind::Sphere => reference,
             ObjectKind::Cylinder => {
-                let (a, b) = (from * Vec3::Z, to * Vec3::Z);
-                a.dot(b).abs().min(1.0).acos()
+                let r = reference * Vec3::Z;
+                let a = actual * Vec3::Z;
+                let a = if a.dot(r) < 0.0 { -a } else { a };
+                Rotation::from_rotation_arc(r, a) * reference
             }
             ObjectKind::Box => cube_rotations()
-                .map(|s| from.angle_between(to * s))
-                .fold(f32::INFINITY, f32::min),
-            _ => from.angle_between(to),
+                .map(|s| actual * s)
+                .min_by(|x, y| {
+                    reference
+                        .angle_between(*x)
+                        .total_cmp(&reference.angle_between(*y))
+                })
+                .unwrap_or(actual),
+            _ => actual,
         }
     }
 
@@ -186,6 +200,17 @@ mod tests {
         let flip = Rotation::from_rotation_x(std::f32::consts::PI);
         assert!(ObjectKind::Cylinder.turned(Rotation::IDENTITY, flip) < 1e-3);
         assert_eq!("box".parse::<ObjectKind>(), Ok(ObjectKind::Box));
+        // A cube turned 160° about a skew axis looks like one turned much less.
+        let skew = Rotation::from_axis_angle(Vec3::new(1.0, 0.3, 0.2).normalize(), 2.8);
+        let look = ObjectKind::Box.looks_like(skew, Rotation::IDENTITY);
+        assert!(look.angle_between(Rotation::IDENTITY) < 1.1);
+        assert!(ObjectKind::Box.turned(Rotation::IDENTITY, skew) < 1.1);
+        assert!(
+            ObjectKind::Pistol
+                .looks_like(skew, Rotation::IDENTITY)
+                .angle_between(skew)
+                < 1e-6
+        );
         assert!(
             "cube"
                 .parse::<ObjectKind>()

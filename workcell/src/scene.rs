@@ -27,10 +27,12 @@ pub(crate) struct Placed {
     pub(crate) set_down: Option<SetDown>,
 }
 
-/// The tray's way up under an object the hand is about to let go of: first beneath it, at
-/// the tray's waiting depth along its own axis (however the object is turned in the hand),
-/// then straight up its axis into place — fitted around the object where the hand holds it,
-/// so the object is set down into its socket, not onto a wall.
+/// The tray's way up under an object the hand is about to let go of: first beneath it, where
+/// it waits while the hand holds the object (turned with the object), then up into place —
+/// fitted around the object where the hand holds it, so the object is set down into its
+/// socket, not onto a wall. The tray follows the object's turn in the hand as the one of the
+/// object's looks ([`ObjectKind::looks_like`]) nearest its place: a cube turned over in a
+/// pinch is set down in a tray tilted no more than its symmetry needs, never upside down.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct SetDown {
     /// Beneath the object, the socket lined up with it.
@@ -39,6 +41,19 @@ pub(crate) struct SetDown {
     pub(crate) at: Pose,
     /// Whether the tray has been beneath it.
     pub(crate) lined_up: bool,
+}
+
+impl SetDown {
+    /// The way up under `kind`, held at `at`, for `tray` fitted around it at `site`.
+    pub(crate) fn new(kind: ObjectKind, tray: &Tray, site: Pose, at: Pose) -> Self {
+        let look = kind.looks_like(at.rotation, site.rotation).normalize();
+        let held = Pose::from_parts(at.translation, look);
+        Self {
+            beneath: carried(tray.down, site, held),
+            at: carried(tray.up, site, held),
+            lined_up: false,
+        }
+    }
 }
 
 /// One cycle's measurement of the object.
@@ -178,4 +193,49 @@ fn add_floor(sim: &mut Sim, site: Pose) {
         size: Vec3::new(0.6, 0.6, 0.02),
         friction: 1.0,
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use engine::Rotation;
+
+    /// However a cube has turned in the hand — half a turn about a pinch axis included — the
+    /// tray comes up fitted around it and tilted no more than the cube's own symmetry needs.
+    #[test]
+    fn a_cube_turned_over_in_the_hand_is_set_down_into_a_tray_still_upright() {
+        let site = Pose::from_parts(Vec3::new(0.08, 0.02, 0.16), Rotation::from_rotation_y(0.47));
+        let Some(tray) = support::tray(ObjectKind::Box, site, 0.05, Vec3::NEG_Z) else {
+            panic!("a box rests on a tray");
+        };
+        let axis = tray.up.rotation * Vec3::Z;
+        for (turn_axis, angle) in [
+            (Vec3::X, 0.3),
+            (Vec3::new(0.2, 1.0, 0.1), 2.8),
+            (Vec3::new(1.0, 0.3, 0.2), 3.0),
+            (Vec3::Z, -2.6),
+        ] {
+            let turned = Rotation::from_axis_angle(turn_axis.normalize(), angle);
+            let at = Pose::from_parts(
+                site.translation + Vec3::new(0.003, -0.002, -0.006),
+                turned * site.rotation,
+            );
+            let s = SetDown::new(ObjectKind::Box, &tray, site, at);
+            // Fitted around the cube where the hand holds it…
+            let fitted = s.at * tray.up.inverse() * site;
+            assert!((fitted.translation - at.translation).length() < 1e-5);
+            assert!(ObjectKind::Box.turned(at.rotation, fitted.rotation) < 1e-3);
+            // …never turned over (a cube is never more than 63° from one of its looks)…
+            let tilt = (s.at.rotation * Vec3::Z).angle_between(axis);
+            assert!(
+                tilt < 1.1,
+                "{angle} rad about {turn_axis}: tray tilted {tilt} rad"
+            );
+            // …and coming up from beneath the way it drops at the site, turned with the cube.
+            let rise = s.at.translation - s.beneath.translation;
+            let drop = tray.up.translation - tray.down.translation;
+            let relative = fitted.rotation * site.rotation.inverse();
+            assert!((rise - relative * drop).length() < 1e-5);
+        }
+    }
 }

@@ -10,7 +10,8 @@
 //! - **in reach**: at rest on the tray (or, with no tray, anywhere off the floor) within
 //!   [`REACH_SHARE`] of its width and [`REACH_ANGLE`] of where the tray holds it at the grasp
 //!   site — where the next grasp, closing from its preshape, still takes it (a grasp that
-//!   does not is re-grasped, see the crate's `recovery`);
+//!   does not is re-grasped, see the crate's `recovery`); still moving but already farther
+//!   than that, it is out of reach at once (a grasp that begins then re-places it);
 //! - **missed**: the last grasp closed on it (reached its hold) but never held it steadily:
 //!   the next grasp would close the same way, so the workcell re-places the object first.
 
@@ -155,6 +156,11 @@ impl Tracker {
         self.status.dropped || self.closed_empty >= MISS_CYCLES
     }
 
+    /// The object it follows.
+    pub const fn kind(&self) -> ObjectKind {
+        self.kind
+    }
+
     /// Records a re-grasp (the re-placement that goes with it is [`Self::replaced`]).
     pub fn regrasped(&mut self) {
         self.status.regrasps += 1;
@@ -196,14 +202,16 @@ impl Tracker {
         // Reach is judged with the hand open and the object at rest (a held object is within
         // reach by definition).
         let at_rest = o.speed < REST_SPEED && !s.held && !grasping;
+        let near = away <= REACH_SHARE * self.width;
         if s.held {
             s.in_reach = true;
         } else if at_rest {
             let carried = o.contacts.support || !o.has_tray;
-            s.in_reach = carried
-                && !o.contacts.environment
-                && away <= REACH_SHARE * self.width
-                && turned <= REACH_ANGLE;
+            s.in_reach = carried && !o.contacts.environment && near && turned <= REACH_ANGLE;
+        } else if !near && !grasping {
+            // Knocked or flung away, still moving: wherever it comes to rest, the next grasp
+            // does not find it at the site.
+            s.in_reach = false;
         }
         match o.frame {
             Some(frame) => {
@@ -346,7 +354,10 @@ mod tests {
         let mut falling = obs(far, ObjectContacts::default(), SlaveState::Standby);
         falling.speed = 1.0;
         t.update(&falling);
-        assert!(!t.status().dropped, "not judged while it falls");
+        assert!(
+            !t.status().dropped && !t.status().in_reach,
+            "not dropped while it falls, but already out of reach"
+        );
         t.update(&obs(far, floor, SlaveState::Standby));
         assert!(
             !t.status().dropped && !t.status().in_reach,

@@ -170,10 +170,10 @@ fn an_object_lost_mid_grasp_is_re_grasped_and_the_session_goes_on() {
     assert!((results[0].achieved - 5.0).abs() < 1.5, "{results:?}");
 }
 
-/// Share of the applicable tasks of a synthetic session that must succeed (the goal is
-/// 95 %; seeds 1–3 reach 93.6, 97.4 and 94.4 % today, and this floor keeps that from getting
-/// worse).
-const SESSION_FLOOR: f64 = 0.90;
+/// Share of the applicable tasks of a synthetic session that must succeed: the workcell
+/// issue's goal (seeds 1–3 reach 96.2, 96.1 and 95.8 % today; 150 of 156, 147 of 153, 138 of
+/// 144).
+const SESSION_FLOOR: f64 = 0.95;
 
 /// The synthetic operator's whole session (`seed`) through the chain on a default workcell
 /// with `object_feedback` as given: tasks succeeded and applicable.
@@ -261,6 +261,17 @@ fn the_synthetic_operators_whole_session_runs_through_the_chain() {
             ok as f64 >= SESSION_FLOOR * applicable as f64,
             "seed {seed}: {ok} of {applicable}: {:#?}",
             failures(&results)
+        );
+        // Every release sets the object down in reach — after the 2-finger pinch too, which
+        // turns the box over about the pinch axis.
+        let releases: Vec<_> = results
+            .iter()
+            .filter(|r| r.task == "STANDBY" && r.applicable)
+            .collect();
+        assert!(releases.len() >= 4, "seed {seed}: {releases:?}");
+        assert!(
+            releases.iter().all(|r| r.success && !r.dropped),
+            "seed {seed}: {releases:#?}"
         );
         // After the session the object is where the tracker says: in reach, or (knocked off
         // the tray, e.g. by the pistol grip closing beside it) reported dropped — and the next
