@@ -173,7 +173,7 @@ impl GenericUrdf {
                 ctl
             })
             .collect();
-        let support = task_support(&analysis.fingers);
+        let mut support = task_support(&analysis.fingers);
         let radii: Vec<f32> = analysis.fingers.iter().map(|f| f.tip_radius).collect();
         let sites: Vec<(FingerMode, Option<site::Found>)> = FingerMode::ALL
             .into_iter()
@@ -183,6 +183,11 @@ impl GenericUrdf {
                 (mode, found)
             })
             .collect();
+        for (mode, found) in &sites {
+            if found.is_none() {
+                refuse_unplaced(&mut support, &analysis, *mode);
+            }
+        }
         let plans = FingerMode::ALL
             .into_iter()
             .filter_map(|mode| {
@@ -277,6 +282,36 @@ impl GenericUrdf {
             cfg.free_stiffness,
             effector,
         )
+    }
+}
+
+/// Refuses the `mode` grasp and its manipulations where the grasp search found no object
+/// placement for them (a task the analysis allowed: the fingers are there, but do not meet).
+fn refuse_unplaced(support: &mut [TaskSupport], analysis: &HandAnalysis, mode: FingerMode) {
+    let Some(set) = assigned(&analysis.fingers, mode) else {
+        return;
+    };
+    let names: Vec<String> = set
+        .iter()
+        .filter_map(|&i| analysis.fingers.get(i))
+        .map(|f| format!("`{}`", f.name))
+        .collect();
+    let reason = format!(
+        "the grasp search found no pose where the {} fingers {} press at each other across an \
+         object (at least {:.0} % of a finger's length wide) as they close",
+        mode.fingers(),
+        names.join(", "),
+        site::MIN_GAP_SHARE * 100.0
+    );
+    for s in support.iter_mut().filter(|s| s.refusal.is_none()) {
+        let of_mode = match s.task {
+            tasklib::Gesture::Grasp(k) => k.mode() == Some(mode),
+            tasklib::Gesture::Manipulate { mode: m, .. } => m == mode,
+            _ => false,
+        };
+        if of_mode {
+            s.refusal = Some(reason.clone());
+        }
     }
 }
 

@@ -77,9 +77,11 @@ fn grasp_refusal(fingers: &[FingerAnalysis], mode: FingerMode) -> Option<String>
     }
     let Some(set) = assigned(fingers, mode) else {
         return Some(format!(
-            "a {}-finger grasp needs the thumb and {} opposing fingers; this hand has {}",
+            "a {}-finger grasp needs the thumb and {} opposing fingers; this hand has {} \
+             finger(s), {} of them opposing the thumb",
             mode.fingers(),
             opposing_needed(mode),
+            fingers.len(),
             fingers.len().saturating_sub(1)
         ));
     };

@@ -75,6 +75,52 @@ fn smoke(model: &engine::HandModel, mode: FingerMode, fingers: u8) {
     );
 }
 
+/// D'Claw: three equal fingers 120° apart, one taken as the thumb. Three close on a box; two
+/// never press at each other, so the adapter refuses the 2-finger grasp with the grasp
+/// search's reason instead of declaring a grasp it has nowhere to place an object for.
+/// The error a fresh generic adapter on `model` answers a `mode` grasp with.
+fn refused_grasp(model: &engine::HandModel, mode: FingerMode) -> String {
+    let mut adapter = GenericUrdf::new(model, None).unwrap();
+    let sim = Sim::new(model, &SimConfig::default()).unwrap();
+    let mut hand = LimitedEffector::new(sim, EffectorLimits::default());
+    adapter
+        .cycle(
+            &TaskInput {
+                state: SlaveState::Grasp(mode),
+                targets: [0.0; 6],
+            },
+            &mut hand,
+        )
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn dclaw_declares_no_pinch_its_fingers_cannot_make() {
+    let Some(dir) = corpus_dir() else {
+        return skip();
+    };
+    let (model, a) = load(&dir, "dclaw_gripper/dclaw_gripper.urdf");
+    assert_eq!(a.fingers.len(), 3, "{a:#?}");
+    let adapter = GenericUrdf::new(&model, None).unwrap();
+    let support = adapter.supported_tasks();
+    let reason = |code: &str| {
+        support
+            .iter()
+            .find(|s| s.code() == code)
+            .and_then(|s| s.refusal.clone())
+    };
+    assert_eq!(reason("GRASP3"), None, "{support:?}");
+    assert!(adapter.grasp_site(FingerMode::Three).is_some());
+    assert!(adapter.grasp_site(FingerMode::Two).is_none());
+    for code in ["GRASP2", "2:XTP", "2:YRN"] {
+        let r = reason(code).unwrap_or_default();
+        assert!(r.contains("grasp search found no pose"), "{code}: {r}");
+    }
+    let r = reason("GRASP5").unwrap_or_default();
+    assert!(r.contains("has 3 finger(s), 2 of them opposing"), "{r}");
+}
+
 #[test]
 fn allegro_has_four_fingers_and_a_thumb() {
     let Some(dir) = corpus_dir() else {
@@ -169,7 +215,7 @@ fn panda_gripper_grasps_with_two_fingers_and_refuses_the_rest() {
     assert_eq!(a.supported_tasks, ["GRASP2"], "{:?}", a.refused);
     let r = refusal(&a, "GRASP3");
     assert!(
-        r.contains("2 opposing fingers") && r.contains("has 1"),
+        r.contains("2 opposing fingers") && r.contains("1 of them opposing"),
         "{r}"
     );
     let r = refusal(&a, "2:XTP");
@@ -181,19 +227,7 @@ fn panda_gripper_grasps_with_two_fingers_and_refuses_the_rest() {
     assert!(refusal(&a, "TRIGSQ").contains("five fingers"));
     smoke(&model, FingerMode::Two, 2);
     // A refused task errors with the reason.
-    let mut adapter = GenericUrdf::new(&model, None).unwrap();
-    let sim = Sim::new(&model, &SimConfig::default()).unwrap();
-    let mut hand = LimitedEffector::new(sim, EffectorLimits::default());
-    let e = adapter
-        .cycle(
-            &TaskInput {
-                state: SlaveState::Grasp(FingerMode::Three),
-                targets: [0.0; 6],
-            },
-            &mut hand,
-        )
-        .unwrap_err()
-        .to_string();
+    let e = refused_grasp(&model, FingerMode::Three);
     assert!(e.contains("GRASP3") && e.contains("opposing"), "{e}");
 }
 
@@ -211,6 +245,7 @@ fn hittwo_dlr_model_has_five_fingers_with_only_abduction_free() {
         "{a:#?}"
     );
     for mode in ["2", "3", "5"] {
+        // Each finger has a joint the analysis takes as closing (its abduction)…
         assert!(supports(&a, &format!("GRASP{mode}")), "{:?}", a.refused);
         let r = refusal(&a, &format!("{mode}:XRP"));
         assert!(r.contains("DoF"), "{mode}:XRP refused with a reason: {r:?}");
@@ -220,7 +255,12 @@ fn hittwo_dlr_model_has_five_fingers_with_only_abduction_free() {
         "{:?}",
         a.problems
     );
-    smoke(&model, FingerMode::Five, 5);
+    // …but spreading fingers never press at each other: the adapter declares no grasp, and
+    // commanding one is an error that says why.
+    let support = GenericUrdf::new(&model, None).unwrap().supported_tasks();
+    assert!(support.iter().all(|s| s.refusal.is_some()), "{support:?}");
+    let e = refused_grasp(&model, FingerMode::Five);
+    assert!(e.contains("GRASP5") && e.contains("grasp search"), "{e}");
 }
 
 #[test]

@@ -17,7 +17,7 @@ use engine::taskspace::HandChains;
 use super::{FingerCtl, GraspSite, N};
 
 /// The smallest object the search places, as a share of the opposing fingers' mean length…
-const MIN_GAP_SHARE: f32 = 0.25;
+pub(super) const MIN_GAP_SHARE: f32 = 0.25;
 /// …and the size it prefers among the poses that press about as straight
 /// ([`SCORE_SLACK`]): a larger object keeps the round tips away from its edges while they
 /// roll (on the Allegro, 35 % put the index and middle caps ~5 mm from the box's edges and
