@@ -205,6 +205,22 @@ mod tests {
         let look = ObjectKind::Box.looks_like(skew, Rotation::IDENTITY);
         assert!(look.angle_between(Rotation::IDENTITY) < 1.1);
         assert!(ObjectKind::Box.turned(Rotation::IDENTITY, skew) < 1.1);
+        // It is the same cube: the look differs from the turn by one of the cube's rotations.
+        let s = look.inverse() * skew;
+        for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
+            let v = (s * axis).abs();
+            assert!(v.max_element() > 1.0 - 1e-4, "{v}");
+        }
+        // A cube tilted 0.2 rad after a quarter turn about its own z looks tilted 0.2 rad.
+        let tilt = Rotation::from_rotation_x(0.2);
+        let quarter = tilt * Rotation::from_rotation_z(std::f32::consts::FRAC_PI_2);
+        let look = ObjectKind::Box.looks_like(quarter, Rotation::IDENTITY);
+        assert!(look.angle_between(tilt) < 1e-3);
+        // A cylinder keeps its axis, flipped towards the reference's.
+        let over = Rotation::from_rotation_x(std::f32::consts::PI - 0.3);
+        let look = ObjectKind::Cylinder.looks_like(over, Rotation::IDENTITY);
+        assert!(((look * Vec3::Z).angle_between(Vec3::Z) - 0.3).abs() < 1e-3);
+        assert!((look * Vec3::Z).cross(over * Vec3::Z).length() < 1e-3);
         assert!(
             ObjectKind::Pistol
                 .looks_like(skew, Rotation::IDENTITY)
