@@ -54,6 +54,11 @@ pub struct HandOptions {
     /// The hand's own weight is compensated, as a real hand's joint controllers do: its links
     /// feel no gravity (objects still do).
     pub gravity_compensated: bool,
+    /// The DoF values (model order, [`HandModel::dof_joints`]) the hand starts at and holds
+    /// until commanded, clamped into the joint limits; empty: each at 0 clamped into its
+    /// limits. An adapter's open pose, so an object placed for a grasp is not inside a finger
+    /// that starts closed (a parallel gripper's jaws).
+    pub start: Vec<f32>,
 }
 
 impl Default for HandOptions {
@@ -66,6 +71,7 @@ impl Default for HandOptions {
             armature: 2e-5,
             allow_sleep: true,
             gravity_compensated: false,
+            start: Vec::new(),
         }
     }
 }
@@ -103,7 +109,7 @@ pub(crate) struct SimHand {
     pub num_multibodies: usize,
 }
 
-fn shape_for(geometry: &Geometry) -> Option<(SharedShape, Pose)> {
+pub(crate) fn shape_for(geometry: &Geometry) -> Option<(SharedShape, Pose)> {
     Some(match geometry {
         Geometry::Box { half_extents: h } => (SharedShape::cuboid(h.x, h.y, h.z), Pose::IDENTITY),
         // Parry's cylinder runs along y, URDF's along z.
@@ -217,6 +223,12 @@ pub(crate) fn build_hand(
             };
         } else if joint.locked {
             q0[j] = joint.lower;
+        }
+    }
+    for (&j, &v) in model.dof_joints().iter().zip(&opts.start) {
+        let joint = &model.joints[j];
+        if joint.is_movable() && !joint.locked && v.is_finite() {
+            q0[j] = v.clamp(joint.lower, joint.upper);
         }
     }
     for j in 0..model.joints.len() {

@@ -28,6 +28,7 @@
 //! controller lives in the multibody's implicit springs and dampers, not in constraint motors.
 
 pub mod builtin;
+pub mod clearance;
 pub mod control;
 pub mod debug_draw;
 mod effector;

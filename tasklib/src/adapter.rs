@@ -231,6 +231,14 @@ pub trait Adapter: Send {
     fn tool_site(&self) -> Option<FramePose> {
         None
     }
+
+    /// The joint positions (the hand model's DoF order) the hand waits at between grasps,
+    /// where they are not all at 0 clamped into their limits (a parallel gripper's jaws are
+    /// closed at 0 and wait open); `None` (the default) when they are. A simulation starts
+    /// the hand there, so an object placed at [`Adapter::grasp_site`] is not inside a finger.
+    fn open_pose(&self) -> Option<Vec<f32>> {
+        None
+    }
 }
 
 /// Where an object goes for a grasp ([`Adapter::grasp_site`]), in the hand's root frame.

@@ -106,6 +106,7 @@ pub(crate) fn build(
             hand: HandOptions {
                 gravity_compensated: true,
                 torsional_friction: config.torsional_friction,
+                start: adapter.open_pose().unwrap_or_default(),
                 ..HandOptions::default()
             },
             ..SimConfig::default()

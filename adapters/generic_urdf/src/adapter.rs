@@ -10,6 +10,7 @@
 //! A DoF shared by several fingers (the Schunk SVH's spread and opposition couplings) is
 //! commanded by the thumb first, then by the finger nearest it.
 
+use engine::clearance::HandShapes;
 use engine::taskspace::controller::N;
 use engine::taskspace::grasp::GraspConfig;
 use engine::taskspace::{
@@ -21,7 +22,7 @@ use tasklib::adapter::{Adapter, CycleReport, FramePose, Phase, TaskInput, TaskSu
 use tasklib::effector::EndEffector;
 use tasklib::gesture::FingerMode;
 
-use crate::analysis::{HandAnalysis, rest_pose};
+use crate::analysis::{HandAnalysis, fingertip_links, rest_pose};
 use crate::error::{Error, Result};
 use crate::overrides::Overrides;
 use crate::support::{assigned, task_support};
@@ -175,17 +176,43 @@ impl GenericUrdf {
             .collect();
         let mut support = task_support(&analysis.fingers);
         let radii: Vec<f32> = analysis.fingers.iter().map(|f| f.tip_radius).collect();
+        let shapes = HandShapes::new(model);
+        let tips: Vec<Vec<usize>> = analysis
+            .fingers
+            .iter()
+            .map(|f| {
+                model
+                    .link_index(&f.tip_link)
+                    .map_or_else(Vec::new, |l| fingertip_links(model, l))
+            })
+            .collect();
+        let links: Vec<Vec<usize>> = analysis
+            .fingers
+            .iter()
+            .map(|f| f.links.iter().filter_map(|l| model.link_index(l)).collect())
+            .collect();
+        let clearance = site::Clearance {
+            model,
+            shapes: &shapes,
+            tips: &tips,
+            links: &links,
+        };
         let sites: Vec<(FingerMode, Option<site::Found>)> = FingerMode::ALL
             .into_iter()
             .map(|mode| {
-                let found = assigned(&analysis.fingers, mode)
-                    .and_then(|set| site::search(&chains, &fingers, &radii, &set, &rest));
+                let found = assigned(&analysis.fingers, mode).and_then(|set| {
+                    site::search(&chains, &fingers, &radii, &set, &rest, &clearance)
+                });
                 (mode, found)
             })
             .collect();
         for (mode, found) in &sites {
-            if found.is_none() {
-                refuse_unplaced(&mut support, &analysis, *mode);
+            match found {
+                None => refuse_unplaced(&mut support, &analysis, *mode),
+                Some(f) if f.touch == site::Touch::Fingers => {
+                    refuse_inner_grasp(&mut support, *mode);
+                }
+                Some(_) => {}
             }
         }
         let plans = FingerMode::ALL
@@ -298,19 +325,36 @@ fn refuse_unplaced(support: &mut [TaskSupport], analysis: &HandAnalysis, mode: F
         .collect();
     let reason = format!(
         "the grasp search found no pose where the {} fingers {} press at each other across an \
-         object (at least {:.0} % of a finger's length wide) as they close",
+         object (at least {:.0} % of a finger's length wide) as they close, with the palm and \
+         every other phalanx clear of it",
         mode.fingers(),
         names.join(", "),
         site::MIN_GAP_SHARE * 100.0
     );
+    refuse(support, mode, true, &reason);
+}
+
+/// Refuses the `mode` manipulations where the grasp search found only grasps that hold the
+/// object against inner phalanges: the fingertips cannot move it from there.
+fn refuse_inner_grasp(support: &mut [TaskSupport], mode: FingerMode) {
+    let reason = format!(
+        "the grasp search found no {}-finger pose where only the fingertips touch the object (it \
+         rests against inner phalanges too): the fingertips cannot move it in task space",
+        mode.fingers()
+    );
+    refuse(support, mode, false, &reason);
+}
+
+/// Refuses the still supported `mode` manipulations, and its grasp if `grasp`, with `reason`.
+fn refuse(support: &mut [TaskSupport], mode: FingerMode, grasp: bool, reason: &str) {
     for s in support.iter_mut().filter(|s| s.refusal.is_none()) {
         let of_mode = match s.task {
-            tasklib::Gesture::Grasp(k) => k.mode() == Some(mode),
+            tasklib::Gesture::Grasp(k) => grasp && k.mode() == Some(mode),
             tasklib::Gesture::Manipulate { mode: m, .. } => m == mode,
             _ => false,
         };
         if of_mode {
-            s.refusal = Some(reason.clone());
+            s.refusal = Some(reason.to_string());
         }
     }
 }
@@ -397,6 +441,10 @@ impl Adapter for GenericUrdf {
             // The grasp search sized the object: its faces are where the fingertip pads meet it.
             width: s.width,
         })
+    }
+
+    fn open_pose(&self) -> Option<Vec<f32>> {
+        Some(self.rest.clone())
     }
 
     fn reset(&mut self) {

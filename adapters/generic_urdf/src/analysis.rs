@@ -19,7 +19,7 @@
 
 use engine::kinematics::{expand_dofs, forward_kinematics};
 use engine::model::{Geometry, HandModel};
-use engine::taskspace::Chain;
+use engine::taskspace::{Chain, MAX_CHAIN_DOF};
 use engine::{Pose, Vec3};
 
 use crate::error::{Error, Result};
@@ -132,6 +132,8 @@ pub fn analyse_hand(model: &HandModel, overrides: Option<&Overrides>) -> Result<
     }
     let mut fingers: Vec<FingerAnalysis> = Vec::new();
     let mut geometry: Vec<(Vec3, Vec3, Chain)> = Vec::new();
+    // Per finger: whether its tip point was given.
+    let mut given: Vec<bool> = Vec::new();
     for (name, leaf, point, path) in raw {
         let tip_point = point.unwrap_or_else(|| tip_point(model, &poses, leaf, &path));
         let cap = point
@@ -190,6 +192,7 @@ pub fn analyse_hand(model: &HandModel, overrides: Option<&Overrides>) -> Result<
             open: vec![0.0; chain.dofs().len()],
         });
         geometry.push((base, tip, chain));
+        given.push(point.is_some());
     }
     if fingers.is_empty() {
         problems.push("no finger chain found (no leaf link below a movable joint)".into());
@@ -201,6 +204,11 @@ pub fn analyse_hand(model: &HandModel, overrides: Option<&Overrides>) -> Result<
         problems.push("no thumb detected".into());
     }
     closing_directions(model, &mut fingers, &geometry, thumb, &q);
+    for ((f, g), given) in fingers.iter_mut().zip(&geometry).zip(given) {
+        if !given && f.tip_radius == 0.0 {
+            pad_point(model, &poses, f, g, &q);
+        }
+    }
     for f in &fingers {
         if f.closing.iter().all(|c| *c == 0.0) {
             problems.push(format!(
@@ -333,11 +341,20 @@ fn tip_point(model: &HandModel, poses: &[Pose], leaf: usize, path: &[usize]) -> 
         .unwrap_or(0);
     let base =
         (poses[model.joints[path[first]].parent] * model.joints[path[first]].origin).translation;
-    let dir = (poses[leaf].translation - base).normalize_or_zero();
     let links: Vec<usize> = path[last_moving..]
         .iter()
         .map(|&j| model.joints[j].child)
         .collect();
+    // Along the finger: base → tip link; where the tip link's frame sits at the base (a
+    // parallel gripper's jaw on its slide), base → the jaw's farthest shape point.
+    let mut dir = poses[leaf].translation - base;
+    if dir.length() < MIN_FINGER_LENGTH {
+        dir = finger_points(model, poses, &links)
+            .map(|w| w - base)
+            .max_by(|a, b| a.length().total_cmp(&b.length()))
+            .unwrap_or(Vec3::ZERO);
+    }
+    let dir = dir.normalize_or_zero();
     let mut best: Option<(f32, Vec3)> = None;
     for visual in [false, true] {
         for &l in &links {
@@ -365,6 +382,94 @@ fn tip_point(model: &HandModel, poses: &[Pose], leaf: usize, path: &[usize]) -> 
         Some((_, w)) if dir != Vec3::ZERO => poses[leaf].inverse_transform_point(w).to_array(),
         _ => [0.0; 3],
     }
+}
+
+/// A flat fingertip (a jaw, a pad) touches with its inner face, not its far corner: moves
+/// `f`'s tip point to the centre of the face of its distal links that its closing motion
+/// leads with.
+fn pad_point(
+    model: &HandModel,
+    poses: &[Pose],
+    f: &mut FingerAnalysis,
+    g: &(Vec3, Vec3, Chain),
+    q: &[f32],
+) {
+    let (base, tip, chain) = g;
+    let Some(leaf) = model.link_index(&f.tip_link) else {
+        return;
+    };
+    let mut cols = [Vec3::ZERO; MAX_CHAIN_DOF];
+    chain.tip(q, Some(&mut cols));
+    let motion = f
+        .closing
+        .iter()
+        .zip(&cols)
+        .fold(Vec3::ZERO, |m, (c, col)| m + *col * *c)
+        .normalize_or_zero();
+    if motion == Vec3::ZERO || (*tip - *base).length() < MIN_FINGER_LENGTH {
+        return;
+    }
+    let links = fingertip_links(model, leaf);
+    let outer: Vec<Vec3> = finger_points(model, poses, &links).collect();
+    let lead = outer.iter().map(|p| p.dot(motion)).fold(f32::MIN, f32::max);
+    let face: Vec<Vec3> = outer
+        .into_iter()
+        .filter(|p| p.dot(motion) >= lead - PAD_BAND)
+        .collect();
+    if face.is_empty() {
+        return;
+    }
+    let centre = face.iter().fold(Vec3::ZERO, |s, p| s + *p) / face.len() as f32;
+    f.tip_point = poses[leaf].inverse_transform_point(centre).to_array();
+    f.tip_centre = f.tip_point;
+}
+
+/// Points within this (m) of a pad's leading face belong to it.
+const PAD_BAND: f32 = 0.001;
+
+/// The links of a finger from its last moving joint down to `tip` (its distal phalanx and the
+/// fixed links on it).
+pub(crate) fn fingertip_links(model: &HandModel, tip: usize) -> Vec<usize> {
+    let mut links = Vec::new();
+    let mut l = tip;
+    loop {
+        links.push(l);
+        let Some(j) = model.links[l].parent_joint else {
+            break;
+        };
+        if model.joints[j].is_movable() || links.len() > model.links.len() {
+            break;
+        }
+        l = model.joints[j].parent;
+    }
+    links
+}
+
+/// A finger whose tip link's frame is nearer its base than this (m) has its direction taken
+/// from its shapes.
+const MIN_FINGER_LENGTH: f32 = 0.002;
+
+/// The collision shapes' points of `links` in the root frame (their visuals' if they have no
+/// collision shapes).
+fn finger_points<'a>(
+    model: &'a HandModel,
+    poses: &'a [Pose],
+    links: &'a [usize],
+) -> impl Iterator<Item = Vec3> + 'a {
+    let collide = links.iter().any(|&l| !model.links[l].collisions.is_empty());
+    links.iter().flat_map(move |&l| {
+        let shapes = if collide {
+            &model.links[l].collisions
+        } else {
+            &model.links[l].visuals
+        };
+        shapes.iter().flat_map(move |s| {
+            let pose = poses[l] * s.origin;
+            shape_points(&s.geometry)
+                .into_iter()
+                .map(move |p| pose.transform_point(p))
+        })
+    })
 }
 
 /// The sphere cap at a finger's tip point, if its shape there is round.

@@ -26,7 +26,15 @@ pub struct JointIo {
     last_time: Option<f64>,
     /// The object's pose as the effector measured it at the last read, if it can.
     object: Option<Pose>,
+    /// Per model DoF, the factor on its stiffness and damping: 1 for a revolute joint,
+    /// 1 / [`PRISMATIC_LEVER`]² for a prismatic one.
+    gain: Vec<f32>,
 }
+
+/// The lever (m) that makes a prismatic joint's gains match a revolute finger's: the
+/// controller's gains are set in N·m/rad, which at a fingertip this far from its joint is the
+/// same push as gain / lever² in N/m on a slide.
+pub const PRISMATIC_LEVER: f32 = 0.05;
 
 impl JointIo {
     /// The I/O for `model`'s DoF (nothing resolved yet).
@@ -45,6 +53,17 @@ impl JointIo {
             commands: Vec::with_capacity(n),
             last_time: None,
             object: None,
+            gain: model
+                .dof_joints()
+                .iter()
+                .map(|&j| {
+                    if model.joints[j].is_prismatic() {
+                        1.0 / (PRISMATIC_LEVER * PRISMATIC_LEVER)
+                    } else {
+                        1.0
+                    }
+                })
+                .collect(),
         }
     }
 
@@ -156,11 +175,13 @@ impl JointIo {
                 damping,
             },
         );
-        for ((&e, &position), &k) in self.map.iter().zip(targets).zip(stiffness) {
+        for (((&e, &position), &k), &g) in
+            self.map.iter().zip(targets).zip(stiffness).zip(&self.gain)
+        {
             self.commands[e] = JointCommand {
                 position,
-                stiffness: k,
-                damping,
+                stiffness: k * g,
+                damping: damping * g,
             };
         }
         effector.command(&self.commands)

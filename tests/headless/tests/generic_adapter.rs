@@ -119,6 +119,16 @@ fn dclaw_declares_no_pinch_its_fingers_cannot_make() {
     }
     let r = reason("GRASP5").unwrap_or_default();
     assert!(r.contains("has 3 finger(s), 2 of them opposing"), "{r}");
+    // Every 3-finger pose found holds the box against the base and the proximal links too
+    // (measured: 57–165 N there, nothing on the fingertips), so the fingertips cannot move it:
+    // its manipulations are refused before anyone tries them.
+    for code in ["3:XTP", "3:ZRN", "3:YTP"] {
+        let r = reason(code).unwrap_or_default();
+        assert!(
+            r.contains("only the fingertips touch") && r.contains("inner phalanges"),
+            "{code}: {r}"
+        );
+    }
 }
 
 #[test]
@@ -191,6 +201,16 @@ fn schunk_svh_has_five_fingers_with_mimic_couplings() {
         }
         let r = refusal(&a, "3:XTP");
         assert!(r.contains("thumb") && r.contains("DoF"), "{rel}: {r}");
+        // The little finger flexes with its coupled `Pinky` joint; its spread (shared with the
+        // ring finger) does not close it.
+        let little = a.fingers.iter().find(|f| f.name == "little").unwrap();
+        for (joint, closing) in little.dof_joints.iter().zip(&little.closing) {
+            assert_eq!(
+                *closing != 0.0,
+                joint.ends_with("Pinky"),
+                "{rel}: {joint} closing {closing}"
+            );
+        }
         // Ring and little hang on the thumb's opposition coupling: GRASP3 is index + middle.
         let three = generic_urdf::support::assigned(&a.fingers, FingerMode::Three).unwrap();
         let three: Vec<&str> = three.iter().map(|&i| a.fingers[i].name.as_str()).collect();
@@ -225,6 +245,59 @@ fn panda_gripper_grasps_with_two_fingers_and_refuses_the_rest() {
     );
     assert!(refusal(&a, "GRASPPISTOL").contains("five fingers"));
     assert!(refusal(&a, "TRIGSQ").contains("five fingers"));
+    // The jaws' frames sit on their slides: the contact point is the pad's inner face
+    // (y = 0, 45 mm up the finger), not the frame's origin nor the pad's outer corner.
+    for f in &a.fingers {
+        let [x, y, z] = f.tip_point;
+        assert!(
+            x.abs() < 1e-3 && y.abs() < 1e-3 && (z - 0.045).abs() < 2e-3,
+            "{}: {:?}",
+            f.name,
+            f.tip_point
+        );
+    }
+    // Closed at 0, the jaws start open in the workcell, so the box is not placed inside them.
+    let mut cell = workcell::Workcell::with_model(
+        model.clone(),
+        workcell::WorkcellConfig {
+            hand: dir
+                .join("panda_gripper/panda_gripper_glb.urdf")
+                .to_string_lossy()
+                .into_owned(),
+            mode: FingerMode::Two,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let q = cell.sim().unwrap().joint_states()[0].position;
+    assert!((q - 0.04).abs() < 1e-4, "the jaws start at {q} m");
+    cell.cycle(&TaskInput::STANDBY).unwrap();
+    let contacts = cell
+        .sim()
+        .unwrap()
+        .object_contacts(cell.object_id().unwrap());
+    assert_eq!(
+        contacts.hand_links, 0,
+        "nothing touches the box as it is placed"
+    );
+    // A user's session: grasp, release, three times in a row, through the slave. The jaws'
+    // gains are revolute ones scaled to a slide (engine::taskspace::io::PRISMATIC_LEVER):
+    // unscaled, they stopped at the box with 0 of 2 jaws sensing it.
+    let grasp = taskman::scenario::TaskStep {
+        task: tasklib::Gesture::Grasp(tasklib::gesture::GraspKind::Two),
+        amount: 0.0,
+    };
+    let release = taskman::scenario::TaskStep {
+        task: tasklib::Gesture::Standby,
+        amount: 0.0,
+    };
+    let steps = [grasp, release, grasp, release, grasp, release];
+    let results =
+        taskman::scenario::run_steps(&mut taskman::scenario::DirectSlave::new(cell), &steps);
+    for (i, r) in results.iter().enumerate() {
+        assert!(r.success && !r.dropped, "step {i} {}: {:?}", r.task, r.note);
+        assert_eq!(r.held, Some(i % 2 == 0), "step {i} {}", r.task);
+    }
     smoke(&model, FingerMode::Two, 2);
     // A refused task errors with the reason.
     let e = refused_grasp(&model, FingerMode::Three);

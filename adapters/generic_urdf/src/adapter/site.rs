@@ -9,10 +9,15 @@
 //! object of that width, centred between the tips, is touched by the tip pads when the fingers
 //! get there; the thumb's preshape sweep (its free DoF moving from open to their values, the
 //! thumb still open) must keep its tip clear of the object, so placing the object before the
-//! grasp starts is safe.
+//! grasp starts is safe. The object must also stay clear of every other link — the palm, the
+//! fingers' inner phalanges, the fingers left at rest — both where the tips meet it and on the
+//! way there ([`Clearance`]): an object wedged against a palm or a proximal phalanx is held
+//! there, and the fingertips cannot move it.
 
-use engine::Vec3;
+use engine::clearance::HandShapes;
+use engine::kinematics::{expand_dofs, forward_kinematics};
 use engine::taskspace::HandChains;
+use engine::{HandModel, Pose, Vec3};
 
 use super::{FingerCtl, GraspSite, N};
 
@@ -35,6 +40,64 @@ const PRESHAPE_STEPS: usize = 7;
 const MAX_FREE_DOF: usize = 2;
 /// Closure step for the tips' closing directions.
 const DS: f32 = 0.02;
+/// How far (m) every link but the grasping fingertips stays from the object.
+const CLEARANCE: f32 = 0.002;
+/// Points checked along the approach, from open to where the tips meet the object.
+const APPROACH_STEPS: usize = 4;
+
+/// At most this many candidates (best pressing first) are tested for clearance before the
+/// search gives up on a kind of grasp.
+const MAX_CHECKED: usize = 400;
+
+/// Which links of the grasping fingers a found grasp lets touch its object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Touch {
+    /// Only the fingertips (the distal phalanges): a precision grasp, which can move the
+    /// object in task space.
+    Fingertips,
+    /// Any link of the grasping fingers, the palm and the other fingers still clear: a grasp
+    /// that holds the object with inner phalanges too.
+    Fingers,
+}
+
+/// The hand's shapes for the clearance test, and which of its links belong to each finger.
+pub(super) struct Clearance<'a> {
+    /// The hand model.
+    pub model: &'a HandModel,
+    /// Its collision shapes.
+    pub shapes: &'a HandShapes,
+    /// Per finger, its fingertip links (from its last moving joint to its tip).
+    pub tips: &'a [Vec<usize>],
+    /// Per finger, all its links.
+    pub links: &'a [Vec<usize>],
+}
+
+impl Clearance<'_> {
+    /// The links that overlap the object of `site` at the model DoF values `q`, other than
+    /// those of the `assigned` fingers that `touch` allows.
+    fn touching(
+        &self,
+        q: &[f32],
+        site: &GraspSite,
+        assigned: &[usize],
+        touch: Touch,
+    ) -> Vec<usize> {
+        let poses = forward_kinematics(self.model, &expand_dofs(self.model, q), Pose::IDENTITY);
+        let allowed = match touch {
+            Touch::Fingertips => self.tips,
+            Touch::Fingers => self.links,
+        };
+        let skip: Vec<usize> = assigned
+            .iter()
+            .filter_map(|&f| allowed.get(f))
+            .flatten()
+            .copied()
+            .collect();
+        let half = Vec3::splat(site.width / 2.0);
+        self.shapes
+            .overlapping(&poses, site.pose(), half, CLEARANCE, &skip)
+    }
+}
 
 /// What the search found for one grasp.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,6 +107,8 @@ pub(super) struct Found {
     /// Preshape values of model DoF (index, value) that differ from the open pose: the thumb's
     /// free DoF.
     pub preshape: Vec<(usize, f32)>,
+    /// Which links of the fingers touch the object.
+    pub touch: Touch,
 }
 
 /// The fingers' pose at closure `s_thumb` / `s_others` with the thumb preshape `pre`.
@@ -69,6 +134,7 @@ pub(super) fn search(
     radii: &[f32],
     assigned: &[usize],
     open: &[f32],
+    clearance: &Clearance<'_>,
 ) -> Option<Found> {
     let ctl: Vec<&FingerCtl> = assigned
         .iter()
@@ -106,7 +172,7 @@ pub(super) fn search(
         .collect();
     let combos = PRESHAPE_STEPS.pow(free.len() as u32);
     let mut q = open.to_vec();
-    let mut candidates: Vec<(f32, f32, Found)> = Vec::new();
+    let mut candidates: Vec<(f32, f32, Found, [f32; 2])> = Vec::new();
     let mut pre: Vec<(usize, f32)> = Vec::with_capacity(free.len());
     let tip = |q: &[f32], f: usize| chains.tip(f, q).unwrap_or(Vec3::ZERO);
     for combo in 0..combos {
@@ -157,28 +223,63 @@ pub(super) fn search(
                             width: gap,
                         },
                         preshape: pre.clone(),
+                        touch: Touch::Fingertips,
                     };
-                    candidates.push((score, gap, found));
+                    candidates.push((score, gap, found, [s_t, s_o]));
                 }
             }
         }
     }
-    let top = candidates
-        .iter()
-        .map(|c| c.0)
-        .fold(f32::NEG_INFINITY, f32::max);
-    candidates.retain(|c| c.0 >= top - SCORE_SLACK);
-    candidates.sort_by(|a, b| {
-        (a.1 - preferred)
-            .abs()
-            .total_cmp(&(b.1 - preferred).abs())
-            .then(b.0.total_cmp(&a.0))
-    });
+    candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
     let mut q = open.to_vec();
-    candidates
-        .into_iter()
-        .map(|c| c.2)
-        .find(|f| sweep_is_clear(&mut q, open, &ctl, assigned, chains, radii, f))
+    // Fingertips only where the hand can; else a grasp its inner phalanges join (a power grasp).
+    for touch in [Touch::Fingertips, Touch::Fingers] {
+        let mut clear = |c: &(f32, f32, Found, [f32; 2])| {
+            sweep_is_clear(&mut q, open, &ctl, assigned, chains, radii, &c.2)
+                && approach_is_clear(&mut q, &ctl, &c.2, c.3, assigned, clearance, touch)
+        };
+        let Some(top) = candidates.iter().take(MAX_CHECKED).find(|c| clear(c)) else {
+            continue;
+        };
+        let top = top.0;
+        let mut pool: Vec<&(f32, f32, Found, [f32; 2])> = candidates
+            .iter()
+            .filter(|c| c.0 >= top - SCORE_SLACK)
+            .collect();
+        pool.sort_by(|a, b| {
+            (a.1 - preferred)
+                .abs()
+                .total_cmp(&(b.1 - preferred).abs())
+                .then(b.0.total_cmp(&a.0))
+        });
+        if let Some(c) = pool.into_iter().find(|c| clear(c)) {
+            return Some(Found {
+                touch,
+                ..c.2.clone()
+            });
+        }
+    }
+    None
+}
+
+/// Whether no link but those `touch` allows comes near `found`'s object while the fingers
+/// close from open (at the preshape) to where the tips meet it (closure `s`).
+fn approach_is_clear(
+    q: &mut [f32],
+    ctl: &[&FingerCtl],
+    found: &Found,
+    s: [f32; 2],
+    assigned: &[usize],
+    clearance: &Clearance<'_>,
+    touch: Touch,
+) -> bool {
+    (0..=APPROACH_STEPS).all(|u| {
+        let share = u as f32 / APPROACH_STEPS as f32;
+        pose(q, ctl, &found.preshape, share * s[0], share * s[1]);
+        clearance
+            .touching(q, &found.site, assigned, touch)
+            .is_empty()
+    })
 }
 
 /// Whether the open fingertips stay out of the object while the thumb's free DoF move from

@@ -101,3 +101,15 @@ fn the_grasp_search_places_an_object_between_the_tips() {
         assert!((axis.length() - 1.0).abs() < 1e-4, "{s:?}");
     }
 }
+
+#[test]
+fn the_builtin_hands_grasps_touch_the_box_with_the_fingertips_only() {
+    let a = adapter();
+    for (mode, found) in &a.sites {
+        assert_eq!(
+            found.as_ref().map(|f| f.touch),
+            Some(site::Touch::Fingertips),
+            "{mode:?}: the palm and the inner phalanges stay clear of the box"
+        );
+    }
+}

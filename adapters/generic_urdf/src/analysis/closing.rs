@@ -96,20 +96,30 @@ fn closing_at(
             })
             .collect();
         let along = |m: usize| cols[m].dot(towards);
-        let group = (0..axes.len())
-            .map(|i| {
-                let members: Vec<usize> = (0..axes.len())
-                    .filter(|&m| axes[m].1 == axes[i].1 && axes[m].0.dot(axes[i].0).abs() > 0.9)
-                    .collect();
-                let reach: f32 = members.iter().map(|&m| along(m).abs()).sum();
-                (members, reach)
-            })
-            .max_by(|a, b| a.0.len().cmp(&b.0.len()).then(a.1.total_cmp(&b.1)))
-            .map(|g| g.0)
-            .unwrap_or_default();
+        let closes = |m: usize| along(m).abs() > 0.05 * cols[m].length();
+        let members = |i: usize| -> Vec<usize> {
+            (0..axes.len())
+                .filter(|&m| axes[m].1 == axes[i].1 && axes[m].0.dot(axes[i].0).abs() > 0.9)
+                .collect()
+        };
+        // The DoF nearest the tip flexes the finger (a spread or opposition DoF sits at its
+        // base), so its axis names the flexion group; else the largest group that reaches most.
+        let last = axes.len().checked_sub(1).filter(|&m| closes(m));
+        let group = match last {
+            Some(m) => members(m),
+            None => (0..axes.len())
+                .map(|i| {
+                    let g = members(i);
+                    let reach: f32 = g.iter().map(|&m| along(m).abs()).sum();
+                    (g, reach)
+                })
+                .max_by(|a, b| a.0.len().cmp(&b.0.len()).then(a.1.total_cmp(&b.1)))
+                .map(|g| g.0)
+                .unwrap_or_default(),
+        };
         for (m, c) in f.closing.iter_mut().enumerate() {
             let a = along(m);
-            *c = if group.contains(&m) && a.abs() > 0.05 * cols[m].length() {
+            *c = if group.contains(&m) && closes(m) {
                 a.signum()
             } else {
                 0.0

@@ -107,3 +107,51 @@ fn overrides_that_do_not_fit_name_file_and_field() {
     assert_eq!(a.thumb.as_deref(), Some("index"));
     assert_eq!(a.palm_normal, [0.0, 1.0, 0.0]);
 }
+
+/// A parallel gripper: two jaws on prismatic slides (the right one a mimic follower), closed
+/// at 0 with their frames on the slide, a single 2 × 1 × 5 cm box each.
+const JAWS: &str = r#"<robot name="jaws">
+  <link name="base"><collision><geometry><box size="0.04 0.12 0.02"/></geometry></collision></link>
+  <link name="left"><collision><origin xyz="0 0.005 0.025"/><geometry><box size="0.02 0.01 0.05"/></geometry></collision></link>
+  <link name="right"><collision><origin xyz="0 -0.005 0.025"/><geometry><box size="0.02 0.01 0.05"/></geometry></collision></link>
+  <joint name="left_slide" type="prismatic"><parent link="base"/><child link="left"/>
+    <origin xyz="0 0 0.01"/><axis xyz="0 1 0"/><limit lower="0" upper="0.03" effort="20" velocity="0.1"/></joint>
+  <joint name="right_slide" type="prismatic"><parent link="base"/><child link="right"/>
+    <origin xyz="0 0 0.01"/><axis xyz="0 -1 0"/><limit lower="0" upper="0.03" effort="20" velocity="0.1"/>
+    <mimic joint="left_slide"/></joint>
+</robot>"#;
+
+#[test]
+fn a_parallel_gripper_touches_with_its_jaws_inner_faces_and_waits_open() {
+    let model = engine::urdf::load_str(
+        JAWS,
+        Path::new("jaws.urdf"),
+        Path::new("."),
+        &Default::default(),
+    )
+    .unwrap();
+    let a = analyse(&model);
+    assert_eq!(a.fingers.len(), 2, "{a:#?}");
+    for f in &a.fingers {
+        // The jaw's inner face (y = 0 in its frame), half way up it — not its outer far corner.
+        let [x, y, z] = f.tip_point;
+        assert!(
+            x.abs() < 1e-4 && y.abs() < 1e-4 && (z - 0.025).abs() < 1e-4,
+            "{}: {:?}",
+            f.name,
+            f.tip_point
+        );
+        assert_eq!(f.open, [0.03], "closed at 0, the jaw waits open: {f:?}");
+    }
+    assert_eq!(a.supported_tasks, ["GRASP2"], "{:?}", a.refused);
+    let adapter = crate::GenericUrdf::new(&model, None).unwrap();
+    use tasklib::adapter::Adapter;
+    assert_eq!(adapter.open_pose(), Some(vec![0.03]));
+    let site = adapter
+        .grasp_site(tasklib::gesture::FingerMode::Two)
+        .unwrap();
+    // Between the inner faces (6 cm apart when open), at their height.
+    assert!(site.width > 0.015 && site.width < 0.06, "{site:?}");
+    assert!(site.axis[1].abs() > 0.99, "across the jaws: {site:?}");
+    assert!((site.centre[2] - 0.035).abs() < 1e-3, "{site:?}");
+}
