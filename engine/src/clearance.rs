@@ -70,6 +70,19 @@ impl HandShapes {
         }
         hit
     }
+
+    /// The distance (m) from `point` to the nearest shape of `links` placed at `poses` (0
+    /// inside one); `None` when those links have no shapes.
+    pub fn distance_to(&self, poses: &[Pose], point: Vec3, links: &[usize]) -> Option<f32> {
+        self.shapes
+            .iter()
+            .filter(|(l, _, _)| links.contains(l))
+            .filter_map(|(l, shape, local)| {
+                let at = *poses.get(*l)? * *local;
+                Some(shape.distance_to_point(&at, point, true))
+            })
+            .reduce(f32::min)
+    }
 }
 
 #[cfg(test)]
@@ -119,6 +132,12 @@ mod tests {
                 .overlapping(&turned, pose, half, 0.0, &[finger])
                 .is_empty()
         );
+        // The finger's box is 2.5 cm to the side of the point 3 cm to the side of its axis.
+        let d = shapes
+            .distance_to(&upright, Vec3::new(0.0, 0.03, 0.04), &[finger])
+            .unwrap_or(f32::NAN);
+        assert!((d - 0.025).abs() < 1e-5, "{d}");
+        assert_eq!(shapes.distance_to(&upright, Vec3::ZERO, &[]), None);
         // A box resting on the palm overlaps it.
         let on_palm = Pose::from_translation(Vec3::new(0.0, 0.0, -0.004));
         let palm = model.link_index("palm").unwrap_or(usize::MAX);

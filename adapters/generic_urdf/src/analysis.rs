@@ -4,7 +4,9 @@
 //!   that branches or moves.
 //! - **Fingers**: one per leaf link below the palm whose path holds a movable joint; fixed links
 //!   are merged into the finger, and a leaf whose movable joints are a subset of another's
-//!   (a sensor frame on a phalanx) is not a finger of its own.
+//!   (a sensor frame on a phalanx) is not a finger of its own, nor is a branch that only
+//!   follows another through mimic couplings and closes a linkage with it ([`linkage`]: a
+//!   four-bar gripper side's inner knuckle).
 //! - **Tip point** ([`tips`]): the far end, along the finger, of the collision shapes (else
 //!   visuals) of the last moving link and the fixed links below it, expressed in the leaf (tip)
 //!   link's frame; a round tip's cap centre; a flat tip's (a jaw's) leading face centre.
@@ -90,8 +92,9 @@ pub fn rest_pose(model: &HandModel) -> Vec<f32> {
         .collect()
 }
 
-/// A finger before its chain is built: name, leaf link, given tip point, joints root → leaf.
-type RawFinger = (String, usize, Option<[f32; 3]>, Vec<usize>);
+/// A finger before its chain is built: name, leaf link, given tip point, joints root → leaf,
+/// and the links of linkage branches merged into it ([`linkage`]).
+type RawFinger = (String, usize, Option<[f32; 3]>, Vec<usize>, Vec<usize>);
 
 /// A leaf chain candidate.
 struct Candidate {
@@ -124,12 +127,14 @@ pub fn analyse_hand(model: &HandModel, overrides: Option<&Overrides>) -> Result<
                     )
                 })?;
                 let path = path_from(model, model.root, leaf);
-                raw.push((f.name.clone(), leaf, f.tip_point, path));
+                raw.push((f.name.clone(), leaf, f.tip_point, path, Vec::new()));
             }
         }
         None => {
-            for c in candidates(model, palm) {
-                raw.push((finger_name(model, &c), c.leaf, None, c.path));
+            let mut found = candidates(model, palm);
+            let merged = linkage::merge_linkages(model, &mut found);
+            for (c, extra) in found.into_iter().zip(merged) {
+                raw.push((finger_name(model, &c), c.leaf, None, c.path, extra));
             }
         }
     }
@@ -137,7 +142,7 @@ pub fn analyse_hand(model: &HandModel, overrides: Option<&Overrides>) -> Result<
     let mut geometry: Vec<(Vec3, Vec3, Chain)> = Vec::new();
     // Per finger: whether its tip point was given.
     let mut given: Vec<bool> = Vec::new();
-    for (name, leaf, point, path) in raw {
+    for (name, leaf, point, path, extra) in raw {
         let tip_point = point.unwrap_or_else(|| tip_point(model, &poses, leaf, &path));
         let cap = point
             .is_none()
@@ -163,12 +168,13 @@ pub fn analyse_hand(model: &HandModel, overrides: Option<&Overrides>) -> Result<
         }
         let dof_joints = model.dof_joints();
         let first = path.iter().position(|&j| model.joints[j].is_movable());
-        let links = first.map_or_else(Vec::new, |i| {
+        let mut links: Vec<String> = first.map_or_else(Vec::new, |i| {
             path[i..]
                 .iter()
                 .map(|&j| model.links[model.joints[j].child].name.clone())
                 .collect()
         });
+        links.extend(extra.iter().map(|&l| model.links[l].name.clone()));
         let base = chain.base(&q);
         let tip = chain.tip(&q, None);
         fingers.push(FingerAnalysis {
@@ -394,6 +400,7 @@ pub fn require_fingers(model: &HandModel, overrides: Option<&Overrides>) -> Resu
 
 mod cap;
 mod closing;
+mod linkage;
 mod tips;
 
 #[cfg(test)]

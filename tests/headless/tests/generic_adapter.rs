@@ -408,3 +408,58 @@ fn manipulate_y(
     assert!(achieved[3] > 2.0, "the box follows +Y: {achieved:.2?}");
     assert_eq!(r.unwrap().in_contact, 3, "still held");
 }
+
+/// A Robotiq-style gripper written for this test (`fixtures/four_bar_gripper.urdf`): each side
+/// a four-bar written as two branches from the palm, the inner knuckle only following the
+/// knuckle → inner finger → pad branch through mimic couplings.
+#[test]
+fn a_four_bar_gripper_written_as_mimic_branches_is_two_fingers_and_grasps_again_and_again() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/four_bar_gripper.urdf");
+    let model = load_file(&path, &LoadOptions::default()).unwrap();
+    let a = analyse(&model);
+    let names: Vec<&str> = a.fingers.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(names, ["left_pad", "right_pad"], "{a:#?}");
+    for f in &a.fingers {
+        let side = f.name.trim_end_matches("_pad");
+        assert!(
+            f.links.contains(&format!("{side}_inner_knuckle")),
+            "the inner knuckle is part of the {side} finger: {:?}",
+            f.links
+        );
+        // The pad's inner face, half way up the inner finger (the pad frame is at its top).
+        let [x, y, z] = f.tip_point;
+        assert!(
+            x.abs() < 1e-4 && y.abs() < 1e-4 && (z + 0.02).abs() < 1e-4,
+            "{f:?}"
+        );
+    }
+    assert_eq!(a.supported_tasks, ["GRASP2"], "{:?}", a.refused);
+    assert!(refusal(&a, "GRASP3").contains("2 finger(s), 1 of them opposing"));
+    assert!(refusal(&a, "2:XTP").contains("1 independent DoF"));
+    // A user's session: grasp and release three times in a row through the slave.
+    let cell = workcell::Workcell::with_model(
+        model,
+        workcell::WorkcellConfig {
+            hand: path.to_string_lossy().into_owned(),
+            mode: FingerMode::Two,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let grasp = taskman::scenario::TaskStep {
+        task: tasklib::Gesture::Grasp(tasklib::gesture::GraspKind::Two),
+        amount: 0.0,
+    };
+    let release = taskman::scenario::TaskStep {
+        task: tasklib::Gesture::Standby,
+        amount: 0.0,
+    };
+    let results = taskman::scenario::run_steps(
+        &mut taskman::scenario::DirectSlave::new(cell),
+        &[grasp, release, grasp, release, grasp, release],
+    );
+    for (i, r) in results.iter().enumerate() {
+        assert!(r.success && !r.dropped, "step {i} {}: {:?}", r.task, r.note);
+        assert_eq!(r.held, Some(i % 2 == 0), "step {i} {}", r.task);
+    }
+}

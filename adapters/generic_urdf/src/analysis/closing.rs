@@ -45,7 +45,7 @@ pub(super) fn closing_directions(
 }
 
 /// The DoF values half way through each range (the rest value where a range is unbounded).
-fn mid_pose(model: &HandModel) -> Vec<f32> {
+pub(super) fn mid_pose(model: &HandModel) -> Vec<f32> {
     model
         .dof_joints()
         .iter()
