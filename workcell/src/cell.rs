@@ -26,6 +26,11 @@ const ARRIVED: f32 = 5e-4;
 const LINED_UP: f32 = 0.01;
 /// Longest a release waits for the tray to come up under the object (cycles).
 pub const PLACE_CYCLES: u32 = 40;
+/// A grasp site this far (m) from the object's, or an object this much wider or narrower,
+/// is another place: the object is placed for it ([`Workcell::place_for`])…
+const SITE_MOVES: f32 = 0.005;
+/// …or one turned this much (rad).
+const SITE_TURNS: f32 = 0.2;
 
 /// Whether objects weigh.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
@@ -193,7 +198,13 @@ impl Workcell {
     pub fn cycle(&mut self, input: &TaskInput) -> Result<CycleReport> {
         let grasping = input.state.is_grasping();
         if grasping && !self.grasping {
-            self.replace_if_lost()?;
+            let moved = match input.state.grasp_mode() {
+                Some(mode) => self.place_for(mode)?,
+                None => false,
+            };
+            if !moved {
+                self.replace_if_lost()?;
+            }
         }
         self.grasping = grasping;
         self.cycles += 1;
@@ -361,6 +372,51 @@ impl Workcell {
             self.replace()?;
         }
         Ok(lost)
+    }
+
+    /// A grasp in another finger mode than the object was placed for: where that mode's
+    /// grasp site is elsewhere or sized otherwise (beyond [`SITE_MOVES`]: a URDF hand's pinch
+    /// and whole-hand grasps meet in different places), the resting object is placed and sized
+    /// for it afresh, the session's counts kept. Returns whether it was.
+    fn place_for(&mut self, mode: FingerMode) -> Result<bool> {
+        if mode == self.config.mode
+            || !matches!(
+                self.config.object,
+                ObjectKind::Box | ObjectKind::Cylinder | ObjectKind::Sphere
+            )
+            || self.object().is_some_and(|o| o.held)
+        {
+            return Ok(false);
+        }
+        let (Some(now), Some(next)) = (
+            self.adapter.grasp_site(self.config.mode),
+            self.adapter.grasp_site(mode),
+        ) else {
+            return Ok(false);
+        };
+        let (a, b) = (from_frame_pose(&now.pose), from_frame_pose(&next.pose));
+        let moves = (a.translation - b.translation).length() > SITE_MOVES
+            || (now.width - next.width).abs() > SITE_MOVES
+            || a.rotation.angle_between(b.rotation) > SITE_TURNS;
+        if !moves {
+            return Ok(false);
+        }
+        let before = match &mut self.hand {
+            Hand::Sim {
+                object: Some(p), ..
+            } => p.tracker.clone(),
+            _ => return Ok(false),
+        };
+        self.config.mode = mode;
+        self.rebuild(self.config.object)?;
+        if let Hand::Sim {
+            object: Some(p), ..
+        } = &mut self.hand
+        {
+            p.tracker.keep_counts(&before);
+            p.tracker.replaced();
+        }
+        Ok(true)
     }
 
     /// Re-places the object at its grasp site now, at rest, the tray up beneath it (the

@@ -166,6 +166,16 @@ impl Tracker {
         self.status.regrasps += 1;
     }
 
+    /// Carries the session's counts (drops, re-placements, missed grasps, re-grasps) over
+    /// from `before`, the tracker of the object this one replaces.
+    pub fn keep_counts(&mut self, before: &Tracker) {
+        let b = &before.status;
+        self.status.drops = b.drops;
+        self.status.replaced = b.replaced;
+        self.status.missed_grasps = b.missed_grasps;
+        self.status.regrasps = b.regrasps;
+    }
+
     /// Records a re-placement at the grasp site: no longer dropped, in reach.
     pub fn replaced(&mut self) {
         self.status.replaced += 1;

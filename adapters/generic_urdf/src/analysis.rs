@@ -5,11 +5,12 @@
 //! - **Fingers**: one per leaf link below the palm whose path holds a movable joint; fixed links
 //!   are merged into the finger, and a leaf whose movable joints are a subset of another's
 //!   (a sensor frame on a phalanx) is not a finger of its own, nor is a branch that only
-//!   follows another through mimic couplings and closes a linkage with it ([`linkage`]: a
-//!   four-bar gripper side's inner knuckle).
-//! - **Tip point** ([`tips`]): the far end, along the finger, of the collision shapes (else
-//!   visuals) of the last moving link and the fixed links below it, expressed in the leaf (tip)
-//!   link's frame; a round tip's cap centre; a flat tip's (a jaw's) leading face centre.
+//!   follows another through mimic couplings and closes a linkage with it
+//!   (`analysis/linkage.rs`: a four-bar gripper side's inner knuckle).
+//! - **Tip point** (`analysis/tips.rs`): the far end, along the finger, of the collision
+//!   shapes (else visuals) of the last moving link and the fixed links below it, expressed in
+//!   the leaf (tip) link's frame; a round tip's cap centre; a flat tip's (a jaw's) leading face
+//!   centre.
 //! - **Thumb**: a finger named so, else the finger whose rest direction (base → tip) deviates
 //!   most from the others'.
 //! - **Closing directions**: each DoF of a finger closes it positively or negatively when it
@@ -31,7 +32,7 @@ use crate::support::declare;
 
 pub use crate::findings::{FingerAnalysis, HandAnalysis};
 
-use closing::{closing_directions, palm_normal};
+use closing::{closing_directions, into_the_range, palm_normal};
 pub(crate) use tips::fingertip_links;
 use tips::{pad_point, tip_cap_of, tip_point};
 
@@ -218,6 +219,7 @@ pub fn analyse_hand(model: &HandModel, overrides: Option<&Overrides>) -> Result<
             pad_point(model, &poses, f, g, &q);
         }
     }
+    into_the_range(model, &mut fingers, &geometry, &poses);
     for f in &fingers {
         if f.closing.iter().all(|c| *c == 0.0) {
             problems.push(format!(

@@ -463,3 +463,64 @@ fn a_four_bar_gripper_written_as_mimic_branches_is_two_fingers_and_grasps_again_
         assert_eq!(r.held, Some(i % 2 == 0), "step {i} {}", r.task);
     }
 }
+
+/// The Ability hand's fingers flex on one joint each from 0 (the lower end of its range). Its
+/// index used to be read as closing towards 0 — out of its range — so it "opened" fully
+/// flexed and its pinch never held. A user's session: each grasp in turn, released in between;
+/// the object moves to each mode's site (they lie apart on this hand) with the counts kept.
+#[test]
+fn ability_hand_closes_every_finger_into_its_range_and_grasps_in_every_mode_in_one_session() {
+    let Some(dir) = corpus_dir() else {
+        return skip();
+    };
+    for rel in [
+        "ability_hand/ability_hand_right.urdf",
+        "ability_hand/ability_hand_left.urdf",
+    ] {
+        let (model, a) = load(&dir, rel);
+        for f in a.fingers.iter().filter(|f| !f.is_thumb) {
+            assert_eq!(
+                (f.closing.as_slice(), f.open.as_slice()),
+                (&[1.0][..], &[0.0][..]),
+                "{rel}: {f:?}"
+            );
+        }
+        let cell = workcell::Workcell::with_model(
+            model,
+            workcell::WorkcellConfig {
+                hand: dir.join(rel).to_string_lossy().into_owned(),
+                mode: FingerMode::Two,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let step = |task| taskman::scenario::TaskStep { task, amount: 0.0 };
+        let grasp = |k| step(tasklib::Gesture::Grasp(k));
+        let release = step(tasklib::Gesture::Standby);
+        use tasklib::gesture::GraspKind::{Five, Three, Two};
+        let steps = [
+            grasp(Two),
+            release,
+            grasp(Three),
+            release,
+            grasp(Five),
+            release,
+            grasp(Two),
+            release,
+        ];
+        let results =
+            taskman::scenario::run_steps(&mut taskman::scenario::DirectSlave::new(cell), &steps);
+        for (i, r) in results.iter().enumerate() {
+            assert!(
+                r.success && !r.dropped,
+                "{rel}: step {i} {}: {:?}",
+                r.task,
+                r.note
+            );
+            assert_eq!(r.held, Some(i % 2 == 0), "{rel}: step {i} {}", r.task);
+        }
+        // Placed afresh before GRASP3, GRASP5 and GRASP2 again, and only then.
+        let replaced: Vec<u64> = results.iter().map(|r| r.replaced).collect();
+        assert_eq!(replaced, [0, 0, 1, 0, 1, 0, 1, 0], "{rel}");
+    }
+}

@@ -44,6 +44,48 @@ pub(super) fn closing_directions(
     }
 }
 
+/// Fingertips nearer each other than this (m) at rest are closed on each other.
+const TIPS_MEET: f32 = 0.01;
+
+/// A DoF at the end of its range at rest closes into the range: were it to close beyond the
+/// end, the finger could not close at all. Only fingers that rest closed on another (a
+/// parallel gripper's jaws, touching at 0) close towards their rest value, and open from the
+/// other end. Flips a closing direction read the other way (the Ability hand's index, whose
+/// tip at rest moves away from the grasp centre as it starts to flex).
+pub(super) fn into_the_range(
+    model: &HandModel,
+    fingers: &mut [FingerAnalysis],
+    geometry: &[(Vec3, Vec3, Chain)],
+    poses: &[Pose],
+) {
+    let dof_joints = model.dof_joints();
+    let tips: Vec<Option<Vec3>> = fingers
+        .iter()
+        .map(|f| {
+            let leaf = model.link_index(&f.tip_link)?;
+            Some(poses[leaf].transform_point(Vec3::from_array(f.tip_point)))
+        })
+        .collect();
+    for (i, (f, (_, _, chain))) in fingers.iter_mut().zip(geometry).enumerate() {
+        let closed_on_another = tips.iter().enumerate().any(|(k, t)| {
+            k != i && matches!((t, tips[i]), (Some(a), Some(b)) if (*a - b).length() < TIPS_MEET)
+        });
+        if closed_on_another {
+            continue;
+        }
+        for (m, &k) in chain.dofs().iter().enumerate() {
+            let j = &model.joints[dof_joints[k]];
+            let rest = 0.0f32.max(j.lower).min(j.upper);
+            let c = f.closing[m];
+            let closed_end = if c > 0.0 { j.upper } else { j.lower };
+            if c != 0.0 && (rest - closed_end).abs() < 1e-6 && j.upper > j.lower {
+                f.closing[m] = -c;
+                f.open[m] = rest;
+            }
+        }
+    }
+}
+
 /// The DoF values half way through each range (the rest value where a range is unbounded).
 pub(super) fn mid_pose(model: &HandModel) -> Vec<f32> {
     model
