@@ -250,6 +250,20 @@ fn check_urdf_reports_fingers_and_supported_tasks() {
     }
     assert!(!tasks.contains(&"2:ZRN"));
     assert_eq!(v["links"].as_u64().map(|n| n > 0), Some(true));
+    // Where the object goes for each grasp: the built-in hand's 5 cm box, in front of the palm.
+    for mode in ["2", "3", "5"] {
+        let site = &v["grasp_sites"][mode];
+        assert_eq!(
+            site["width_mm"].as_f64().map(|w| w.round()),
+            Some(50.0),
+            "{site}"
+        );
+        let centre: Vec<f64> = site["centre_mm"]
+            .as_array()
+            .map(|c| c.iter().filter_map(serde_json::Value::as_f64).collect())
+            .unwrap_or_default();
+        assert!(centre.len() == 3 && centre[0] > 50.0, "{site}");
+    }
 }
 
 /// The corpus folder from `TASKMAN_HAND_CORPUS` (relative to the workspace), if set.

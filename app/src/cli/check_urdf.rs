@@ -115,6 +115,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let hand = generic_urdf::analyse_with_toml(&model, args.hand_toml.as_deref())?;
     let adapter = workcell::hand::adapter_for(&args.path, &model, args.hand_toml.as_deref())?;
     let declared = adapter.supported_tasks();
+    let sites = grasp_sites(adapter.as_ref());
     let verification = if args.verify {
         Some(run_verification(args, &model, &declared)?)
     } else {
@@ -129,6 +130,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             obj.insert("supported_tasks".into(), serde_json::to_value(&supported)?);
             obj.insert("refused".into(), serde_json::to_value(&refused)?);
             obj.insert("problems".into(), serde_json::to_value(&hand.problems)?);
+            obj.insert("grasp_sites".into(), serde_json::to_value(&sites)?);
             if let Some(ver) = &verification {
                 obj.insert("verified".into(), serde_json::to_value(&ver.verdicts)?);
             }
@@ -187,7 +189,47 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         println!("  warning: {w}");
     }
     print_hand(&hand, &supported, &refused, verification.as_ref());
+    for (mode, site) in &sites {
+        let [x, y, z] = site.centre_mm;
+        println!(
+            "  grasp site ({mode} fingers): a {:.1} mm object at ({x:.1}, {y:.1}, {z:.1}) mm",
+            site.width_mm
+        );
+    }
     Ok(())
+}
+
+/// Where the adapter places the object for a grasp (`check-urdf`'s `grasp_sites`).
+#[derive(Debug, serde::Serialize)]
+struct SiteReport {
+    /// The object's centre in the hand's root frame (mm).
+    centre_mm: [f32; 3],
+    /// The object's width (mm).
+    width_mm: f32,
+    /// Its orientation as a unit quaternion `[x, y, z, w]`: its x axis from the thumb
+    /// towards the opposing fingers.
+    rotation: [f32; 4],
+}
+
+/// The grasp site of every finger mode the adapter places an object for, keyed by the
+/// number of fingers.
+fn grasp_sites(
+    adapter: &dyn tasklib::adapter::Adapter,
+) -> std::collections::BTreeMap<String, SiteReport> {
+    tasklib::FingerMode::ALL
+        .into_iter()
+        .filter_map(|mode| {
+            let s = adapter.grasp_site(mode)?;
+            Some((
+                mode.fingers().to_string(),
+                SiteReport {
+                    centre_mm: s.pose.origin.map(|v| v * 1000.0),
+                    width_mm: s.width * 1000.0,
+                    rotation: s.pose.rotation,
+                },
+            ))
+        })
+        .collect()
 }
 
 fn print_hand(
