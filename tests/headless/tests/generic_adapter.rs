@@ -53,6 +53,38 @@ fn refusal<'a>(a: &'a HandAnalysis, code: &str) -> &'a str {
         .map_or("", |r| r.reason.as_str())
 }
 
+/// A user's session on `cell` through the slave: each grasp of `grasps` in turn, released
+/// after it. Every step must succeed with nothing dropped, the object held after each grasp
+/// and let go after each release; returns the results.
+fn grasp_release_session(
+    cell: workcell::Workcell,
+    grasps: &[tasklib::gesture::GraspKind],
+    what: &str,
+) -> Vec<taskman::scenario::TaskResult> {
+    let step = |task| taskman::scenario::TaskStep { task, amount: 0.0 };
+    let steps: Vec<taskman::scenario::TaskStep> = grasps
+        .iter()
+        .flat_map(|&k| {
+            [
+                step(tasklib::Gesture::Grasp(k)),
+                step(tasklib::Gesture::Standby),
+            ]
+        })
+        .collect();
+    let results =
+        taskman::scenario::run_steps(&mut taskman::scenario::DirectSlave::new(cell), &steps);
+    for (i, r) in results.iter().enumerate() {
+        assert!(
+            r.success && !r.dropped,
+            "{what}: step {i} {}: {:?}",
+            r.task,
+            r.note
+        );
+        assert_eq!(r.held, Some(i % 2 == 0), "{what}: step {i} {}", r.task);
+    }
+    results
+}
+
 /// A few grasp cycles on the simulated hand through the generic adapter: no error, fingers
 /// assigned as the mode says.
 fn smoke(model: &engine::HandModel, mode: FingerMode, fingers: u8) {
@@ -283,21 +315,8 @@ fn panda_gripper_grasps_with_two_fingers_and_refuses_the_rest() {
     // A user's session: grasp, release, three times in a row, through the slave. The jaws'
     // gains are revolute ones scaled to a slide (engine::taskspace::io::PRISMATIC_LEVER):
     // unscaled, they stopped at the box with 0 of 2 jaws sensing it.
-    let grasp = taskman::scenario::TaskStep {
-        task: tasklib::Gesture::Grasp(tasklib::gesture::GraspKind::Two),
-        amount: 0.0,
-    };
-    let release = taskman::scenario::TaskStep {
-        task: tasklib::Gesture::Standby,
-        amount: 0.0,
-    };
-    let steps = [grasp, release, grasp, release, grasp, release];
-    let results =
-        taskman::scenario::run_steps(&mut taskman::scenario::DirectSlave::new(cell), &steps);
-    for (i, r) in results.iter().enumerate() {
-        assert!(r.success && !r.dropped, "step {i} {}: {:?}", r.task, r.note);
-        assert_eq!(r.held, Some(i % 2 == 0), "step {i} {}", r.task);
-    }
+    use tasklib::gesture::GraspKind::Two;
+    grasp_release_session(cell, &[Two, Two, Two], "panda");
     smoke(&model, FingerMode::Two, 2);
     // A refused task errors with the reason.
     let e = refused_grasp(&model, FingerMode::Three);
@@ -446,22 +465,8 @@ fn a_four_bar_gripper_written_as_mimic_branches_is_two_fingers_and_grasps_again_
         },
     )
     .unwrap();
-    let grasp = taskman::scenario::TaskStep {
-        task: tasklib::Gesture::Grasp(tasklib::gesture::GraspKind::Two),
-        amount: 0.0,
-    };
-    let release = taskman::scenario::TaskStep {
-        task: tasklib::Gesture::Standby,
-        amount: 0.0,
-    };
-    let results = taskman::scenario::run_steps(
-        &mut taskman::scenario::DirectSlave::new(cell),
-        &[grasp, release, grasp, release, grasp, release],
-    );
-    for (i, r) in results.iter().enumerate() {
-        assert!(r.success && !r.dropped, "step {i} {}: {:?}", r.task, r.note);
-        assert_eq!(r.held, Some(i % 2 == 0), "step {i} {}", r.task);
-    }
+    use tasklib::gesture::GraspKind::Two;
+    grasp_release_session(cell, &[Two, Two, Two], "four-bar gripper");
 }
 
 /// The Ability hand's fingers flex on one joint each from 0 (the lower end of its range). Its
@@ -494,31 +499,8 @@ fn ability_hand_closes_every_finger_into_its_range_and_grasps_in_every_mode_in_o
             },
         )
         .unwrap();
-        let step = |task| taskman::scenario::TaskStep { task, amount: 0.0 };
-        let grasp = |k| step(tasklib::Gesture::Grasp(k));
-        let release = step(tasklib::Gesture::Standby);
         use tasklib::gesture::GraspKind::{Five, Three, Two};
-        let steps = [
-            grasp(Two),
-            release,
-            grasp(Three),
-            release,
-            grasp(Five),
-            release,
-            grasp(Two),
-            release,
-        ];
-        let results =
-            taskman::scenario::run_steps(&mut taskman::scenario::DirectSlave::new(cell), &steps);
-        for (i, r) in results.iter().enumerate() {
-            assert!(
-                r.success && !r.dropped,
-                "{rel}: step {i} {}: {:?}",
-                r.task,
-                r.note
-            );
-            assert_eq!(r.held, Some(i % 2 == 0), "{rel}: step {i} {}", r.task);
-        }
+        let results = grasp_release_session(cell, &[Two, Three, Five, Two], rel);
         // Placed afresh before GRASP3, GRASP5 and GRASP2 again, and only then.
         let replaced: Vec<u64> = results.iter().map(|r| r.replaced).collect();
         assert_eq!(replaced, [0, 0, 1, 0, 1, 0, 1, 0], "{rel}");
