@@ -18,9 +18,11 @@ pub struct Args {
 #[derive(Debug, clap::Subcommand)]
 pub enum Bench {
     /// Simulation speed and grasp quality of the Rapier hand.
+    #[command(after_help = super::examples::BENCH_SIM)]
     Sim(SimArgs),
     /// The master ⇄ slave link on loopback: bytes per cycle and per second, latency from
     /// glove sample to slave joint targets, round-trip time.
+    #[command(after_help = super::examples::BENCH_LINK)]
     Link(super::bench_link::Args),
 }
 

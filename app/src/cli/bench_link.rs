@@ -18,6 +18,7 @@ use tasklib::link::{LinkKey, SlaveEvent, SlaveLinkConfig};
 use workcell::{CONTROL_PERIOD, Workcell, WorkcellConfig};
 
 use super::net::{self, r3};
+use super::progress::{Progress, Unit};
 use super::session;
 use crate::master_side::{MasterSide, SlaveEndpoint, UdpSlave};
 use crate::slave_side::SlaveSide;
@@ -159,7 +160,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut side = MasterSide::new(HandymanConfig::default())?;
     let mut remote = UdpSlave::connect(slave_addr, key)?;
     let mut sample_at: HashMap<u64, Instant> = HashMap::new();
+    let mut progress = Progress::new("bench link", end, Unit::Seconds);
     for s in &trace.samples {
+        progress.update(s.t, "");
         let due = start + Duration::from_secs_f64(s.t);
         // Take acks until the sample is due.
         while net::wait_readable(remote.socket(), due)? {
@@ -172,6 +175,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             sample_at.insert(seq, sampled);
         }
     }
+    progress.update(end, "");
+    progress.finish();
     let commands = side.commands();
     let bytes = remote.bytes_sent();
     let (ack_bytes, overruns, mut cycle_ms) = slave

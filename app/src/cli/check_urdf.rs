@@ -1,8 +1,6 @@
 //! `taskman check-urdf`: load a URDF hand and report what was found, what its adapter
 //! declares, and — with `--verify` — what of that measurably works.
 
-use std::io::IsTerminal;
-
 use anyhow::Context;
 use engine::report::UrdfReport;
 use engine::urdf::LoadOptions;
@@ -10,6 +8,7 @@ use generic_urdf::findings::Refusal;
 use tasklib::adapter::TaskSupport;
 use workcell::WorkcellConfig;
 
+use super::progress::{Progress, Unit};
 use crate::scenario::{Verification, verify};
 
 /// Arguments of `taskman check-urdf`.
@@ -61,36 +60,24 @@ fn declaration(
     (supported, refused)
 }
 
-/// Verifies `declared` on `model`, with a progress bar when standard error is a terminal.
+/// Verifies `declared` on `model`, with its progress on standard error.
 fn run_verification(
     args: &Args,
     model: &engine::HandModel,
     declared: &[TaskSupport],
 ) -> anyhow::Result<Verification> {
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let b = indicatif::ProgressBar::new(0);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("verifying {bar:30} {pos}/{len} {msg}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    });
+    let mut progress = Progress::new("verifying", declared.len() as f64, Unit::Count);
     let base = WorkcellConfig {
         hand: args.path.clone(),
         hand_toml: args.hand_toml.clone(),
         ..WorkcellConfig::default()
     };
     let v = verify(model, &base, declared, &mut |done, total, task| {
-        if let Some(b) = &bar {
-            b.set_length(total as u64);
-            b.set_position(done as u64);
-            b.set_message(task.to_string());
-        }
+        progress.set_total(total as f64);
+        progress.update(done as f64, task);
     })
     .with_context(|| format!("{}: verifying its tasks", args.path))?;
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
+    progress.finish();
     Ok(v)
 }
 

@@ -20,6 +20,7 @@ use tasklib::link::{LinkKey, MasterLinkStats};
 use tasklib::master::SyncStatus;
 
 use super::net::{self, r3};
+use super::progress::{Progress, Unit};
 use super::session::session_trace;
 use crate::master_side::{MasterSide, SlaveEndpoint, UdpSlave};
 
@@ -164,6 +165,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         Input::Live(_) => f64::INFINITY,
     };
     let mut stop_at = args.duration.unwrap_or(end);
+    let mut progress = stop_at
+        .is_finite()
+        .then(|| Progress::new("master session", stop_at, Unit::Seconds));
     let mut input_done = false;
     let cycle = Duration::from_secs_f64(HandymanConfig::default().cycle_s);
     let tick = Duration::from_secs_f64(1.0 / args.rate.clamp(1.0, 1000.0));
@@ -283,7 +287,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             continue;
         }
         if now >= next_status {
-            print("status", &remote, &side, t, &input)?;
+            match &mut progress {
+                Some(p) => {
+                    p.update(t, "");
+                    p.suspend(|| print("status", &remote, &side, t, &input))?;
+                }
+                None => print("status", &remote, &side, t, &input)?,
+            }
             next_status += Duration::from_secs(1);
         }
         if net::wait_readable(remote.socket(), next_tick.min(next_status))? {
@@ -291,6 +301,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
     }
     side.poll(secs(Instant::now()), &mut remote);
+    if let Some(mut p) = progress {
+        p.update(stop_at, "");
+        p.finish();
+    }
     print("done", &remote, &side, secs(Instant::now()), &input)?;
     match side.sync() {
         SyncStatus::NoSlave => bail!(

@@ -6,9 +6,12 @@ pub mod bench;
 pub mod bench_link;
 pub mod check_urdf;
 pub mod demo;
+pub mod examples;
+pub mod glove_emulator;
 pub mod hand_emulator;
 pub mod master;
 mod net;
+mod progress;
 pub mod recognize;
 pub mod render;
 pub mod scenario;
@@ -30,26 +33,40 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// The TaskMan chain in the terminal: operator → HandyMan → master → link → slave → hand.
+    #[command(after_help = examples::DEMO)]
     Demo(demo::Args),
     /// Generate synthetic glove traces (one gesture, or a whole session) as CSV.
+    #[command(after_help = examples::SYNTH)]
     Synth(synth::Args),
     /// Run HandyMan and the master state machine over a glove trace.
+    #[command(after_help = examples::RECOGNIZE)]
     Recognize(recognize::Args),
     /// Load a URDF hand and report what was found.
+    #[command(after_help = examples::CHECK_URDF)]
     CheckUrdf(check_urdf::Args),
     /// Benchmarks (`taskman bench sim`, …).
+    #[command(after_help = examples::BENCH)]
     Bench(bench::Args),
     /// Render the 3D scene off-screen (no window) to a PNG.
+    #[command(after_help = examples::RENDER)]
     Render(render::Args),
     /// Open the trainer window (what `taskman` with no arguments does).
+    #[command(after_help = examples::WINDOW)]
     Window(window::Args),
     /// The hand's side of the link: UDP commands → slave → adapter → sim or real hand.
+    #[command(after_help = examples::SLAVE)]
     Slave(slave::Args),
     /// The operator's side of the link: glove → HandyMan → master → UDP commands.
+    #[command(after_help = examples::MASTER)]
     Master(master::Args),
     /// A reference `udp-joints` receiver that simulates the hand and answers with its state.
+    #[command(after_help = examples::HAND_EMULATOR)]
     HandEmulator(hand_emulator::Args),
+    /// A CyberGlove emulated on a pseudo-terminal, for `--input cyberglove:PATH` without a glove.
+    #[command(after_help = examples::GLOVE_EMULATOR)]
+    GloveEmulator(glove_emulator::Args),
     /// Drive the simulated hand from a task list or a glove trace and report each task.
+    #[command(after_help = examples::SCENARIO)]
     Scenario(scenario::Args),
 }
 
@@ -66,6 +83,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Slave(a)) => slave::run(&a),
         Some(Command::Master(a)) => master::run(&a),
         Some(Command::HandEmulator(a)) => hand_emulator::run(&a),
+        Some(Command::GloveEmulator(a)) => glove_emulator::run(&a),
         Some(Command::Scenario(a)) => scenario::run(&a),
         None => window::run(&window::Args::default()),
     }

@@ -16,8 +16,8 @@ use tasklib::{FingerMode, Gesture};
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Glove trace (CSV or VirtualHand recording).
-    #[arg(long)]
-    pub input: PathBuf,
+    #[arg(long, required_unless_present = "print_config")]
+    pub input: Option<PathBuf>,
     /// Trace format; by default chosen from the extension.
     #[arg(long, value_parser = parse_format)]
     pub format: Option<TraceFormat>,
@@ -33,10 +33,33 @@ pub struct Args {
     /// One JSON object per cycle on stdout instead of the summary.
     #[arg(long)]
     pub json: bool,
+    /// Print the HandyMan configuration in force as TOML (the defaults, with `--config` and
+    /// `--recognizer` applied) — what `--config` reads — and exit.
+    #[arg(long)]
+    pub print_config: bool,
 }
 
-fn parse_format(s: &str) -> Result<TraceFormat, String> {
+/// `--format`'s value parser.
+pub(super) fn parse_format(s: &str) -> Result<TraceFormat, String> {
     s.parse().map_err(|e: tasklib::ParseError| e.to_string())
+}
+
+/// Loads the trace a command's option names, in `format` or the one its extension implies;
+/// when the extension tells none, the error says to pass `--format` (every command that
+/// takes a trace file this way has it).
+pub(super) fn load_trace_arg(
+    path: &std::path::Path,
+    format: Option<TraceFormat>,
+) -> anyhow::Result<handyman::glove::Trace> {
+    if format.is_none() && TraceFormat::from_path(path).is_err() {
+        let known = TraceFormat::ALL.map(TraceFormat::name).join(" or ");
+        anyhow::bail!(
+            "{}: cannot tell the trace format from its extension (.csv is csv, .txt or .vh \
+             virtualhand); name it with --format {known}",
+            path.display()
+        );
+    }
+    Ok(load_trace(path, format)?)
 }
 
 fn parse_kind(s: &str) -> Result<RecognizerKind, String> {
@@ -67,6 +90,15 @@ impl From<&CycleReport> for CycleLine {
     }
 }
 
+/// `cfg` as a `handyman.toml` for `--config`, with a header saying what it is.
+fn config_toml(cfg: &HandymanConfig) -> String {
+    format!(
+        "# HandyMan configuration for `taskman recognize --config FILE`: every parameter, \
+         here with its value in force.\n# Fields left out take their defaults.\n\n{}",
+        cfg.to_toml()
+    )
+}
+
 /// Runs the subcommand.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut cfg = match &args.config {
@@ -76,12 +108,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if let Some(k) = args.recognizer {
         cfg.recognizer = k;
     }
-    let trace = load_trace(&args.input, args.format)?;
+    if args.print_config {
+        print!("{}", config_toml(&cfg));
+        return Ok(());
+    }
+    let Some(input) = &args.input else {
+        anyhow::bail!("--input FILE is needed: the glove trace to recognize");
+    };
+    let trace = load_trace_arg(input, args.format)?;
     let start = args.mode.map_or(MasterState::Standby, MasterState::Grasp);
     let mut pipeline = Pipeline::new(cfg, start)?;
     let reports = pipeline
         .run(&trace.samples)
-        .with_context(|| format!("recognizing {}", args.input.display()))?;
+        .with_context(|| format!("recognizing {}", input.display()))?;
 
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
@@ -97,7 +136,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     writeln!(
         out,
         "{}: {} samples over {secs:.2} s → {} cycles ({} recognizer), final state {}",
-        args.input.display(),
+        input.display(),
         trace.samples.len(),
         reports.len(),
         match pipeline.recognizer().config().recognizer {

@@ -7,8 +7,11 @@ use anyhow::{Context, bail};
 use tasklib::FingerMode;
 use workcell::{Gravity, ObjectKind, Workcell, WorkcellConfig};
 
+use super::progress::{Progress, Unit};
 use crate::master_side::InProcess;
-use crate::scenario::{DirectSlave, TaskResult, parse_tasks, run_steps, run_trace, tally};
+use crate::scenario::{
+    DirectSlave, TaskResult, parse_tasks, run_steps, run_trace_with_progress, tally,
+};
 
 /// Arguments of `taskman scenario`.
 #[derive(Debug, Clone, clap::Args)]
@@ -114,7 +117,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .or_else(|| first_mode(&codes))
             .unwrap_or(FingerMode::Three);
         let mut side = InProcess::new(args.workcell(mode)?);
-        run_trace(&mut side, &trace)?
+        let mut progress = Progress::new("glove samples", trace.samples.len() as f64, Unit::Count);
+        let results = run_trace_with_progress(&mut side, &trace, &mut |done, _| {
+            progress.update(done as f64, "");
+        })?;
+        progress.finish();
+        results
     };
     print_results(&results, args.json)
 }

@@ -13,6 +13,6 @@ pub mod verify;
 
 pub use direct::DirectSlave;
 pub use measure::{TaskResult, tally};
-pub use run::{run_steps, run_trace};
+pub use run::{run_steps, run_trace, run_trace_with_progress};
 pub use steps::{TaskStep, parse_tasks};
 pub use verify::{Verdict, Verification, verify};

@@ -277,10 +277,21 @@ impl Episode {
 /// measured like [`run_steps`]' manipulations, with the master's displacement as the
 /// commanded amount).
 pub fn run_trace(side: &mut InProcess, trace: &Trace) -> Result<Vec<TaskResult>> {
+    run_trace_with_progress(side, trace, &mut |_, _| {})
+}
+
+/// [`run_trace`], calling `progress(done, total)` with the glove samples run so far.
+pub fn run_trace_with_progress(
+    side: &mut InProcess,
+    trace: &Trace,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Vec<TaskResult>> {
     let mut master = MasterSide::new(HandymanConfig::default())?;
     let mut results = Vec::new();
     let mut episode = Episode::begin(side, SlaveState::Standby);
-    for s in &trace.samples {
+    let total = trace.samples.len();
+    for (i, s) in trace.samples.iter().enumerate() {
+        progress(i, total);
         master.push(s, s.t, side, None)?;
         let now = side.slave().state();
         if now != episode.state {
@@ -289,6 +300,7 @@ pub fn run_trace(side: &mut InProcess, trace: &Trace) -> Result<Vec<TaskResult>>
         }
         side.advance_to(s.t, usize::MAX);
     }
+    progress(total, total);
     results.push(episode.close(side));
     results.retain(|r| r.task != Gesture::Standby.code() || r.seconds > 0.0);
     Ok(results)
