@@ -361,3 +361,40 @@ fn spikes_from_the_glove_make_the_master_hold() {
     assert!(why.contains("spikes"), "{why}");
     h.get_by_label_contains("the master holds");
 }
+
+#[test]
+fn a_still_hand_without_the_synthetic_operator_raises_no_alarm_and_scores_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness(app(&dir.path().join("h.sqlite")));
+    h.run_steps(2);
+    // The trainee performs, not the synthetic operator: it holds the hand still.
+    h.get_by_label_contains("synthetic operator performs each prompt")
+        .click();
+    h.run_steps(1);
+    assert!(!h.state_mut().training_ui_mut().demonstrate);
+    h.get_by_label("Start lesson").click();
+    h.run_steps(1);
+    run_until(&mut h, 30.0, |a| {
+        a.trainer().training().is_some_and(|t| t.last().is_some())
+    });
+    let trainer = h.state().trainer();
+    let a = trainer.training().unwrap().last().unwrap().clone();
+    println!("{a:?}\nloss: {:?}", trainer.input_loss());
+    assert!(
+        trainer.input_loss().is_none(),
+        "a still hand is no lost glove: {:?}",
+        trainer.input_loss()
+    );
+    assert!(!a.recognized, "{a:?}");
+    assert_eq!(
+        a.score, 0.0,
+        "an attempt that was not recognized earns nothing"
+    );
+    assert!(
+        !a.feedback.iter().any(|f| f.contains("not steady")),
+        "a still hand is steady: {:?}",
+        a.feedback
+    );
+    h.run_steps(2);
+    h.get_by_label_contains(&format!("Attempt {}: 0 / 100", a.target.code()));
+}

@@ -122,3 +122,83 @@ fn the_hand_panel_opens_a_urdf_and_shows_its_findings() {
             .starts_with("allegro_right adapter")
     );
 }
+
+#[test]
+fn the_traces_have_a_legend_and_the_key_hints_are_readable() {
+    let mut h = harness(app_after(2.0));
+    h.run_steps(2);
+    // Every row a–j is named by the joint it measures.
+    for name in handyman::training::text::SENSOR_NAMES {
+        h.get_by_label(name);
+    }
+    for letter in ["a", "j"] {
+        assert!(h.query_all_by_label(letter).count() >= 1, "{letter}");
+    }
+    let keys = h.get_by_label_contains("Keys: Space run/pause").rect();
+    assert!(keys.height() >= 14.0, "key hints {} px high", keys.height());
+}
+
+#[test]
+fn the_input_fields_are_wide_and_no_file_is_assumed() {
+    let mut h = harness(app_after(0.5));
+    h.run_steps(2);
+    // The default option string fits its field.
+    let field = h
+        .query_all_by_value("/dev/ttyUSB0,sensors=18,mode=poll")
+        .next()
+        .expect("the glove field")
+        .rect();
+    assert!(
+        field.width() >= 250.0,
+        "glove field {} px wide",
+        field.width()
+    );
+    // The trace field starts empty: replaying nothing says what to type.
+    assert_eq!(h.query_all_by_value("session.csv").count(), 0);
+    h.get_by_label("Replay").click();
+    h.run_steps(2);
+    h.get_by_label_contains("Type the path of a glove trace");
+    h.state_mut().logic_step(0.05);
+    assert!(h.state().trainer().input().is_none(), "the demo plays on");
+}
+
+#[test]
+fn the_left_panel_scrolls_in_a_720_px_window() {
+    let mut h = harness(app_after(0.5).with_mode(taskman::ui::Mode::Training));
+    h.run_steps(2);
+    let last = "f_w scores";
+    let before = h.get_by_label_contains(last).rect();
+    assert!(
+        before.bottom() > 720.0,
+        "the panel is taller than the window"
+    );
+    for _ in 0..20 {
+        h.get_by_label("Input").scroll_down();
+        h.run_steps(1);
+    }
+    let after = h.get_by_label_contains(last).rect();
+    assert!(
+        after.bottom() <= 720.0,
+        "scrolled into view: {before:?} → {after:?}"
+    );
+}
+
+#[test]
+fn the_training_texts_read_right() {
+    let mut h = harness(app_after(0.5).with_mode(taskman::ui::Mode::Training));
+    h.run_steps(2);
+    // An operator is typed in: the progress line names them, not "choose an operator".
+    h.get_by_label_contains("Progress of trainee:");
+    assert_eq!(
+        h.query_all_by_label_contains("choose an operator").count(),
+        0
+    );
+    assert_eq!(taskman::ui::training_panel::prompts(1), "1 prompt");
+    assert_eq!(taskman::ui::training_panel::prompts(5), "5 prompts");
+    let lessons = handyman::training::lessons::all();
+    let one = lessons.iter().find(|l| l.prompts.len() == 1).unwrap();
+    h.get_by_role_and_label(egui::accesskit::Role::ComboBox, "Lesson")
+        .click();
+    h.run_steps(2);
+    h.get_by_label(&format!("{} (1 prompt)", one.title));
+}

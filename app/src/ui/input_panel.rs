@@ -28,11 +28,45 @@ impl Default for InputUi {
     fn default() -> Self {
         Self {
             gesture: "3:XTP".into(),
-            replay_path: "session.csv".into(),
+            replay_path: String::new(),
             glove_spec: "/dev/ttyUSB0,sensors=18,mode=poll".into(),
             seed: 1,
             error: None,
         }
+    }
+}
+
+/// A labelled text field as wide as the panel allows (the whole path or option string
+/// stays visible), `hint` shown while it is empty, and a button after it; whether the button
+/// was clicked.
+fn field_row(ui: &mut egui::Ui, label: &str, text: &mut String, hint: &str, button: &str) -> bool {
+    ui.horizontal(|ui| {
+        let l = ui.label(label);
+        // Room for the button after the field.
+        let width = (ui.available_width() - 80.0).max(120.0);
+        ui.add(
+            egui::TextEdit::singleline(text)
+                .desired_width(width)
+                .hint_text(hint),
+        )
+        .labelled_by(l.id)
+        .on_hover_text(hint);
+        ui.button(button).clicked()
+    })
+    .inner
+}
+
+/// Replays the file in the Trace-file field, or says to fill it in.
+fn open_replay(st: &mut InputUi, cmds: &mut Vec<UiCommand>) {
+    let path = st.replay_path.trim();
+    if path.is_empty() {
+        st.error = Some(
+            "Type the path of a glove trace in the Trace file field first \
+             (`taskman synth --session --out session.csv` makes one)."
+                .into(),
+        );
+    } else {
+        cmds.push(UiCommand::OpenReplay(path.into()));
     }
 }
 
@@ -61,7 +95,7 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut InputUi, cmds: &mut Vec<Ui
             .on_hover_text("replays the trace file below")
             .clicked()
         {
-            cmds.push(UiCommand::OpenReplay(st.replay_path.clone().into()));
+            open_replay(st, cmds);
         }
         if ui
             .selectable_label(cur == "cyberglove", "CyberGlove")
@@ -150,25 +184,24 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut InputUi, cmds: &mut Vec<Ui
         }
         Some(_) => {}
     }
-    ui.horizontal(|ui| {
-        let l = ui.label("Trace file");
-        ui.add(egui::TextEdit::singleline(&mut st.replay_path).desired_width(180.0))
-            .labelled_by(l.id);
-        if ui.button("Replay").clicked() {
-            cmds.push(UiCommand::OpenReplay(st.replay_path.clone().into()));
-        }
-    });
-    ui.horizontal(|ui| {
-        let l = ui.label("Glove");
-        ui.add(egui::TextEdit::singleline(&mut st.glove_spec).desired_width(180.0))
-            .labelled_by(l.id)
-            .on_hover_text(
-                "PORT[,sensors=18|22][,mode=poll|stream][,cal=FILE] (docs/cyberglove.md)",
-            );
-        if ui.button("Connect").clicked() {
-            cmds.push(UiCommand::OpenGlove(st.glove_spec.clone()));
-        }
-    });
+    if field_row(
+        ui,
+        "Trace file",
+        &mut st.replay_path,
+        "session.csv (taskman synth --session --out session.csv)",
+        "Replay",
+    ) {
+        open_replay(st, cmds);
+    }
+    if field_row(
+        ui,
+        "Glove",
+        &mut st.glove_spec,
+        "PORT[,sensors=18|22][,mode=poll|stream][,cal=FILE] (docs/cyberglove.md)",
+        "Connect",
+    ) {
+        cmds.push(UiCommand::OpenGlove(st.glove_spec.clone()));
+    }
     if let Some(i) = tr.input() {
         let h = i.health();
         let color = match h.connection {

@@ -51,6 +51,17 @@ pub fn traces(ui: &mut egui::Ui, tr: &Trainer) {
         .allow_zoom(false)
         .allow_scroll(false)
         .show_y(false)
+        .x_axis_label("t (s)")
+        .x_axis_formatter(|m, _| format!("{:.0}", m.value))
+        // One tick per sensor row, labelled with its letter.
+        .y_grid_spacer(|_| {
+            (0..10)
+                .map(|k| egui_plot::GridMark {
+                    value: f64::from(k),
+                    step_size: 1.0,
+                })
+                .collect()
+        })
         .include_y(-0.6)
         .include_y(9.6)
         .include_x(t_end - tr.config().log_s)
@@ -86,6 +97,24 @@ pub fn traces(ui: &mut egui::Ui, tr: &Trainer) {
                     let color = class.map_or(Z_COLOR, class_color);
                     plot.line(Line::new(*name, PlotPoints::from(run)).color(color));
                 }
+            }
+        });
+    sensor_legend(ui);
+}
+
+/// What the rows a–j of the traces are: each letter with the joint it measures.
+pub fn sensor_legend(ui: &mut egui::Ui) {
+    let names = handyman::training::text::SENSOR_NAMES;
+    egui::Grid::new("sensor legend")
+        .num_columns(4)
+        .spacing([6.0, 1.0])
+        .show(ui, |ui| {
+            for row in 0..5 {
+                for k in [row, row + 5] {
+                    ui.monospace(egui::RichText::new(SENSOR_NAMES[k]).strong());
+                    ui.label(names[k]);
+                }
+                ui.end_row();
             }
         });
 }

@@ -126,7 +126,7 @@ pub fn show(
             .selected_text(title)
             .show_ui(ui, |ui| {
                 for (i, l) in all.iter().enumerate() {
-                    let label = format!("{} ({} prompts)", l.title, l.prompts.len());
+                    let label = format!("{} ({})", l.title, prompts(l.prompts.len()));
                     ui.selectable_value(&mut st.lesson, i, label);
                 }
             });
@@ -227,7 +227,7 @@ pub fn show(
         }
     }
     ui.separator();
-    progress_chart(ui, hist);
+    progress_chart(ui, hist, &st.operator);
     ui.horizontal(|ui| {
         let l = ui.label("CSV");
         ui.add(egui::TextEdit::singleline(&mut st.export_path).desired_width(170.0))
@@ -245,10 +245,30 @@ pub fn show(
     }
 }
 
-/// The operator's lesson scores over their sessions.
-fn progress_chart(ui: &mut egui::Ui, hist: &HistoryState) {
-    let Some((_, name)) = &hist.operator else {
-        ui.label("Progress: choose an operator");
+/// "1 prompt", "5 prompts".
+pub fn prompts(n: usize) -> String {
+    if n == 1 {
+        "1 prompt".into()
+    } else {
+        format!("{n} prompts")
+    }
+}
+
+/// What the progress chart says while it shows no history: the operator typed in `typed`
+/// is not loaded yet (or none is typed).
+pub fn progress_hint(typed: &str) -> String {
+    let typed = typed.trim();
+    if typed.is_empty() {
+        "Progress: type an operator's name above".into()
+    } else {
+        format!("Progress of {typed}: press Show progress (or start a lesson) to load it")
+    }
+}
+
+/// The operator's lesson scores over their sessions (`typed`: the name in the Operator field).
+fn progress_chart(ui: &mut egui::Ui, hist: &HistoryState, typed: &str) {
+    let Some((_, name)) = hist.operator.as_ref().filter(|(_, n)| n == typed.trim()) else {
+        ui.label(progress_hint(typed));
         return;
     };
     let pts: Vec<[f64; 2]> = hist

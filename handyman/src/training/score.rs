@@ -342,8 +342,9 @@ pub fn score_attempt_with(
     // The shakiest off-pattern sensor decides (averaging would hide one restless finger).
     let n = judged.len().max(1) as f32;
     let rms = (sq.iter().copied().fold(0.0f32, f32::max) / n).sqrt();
+    // Nothing judged (a static target never recognized): no sign of an unsteady hand.
     let steadiness = if judged.is_empty() {
-        if recognized { 1.0 } else { 0.0 }
+        1.0
     } else {
         1.0 / (1.0 + (rms / cfg.steady_scale).powi(2))
     };
@@ -357,11 +358,17 @@ pub fn score_attempt_with(
         let span = (cfg.max_time_s - cfg.good_time_s).max(1e-6);
         (1.0 - ((t - cfg.good_time_s) / span)).clamp(0.0, 1.0) as f32
     });
-    let score = if recognized { cfg.w_recognized } else { 0.0 }
-        + cfg.w_time * time_part
-        + cfg.w_false * 0.5f32.powi(false_detections.min(30) as i32)
-        + cfg.w_drift / (1.0 + drift / cfg.drift_scale)
-        + cfg.w_steady * steadiness;
+    // How well a gesture was performed counts only for a gesture that was recognized: an
+    // attempt that never got there earns nothing for its other qualities.
+    let score = if recognized {
+        cfg.w_recognized
+            + cfg.w_time * time_part
+            + cfg.w_false * 0.5f32.powi(false_detections.min(30) as i32)
+            + cfg.w_drift / (1.0 + drift / cfg.drift_scale)
+            + cfg.w_steady * steadiness
+    } else {
+        0.0
+    };
     let verdict = verdict(target, recognized, cycles, outcomes, ready_t, cfg);
     let failed = verdict.is_some_and(|v| !v.achieved && (recognized || v.dropped));
     let score = if failed {

@@ -93,6 +93,25 @@ fn a_wrong_gesture_is_explained_by_its_dominant_sensors() {
 }
 
 #[test]
+fn a_still_hand_that_never_performs_scores_nothing_and_is_not_called_unsteady() {
+    // Standby asked for after FORM3; the hand held still and nothing was recognized.
+    let w: Vec<CycleReport> = (0..150)
+        .map(|k| cycle(t(k), None, MasterState::Standby))
+        .collect();
+    let target = "STANDBY".parse().unwrap();
+    let form3 = "FORM3".parse().unwrap();
+    let s = score_attempt(target, &[form3], &w, 0.0, &ScoreConfig::default());
+    assert!(!s.recognized);
+    assert_eq!(s.score, 0.0, "{s:?}");
+    assert!(
+        !s.feedback.iter().any(|f| f.contains("not steady")),
+        "{:?}",
+        s.feedback
+    );
+    assert!(s.feedback.iter().any(|f| f.contains("not recognized")));
+}
+
+#[test]
 fn a_missed_gesture_says_which_sensor_lagged() {
     let mut w = window(&[]);
     for c in &mut w {
