@@ -184,6 +184,9 @@ pub struct CycleReport {
     pub in_contact: u8,
     /// Largest fingertip target the IK could not reach this cycle (mm; 0 outside manipulation).
     pub ik_error_mm: f32,
+    /// Whether a displacement target lay beyond the grasp's workspace this cycle (the fingers
+    /// hold the last reachable pose; measured by the grasp controller's IK).
+    pub at_workspace_limit: bool,
 }
 
 impl CycleReport {
@@ -194,6 +197,7 @@ impl CycleReport {
             assigned: 0,
             in_contact: 0,
             ik_error_mm: 0.0,
+            at_workspace_limit: false,
         }
     }
 }

@@ -116,6 +116,8 @@ pub struct Workcell {
     error: Option<String>,
     errors: u64,
     cycles: u64,
+    /// Cycles whose adapter report said the target lay beyond the grasp's workspace.
+    limited: u64,
 }
 
 impl std::fmt::Debug for Workcell {
@@ -182,6 +184,7 @@ impl Workcell {
             error: None,
             errors: 0,
             cycles: 0,
+            limited: 0,
         })
     }
 
@@ -230,6 +233,7 @@ impl Workcell {
             Ok(r) => {
                 self.last = Some(*r);
                 self.error = None;
+                self.limited += u64::from(r.at_workspace_limit);
             }
             Err(e) => {
                 self.errors += 1;
@@ -494,6 +498,13 @@ impl Workcell {
             Hand::Sim { .. } => EffectorHealth::ok(),
             Hand::Real(h) => h.health(),
         }
+    }
+
+    /// Control cycles so far in which the adapter reported a target beyond the grasp's
+    /// workspace ([`CycleReport::at_workspace_limit`]); a task that did not reach its command
+    /// compares this before and after to tell a workspace limit from a failure.
+    pub const fn workspace_limited(&self) -> u64 {
+        self.limited
     }
 
     /// Commands clamped by the limits so far.

@@ -227,6 +227,7 @@ impl DlrHitHand {
             assigned: crate::pistol::HOLDING_FINGERS.len() as u8,
             in_contact: touching,
             ik_error_mm: 0.0,
+            at_workspace_limit: false,
         })
     }
 }

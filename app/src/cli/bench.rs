@@ -6,6 +6,8 @@ use engine::urdf::LoadOptions;
 use tasklib::FingerMode;
 use workcell::WorkcellConfig;
 
+use super::args::HandArgs;
+
 /// Arguments of `taskman bench`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -48,9 +50,10 @@ pub enum GravityArg {
 /// Arguments of `taskman bench sim`.
 #[derive(Debug, clap::Args)]
 pub struct SimArgs {
-    /// Hand: `builtin:dlr_hit_hand` or a URDF path (any hand whose adapter grasps a box).
-    #[arg(long, default_value = engine::builtin::DEFAULT_HAND)]
-    pub hand: String,
+    /// The hand (any hand whose adapter grasps a box; the `grasp3` scene's object is always
+    /// the box).
+    #[command(flatten)]
+    pub hand: HandArgs,
     /// The grasp of the `grasp3` scene (2, 3 or 5 fingers).
     #[arg(long, default_value = "3")]
     pub mode: FingerMode,
@@ -97,16 +100,15 @@ fn sim(a: &SimArgs) -> anyhow::Result<()> {
     };
     let r = match params.scene {
         Scene::Hand => {
-            let model = engine::builtin::load_hand(&a.hand, &LoadOptions::default())
-                .with_context(|| format!("--hand {}", a.hand))?;
+            let model = engine::builtin::load_hand(&a.hand.hand, &LoadOptions::default())
+                .with_context(|| a.hand.context())?;
             run_hand(&model, &params)?
         }
         Scene::Grasp3 => workcell::bench::grasp_hold(
             &WorkcellConfig {
-                hand: a.hand.clone(),
                 mode: a.mode,
                 object_feedback: !a.open_loop,
-                ..WorkcellConfig::default()
+                ..a.hand.workcell()
             },
             &params,
         )?,

@@ -218,6 +218,53 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if args.json {
         net::json_line(&report)
     } else {
-        net::text_line(&format!("{report:#?}"))
+        net::text_line(&report.text())
+    }
+}
+
+impl Report {
+    /// The report in sentences (what `bench link` prints without `--json`).
+    fn text(&self) -> String {
+        let ms = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |x| format!("{x:.2} ms"));
+        [
+            format!(
+                "{} commands in {:.1} s over loopback ({}; slave ticks {:.1} ms after the glove \
+                 samples)",
+                self.commands,
+                self.seconds,
+                if self.keyed { "keyed" } else { "unkeyed" },
+                self.phase_ms
+            ),
+            format!(
+                "payload: {} bytes per command, {} per ack; {:.0} B/s of commands, {:.0} B/s of \
+                 acks, {:.0} B/s on the wire with IPv4 + UDP headers (15 joint angles as f32 \
+                 would be {:.0} B/s)",
+                self.command_payload_bytes,
+                self.ack_payload_bytes,
+                self.command_payload_bytes_per_s,
+                self.ack_payload_bytes_per_s,
+                self.wire_bytes_per_s,
+                self.joint_stream_bytes_per_s
+            ),
+            format!(
+                "glove sample to slave joint targets ({} commands measured): p50 {}, p99 {}, \
+                 max {}; to the command applied: p50 {}, p99 {}",
+                self.latency_samples,
+                ms(self.latency_p50_ms),
+                ms(self.latency_p99_ms),
+                ms(self.latency_max_ms),
+                ms(self.applied_p50_ms),
+                ms(self.applied_p99_ms)
+            ),
+            format!(
+                "round trip: p50 {}, p99 {}; slave control cycle: p50 {}, p99 {}, {} overruns",
+                ms(self.rtt_p50_ms),
+                ms(self.rtt_p99_ms),
+                ms(self.slave_cycle_p50_ms),
+                ms(self.slave_cycle_p99_ms),
+                self.slave_overruns
+            ),
+        ]
+        .join("\n")
     }
 }

@@ -8,28 +8,37 @@ use generic_urdf::findings::Refusal;
 use tasklib::adapter::TaskSupport;
 use workcell::WorkcellConfig;
 
+use super::args::HandArgs;
 use super::progress::{Progress, Unit};
 use crate::scenario::{Verification, verify};
 
 /// Arguments of `taskman check-urdf`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// URDF file, or `builtin:dlr_hit_hand`.
-    pub path: String,
+    /// URDF file, or `builtin:dlr_hit_hand` (the same as `--hand`, which every command that
+    /// takes a hand has).
+    #[arg(value_name = "HAND", conflicts_with = "hand")]
+    pub path: Option<String>,
+    /// The hand (when not given as the first argument) and its overrides.
+    #[command(flatten)]
+    pub hand: HandArgs,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
     /// `NAME=DIR`: resolve `package://NAME/…` in DIR (repeatable).
     #[arg(long = "package", value_name = "NAME=DIR")]
     pub packages: Vec<String>,
-    /// TOML overriding the automatic hand analysis (finger chains, tips, thumb, palm); see
-    /// docs/new-hand.md.
-    #[arg(long = "hand-toml", value_name = "FILE")]
-    pub hand_toml: Option<std::path::PathBuf>,
     /// Run every declared task in the simulated workcell (a fresh grasp; 5 mm / 5° in each
     /// direction; the pistol's trigger) and declare only those that work.
     #[arg(long)]
     pub verify: bool,
+}
+
+impl Args {
+    /// The hand to check: the first argument, else `--hand`.
+    fn spec(&self) -> &str {
+        self.path.as_deref().unwrap_or(&self.hand.hand)
+    }
 }
 
 /// What the hand declares, split as the report shows it: supported codes and refusals (a
@@ -68,15 +77,15 @@ fn run_verification(
 ) -> anyhow::Result<Verification> {
     let mut progress = Progress::new("verifying", declared.len() as f64, Unit::Count);
     let base = WorkcellConfig {
-        hand: args.path.clone(),
-        hand_toml: args.hand_toml.clone(),
+        hand: args.spec().to_string(),
+        hand_toml: args.hand.hand_toml.clone(),
         ..WorkcellConfig::default()
     };
     let v = verify(model, &base, declared, &mut |done, total, task| {
         progress.set_total(total as f64);
         progress.update(done as f64, task);
     })
-    .with_context(|| format!("{}: verifying its tasks", args.path))?;
+    .with_context(|| format!("{}: verifying its tasks", args.spec()))?;
     progress.finish();
     Ok(v)
 }
@@ -92,15 +101,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .package_overrides
             .insert(name.to_string(), dir.into());
     }
-    let model = engine::builtin::load_hand(&args.path, &options)?;
+    let model = engine::builtin::load_hand(args.spec(), &options)?;
     // Building the simulation checks what loading alone cannot (e.g. joint loops).
     engine::Sim::new(&model, &engine::SimConfig::default())
-        .with_context(|| format!("{}: cannot be simulated", args.path))?;
+        .with_context(|| format!("{}: cannot be simulated", args.spec()))?;
     let r = UrdfReport::new(&model);
     // Fingers and thumb as the generic analysis finds them; the tasks as the adapter the
     // workcell runs for this hand declares them (the built-in hand's own adapter).
-    let hand = generic_urdf::analyse_with_toml(&model, args.hand_toml.as_deref())?;
-    let adapter = workcell::hand::adapter_for(&args.path, &model, args.hand_toml.as_deref())?;
+    let toml = args.hand.hand_toml.as_deref();
+    let hand = generic_urdf::analyse_with_toml(&model, toml)?;
+    let adapter = workcell::hand::adapter_for(args.spec(), &model, toml)?;
     let declared = adapter.supported_tasks();
     let sites = grasp_sites(adapter.as_ref());
     let verification = if args.verify {

@@ -11,8 +11,9 @@ use anyhow::Context;
 use hand_io::udp_joints::wire::{self, FLAG_HOLD, FLAG_RELAX, Frame, Kind};
 use serde::Serialize;
 use tasklib::effector::{EndEffector, JointCommand, JointState};
-use workcell::{CONTROL_PERIOD, Gravity, ObjectKind, Workcell, WorkcellConfig};
+use workcell::{CONTROL_PERIOD, Gravity, Workcell, WorkcellConfig};
 
+use super::args::{HandArgs, ObjectArgs};
 use super::net::{self, r3};
 
 /// Arguments of `taskman hand-emulator`.
@@ -21,12 +22,12 @@ pub struct Args {
     /// Address to receive `udp-joints` commands on (`127.0.0.1:0`: a free port, printed).
     #[arg(long)]
     pub udp: String,
-    /// The hand: `builtin:dlr_hit_hand` or a URDF file.
-    #[arg(long, default_value = engine::builtin::DEFAULT_HAND)]
-    pub hand: String,
-    /// The object, where the hand's adapter grasps it (zero gravity).
-    #[arg(long, value_enum, default_value_t = ObjectKind::Box)]
-    pub object: ObjectKind,
+    /// The hand.
+    #[command(flatten)]
+    pub hand: HandArgs,
+    /// The object, where the hand's adapter grasps it (in zero gravity here).
+    #[command(flatten)]
+    pub object: ObjectArgs,
     /// Stop after this many seconds.
     #[arg(long)]
     pub duration: Option<f64>,
@@ -54,16 +55,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // The workcell's scene (the hand, the object at its grasp site), in zero gravity: this
     // process is the hand, so the commands come from outside instead of the adapter.
     let mut cell = Workcell::new(WorkcellConfig {
-        hand: args.hand.clone(),
-        object: args.object,
+        object: args.object.object,
         gravity: Gravity::Off,
-        ..WorkcellConfig::default()
+        ..args.hand.workcell()
     })
-    .with_context(|| format!("--hand {}", args.hand))?;
+    .with_context(|| args.hand.context())?;
     let object = cell.object_id();
     let steps = cell.steps_per_cycle();
     let Some(sim) = cell.sim_mut() else {
-        anyhow::bail!("--hand {}: no simulation", args.hand);
+        anyhow::bail!("{}: no simulation", args.hand.context());
     };
     let n = sim.dof_info().len();
     let links = sim.link_contacts().len();
@@ -71,7 +71,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let socket = UdpSocket::bind(listen).with_context(|| format!("--udp {listen}"))?;
     net::json_line(&serde_json::json!({
         "event": "listening", "addr": socket.local_addr()?.to_string(), "joints": n, "contact_links": links,
-        "hand": args.hand,
+        "hand": args.hand.hand,
     }))?;
     let start = Instant::now();
     let secs = |i: Instant| i.duration_since(start).as_secs_f64();

@@ -93,6 +93,15 @@ pub fn open_input(input: &str, script: &str, rate: f64, epoch: Instant) -> anyho
     if let Some(spec) = input.strip_prefix("cyberglove:") {
         let cfg =
             inputs::CyberGloveConfig::parse(spec).with_context(|| format!("--input {input}"))?;
+        // The driver re-opens a port that goes away; one that is not there at the start is
+        // a wrong path, not a glove to wait for.
+        if let Err(e) = std::fs::metadata(&cfg.path) {
+            bail!(
+                "--input {input}: no serial port at {}: {e} (is the glove plugged in? \
+                 `taskman glove-emulator` serves an emulated one)",
+                cfg.path.display()
+            );
+        }
         let glove =
             inputs::CyberGlove::open_at(cfg, epoch).with_context(|| format!("--input {input}"))?;
         return Ok(Input::Live(Box::new(glove)));

@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod args;
 pub mod bench;
 pub mod bench_link;
 pub mod check_urdf;

@@ -10,9 +10,9 @@ use anyhow::Context;
 /// Resolves `ADDR:PORT` (`--option` names the flag in errors).
 pub fn resolve(s: &str, option: &str) -> anyhow::Result<SocketAddr> {
     s.to_socket_addrs()
-        .with_context(|| format!("{option} {s:?}: expected ADDR:PORT"))?
+        .with_context(|| format!("{option} `{s}`: expected ADDR:PORT"))?
         .next()
-        .with_context(|| format!("{option} {s:?}: resolves to no address"))
+        .with_context(|| format!("{option} `{s}`: resolves to no address"))
 }
 
 /// Waits for one datagram until `deadline`; `None` when it passed first. Errors other than

@@ -4,19 +4,20 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use workcell::{ObjectKind, Workcell, WorkcellConfig};
+use workcell::{Workcell, WorkcellConfig};
 
+use super::args::{HandArgs, ObjectArgs};
 use crate::render::{Camera, Frame, Offscreen};
 
 /// Arguments of `taskman render`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The hand: `builtin:dlr_hit_hand` or a URDF file.
-    #[arg(long, default_value = "builtin:dlr_hit_hand")]
-    pub hand: String,
-    /// The object in front of the hand, on its tray at the hand's grasp site.
-    #[arg(long, value_enum, default_value_t = ObjectKind::Box)]
-    pub object: ObjectKind,
+    /// The hand.
+    #[command(flatten)]
+    pub hand: HandArgs,
+    /// The object.
+    #[command(flatten)]
+    pub object: ObjectArgs,
     /// Image width (pixels).
     #[arg(long, default_value_t = 1280)]
     pub width: u32,
@@ -49,20 +50,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         anyhow::bail!("--settle {} outside 0..=60 s", args.settle);
     }
     let mut cell = Workcell::new(WorkcellConfig {
-        hand: args.hand.clone(),
-        object: args.object,
-        ..WorkcellConfig::default()
+        object: args.object.object,
+        ..args.hand.workcell()
     })
-    .with_context(|| format!("--hand {}", args.hand))?;
+    .with_context(|| args.hand.context())?;
     let Some(sim) = cell.sim_mut() else {
-        anyhow::bail!("--hand {}: no simulation to render", args.hand);
+        anyhow::bail!("{}: no simulation to render", args.hand.context());
     };
     sim.step_n((args.settle / 0.001).round() as usize, 0.001);
     let Some(sim) = cell.sim() else {
-        anyhow::bail!("--hand {}: no simulation to render", args.hand);
+        anyhow::bail!("{}: no simulation to render", args.hand.context());
     };
     let frame = Frame::from_sim(sim, cell.site());
-    let camera = if args.hand == "builtin:dlr_hit_hand" {
+    let camera = if args.hand.is_builtin() {
         Camera::default()
     } else {
         frame.bounds().map_or_else(Camera::default, |(lo, hi)| {

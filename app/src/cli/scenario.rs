@@ -4,8 +4,11 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
+use handyman::glove::TraceFormat;
 use tasklib::FingerMode;
-use workcell::{Gravity, ObjectKind, Workcell, WorkcellConfig};
+use workcell::{Gravity, Workcell, WorkcellConfig};
+
+use super::args::{HandArgs, ObjectArgs};
 
 use super::progress::{Progress, Unit};
 use crate::master_side::InProcess;
@@ -15,16 +18,14 @@ use crate::scenario::{
 
 /// Arguments of `taskman scenario`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(after_long_help = crate::scenario::measure::SUCCESS_RULE)]
 pub struct Args {
-    /// Hand: `builtin:dlr_hit_hand` or a URDF path (any other hand runs the generic adapter).
-    #[arg(long, default_value = engine::builtin::DEFAULT_HAND)]
-    pub hand: String,
-    /// TOML overrides for the generic adapter (finger chains, tips, thumb, palm frame).
-    #[arg(long)]
-    pub hand_toml: Option<PathBuf>,
+    /// The hand.
+    #[command(flatten)]
+    pub hand: HandArgs,
     /// The object.
-    #[arg(long, value_enum, default_value_t = ObjectKind::Box)]
-    pub object: ObjectKind,
+    #[command(flatten)]
+    pub object: ObjectArgs,
     /// Whether objects weigh (the pistol-grip tool is held without gravity either way).
     #[arg(long, value_enum, default_value_t = Gravity::On)]
     pub gravity: Gravity,
@@ -34,6 +35,10 @@ pub struct Args {
     /// A glove trace (CSV or CyberGlove text) run through HandyMan → master → wire → slave.
     #[arg(long, conflicts_with = "synthetic")]
     pub glove: Option<PathBuf>,
+    /// The `--glove` trace's format (`csv` or `virtualhand`); by default chosen from the
+    /// extension.
+    #[arg(long, requires = "glove", value_parser = super::recognize::parse_format)]
+    pub format: Option<TraceFormat>,
     /// The synthetic operator with this seed performs `--script` through the whole chain.
     #[arg(long)]
     pub synthetic: Option<u64>,
@@ -79,19 +84,18 @@ fn first_mode(codes: &str) -> Option<FingerMode> {
 impl Args {
     fn workcell(&self, mode: FingerMode) -> anyhow::Result<Workcell> {
         Workcell::new(WorkcellConfig {
-            hand: self.hand.clone(),
-            hand_toml: self.hand_toml.clone(),
-            object: self.object,
+            object: self.object.object,
             mode,
             gravity: self.gravity,
             object_feedback: !self.open_loop,
-            ..WorkcellConfig::default()
+            ..self.hand.workcell()
         })
-        .with_context(|| format!("--hand {}", self.hand))
+        .with_context(|| self.hand.context())
     }
 }
 
-/// Runs `taskman scenario`; fails (non-zero exit) when a task fails.
+/// Runs `taskman scenario`; fails (non-zero exit) when a task fails (the rule:
+/// [`crate::scenario::measure::SUCCESS_RULE`]).
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let results = if let Some(list) = &args.tasks {
         let steps = parse_tasks(list)?;
@@ -103,7 +107,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         run_steps(&mut direct, &steps)
     } else {
         let (trace, codes) = if let Some(path) = &args.glove {
-            let t = handyman::glove::load_trace(path, None)
+            let t = super::recognize::load_trace_arg(path, args.format)
                 .with_context(|| format!("--glove {}", path.display()))?;
             (t, String::new())
         } else if let Some(seed) = args.synthetic {
@@ -150,21 +154,37 @@ fn print_results(results: &[TaskResult], json: bool) -> anyhow::Result<()> {
 
 fn print_table(results: &[TaskResult]) {
     println!(
-        "{:<12} {:>7} {:>10} {:>10} {:>11} {:>8}  note",
-        "task", "success", "commanded", "achieved", "unintended", "dropped"
+        "{:<12} {:>7} {:>10} {:>10} {:>7} {:>5} {:>11} {:>7}  note",
+        "task", "success", "commanded", "achieved", "reached", "limit", "unintended", "dropped"
     );
+    let yes_no = |b: bool| if b { "yes" } else { "no" };
     for r in results {
+        let success = if r.applicable {
+            yes_no(r.success)
+        } else {
+            "n/a"
+        };
+        let reached = r
+            .reached
+            .map_or_else(|| "-".to_string(), |x| format!("{:.0} %", x * 100.0));
+        let limit = if r.unit.is_empty() {
+            "-"
+        } else {
+            yes_no(r.workspace_limit)
+        };
         println!(
-            "{:<12} {:>7} {:>7.1} {:<3}{:>7.1} {:<3}{:>8.2} {:<3}{:>7}  {}",
+            "{:<12} {:>7} {:>7.1} {:<3}{:>7.1} {:<3}{:>7} {:>5} {:>8.2} {:<3}{:>7}  {}",
             r.task,
-            r.success,
+            success,
             r.commanded,
             r.unit,
             r.achieved,
             r.unit,
+            reached,
+            limit,
             r.unintended,
             r.unit,
-            r.dropped,
+            yes_no(r.dropped),
             r.note.as_deref().unwrap_or("")
         );
     }

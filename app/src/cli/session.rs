@@ -37,7 +37,7 @@ pub fn session_script(spec: &str, seed: u64) -> anyhow::Result<(Script, Syntheti
                     .filter(|f: &f32| *f > 0.0 && *f <= 2.0)
                     .with_context(|| {
                         format!(
-                            "--script: step {step:?}: the amplitude after `*` must be in (0, 2]"
+                            "--script: step `{step}`: the amplitude after `*` must be in (0, 2]"
                         )
                     })?;
                 (c, f)
@@ -46,7 +46,7 @@ pub fn session_script(spec: &str, seed: u64) -> anyhow::Result<(Script, Syntheti
         };
         let g: Gesture = code
             .parse()
-            .with_context(|| format!("--script: step {step:?}"))?;
+            .with_context(|| format!("--script: step `{step}`"))?;
         match g {
             Gesture::Manipulate { mode, manip } => {
                 // Out by `fraction` of the operator's full stroke, and back.

@@ -15,8 +15,9 @@ use anyhow::{Context, bail};
 use serde::Serialize;
 use tasklib::effector::EndEffector;
 use tasklib::link::{LinkKey, SlaveLinkConfig};
-use workcell::{CONTROL_PERIOD, Gravity, ObjectKind, ObjectStatus, Workcell, WorkcellConfig};
+use workcell::{CONTROL_PERIOD, Gravity, ObjectStatus, Workcell, WorkcellConfig};
 
+use super::args::{HandArgs, ObjectArgs};
 use super::net::{self, r3};
 use crate::slave_side::SlaveSide;
 
@@ -27,12 +28,12 @@ pub struct Args {
     /// printed says which).
     #[arg(long)]
     pub listen: String,
-    /// The hand: `builtin:dlr_hit_hand` or a URDF file (generic adapter).
-    #[arg(long, default_value = engine::builtin::DEFAULT_HAND)]
-    pub hand: String,
-    /// The object in the simulated output.
-    #[arg(long, value_enum, default_value_t = ObjectKind::Box)]
-    pub object: ObjectKind,
+    /// The hand.
+    #[command(flatten)]
+    pub hand: HandArgs,
+    /// The object (in the simulated output).
+    #[command(flatten)]
+    pub object: ObjectArgs,
     /// Where joint commands go: `sim`, `udp-joints:ADDR:PORT` or `dynamixel:/dev/PORT`.
     #[arg(long, default_value = "sim")]
     pub output: String,
@@ -106,18 +107,17 @@ struct Status<'a> {
 /// The workcell `--output` names: the simulation, or a real hand's driver.
 fn workcell(args: &Args) -> anyhow::Result<Workcell> {
     let config = WorkcellConfig {
-        hand: args.hand.clone(),
-        object: args.object,
+        object: args.object.object,
         gravity: args.gravity,
         object_feedback: !args.open_loop,
-        ..WorkcellConfig::default()
+        ..args.hand.workcell()
     };
     let o = args.output.as_str();
     if o == "sim" {
-        return Workcell::new(config).with_context(|| format!("--hand {}", args.hand));
+        return Workcell::new(config).with_context(|| args.hand.context());
     }
-    let model = engine::builtin::load_hand(&args.hand, &Default::default())
-        .with_context(|| format!("--hand {}", args.hand))?;
+    let model = engine::builtin::load_hand(&args.hand.hand, &Default::default())
+        .with_context(|| args.hand.context())?;
     // The hand's commanded joints, in the order the adapter sends them.
     let sim = engine::Sim::new(&model, &engine::SimConfig::default())?;
     let joints = sim.dof_info().to_vec();
@@ -149,7 +149,7 @@ fn workcell(args: &Args) -> anyhow::Result<Workcell> {
             config,
         )?)
     } else {
-        bail!("--output {o:?}: expected sim, udp-joints:ADDR:PORT or dynamixel:/dev/PORT")
+        bail!("--output `{o}`: expected sim, udp-joints:ADDR:PORT or dynamixel:/dev/PORT")
     };
     Ok(Workcell::with_effector(config, effector)?)
 }
@@ -176,7 +176,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let local = socket.local_addr()?;
     net::json_line(&serde_json::json!({
         "event": "listening", "addr": local.to_string(), "keyed": keyed,
-        "hand": args.hand, "output": args.output,
+        "hand": args.hand.hand, "output": args.output,
     }))?;
     let mut side = SlaveSide::new(
         cell,

@@ -1,25 +1,27 @@
 //! `taskman` / `taskman window`: the trainer window on the built-in DLR/HIT Hand II with the
 //! synthetic operator as input and the simulated hand as output.
 
+use std::path::Path;
+
 use anyhow::Context;
 
+use super::args::{HandArgs, ObjectArgs};
 use crate::render::{Camera, Frame};
-use crate::trainer::{ObjectKind, Trainer, TrainerConfig};
+use crate::trainer::{Trainer, TrainerConfig};
 use crate::ui::TrainerApp;
 
 /// Arguments of `taskman window`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
-    /// The hand: `builtin:dlr_hit_hand` (its own adapter) or a URDF file (the generic
-    /// adapter).
-    #[arg(long, default_value = "builtin:dlr_hit_hand")]
-    pub hand: String,
+    /// The hand.
+    #[command(flatten)]
+    pub hand: HandArgs,
     /// Synthetic operator seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// The object in front of the hand, on its tray at the hand's grasp site.
-    #[arg(long, value_enum, default_value_t = ObjectKind::Box)]
-    pub object: ObjectKind,
+    /// The object.
+    #[command(flatten)]
+    pub object: ObjectArgs,
     /// Window width (logical pixels).
     #[arg(long, default_value_t = 1280.0)]
     pub width: f32,
@@ -49,9 +51,9 @@ pub struct Args {
 impl Default for Args {
     fn default() -> Self {
         Self {
-            hand: "builtin:dlr_hit_hand".into(),
+            hand: HandArgs::default(),
             seed: 1,
-            object: ObjectKind::Box,
+            object: ObjectArgs::default(),
             width: 1280.0,
             height: 720.0,
             frames: None,
@@ -74,12 +76,37 @@ const NO_DISPLAY_HINT: &str = "the trainer window needs a display (DISPLAY or WA
     is unset); run `taskman demo` for the terminal demo, or `taskman render --out scene.png` \
     for an off-screen image";
 
-/// Runs the subcommand.
+/// Why a screenshot cannot be written to `path`, before the window opens: its folder is
+/// missing or not a folder, or the path is a folder.
+fn screenshot_target_problem(path: &Path) -> Option<String> {
+    if path.is_dir() {
+        return Some(format!("{} is a folder, not a PNG file", path.display()));
+    }
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    match std::fs::metadata(folder) {
+        Ok(m) if m.is_dir() => None,
+        Ok(_) => Some(format!("{} is not a folder", folder.display())),
+        Err(e) => Some(format!("its folder {}: {e}", folder.display())),
+    }
+}
+
+/// Runs the subcommand; fails when a `--screenshot` was asked for and not written.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    if let Some(path) = &args.screenshot
+        && let Some(why) = screenshot_target_problem(path)
+    {
+        anyhow::bail!(
+            "--screenshot {}: cannot save the screenshot there: {why}",
+            path.display()
+        );
+    }
     if !display_available() {
         anyhow::bail!(NO_DISPLAY_HINT);
     }
-    let object = args.object;
+    let object = args.object.object;
     if !(args.width.is_finite()
         && args.height.is_finite()
         && args.width >= 320.0
@@ -88,16 +115,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         anyhow::bail!("window size {}×{} below 320×240", args.width, args.height);
     }
     let trainer = Trainer::with_hand(
-        &args.hand,
+        &args.hand.hand,
         TrainerConfig {
             seed: args.seed,
             object,
+            hand_toml: args.hand.hand_toml.clone(),
             ..TrainerConfig::default()
         },
     )
-    .with_context(|| format!("starting the trainer on {}", args.hand))?;
+    .with_context(|| format!("starting the trainer on {}", args.hand.context()))?;
     // The default camera suits the built-in hand; frame any other.
-    let camera = if args.hand == "builtin:dlr_hit_hand" {
+    let camera = if args.hand.is_builtin() {
         Camera::default()
     } else {
         trainer
@@ -122,6 +150,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let no_3d = args.no_3d;
     let training = args.training;
     let history = args.history.clone();
+    // A file older than this was not written by this window (with slack for file systems
+    // that keep coarse modification times).
+    let started = std::time::SystemTime::now()
+        .checked_sub(std::time::Duration::from_secs(2))
+        .unwrap_or(std::time::UNIX_EPOCH);
     eframe::run_native(
         "taskman",
         options,
@@ -149,5 +182,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }),
     )
     .map_err(|e| anyhow::anyhow!("{e}"))
-    .context("opening the trainer window (try `taskman demo` for the terminal demo)")
+    .context("opening the trainer window (try `taskman demo` for the terminal demo)")?;
+    // The window reports a failed save on standard error; the exit status says it too.
+    if let Some(path) = &args.screenshot {
+        let written = std::fs::metadata(path)
+            .and_then(|m| m.modified())
+            .is_ok_and(|t| t >= started);
+        if !written {
+            anyhow::bail!("--screenshot {}: no screenshot was saved", path.display());
+        }
+    }
+    Ok(())
 }

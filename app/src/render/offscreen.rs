@@ -109,7 +109,7 @@ impl Offscreen {
             required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
             ..Default::default()
         }))
-        .map_err(|e| Error::Gpu(format!("{} ({:?}): {e}", info.name, info.backend)))?;
+        .map_err(|e| Error::Gpu(format!("{} ({}): {e}", info.name, info.backend)))?;
         let renderer = SceneRenderer::new(&device);
         Ok(Self {
             device,
@@ -121,7 +121,7 @@ impl Offscreen {
 
     /// Name and backend of the adapter in use, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan)`.
     pub fn adapter_description(&self) -> String {
-        format!("{} ({:?})", self.info.name, self.info.backend)
+        format!("{} ({})", self.info.name, self.info.backend)
     }
 
     /// Renders `frame` seen by `camera` at `width` × `height` and reads it back.

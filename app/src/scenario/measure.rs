@@ -1,6 +1,19 @@
 //! How a scenario's tasks are judged: one [`TaskResult`] per task, measured from the object
 //! the workcell tracks — its motion in the task frame, whether the hand holds it, whether it
 //! was dropped.
+//!
+//! The success rule ([`SUCCESS_RULE`] says it in words for `taskman scenario --help`):
+//!
+//! - a grasp succeeds when the hand holds the object (a latched task frame); a release when
+//!   the hand is open again; a pistol task when the grip holds and the trigger is squeezed
+//!   (or released);
+//! - a manipulation succeeds when the object, still held, moved at least [`MIN_SHARE`] of the
+//!   commanded amount the right way (`reached` = achieved / commanded), or — when the adapter
+//!   reported that the command lay beyond the grasp's workspace (`workspace_limit`) — at
+//!   least [`LIMITED_ENOUGH`] (or [`MIN_SHARE`] of the command, if less); and the motion in
+//!   the other controlled DoF of its kind stays under [`MAX_UNINTENDED`] of the achieved
+//!   motion or under [`NOISE_FLOOR`];
+//! - a drop fails any task.
 
 use serde::Serialize;
 use tasklib::gesture::{Dof, Manipulation};
@@ -10,14 +23,24 @@ use workcell::{ObjectKind, Workcell};
 
 /// A manipulation succeeds when it moves at least this share of the commanded amount the
 /// right way…
-pub const MIN_SHARE: f32 = 0.5;
+pub const MIN_SHARE: f32 = 0.8;
 /// …and the largest motion in the other DoF is at most this share of it (or [`NOISE_FLOOR`]).
 pub const MAX_UNINTENDED: f32 = 0.1;
 /// Unintended motion below this (mm or deg) never fails a task.
 pub const NOISE_FLOOR: f32 = 0.5;
-/// In a glove-driven run the operator may command more than the grasp can reach: a
-/// manipulation episode that moves this far the right way (mm or deg) has done its job.
-pub const MOVED_ENOUGH: f32 = 3.0;
+/// A manipulation whose command lay beyond the grasp's workspace (the adapter reported the
+/// limit) has done what the hand can when it moved this far the right way (mm or deg).
+pub const LIMITED_ENOUGH: f32 = 3.0;
+
+/// The success rule in words (`taskman scenario --help`, docs).
+pub const SUCCESS_RULE: &str = "A grasp succeeds when the hand holds the object; a release \
+    when the hand is open again; a pistol task when the grip holds and the trigger is squeezed \
+    (or released). A manipulation succeeds when the object, still held, moved at least 80 % of \
+    the command the right way (the `reached` column: achieved / commanded) — or, when the \
+    adapter reported that the command lay beyond the grasp's workspace (`limit`), at least \
+    3 mm or 3° — and the largest motion in the other DoF of its kind is under 10 % of the \
+    achieved motion (or 0.5 mm / 0.5°). A drop fails any task. Any failed task makes the \
+    command exit with status 1.";
 
 /// The outcome of one task.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -30,6 +53,12 @@ pub struct TaskResult {
     pub achieved: f32,
     /// The commanded displacement (mm or deg; 0 for other tasks).
     pub commanded: f32,
+    /// `achieved / commanded` for a manipulation with a displacement commanded; `null`
+    /// otherwise.
+    pub reached: Option<f32>,
+    /// Whether the adapter reported during the task that the command lay beyond the grasp's
+    /// workspace (the fingers held the last reachable pose).
+    pub workspace_limit: bool,
     /// `mm`, `deg`, or empty.
     pub unit: &'static str,
     /// Largest motion in the other DoF of the same kind that the grasp controls (mm or deg).
@@ -63,6 +92,8 @@ impl TaskResult {
             success: false,
             achieved: 0.0,
             commanded: 0.0,
+            reached: None,
+            workspace_limit: false,
             unit: "",
             unintended: 0.0,
             unintended_other: 0.0,
@@ -97,20 +128,36 @@ pub fn tally(results: &[TaskResult]) -> (usize, usize) {
     (ok, applicable)
 }
 
-/// What the object's tracker counted when a task began, to tell what happened during it.
+/// What the object's tracker and the workcell counted when a task began, to tell what
+/// happened during it.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Watch {
     drops: u64,
     replaced: u64,
+    limited: u64,
 }
 
 impl Watch {
-    /// The tracker's counts in `cell` now.
+    /// The tracker's and the workcell's counts in `cell` now.
     pub fn start(cell: &Workcell) -> Self {
-        cell.object().map_or_else(Self::default, |o| Self {
-            drops: o.drops,
-            replaced: o.replaced,
-        })
+        let limited = cell.workspace_limited();
+        cell.object().map_or(
+            Self {
+                limited,
+                ..Self::default()
+            },
+            |o| Self {
+                drops: o.drops,
+                replaced: o.replaced,
+                limited,
+            },
+        )
+    }
+
+    /// Whether the adapter reported a target beyond the grasp's workspace since
+    /// [`Watch::start`].
+    pub fn hit_workspace_limit(&self, cell: &Workcell) -> bool {
+        cell.workspace_limited() > self.limited
     }
 
     /// Fills `r`'s `dropped`, `held` and `replaced` from `cell` now; a drop fails the task.
@@ -130,20 +177,22 @@ impl Watch {
 }
 
 /// Object motion `d` (the task frame's six DoF) of a `(mode, manip)` manipulation commanded
-/// `commanded`, split as [`TaskResult`] reports it; `enough` (mm or deg) is success even when
-/// under [`MIN_SHARE`] of the command. `held`: whether the hand still holds the object.
+/// `commanded`, split as [`TaskResult`] reports it and judged by the rule in the module
+/// docs. `held`: whether the hand still holds the object; `limited`: whether the adapter
+/// reported a target beyond the grasp's workspace during the task.
 pub fn manipulation(
     r: &mut TaskResult,
     (mode, manip): (FingerMode, Manipulation),
     commanded: f32,
-    enough: Option<f32>,
     d: [f32; 6],
     held: Option<bool>,
+    limited: bool,
 ) {
     let i = manip.dof.index();
     r.unit = manip.dof.unit();
     r.commanded = commanded;
     r.achieved = d[i];
+    r.workspace_limit = limited;
     for dof in Dof::ALL.into_iter().filter(|&k| k != manip.dof) {
         let v = d[dof.index()].abs();
         if dof.is_rotation() != manip.dof.is_rotation() {
@@ -163,17 +212,36 @@ pub fn manipulation(
         });
         return;
     }
+    // Both signed by the direction: `reached` is negative when the object went the wrong way.
+    let reached = r.achieved / commanded;
+    r.reached = Some(reached);
     let share = MIN_SHARE * commanded.abs();
-    let needed = enough.map_or(share, |e| e.min(share)).max(f32::EPSILON);
-    let right_way = r.achieved * manip.dir.sign() >= needed;
+    let needed = if limited {
+        LIMITED_ENOUGH.min(share)
+    } else {
+        share
+    };
+    let right_way = r.achieved * commanded.signum() >= needed.max(f32::EPSILON);
     let clean = r.unintended <= (MAX_UNINTENDED * r.achieved.abs()).max(NOISE_FLOOR);
     r.success = right_way && clean && holds;
+    let of = format!(
+        "reached {:.1} of {:.1} {} ({:.0} %)",
+        r.achieved,
+        commanded,
+        r.unit,
+        reached * 100.0
+    );
     if !holds {
         r.note = Some("the hand no longer holds the object".into());
+    } else if !right_way && limited {
+        r.note = Some(format!(
+            "{of}: the grasp's workspace ended before {needed:.1} {}",
+            r.unit
+        ));
     } else if !right_way {
         r.note = Some(format!(
-            "moved {:.1} {} of the {:.1} commanded",
-            r.achieved, r.unit, commanded
+            "{of}, under {:.0} %, and the adapter reported no workspace limit",
+            MIN_SHARE * 100.0
         ));
     } else if !clean {
         r.note = Some(format!(
@@ -183,6 +251,8 @@ pub fn manipulation(
             MAX_UNINTENDED * 100.0,
             r.achieved.abs()
         ));
+    } else if reached < MIN_SHARE {
+        r.note = Some(format!("{of}: the grasp's workspace ends there"));
     }
 }
 
@@ -229,6 +299,47 @@ mod tests {
             r.note.as_deref().unwrap().contains("no task frame"),
             "{r:?}"
         );
+    }
+
+    fn judged(achieved: f32, limited: bool) -> TaskResult {
+        let mut r = TaskResult::new("3:XTP".parse::<Gesture>().unwrap());
+        let mut d = [0.0; 6];
+        d[Dof::XT.index()] = achieved;
+        let manip = "XTP".parse::<Manipulation>().unwrap();
+        super::manipulation(
+            &mut r,
+            (FingerMode::Three, manip),
+            10.0,
+            d,
+            Some(true),
+            limited,
+        );
+        r
+    }
+
+    #[test]
+    fn reaching_under_80_percent_without_a_limit_fails_and_says_so() {
+        let r = judged(5.4, false);
+        assert!(!r.success, "{r:?}");
+        assert_eq!(r.reached, Some(0.54));
+        assert!(!r.workspace_limit);
+        let note = r.note.unwrap();
+        assert!(note.contains("reached 5.4 of 10.0 mm (54 %)"), "{note}");
+        assert!(note.contains("no workspace limit"), "{note}");
+        assert!(judged(8.1, false).success);
+    }
+
+    #[test]
+    fn a_reported_workspace_limit_tells_a_short_move_from_a_failure() {
+        let r = judged(5.4, true);
+        assert!(r.success, "{r:?}");
+        assert!(r.workspace_limit);
+        assert!(r.note.unwrap().contains("workspace ends there"));
+        let r = judged(1.0, true);
+        assert!(!r.success, "1 mm is not a move: {r:?}");
+        assert!(r.note.unwrap().contains("workspace ended before 3.0 mm"));
+        let r = judged(-6.0, true);
+        assert!(!r.success, "the wrong way never succeeds: {r:?}");
     }
 
     #[test]

@@ -13,7 +13,7 @@ use tasklib::{FingerMode, Gesture};
 use workcell::{CONTROL_PERIOD, Workcell};
 
 use super::direct::DirectSlave;
-use super::measure::{self, MOVED_ENOUGH, TaskResult, Watch};
+use super::measure::{self, TaskResult, Watch};
 use super::steps::TaskStep;
 use crate::error::Result;
 use crate::master_side::{InProcess, MasterSide};
@@ -182,6 +182,7 @@ fn run_manipulation(
 ) -> Result<()> {
     let frame = d.cell().task_frame();
     let start = d.cell().object_pose();
+    let watch = Watch::start(d.cell());
     let base = d.slave().target(manip.dof);
     let state = SlaveState::Manipulate { mode, manip };
     let ramp = cycles(amount.abs() / RAMP_RATE);
@@ -198,7 +199,8 @@ fn run_manipulation(
     };
     let moved = frame.displacement_of(end * start.inverse());
     let held = d.cell().object().map(|o| o.held);
-    measure::manipulation(r, (mode, manip), amount, None, moved, held);
+    let limited = watch.hit_workspace_limit(d.cell());
+    measure::manipulation(r, (mode, manip), amount, moved, held, limited);
     Ok(())
 }
 
@@ -242,14 +244,8 @@ impl Episode {
                     (Some(frame), Some(start), Some(end)) => {
                         let d = frame.displacement_of(end * start.inverse());
                         let held = cell.object().map(|o| o.held);
-                        measure::manipulation(
-                            &mut r,
-                            (mode, manip),
-                            commanded,
-                            Some(MOVED_ENOUGH),
-                            d,
-                            held,
-                        );
+                        let limited = self.watch.hit_workspace_limit(cell);
+                        measure::manipulation(&mut r, (mode, manip), commanded, d, held, limited);
                     }
                     _ => measure::without_frame(&mut r, commanded, cell.object().map(|o| o.held)),
                 }

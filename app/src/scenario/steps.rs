@@ -9,6 +9,9 @@ use crate::error::{Error, Result};
 /// Commanded amount of a manipulation step without one (mm or degrees).
 pub const DEFAULT_AMOUNT: f32 = 10.0;
 
+/// The largest amount one manipulation step may command (mm or degrees).
+pub const MAX_AMOUNT: f32 = 3000.0;
+
 /// One step of a scenario: a task code and, for a manipulation, the commanded displacement.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TaskStep {
@@ -69,7 +72,8 @@ fn parse_step(s: &str) -> std::result::Result<TaskStep, String> {
         [c, a] if c.parse::<u8>().is_err() => (c.to_string(), Some(*a)),
         _ => (s.to_string(), None),
     };
-    let task: Gesture = code.parse().map_err(|e| format!("{e}"))?;
+    // The step is named by the caller: only the reason.
+    let task: Gesture = code.parse().map_err(|e: tasklib::ParseError| e.reason)?;
     let amount = match (task, amount) {
         (Gesture::Manipulate { manip, .. }, a) => {
             let magnitude = match a {
@@ -92,9 +96,14 @@ fn parse_amount(a: &str, manip: Manipulation) -> std::result::Result<f32, String
     let v: f32 = number
         .parse()
         .map_err(|_| format!("amount `{a}` is not a number of {unit}"))?;
-    if !(v.is_finite() && v > 0.0 && v <= 3000.0) {
+    if !(v.is_finite() && v > 0.0) {
         return Err(format!(
             "amount `{a}` must be a positive size (the direction is in the code)"
+        ));
+    }
+    if v > MAX_AMOUNT {
+        return Err(format!(
+            "amount `{a}` is more than a task list commands at once (at most {MAX_AMOUNT:.0} {unit})"
         ));
     }
     Ok(v)
@@ -124,6 +133,10 @@ mod tests {
             ("3:XTP:-4mm", "positive"),
             ("3:XTP:ymm", "not a number"),
             ("3:XTP:0mm", "positive"),
+            ("3:XTP:9999mm", "at most 3000 mm"),
+            ("GRASP4", "unknown grasp"),
+            ("XTP", "needs a finger mode, e.g. 3:XTP"),
+            ("9:XTP", "finger mode must be 2, 3 or 5"),
             ("WAVE", "step 1"),
             (" , ", "no tasks"),
         ] {

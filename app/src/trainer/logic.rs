@@ -37,6 +37,8 @@ pub struct TrainerConfig {
     pub log_s: f64,
     /// The object in front of the hand.
     pub object: ObjectKind,
+    /// TOML overriding the generic adapter's analysis of a URDF hand (`--hand-toml`).
+    pub hand_toml: Option<std::path::PathBuf>,
     /// Most physics steps one [`Trainer::step`] runs; simulated time beyond is skipped (so a
     /// stalled window cannot make the simulation spiral behind).
     pub max_sim_steps: usize,
@@ -50,6 +52,7 @@ impl Default for TrainerConfig {
             sim_dt: 0.001,
             log_s: 10.0,
             object: ObjectKind::Box,
+            hand_toml: None,
             max_sim_steps: 200,
         }
     }
@@ -279,9 +282,16 @@ impl Trainer {
 
     /// Replaces the hand with `spec` (`builtin:dlr_hit_hand` or a URDF path): its adapter,
     /// the object at its grasp site, a fresh slave (the master resynchronises), and the
-    /// analysis `taskman check-urdf` prints. On error the current hand stays.
+    /// analysis `taskman check-urdf` prints. On error the current hand stays. The
+    /// `--hand-toml` overrides belong to the hand they were given for: another hand opens
+    /// without them.
     pub fn open_hand(&mut self, spec: &str) -> Result<()> {
-        let (mut cell, findings) = workcell_for(spec, &self.cfg)?;
+        let mut cfg = self.cfg.clone();
+        if spec != self.hand {
+            cfg.hand_toml = None;
+        }
+        let (mut cell, findings) = workcell_for(spec, &cfg)?;
+        self.cfg = cfg;
         // Start the new simulation at the trainer's clock, so it is not run to catch up.
         cell.skip_to(self.time - self.sim_skipped);
         self.output.replace_local(cell);
@@ -469,11 +479,12 @@ fn workcell_for(
     cfg: &TrainerConfig,
 ) -> Result<(Workcell, Option<generic_urdf::HandAnalysis>)> {
     let model = engine::builtin::load_hand(spec, &Default::default())?;
-    let findings = generic_urdf::analyse_with_toml(&model, None).ok();
+    let findings = generic_urdf::analyse_with_toml(&model, cfg.hand_toml.as_deref()).ok();
     let cell = Workcell::with_model(
         model,
         WorkcellConfig {
             hand: spec.to_string(),
+            hand_toml: cfg.hand_toml.clone(),
             object: cfg.object,
             physics_dt: cfg.sim_dt,
             ..WorkcellConfig::default()

@@ -89,6 +89,9 @@ pub struct GraspStep {
     pub in_contact: u8,
     /// Largest fingertip target the IK missed this cycle (m; 0 before the latch).
     pub ik_error: f32,
+    /// Whether the displacement target was beyond the grasp's reach this cycle
+    /// ([`GraspController::saturated`]).
+    pub saturated: bool,
 }
 
 impl GraspStep {
@@ -99,6 +102,7 @@ impl GraspStep {
             assigned: self.assigned,
             in_contact: self.in_contact,
             ik_error_mm: self.ik_error * 1e3,
+            at_workspace_limit: self.saturated,
         }
     }
 }
@@ -442,6 +446,7 @@ impl GraspController {
             assigned: plan.fingers.len() as u8,
             in_contact: in_contact as u8,
             ik_error: self.ik_error,
+            saturated: a.saturated,
         };
         self.active = Some(a);
         Ok(step)

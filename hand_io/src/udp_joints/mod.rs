@@ -180,7 +180,7 @@ impl UdpJoints {
                 Ok(f) => {
                     self.health.dropped += 1;
                     self.health.last_error = Some(format!(
-                        "{:?} with {} joints and {} contact links (expected state, {} and {})",
+                        "{} with {} joints and {} contact links (expected a state report, {} and {})",
                         f.kind,
                         f.joints.len(),
                         f.contacts.len(),

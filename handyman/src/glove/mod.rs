@@ -55,7 +55,7 @@ impl TraceFormat {
 
     /// Guesses the format from the extension (case-insensitive): `.csv` is [`TraceFormat::Csv`],
     /// `.txt` and `.vh` are [`TraceFormat::VirtualHand`]. Anything else is an error that
-    /// suggests `--format`.
+    /// names the known extensions (a command with a format option adds its own hint).
     pub fn from_path(path: &Path) -> Result<TraceFormat> {
         let ext = path
             .extension()
@@ -71,7 +71,7 @@ impl TraceFormat {
                 };
                 Err(Error::Invalid(format!(
                     "{}: cannot tell the trace format from {what} (known: .csv → csv, \
-                     .txt/.vh → virtualhand); pass --format csv|virtualhand",
+                     .txt/.vh → virtualhand)",
                     path.display()
                 )))
             }
@@ -215,11 +215,12 @@ mod tests {
         let e = TraceFormat::from_path(Path::new("x.dat"))
             .unwrap_err()
             .to_string();
-        assert!(e.contains("--format") && e.contains(".dat"), "{e}");
+        assert!(e.contains(".dat") && e.contains(".csv → csv"), "{e}");
+        assert!(!e.contains("--"), "names no command-line flag: {e}");
         let e = TraceFormat::from_path(Path::new("noext"))
             .unwrap_err()
             .to_string();
-        assert!(e.contains("--format"), "{e}");
+        assert!(e.contains("without extension"), "{e}");
     }
 
     #[test]

@@ -248,7 +248,7 @@ impl Session<'_> {
                     {
                         update(self.shared, |s| {
                             s.error_replies += 1;
-                            s.last_error = Some(format!("reply to {c:?}: {}", e.describe()));
+                            s.last_error = Some(format!("reply to {c}: {}", e.describe()));
                         });
                         return Ok(());
                     }
@@ -263,8 +263,8 @@ impl Session<'_> {
         }
         update(self.shared, |s| {
             s.last_error = Some(format!(
-                "no reply to {c:?} within {:?}",
-                self.cfg.reply_timeout
+                "no reply to {c} within {} ms",
+                self.cfg.reply_timeout.as_millis()
             ));
         });
         Ok(())

@@ -20,6 +20,20 @@ pub enum Command {
     Period(u16, u16),
 }
 
+impl std::fmt::Display for Command {
+    /// The command as the glove's manual names it: "`G` (poll)", "`t 1 96` (sample period)".
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Command::Poll => f.write_str("`G` (poll)"),
+            Command::Stream => f.write_str("`S` (stream)"),
+            Command::Stop => f.write_str("^C (stop streaming)"),
+            Command::Timestamp(on) => write!(f, "`D {}` (timestamp)", u8::from(on)),
+            Command::StatusByte(on) => write!(f, "`U {}` (status byte)", u8::from(on)),
+            Command::Period(w1, w2) => write!(f, "`t {w1} {w2}` (sample period)"),
+        }
+    }
+}
+
 impl Command {
     /// The bytes sent for this command.
     pub fn encode(self) -> Vec<u8> {

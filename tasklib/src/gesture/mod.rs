@@ -152,22 +152,35 @@ impl Gesture {
             "TRIGSQ" => Gesture::Trigger(Trigger::Squeeze),
             "TRIGREL" => Gesture::Trigger(Trigger::Release),
             _ => {
+                let unknown = || {
+                    let what = if upper.starts_with("GRASP") {
+                        "unknown grasp (expected GRASP2, GRASP3, GRASP5 or GRASPPISTOL)"
+                    } else if upper.starts_with("FORM") {
+                        "unknown formation (expected FORM2 or FORM3)"
+                    } else if upper.starts_with("TRIG") {
+                        "unknown trigger gesture (expected TRIGSQ or TRIGREL)"
+                    } else {
+                        "unknown gesture code (expected STANDBY, FORM2, FORM3, GRASP2, GRASP3, \
+                         GRASP5, GRASPPISTOL, TRIGSQ, TRIGREL or MODE:XRN…ZTP)"
+                    };
+                    ParseError::new(t, what)
+                };
                 let (mode, code) = match upper.split_once(':') {
                     Some((m, c)) => (m.parse::<FingerMode>()?, c),
-                    None => (
-                        default_mode.ok_or_else(|| {
-                            ParseError::new(t, "a manipulation needs a finger mode, e.g. 3:XTP")
-                        })?,
-                        upper.as_str(),
-                    ),
+                    None => match default_mode {
+                        Some(m) => (m, upper.as_str()),
+                        // Only a manipulation code lacks its finger mode; anything else is
+                        // not a gesture at all.
+                        None if upper.parse::<Manipulation>().is_ok() => {
+                            return Err(ParseError::new(
+                                t,
+                                format!("a manipulation needs a finger mode, e.g. 3:{upper}"),
+                            ));
+                        }
+                        None => return Err(unknown()),
+                    },
                 };
-                let manip: Manipulation = code.parse().map_err(|_| {
-                    ParseError::new(
-                        t,
-                        "unknown gesture code (expected STANDBY, FORM2, FORM3, GRASP2, GRASP3, \
-                         GRASP5, GRASPPISTOL, TRIGSQ, TRIGREL or MODE:XRN…ZTP)",
-                    )
-                })?;
+                let manip: Manipulation = code.parse().map_err(|_| unknown())?;
                 Gesture::manipulate(mode, manip).ok_or_else(|| {
                     ParseError::new(t, "Z-rotate needs at least three fingers (no 2:ZR*)")
                 })?
