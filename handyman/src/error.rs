@@ -18,6 +18,67 @@ pub enum Error {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// A file holds more bytes than HandyMan reads (see [`crate::file::read_text`]).
+    #[error("{path}: the file is larger than {} (the limit for this kind of file); refusing to read it", human_bytes(*limit))]
+    FileTooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The limit (bytes).
+        limit: u64,
+    },
+    /// A text file is not valid UTF-8.
+    #[error("{path}: not a UTF-8 text file (invalid byte at offset {offset})")]
+    NotUtf8 {
+        /// The file.
+        path: PathBuf,
+        /// Byte offset of the first invalid byte.
+        offset: usize,
+    },
+    /// A trace holds more samples than [`crate::glove::MAX_TRACE_SAMPLES`].
+    #[error("{path}:{line}: the trace has more than {limit} samples (the limit); split it")]
+    TooManySamples {
+        /// The trace file.
+        path: PathBuf,
+        /// 1-based line of the first sample over the limit.
+        line: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// A trace spans more time than [`crate::glove::MAX_TRACE_SPAN_S`].
+    #[error(
+        "{path}:{line}: field `t`: the trace spans more than {limit_s} s (from t = {first} to t = {t}); split it"
+    )]
+    TraceTooLong {
+        /// The trace file.
+        path: PathBuf,
+        /// 1-based line of the first sample past the limit.
+        line: usize,
+        /// Time of the first sample.
+        first: f64,
+        /// Time of the sample past the limit.
+        t: f64,
+        /// The limit (s).
+        limit_s: f64,
+    },
+    /// A trace file holds no samples (empty, comments only, or a header without rows).
+    #[error("{path}: the trace holds no samples ({what})")]
+    NoSamples {
+        /// The trace file.
+        path: PathBuf,
+        /// What the file holds instead, e.g. `a header but no data rows`.
+        what: &'static str,
+    },
+    /// A glove sample's time is outside what the recognizer accepts (|t| ≤
+    /// [`crate::glove::MAX_ABS_TIME_S`]), e.g. from a live source.
+    #[error(
+        "glove sample time t = {t} s is outside ±{limit} s; timestamps that large lose sub-millisecond precision"
+    )]
+    TimeOutOfRange {
+        /// The sample's time.
+        t: f64,
+        /// The limit (s).
+        limit: f64,
+    },
     /// A line of an input file is malformed.
     #[error("{path}:{line}:{column}: {message}")]
     Format {
@@ -44,6 +105,17 @@ pub enum Error {
     /// The TaskMan state machines refused something (a start state, a gesture).
     #[error(transparent)]
     TaskMan(#[from] tasklib::Error),
+}
+
+/// `n` bytes as a short text (`256 MiB`, `1 MiB`, `12 bytes`).
+pub(crate) fn human_bytes(n: u64) -> String {
+    if n >= 1 << 20 && n.is_multiple_of(1 << 20) {
+        format!("{} MiB", n >> 20)
+    } else if n >= 1 << 10 && n.is_multiple_of(1 << 10) {
+        format!("{} KiB", n >> 10)
+    } else {
+        format!("{n} bytes")
+    }
 }
 
 /// Result alias of HandyMan.

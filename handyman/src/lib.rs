@@ -11,6 +11,7 @@
 //! the `tasklib` crate; nothing here touches physics or a window.
 
 pub mod error;
+pub mod file;
 pub mod glove;
 pub mod operator;
 pub mod poses;

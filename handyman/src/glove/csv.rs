@@ -7,14 +7,19 @@
 //! ```
 //!
 //! - The header is `t` followed by the 22 [`Sensor::NAMES`] in glove order, exactly (fields are
-//!   trimmed of surrounding spaces). More columns may follow; they are ignored, except the first
-//!   one named `label`, which becomes [`Trace::labels`] (empty fields give `""`).
-//! - `t` is in seconds, at any (even non-uniform) rate, and must not decrease; values are
-//!   canonical radians (see [`GloveSample`]). All numbers must be finite.
-//! - Every data row needs at least the 23 fields (and the `label` field when the header has
-//!   one); fields beyond the header are ignored.
-//! - Every problem is an [`Error::Format`] naming the file, the 1-based line and the 1-based
-//!   column (field) — nothing is skipped silently.
+//!   trimmed of surrounding spaces). More columns may follow; their values are ignored, except the
+//!   first one named `label`, which becomes [`Trace::labels`] (empty fields give `""`).
+//! - `t` is in seconds, at any (even non-uniform) rate, and must increase by at least 1 µs
+//!   from row to row ([`MIN_SAMPLE_STEP_S`]), within ±1e10 s; values are canonical radians
+//!   (see [`GloveSample`]). All numbers must be finite.
+//! - At most [`MAX_COLUMNS`] (256) columns; every data row has exactly as many fields as the
+//!   header (a missing or an extra field would shift the values after it, so either is an
+//!   error naming the line).
+//! - At least one data row; at most 10 million rows, 24 h and 256 MiB (see
+//!   [`crate::glove`]'s limits).
+//! - Every problem is an error naming the file, the 1-based line and the 1-based column
+//!   (field) where there is one ([`Error::Format`], [`Error::TooManySamples`],
+//!   [`Error::TraceTooLong`], [`Error::NoSamples`]) — nothing is skipped silently.
 //!
 //! The writer prints numbers with Rust's shortest round-trip formatting, so reading a written
 //! file gives back exactly the same `f64` times and `f32` values. Labels cannot contain `,` or
@@ -27,13 +32,18 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::glove::sample::{GloveSample, SENSORS, Sensor};
-use crate::glove::{Trace, format_error, read_text, strip_bom};
+use crate::glove::{
+    MAX_ABS_TIME_S, MIN_SAMPLE_STEP_S, Trace, TraceBudget, format_error, read_text, strip_bom,
+};
 
 /// Name of the optional label column.
 pub const LABEL_COLUMN: &str = "label";
 
 /// Number of mandatory columns: `t` and the 22 sensors.
 const FIXED_COLUMNS: usize = 1 + SENSORS;
+
+/// Most columns a header may have (the 23 fixed ones, `label` and extras).
+pub const MAX_COLUMNS: usize = 256;
 
 /// Parses CSV `text`; `origin` names the file in errors (use `<memory>` for in-memory input).
 pub fn parse_csv(text: &str, origin: &Path) -> Result<Trace> {
@@ -51,13 +61,15 @@ pub fn parse_csv(text: &str, origin: &Path) -> Result<Trace> {
             "no header line (expected `t,thumb_rotate,…`)",
         ));
     };
-    let label_col = parse_header(header, header_line, origin)?;
+    let (label_col, columns) = parse_header(header, header_line, origin)?;
 
     let mut samples = Vec::new();
     let mut labels = label_col.map(|_| Vec::new());
     let mut prev_t: Option<f64> = None;
+    let mut budget = TraceBudget::default();
     for (line_no, line) in lines {
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        // At most one field past the header's: a line of a million commas costs nothing.
+        let fields: Vec<&str> = line.split(',').take(columns + 1).map(str::trim).collect();
         if fields.len() < FIXED_COLUMNS {
             return Err(format_error(
                 origin,
@@ -69,17 +81,20 @@ pub fn parse_csv(text: &str, origin: &Path) -> Result<Trace> {
                 ),
             ));
         }
-        let t = parse_number::<f64>(fields[0], line_no, 1, "t", origin)?;
-        if let Some(p) = prev_t
-            && t < p
-        {
+        if fields.len() > columns {
             return Err(format_error(
                 origin,
                 line_no,
-                1,
-                format!("t = {t} is smaller than the previous row's t = {p}; t must not decrease"),
+                columns + 1,
+                format!(
+                    "row has more fields than the header's {columns} columns; extra field `{}`",
+                    fields[columns]
+                ),
             ));
         }
+        let t = parse_number::<f64>(fields[0], line_no, 1, "t", origin)?;
+        check_time(t, prev_t, line_no, origin)?;
+        budget.add(origin, line_no, t)?;
         prev_t = Some(t);
         let mut values = [0.0f32; SENSORS];
         for (i, v) in values.iter_mut().enumerate() {
@@ -101,8 +116,64 @@ pub fn parse_csv(text: &str, origin: &Path) -> Result<Trace> {
             };
             labels.push((*label).to_string());
         }
+        if fields.len() < columns {
+            return Err(format_error(
+                origin,
+                line_no,
+                fields.len() + 1,
+                format!(
+                    "row has {} fields but the header has {columns} columns",
+                    fields.len()
+                ),
+            ));
+        }
+    }
+    if samples.is_empty() {
+        return Err(Error::NoSamples {
+            path: origin.to_path_buf(),
+            what: "a header but no data rows",
+        });
     }
     Ok(Trace { samples, labels })
+}
+
+/// Checks a row's `t` against [`MAX_ABS_TIME_S`] and the previous row's `t`
+/// ([`MIN_SAMPLE_STEP_S`], allowing for the rounding of decimal times).
+fn check_time(t: f64, prev: Option<f64>, line: usize, origin: &Path) -> Result<()> {
+    if t.abs() > MAX_ABS_TIME_S {
+        return Err(format_error(
+            origin,
+            line,
+            1,
+            format!(
+                "`t`: {t} s is outside ±{MAX_ABS_TIME_S:e} s (times that large cannot resolve \
+                 the recognition cycle)"
+            ),
+        ));
+    }
+    let Some(p) = prev else { return Ok(()) };
+    let dt = t - p;
+    // Two ulps of slack for decimal rounding (`1.000001 - 1.0` is 0.99999… µs).
+    let slack = 4.0 * f64::EPSILON * t.abs().max(p.abs());
+    if t <= p || dt + slack < MIN_SAMPLE_STEP_S {
+        let what = if t < p {
+            "smaller than".to_string()
+        } else if t == p {
+            "equal to".to_string()
+        } else {
+            format!("only {dt:.3e} s after")
+        };
+        return Err(format_error(
+            origin,
+            line,
+            1,
+            format!(
+                "`t`: {t} is {what} the previous row's t = {p}; times must increase by at least \
+                 1 µs from row to row"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Reads a CSV trace file (see the module doc for the format).
@@ -250,9 +321,22 @@ fn is_skippable(line: &str) -> bool {
     l.is_empty() || l.starts_with('#')
 }
 
-/// Checks the header; returns the 0-based index of the `label` column, if any.
-fn parse_header(line: &str, line_no: usize, origin: &Path) -> Result<Option<usize>> {
-    let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+/// Checks the header; returns the 0-based index of the `label` column, if any, and the
+/// number of columns.
+fn parse_header(line: &str, line_no: usize, origin: &Path) -> Result<(Option<usize>, usize)> {
+    let fields: Vec<&str> = line
+        .split(',')
+        .take(MAX_COLUMNS + 1)
+        .map(str::trim)
+        .collect();
+    if fields.len() > MAX_COLUMNS {
+        return Err(format_error(
+            origin,
+            line_no,
+            MAX_COLUMNS + 1,
+            format!("header has more than {MAX_COLUMNS} columns"),
+        ));
+    }
     let expected = std::iter::once("t").chain(Sensor::NAMES);
     for (i, want) in expected.enumerate() {
         match fields.get(i) {
@@ -279,11 +363,12 @@ fn parse_header(line: &str, line_no: usize, origin: &Path) -> Result<Option<usiz
             }
         }
     }
-    Ok(fields
+    let label = fields
         .iter()
         .skip(FIXED_COLUMNS)
         .position(|f| *f == LABEL_COLUMN)
-        .map(|p| p + FIXED_COLUMNS))
+        .map(|p| p + FIXED_COLUMNS);
+    Ok((label, fields.len()))
 }
 
 /// Parses one finite number field.
@@ -422,12 +507,14 @@ mod tests {
         assert_eq!(tr.samples[1].t, 0.5);
         assert!((tr.samples[0].get(Sensor::WristYaw) - 2.1).abs() < 1e-6);
         assert_eq!(tr.labels, Some(vec!["fist".to_string(), String::new()]));
-        // Extra columns without a label column are just ignored; equal t is fine.
-        let text = format!("{},note\n{},a\n{},b\n", header(), row("1"), row("1"));
+        // Extra columns without a label column are just ignored.
+        let text = format!("{},note\n{},a\n{},b\n", header(), row("1"), row("1.5"));
         let tr = parse_csv(&text, mem()).unwrap();
         assert_eq!((tr.samples.len(), tr.labels), (2, None));
-        // Only a header: an empty trace.
-        assert!(parse_csv(&header(), mem()).unwrap().samples.is_empty());
+        // Only a header: no samples is an error, not an empty trace.
+        let e = parse_csv(&header(), mem()).unwrap_err();
+        assert!(matches!(e, Error::NoSamples { .. }), "{e:?}");
+        assert!(e.to_string().contains("no samples"), "{e}");
         // Labels with separators are sanitised on writing.
         let s = to_csv_string(&samples()[..1], Some(&["a,b\nc".to_string()]));
         assert_eq!(
@@ -503,7 +590,71 @@ mod tests {
     #[test]
     fn decreasing_t() {
         let text = format!("{}\n{}\n# c\n{}\n", header(), row("0.2"), row("0.1"));
-        expect_format(parse_csv(&text, mem()), 4, 1, "must not decrease");
+        expect_format(parse_csv(&text, mem()), 4, 1, "smaller than");
+    }
+
+    #[test]
+    fn equal_or_nanosecond_apart_times_are_refused() {
+        let text = format!("{}\n{}\n{}\n", header(), row("0.5"), row("0.5"));
+        expect_format(parse_csv(&text, mem()), 3, 1, "equal to");
+        let text = format!("{}\n{}\n{}\n", header(), row("0.5"), row("0.500000001"));
+        expect_format(parse_csv(&text, mem()), 3, 1, "at least 1 µs");
+        // Exactly 1 µs apart is fine, also where decimal rounding makes it 0.99999… µs.
+        let text = format!("{}\n{}\n{}\n", header(), row("1"), row("1.000001"));
+        assert_eq!(parse_csv(&text, mem()).unwrap().samples.len(), 2);
+        let text = format!(
+            "{}\n{}\n{}\n",
+            header(),
+            row("1700000000.000001"),
+            row("1700000000.000002")
+        );
+        assert_eq!(parse_csv(&text, mem()).unwrap().samples.len(), 2);
+    }
+
+    #[test]
+    fn huge_times_and_spans_are_refused() {
+        let text = format!("{}\n{}\n", header(), row("1e15"));
+        expect_format(parse_csv(&text, mem()), 2, 1, "outside");
+        let text = format!("{}\n{}\n{}\n", header(), row("0"), row("86400.5"));
+        let e = parse_csv(&text, mem()).unwrap_err();
+        assert!(matches!(e, Error::TraceTooLong { line: 3, .. }), "{e:?}");
+        assert!(e.to_string().starts_with("<memory>:3: field `t`"), "{e}");
+        let text = format!("{}\n{}\n{}\n", header(), row("0"), row("86400"));
+        assert!(parse_csv(&text, mem()).is_ok());
+    }
+
+    #[test]
+    fn extra_fields_are_refused() {
+        let text = format!("{}\n{},0.7\n", header(), row("0"));
+        expect_format(parse_csv(&text, mem()), 2, 24, "extra field `0.7`");
+        // A trailing comma is an extra (empty) field too.
+        let text = format!("{}\n{},\n", header(), row("0"));
+        expect_format(parse_csv(&text, mem()), 2, 24, "extra field");
+        // With extra header columns, rows need them all, and no more.
+        let text = format!("{},label,note\n{},a\n", header(), row("0"));
+        expect_format(parse_csv(&text, mem()), 2, 25, "header has 25 columns");
+        let text = format!("{},label,note\n{},a,b,c\n", header(), row("0"));
+        expect_format(parse_csv(&text, mem()), 2, 26, "extra field `c`");
+        // A row of a million commas is refused without splitting it all.
+        let text = format!("{}\n{}\n", header(), ",".repeat(1_000_000));
+        expect_format(parse_csv(&text, mem()), 2, 24, "extra field");
+        let text = format!("{}{}\n", header(), ",x".repeat(300));
+        expect_format(parse_csv(&text, mem()), 1, 257, "more than 256 columns");
+    }
+
+    #[test]
+    fn file_limits() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.csv");
+        fs::write(&p, format!("{}\n", header())).unwrap();
+        let e = read_csv(&p).unwrap_err();
+        assert!(matches!(e, Error::NoSamples { .. }), "{e:?}");
+        assert!(e.to_string().contains("t.csv"), "{e}");
+        if Path::new("/dev/zero").exists() {
+            let e = read_csv(Path::new("/dev/zero")).unwrap_err();
+            assert!(matches!(e, Error::FileTooLarge { .. }), "{e:?}");
+            assert!(e.to_string().contains("256 MiB"), "{e}");
+        }
     }
 
     #[test]

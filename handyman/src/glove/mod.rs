@@ -7,6 +7,19 @@
 //!   converted to the canonical convention on reading.
 //!
 //! [`load_trace`] reads either into a [`Trace`].
+//!
+//! # Limits
+//!
+//! Both readers refuse, with an error naming the file (and the line and field where there is
+//! one), what no real recording needs and what would make the recognizer misbehave:
+//! - files over [`MAX_TRACE_BYTES`] (256 MiB; only that much + 1 byte is read, so `/dev/zero`
+//!   or a FIFO is refused at once);
+//! - more than [`MAX_TRACE_SAMPLES`] samples (10 million) or a span over
+//!   [`MAX_TRACE_SPAN_S`] (24 h);
+//! - timestamps beyond ±[`MAX_ABS_TIME_S`] (1e10 s, i.e. Unix times work), and timestamps
+//!   that do not increase by at least [`MIN_SAMPLE_STEP_S`] (1 µs) from one row to the next
+//!   (equal or nearly equal times would collapse into one recognition cycle);
+//! - traces without samples.
 
 pub mod calibration;
 pub mod csv;
@@ -23,7 +36,53 @@ use crate::error::{Error, Result};
 use crate::glove::sample::GloveSample;
 use tasklib::ParseError;
 
-/// A loaded glove trace: samples in canonical radians with non-decreasing `t`.
+/// Largest trace file read (bytes): 256 MiB.
+pub const MAX_TRACE_BYTES: u64 = 256 << 20;
+/// Most samples a trace may hold: 10 million (about 14 h at 200 Hz).
+pub const MAX_TRACE_SAMPLES: usize = 10_000_000;
+/// Longest time a trace may span (s): 24 h.
+pub const MAX_TRACE_SPAN_S: f64 = 86_400.0;
+/// Smallest step between consecutive sample times (s): 1 µs (a 1 MHz glove).
+pub const MIN_SAMPLE_STEP_S: f64 = 1e-6;
+/// Largest magnitude of a sample time (s): 1e10 (≈ 317 years, so Unix times fit), where an
+/// `f64` still resolves 2 µs; beyond it the 40 ms recognition clock would stop advancing.
+pub const MAX_ABS_TIME_S: f64 = 1e10;
+
+/// Counts samples as a reader adds them and enforces [`MAX_TRACE_SAMPLES`] and
+/// [`MAX_TRACE_SPAN_S`].
+#[derive(Debug, Default)]
+pub(crate) struct TraceBudget {
+    first: Option<f64>,
+    count: usize,
+}
+
+impl TraceBudget {
+    /// Accounts for one more sample at time `t`, read from `line` of `origin`.
+    pub(crate) fn add(&mut self, origin: &Path, line: usize, t: f64) -> Result<()> {
+        if self.count >= MAX_TRACE_SAMPLES {
+            return Err(Error::TooManySamples {
+                path: origin.to_path_buf(),
+                line,
+                limit: MAX_TRACE_SAMPLES,
+            });
+        }
+        self.count += 1;
+        let first = *self.first.get_or_insert(t);
+        if t - first > MAX_TRACE_SPAN_S {
+            return Err(Error::TraceTooLong {
+                path: origin.to_path_buf(),
+                line,
+                first,
+                t,
+                limit_s: MAX_TRACE_SPAN_S,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A loaded glove trace: samples in canonical radians with strictly increasing `t` (see the
+/// limits in the module doc).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Trace {
     /// The samples, in file order.
@@ -117,12 +176,9 @@ pub fn load_trace(path: &Path, format: Option<TraceFormat>) -> Result<Trace> {
     }
 }
 
-/// Reads a whole text file, mapping failures to [`Error::Io`].
+/// Reads a whole trace file of at most [`MAX_TRACE_BYTES`] ([`crate::file::read_text`]).
 pub(crate) fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    crate::file::read_text(path, MAX_TRACE_BYTES)
 }
 
 /// Builds an [`Error::Format`] for `origin` at a 1-based `line` and `column`.
@@ -185,6 +241,24 @@ pub(crate) fn expect_format<T: std::fmt::Debug>(
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn budget_counts_samples_and_span() {
+        let p = Path::new("x.csv");
+        let mut b = TraceBudget {
+            first: Some(0.0),
+            count: MAX_TRACE_SAMPLES - 1,
+        };
+        b.add(p, 7, 1.0).unwrap();
+        let e = b.add(p, 8, 2.0).unwrap_err();
+        assert!(matches!(e, Error::TooManySamples { line: 8, .. }), "{e:?}");
+        assert!(e.to_string().starts_with("x.csv:8: "), "{e}");
+        let mut b = TraceBudget::default();
+        b.add(p, 1, 5.0).unwrap();
+        b.add(p, 2, 5.0 + MAX_TRACE_SPAN_S).unwrap();
+        let e = b.add(p, 3, 5.1 + MAX_TRACE_SPAN_S).unwrap_err();
+        assert!(matches!(e, Error::TraceTooLong { line: 3, .. }), "{e:?}");
+    }
 
     #[test]
     fn format_names_round_trip() {

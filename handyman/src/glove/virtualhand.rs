@@ -11,7 +11,9 @@
 //! ([`VIRTUALHAND_FPS`]); there are no timestamps, so frame `i` (0-based) gets `t = i / 24`.
 //! The reader also accepts `.` decimals, LF line ends and trailing empty lines; anything else
 //! (missing or extra values, non-numbers, `*` wildcards, empty lines inside) is an
-//! [`Error::Format`] naming line and column (the 1-based value index).
+//! [`Error::Format`] naming line and column (the 1-based value index). An empty recording is an
+//! error, and so is one over the trace limits of [`crate::glove`] (256 MiB; 24 h, i.e.
+//! 2,073,600 frames).
 //!
 //! # Sign convention
 //!
@@ -62,7 +64,7 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::glove::sample::{GloveSample, SENSORS, Sensor};
-use crate::glove::{format_error, read_text, strip_bom};
+use crate::glove::{TraceBudget, format_error, read_text, strip_bom};
 
 /// Frame rate of VirtualHandSharp recordings (frames per second).
 pub const VIRTUALHAND_FPS: f64 = 24.0;
@@ -87,26 +89,27 @@ pub fn to_canonical(vh: &[f32; SENSORS]) -> [f32; SENSORS] {
 /// with `t = frame / 24`.
 pub fn parse_virtualhand(text: &str, origin: &Path) -> Result<Vec<GloveSample>> {
     let body = strip_bom(text);
-    let lines: Vec<&str> = body
-        .split('\n')
-        .map(|l| l.strip_suffix('\r').unwrap_or(l))
-        .collect();
-    // Trailing empty lines (the final line end) are fine; empty lines inside are not.
-    let used = lines
-        .iter()
-        .rposition(|l| !l.trim().is_empty())
-        .map_or(0, |p| p + 1);
-    let mut samples = Vec::with_capacity(used);
-    for (i, line) in lines[..used].iter().enumerate() {
+    let lines = body.split('\n').map(|l| l.strip_suffix('\r').unwrap_or(l));
+    let mut samples = Vec::new();
+    let mut budget = TraceBudget::default();
+    // Trailing empty lines (the final line end) are fine; empty lines inside are not, so an
+    // empty line is an error once a frame follows it.
+    let mut empty_since: Option<usize> = None;
+    for (i, line) in lines.enumerate() {
         let line_no = i + 1;
         if line.trim().is_empty() {
+            empty_since.get_or_insert(line_no);
+            continue;
+        }
+        if let Some(empty) = empty_since {
             return Err(format_error(
                 origin,
-                line_no,
+                empty,
                 0,
                 "empty line inside the recording",
             ));
         }
+        budget.add(origin, line_no, i as f64 / VIRTUALHAND_FPS)?;
         let mut raw = [0.0f32; SENSORS];
         let mut count = 0;
         for (j, field) in line.split(':').enumerate() {
@@ -140,6 +143,12 @@ pub fn parse_virtualhand(text: &str, origin: &Path) -> Result<Vec<GloveSample>> 
         samples.push(GloveSample {
             t: i as f64 / VIRTUALHAND_FPS,
             values: to_canonical(&raw),
+        });
+    }
+    if samples.is_empty() {
+        return Err(Error::NoSamples {
+            path: origin.to_path_buf(),
+            what: "an empty recording",
         });
     }
     Ok(samples)
@@ -206,6 +215,13 @@ mod tests {
         // Point decimals and LF are accepted too.
         let s = parse_virtualhand(&frame(1.5).replace(',', "."), mem()).unwrap();
         assert_eq!(s[0].get(Sensor::IndexMcp), -1.5);
+    }
+
+    #[test]
+    fn a_file_of_line_ends_is_refused_without_a_line_table() {
+        // 10 million empty lines: no samples (and no 160 MB table of lines on the way).
+        let e = parse_virtualhand(&"\n".repeat(10_000_000), mem()).unwrap_err();
+        assert!(matches!(e, Error::NoSamples { .. }), "{e:?}");
     }
 
     #[test]
@@ -313,6 +329,10 @@ mod tests {
         expect_format(parse_virtualhand(&text, mem()), 2, 0, "empty line");
         let empty_field = good.replacen("0,5", "", 1);
         expect_format(parse_virtualhand(&empty_field, mem()), 1, 1, "empty");
-        assert!(parse_virtualhand("", mem()).unwrap().is_empty());
+        for empty in ["", "\r\n\n", "\u{feff}"] {
+            let e = parse_virtualhand(empty, mem()).unwrap_err();
+            assert!(matches!(e, Error::NoSamples { .. }), "{e:?}");
+            assert!(e.to_string().contains("no samples"), "{e}");
+        }
     }
 }

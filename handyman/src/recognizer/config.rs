@@ -107,12 +107,10 @@ impl Default for HandymanConfig {
 }
 
 impl HandymanConfig {
-    /// Reads and validates a TOML file; missing fields take their defaults.
+    /// Reads and validates a TOML file (at most [`crate::file::MAX_CONFIG_BYTES`]); missing
+    /// fields take their defaults.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::file::read_text(path, crate::file::MAX_CONFIG_BYTES)?;
         Self::from_toml(&text, path)
     }
 

@@ -31,6 +31,7 @@ pub use pipeline::{CycleReport, Pipeline};
 use serde::Serialize;
 
 use crate::error::{Error, Result};
+use crate::glove::MAX_ABS_TIME_S;
 use crate::glove::sample::{GloveSample, PaperSensor, Sensor};
 use rates::{CycleInput, Resampler};
 use robust::{Decision, Robust};
@@ -135,13 +136,20 @@ impl Recognizer {
     }
 
     /// Validates and resamples one glove sample, appending completed cycles to `out`.
-    /// A non-finite value or a timestamp going backwards is an error and changes nothing.
+    /// A non-finite value, a time beyond ±[`MAX_ABS_TIME_S`] or a timestamp going backwards is
+    /// an error and changes nothing.
     pub fn push(&mut self, s: &GloveSample, out: &mut Vec<CycleInput>) -> Result<()> {
         if !s.t.is_finite() {
             return Err(Error::Invalid(format!(
                 "glove sample time {} is not finite",
                 s.t
             )));
+        }
+        if s.t.abs() > MAX_ABS_TIME_S {
+            return Err(Error::TimeOutOfRange {
+                t: s.t,
+                limit: MAX_ABS_TIME_S,
+            });
         }
         if let Some((i, v)) = s.values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(Error::Invalid(format!(

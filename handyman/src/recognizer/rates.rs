@@ -81,7 +81,14 @@ impl Resampler {
         let mut next = self.next_cycle.unwrap_or(f.t);
         while next <= newest {
             out.push(self.cycle_at(next));
-            next += self.cycle;
+            let after = next + self.cycle;
+            if after <= next {
+                // `t` so large that a cycle no longer advances the clock (the recognizer
+                // refuses such times): one cycle, never an endless loop.
+                next = f64::INFINITY;
+                break;
+            }
+            next = after;
         }
         self.next_cycle = Some(next);
     }
@@ -210,6 +217,24 @@ mod tests {
             let dt: Vec<f64> = out.windows(2).map(|w| w[1].t - w[0].t).collect();
             assert!(dt.iter().all(|d| (d - 0.04).abs() < 1e-9));
         }
+    }
+
+    #[test]
+    fn huge_times_give_bounded_output() {
+        // At 1e15 s one f64 step is 0.125 s: `t + 0.04` is `t`. One cycle, not an endless loop.
+        let mut r = Resampler::new(0.04, 0.12, 0.25);
+        let mut out = Vec::new();
+        r.push(GloveSample::uniform(1e15, 0.0), &mut out);
+        r.push(GloveSample::uniform(1e15 + 1.0, 0.0), &mut out);
+        assert!(out.len() <= 2, "{}", out.len());
+        // The recognizer refuses such times with an error that says why.
+        let mut rec = crate::Recognizer::new(crate::HandymanConfig::default()).unwrap();
+        let e = rec
+            .push(&GloveSample::uniform(1e15, 0.0), &mut Vec::new())
+            .unwrap_err();
+        assert!(matches!(e, crate::Error::TimeOutOfRange { .. }), "{e:?}");
+        rec.push(&GloveSample::uniform(1.7e9, 0.0), &mut Vec::new())
+            .unwrap();
     }
 
     #[test]
