@@ -23,6 +23,11 @@ use crate::world::{TAG_HAND, World, hand_groups};
 
 /// Fallback density for links without inertia (kg/m³): water.
 pub const FALLBACK_DENSITY: f32 = 1000.0;
+/// Most movable joints in one multibody (a chain hanging off the palm, with the chains it is
+/// mimic-coupled to). A finger has 3–5, an arm carrying a hand some 30; Rapier keeps a
+/// Jacobian per link over all joints of its multibody, so memory grows with the square of this
+/// number and a longer chain is refused ([`Error::ChainTooLong`]).
+pub const MAX_MULTIBODY_DOFS: usize = 128;
 /// Smallest mass any link gets (kg).
 pub const MIN_LINK_MASS: f32 = 0.001;
 
@@ -275,13 +280,21 @@ pub(crate) fn build_hand(
         RigidBodyType::Fixed
     };
     let mut body_of: HashMap<usize, RigidBodyHandle> = HashMap::new();
+    // The links of each body in link order (one pass: linear in the links, where filtering
+    // all links per body is quadratic); summed as before, so the result is bit-identical.
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); nl];
+    for (k, &o) in owner.iter().enumerate() {
+        if let Some(m) = members.get_mut(o) {
+            m.push(k);
+        }
+    }
     for &l in &order {
         if owner[l] != l {
             continue;
         }
-        let mass: MassProperties = (0..nl)
-            .filter(|&k| owner[k] == l)
-            .map(|k| link_mass(&model.links[k]).transform_by(&in_body[k]))
+        let mass: MassProperties = members[l]
+            .iter()
+            .map(|&k| link_mass(&model.links[k]).transform_by(&in_body[k]))
             .sum();
         let builder = if l == root {
             RigidBodyBuilder::new(fixed_type)
@@ -322,18 +335,19 @@ pub(crate) fn build_hand(
             sensing_links.push(l);
         }
     }
-    // Group palm chains: chain id = the palm-child link at the top of each body's chain.
-    let chain_of = |mut l: usize| -> usize {
-        loop {
-            let j = model.links[l].parent_joint;
-            let Some(j) = j else { return l };
-            let p = model.joints[j].parent;
-            if owner[p] == root {
-                return owner[l];
+    // Group palm chains: chain id = the palm-child link at the top of each body's chain,
+    // computed parents first (linear, where walking up from every link is quadratic).
+    let mut chain = vec![usize::MAX; nl];
+    for &l in &order {
+        chain[l] = match model.links[l].parent_joint {
+            None => l,
+            Some(j) => {
+                let p = model.joints[j].parent;
+                if owner[p] == root { owner[l] } else { chain[p] }
             }
-            l = p;
-        }
-    };
+        };
+    }
+    let chain_of = |l: usize| -> usize { chain[l] };
     let mut group: HashMap<usize, usize> = HashMap::new(); // chain → representative chain
     fn find(g: &mut HashMap<usize, usize>, x: usize) -> usize {
         let mut r = x;
@@ -359,6 +373,27 @@ pub(crate) fn build_hand(
             if a != b {
                 group.insert(a.max(b), a.min(b));
             }
+        }
+    }
+    // Rapier's multibody memory grows with the square of its joints: bound each group.
+    let mut dofs: HashMap<usize, usize> = HashMap::new();
+    for &l in &order {
+        let Some(j) = model.links[l].parent_joint else {
+            continue;
+        };
+        if !is_articulated(j) {
+            continue;
+        }
+        let g = find(&mut group, chain_of(l));
+        let n = dofs.entry(g).or_insert(0);
+        *n += 1;
+        if *n > MAX_MULTIBODY_DOFS {
+            return Err(Error::ChainTooLong {
+                path: model.source.clone(),
+                link: model.links[l].name.clone(),
+                dofs: *n,
+                limit: MAX_MULTIBODY_DOFS,
+            });
         }
     }
     // One mount body per group.

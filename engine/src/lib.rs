@@ -33,6 +33,7 @@ pub mod control;
 pub mod debug_draw;
 mod effector;
 pub mod error;
+pub mod file;
 pub mod hand;
 pub mod kinematics;
 pub mod model;

@@ -87,12 +87,11 @@ impl Overrides {
         Ok(o)
     }
 
-    /// Reads and parses the TOML file at `path`.
+    /// Reads (at most [`engine::file::MAX_CONFIG_BYTES`], so `/dev/zero` is refused at once)
+    /// and parses the TOML file at `path`.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            file: path.to_path_buf(),
-            source,
-        })?;
+        let text =
+            engine::file::read_text_bounded(path, "hand TOML", engine::file::MAX_CONFIG_BYTES)?;
         Self::parse(&text, path)
     }
 

@@ -9,6 +9,10 @@ use rapier3d::math::{Pose, Rotation, Vec3};
 use super::mesh::load_mesh;
 use super::resolve::resolve_mesh_uri;
 use crate::error::{Error, Result};
+use crate::file::{
+    MAX_COORDINATE_M, MAX_JOINTS, MAX_LINKS, MAX_MIMIC_DEPTH, MAX_URDF_BYTES, MAX_XML_DEPTH,
+    MAX_XML_NODES, read_text_bounded,
+};
 use crate::model::{Geometry, HandModel, Inertial, Joint, JointKind, Link, MeshData, Mimic, Shape};
 
 /// Options for loading a URDF.
@@ -21,12 +25,10 @@ pub struct LoadOptions {
     pub skip_visual_meshes: bool,
 }
 
-/// Loads and validates the URDF file at `path`.
+/// Loads and validates the URDF file at `path` (at most [`MAX_URDF_BYTES`]; the other limits
+/// are listed in [`crate::file`]).
 pub fn load_file(path: &Path, options: &LoadOptions) -> Result<HandModel> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = read_text_bounded(path, "URDF", MAX_URDF_BYTES)?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     load_str(&text, path, &dir, options)
 }
@@ -43,19 +45,38 @@ pub(crate) fn load_test_str(text: &str, name: &str) -> Result<HandModel> {
 }
 
 /// Loads and validates URDF text. `source` names it in errors; meshes resolve against `dir`.
+/// The text is checked against the limits of [`crate::file`] (nesting, node, link and joint
+/// counts) and for a `<robot>` root before urdf-rs sees it.
 pub fn load_str(text: &str, source: &Path, dir: &Path, options: &LoadOptions) -> Result<HandModel> {
-    // roxmltree first: its errors carry line and column, urdf-rs's often do not.
-    if let Err(e) = roxmltree::Document::parse(text) {
-        let pos = e.pos();
-        let mut message = e.to_string();
-        if !message.contains(&format!("{}:{}", pos.row, pos.col)) {
-            message = format!("{message} at {}:{}", pos.row, pos.col);
+    // roxmltree first: its errors carry line and column, urdf-rs's often do not, and the
+    // limits are checked on its tree before urdf-rs runs.
+    // roxmltree's tokenizer recurses into nested elements too: bound the nesting first.
+    check_nesting(text, source)?;
+    let opts = roxmltree::ParsingOptions {
+        nodes_limit: MAX_XML_NODES,
+        ..roxmltree::ParsingOptions::default()
+    };
+    let lines = match roxmltree::Document::parse_with_options(text, opts) {
+        Ok(doc) => precheck(&doc, source)?,
+        Err(roxmltree::Error::NodesLimitReached) => {
+            return Err(Error::TooMany {
+                path: source.to_path_buf(),
+                what: "XML nodes",
+                limit: MAX_XML_NODES as usize,
+            });
         }
-        return Err(Error::Xml {
-            path: source.to_path_buf(),
-            message,
-        });
-    }
+        Err(e) => {
+            let pos = e.pos();
+            let mut message = e.to_string();
+            if !message.contains(&format!("{}:{}", pos.row, pos.col)) {
+                message = format!("{message} at {}:{}", pos.row, pos.col);
+            }
+            return Err(Error::Xml {
+                path: source.to_path_buf(),
+                message,
+            });
+        }
+    };
     let robot = urdf_rs::read_from_string(text).map_err(|e| Error::Xml {
         path: source.to_path_buf(),
         message: e.to_string(),
@@ -66,8 +87,140 @@ pub fn load_str(text: &str, source: &Path, dir: &Path, options: &LoadOptions) ->
         options,
         meshes: HashMap::new(),
         warnings: Vec::new(),
+        lines,
     }
     .build(&robot)
+}
+
+/// The checks on the parsed XML that urdf-rs does not make: a `<robot>` root, link and joint
+/// counts. Returns
+/// the line of every link and joint (`link "name"` → line) for the errors.
+fn precheck(doc: &roxmltree::Document<'_>, source: &Path) -> Result<HashMap<String, u32>> {
+    let root = doc.root_element();
+    if root.tag_name().name() != "robot" {
+        return Err(Error::NotARobot {
+            path: source.to_path_buf(),
+            line: doc.text_pos_at(root.range().start).row,
+            found: root.tag_name().name().to_string(),
+        });
+    }
+    let (mut links, mut joints) = (0usize, 0usize);
+    let mut lines = HashMap::new();
+    // Lines counted incrementally (children come in document order): linear, where
+    // `text_pos_at` per element would rescan the text from its start.
+    let text = doc.input_text().as_bytes();
+    let (mut at, mut line) = (0usize, 1u32);
+    for child in root.children().filter(roxmltree::Node::is_element) {
+        let kind = child.tag_name().name();
+        match kind {
+            "link" => links += 1,
+            "joint" => joints += 1,
+            _ => continue,
+        }
+        let start = child.range().start;
+        let newlines = text.get(at..start).map_or(0, bytecount_newlines);
+        line = line.saturating_add(u32::try_from(newlines).unwrap_or(u32::MAX));
+        at = start.max(at);
+        if let Some(name) = child.attribute("name") {
+            lines.entry(format!("{kind} \"{name}\"")).or_insert(line);
+        }
+    }
+    for (what, n, limit) in [("links", links, MAX_LINKS), ("joints", joints, MAX_JOINTS)] {
+        if n > limit {
+            return Err(Error::TooMany {
+                path: source.to_path_buf(),
+                what,
+                limit,
+            });
+        }
+    }
+    Ok(lines)
+}
+
+/// Refuses elements nested deeper than [`MAX_XML_DEPTH`] (and DTD internal subsets, whose
+/// entities could expand into deeper nesting) with one linear scan over the bytes, before any
+/// recursive parser sees the text. Comments, CDATA, processing instructions and quoted
+/// attribute values are skipped; anything malformed is left to the XML parser.
+fn check_nesting(text: &str, source: &Path) -> Result<()> {
+    let b = text.as_bytes();
+    let (mut i, mut line, mut depth) = (0usize, 1u32, 0usize);
+    let find = |from: usize, pat: &[u8]| -> usize {
+        b.get(from..)
+            .and_then(|rest| rest.windows(pat.len()).position(|w| w == pat))
+            .map_or(b.len(), |p| from + p + pat.len())
+    };
+    let count_lines = |from: usize, to: usize| -> u32 {
+        let n = bytecount_newlines(b.get(from..to.min(b.len())).unwrap_or_default());
+        u32::try_from(n).unwrap_or(u32::MAX)
+    };
+    while i < b.len() {
+        if b[i] != b'<' {
+            if b[i] == b'\n' {
+                line = line.saturating_add(1);
+            }
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        let end = if rest.starts_with(b"<!--") {
+            find(i + 4, b"-->")
+        } else if rest.starts_with(b"<![CDATA[") {
+            find(i + 9, b"]]>")
+        } else if rest.starts_with(b"<?") {
+            find(i + 2, b"?>")
+        } else if rest.starts_with(b"<!") {
+            let end = find(i + 2, b">");
+            if b[i..end].contains(&b'[') {
+                return Err(Error::Xml {
+                    path: source.to_path_buf(),
+                    message: format!(
+                        "line {line}: a DOCTYPE with an internal subset (entity declarations) \
+                         is not supported in a URDF"
+                    ),
+                });
+            }
+            end
+        } else {
+            // A start or end tag: up to the `>` outside quotes.
+            let mut k = i + 1;
+            let mut quote = None;
+            while k < b.len() {
+                match (quote, b[k]) {
+                    (None, q @ (b'"' | b'\'')) => quote = Some(q),
+                    (Some(q), c) if c == q => quote = None,
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                k += 1;
+            }
+            if rest.starts_with(b"</") {
+                depth = depth.saturating_sub(1);
+            } else if k < b.len() && b[k - 1] != b'/' {
+                depth += 1;
+                if depth > MAX_XML_DEPTH {
+                    let name_end = rest
+                        .iter()
+                        .skip(1)
+                        .position(|c| c.is_ascii_whitespace() || matches!(c, b'>' | b'/'))
+                        .map_or(rest.len(), |p| p + 1);
+                    return Err(Error::TooDeep {
+                        path: source.to_path_buf(),
+                        line,
+                        element: String::from_utf8_lossy(&rest[1..name_end]).into_owned(),
+                        limit: MAX_XML_DEPTH,
+                    });
+                }
+            }
+            k + 1
+        };
+        line = line.saturating_add(count_lines(i, end));
+        i = end;
+    }
+    Ok(())
+}
+
+fn bytecount_newlines(t: &[u8]) -> usize {
+    t.iter().filter(|&&b| b == b'\n').count()
 }
 
 struct Builder<'a> {
@@ -76,6 +229,8 @@ struct Builder<'a> {
     options: &'a LoadOptions,
     meshes: HashMap<(PathBuf, [u32; 3]), Arc<MeshData>>,
     warnings: Vec<String>,
+    /// `link "name"` / `joint "name"` → 1-based line of the element.
+    lines: HashMap<String, u32>,
 }
 
 fn f(x: f64) -> f32 {
@@ -84,27 +239,46 @@ fn f(x: f64) -> f32 {
 
 impl Builder<'_> {
     fn err(&self, element: impl Into<String>, message: impl Into<String>) -> Error {
+        let element = element.into();
+        // `link "palm" collision 0` → the line of `link "palm"`.
+        let key = element
+            .match_indices('"')
+            .nth(1)
+            .map_or(element.as_str(), |(i, _)| &element[..=i]);
         Error::Urdf {
             path: self.source.to_path_buf(),
-            element: element.into(),
+            line: self.lines.get(key).copied().unwrap_or(0),
+            element,
             message: message.into(),
         }
     }
 
+    /// Every value finite and within `f32` (what the simulation computes in).
     fn finite(&self, element: &str, what: &str, values: &[f64]) -> Result<()> {
-        if values.iter().all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(self.err(
+        match values
+            .iter()
+            .find(|v| !(v.is_finite() && f(**v).is_finite()))
+        {
+            None => Ok(()),
+            Some(bad) => Err(self.err(
                 element,
-                format!("{what} is not a finite number: {values:?}"),
-            ))
+                format!("{what} {values:?}: {bad} is not a finite number within ±3.4e38"),
+            )),
         }
     }
 
     fn pose(&self, element: &str, p: &urdf_rs::Pose) -> Result<Pose> {
         self.finite(element, "origin xyz", &p.xyz.0)?;
         self.finite(element, "origin rpy", &p.rpy.0)?;
+        if let Some(bad) = p.xyz.0.iter().find(|v| v.abs() > MAX_COORDINATE_M) {
+            return Err(self.err(
+                element,
+                format!(
+                    "origin xyz {:?}: {bad} m is beyond ±{MAX_COORDINATE_M} m",
+                    p.xyz.0
+                ),
+            ));
+        }
         let [x, y, z] = p.xyz.0;
         let [r, pi, yaw] = p.rpy.0;
         // URDF rpy: fixed-axis X, then Y, then Z, i.e. R = Rz(yaw)·Ry(pitch)·Rx(roll).
@@ -226,10 +400,12 @@ impl Builder<'_> {
         Ok(root)
     }
 
+    /// No mimic cycles and no mimic chain (a mimic joint following a mimic joint …) longer
+    /// than [`MAX_MIMIC_DEPTH`]: at most that many steps per joint, so linear in the joints.
     fn check_mimic_chains(&self, joints: &[Joint]) -> Result<()> {
         for (i, j) in joints.iter().enumerate() {
             let mut cur = i;
-            for _ in 0..=joints.len() {
+            for _ in 0..=MAX_MIMIC_DEPTH {
                 match joints[cur].mimic {
                     Some(m) => cur = m.leader,
                     None => break,
@@ -237,6 +413,15 @@ impl Builder<'_> {
                 if cur == i {
                     return Err(self.err(format!("joint \"{}\" mimic", j.name), "mimic cycle"));
                 }
+            }
+            if joints[cur].mimic.is_some() {
+                return Err(self.err(
+                    format!("joint \"{}\" mimic", j.name),
+                    format!(
+                        "a chain of more than {MAX_MIMIC_DEPTH} mimic joints following each other \
+                         (or a mimic cycle)"
+                    ),
+                ));
             }
         }
         Ok(())
@@ -400,7 +585,7 @@ impl Builder<'_> {
         })
     }
 
-    fn inertial(&self, el: &str, i: &urdf_rs::Inertial) -> Result<Option<Inertial>> {
+    fn inertial(&mut self, el: &str, i: &urdf_rs::Inertial) -> Result<Option<Inertial>> {
         let origin = self.pose(el, &i.origin)?;
         let t = &i.inertia;
         let tensor = [t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz];
@@ -409,9 +594,25 @@ impl Builder<'_> {
         if i.mass.value < 0.0 {
             return Err(self.err(el, format!("negative mass {}", i.mass.value)));
         }
+        for (name, v) in [("ixx", t.ixx), ("iyy", t.iyy), ("izz", t.izz)] {
+            if v < 0.0 {
+                return Err(self.err(
+                    el,
+                    format!("inertia {name} = {v} is negative (a moment of inertia is ≥ 0)"),
+                ));
+            }
+        }
         // No or zero inertia (or mass): the fallback in `hand::link_mass` applies.
         if i.mass.value <= 0.0 || (t.ixx <= 0.0 && t.iyy <= 0.0 && t.izz <= 0.0) {
             return Ok(None);
+        }
+        let (a, b, c) = (t.ixx, t.iyy, t.izz);
+        let slack = 1e-6 * (a + b + c);
+        if a + b + slack < c || b + c + slack < a || a + c + slack < b {
+            self.warnings.push(format!(
+                "{el}: inertia ixx = {a}, iyy = {b}, izz = {c} violate the triangle inequality \
+                 (no real body has them); simulated as given"
+            ));
         }
         Ok(Some(Inertial {
             mass: f(i.mass.value),
@@ -463,6 +664,12 @@ impl Builder<'_> {
             urdf_rs::Geometry::Mesh { filename, scale } => {
                 let s = scale.as_ref().map(|s| s.0).unwrap_or([1.0; 3]);
                 self.finite(el, "mesh scale", &s)?;
+                if s.contains(&0.0) {
+                    return Err(self.err(
+                        el,
+                        format!("mesh scale {s:?} has a zero component (the mesh would be flat)"),
+                    ));
+                }
                 let scale = Vec3::new(f(s[0]), f(s[1]), f(s[2]));
                 let path = resolve_mesh_uri(filename, self.dir, &self.options.package_overrides)
                     .map_err(|resolved| Error::MissingMesh {
@@ -516,5 +723,43 @@ fn mesh_color(g: &Geometry) -> Option<[f32; 4]> {
     match g {
         Geometry::Mesh(m) => m.parts.iter().find_map(|p| p.color),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    fn nesting(text: &str) -> Result<()> {
+        check_nesting(text, Path::new("t.urdf"))
+    }
+
+    #[test]
+    fn nesting_scan_counts_elements_only() {
+        let deep = |n: usize| format!("{}{}", "<a>".repeat(n), "</a>".repeat(n));
+        nesting(&deep(MAX_XML_DEPTH)).unwrap();
+        let e = nesting(&format!("\n\n{}", deep(MAX_XML_DEPTH + 1))).unwrap_err();
+        assert!(matches!(e, Error::TooDeep { line: 3, .. }), "{e:?}");
+        // Self-closing tags, siblings, comments, CDATA, PIs and `>` or `<` in quotes do not
+        // nest.
+        let flat = format!(
+            "<?xml version=\"1.0\"?><!-- <a><a> --><r>{}<![CDATA[<a><a>]]><b x=\"<a>\" y='/>'/></r>",
+            "<a/><a></a>".repeat(10_000)
+        );
+        nesting(&flat).unwrap();
+        let e = nesting("<!DOCTYPE r [<!ENTITY e \"<a>\">]><r>&e;</r>").unwrap_err();
+        assert!(e.to_string().contains("internal subset"), "{e}");
+    }
+
+    #[test]
+    fn errors_name_the_line_of_the_element() {
+        let text = "<robot name=\"t\">\n<link name=\"a\"/>\n<link name=\"b\">\n<inertial><mass value=\"1\"/><inertia ixx=\"-1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n</robot>";
+        let e = load_test_str(text, "l.urdf").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("l.urdf:3: link \"b\" inertial: inertia ixx = -1 is negative"),
+            "{e}"
+        );
     }
 }

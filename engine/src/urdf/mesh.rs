@@ -9,15 +9,19 @@ use rapier3d::math::Vec3;
 
 use crate::model::{MeshData, MeshPart};
 
-/// Loads the mesh at `path`, scaling vertices by `scale`. The error is a plain message; the
-/// caller wraps it with the URDF file and element.
+/// Loads the mesh at `path` (at most [`crate::file::MAX_MESH_BYTES`]), scaling vertices by
+/// `scale`. The error is a plain message; the caller wraps it with the URDF file and element.
 pub fn load_mesh(path: &Path, scale: Vec3) -> Result<MeshData, String> {
     let format = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
-    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    if !matches!(format.as_str(), "obj" | "stl" | "dae" | "glb" | "gltf") {
+        return Err(format!("unsupported mesh format `{format}`"));
+    }
+    let bytes = crate::file::read_bounded(path, "mesh", crate::file::MAX_MESH_BYTES)
+        .map_err(|e| bounded_read_message(&e))?;
     let mut parts = match format.as_str() {
         "obj" => super::obj::load_obj(&bytes, path)?,
         "stl" | "dae" => load_with_mesh_loader(&bytes, path, &format)?,
@@ -46,6 +50,19 @@ pub fn load_mesh(path: &Path, scale: Vec3) -> Result<MeshData, String> {
         format,
         parts,
     })
+}
+
+/// The message of a [`crate::file::read_bounded`] error without the path (the caller's
+/// [`crate::Error::BadMesh`] names the mesh file).
+fn bounded_read_message(e: &crate::Error) -> String {
+    match e {
+        crate::Error::Io { source, .. } => source.to_string(),
+        crate::Error::FileTooLarge { limit, .. } => format!(
+            "the file is larger than {} (the limit for a mesh)",
+            crate::file::human_bytes(*limit)
+        ),
+        other => other.to_string(),
+    }
 }
 
 fn load_with_mesh_loader(bytes: &[u8], path: &Path, format: &str) -> Result<Vec<MeshPart>, String> {
@@ -79,7 +96,12 @@ fn load_gltf(bytes: &[u8], path: &Path) -> Result<Vec<MeshPart>, String> {
         let data = match buffer.source() {
             gltf::buffer::Source::Bin => gltf.blob.clone().ok_or("GLB has no binary chunk")?,
             gltf::buffer::Source::Uri(uri) if !uri.starts_with("data:") => {
-                std::fs::read(dir.join(uri)).map_err(|e| format!("buffer {uri}: {e}"))?
+                crate::file::read_bounded(
+                    &dir.join(uri),
+                    "glTF buffer",
+                    crate::file::MAX_MESH_BYTES,
+                )
+                .map_err(|e| format!("buffer {uri}: {}", bounded_read_message(&e)))?
             }
             gltf::buffer::Source::Uri(_) => return Err("embedded data: URIs not supported".into()),
         };

@@ -83,7 +83,9 @@ pub fn find_package(name: &str, start: &Path) -> Option<PathBuf> {
 
 /// The `<name>` of a ROS `package.xml`, if the file exists and has one.
 fn package_xml_names(path: &Path) -> Option<String> {
-    let text = std::fs::read_to_string(path).ok()?;
+    let text =
+        crate::file::read_text_bounded(path, "package.xml", crate::file::MAX_PACKAGE_XML_BYTES)
+            .ok()?;
     let start = text.find("<name>")? + "<name>".len();
     let end = text[start..].find("</name>")? + start;
     Some(text[start..end].trim().to_string())

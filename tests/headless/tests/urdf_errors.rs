@@ -255,3 +255,153 @@ fn unknown_mimic_leader() {
     let p = write(tmp.path(), "mimic.urdf", &body);
     expect_error(&p, "joint \"j\" mimic");
 }
+
+// ---- Bounded, honest inputs (#12 items 5 and 6) ----
+
+/// A chain of `n` links (`l0` … `l{n-1}`) joined by revolute joints.
+fn chain(n: usize) -> String {
+    let mut body = String::with_capacity(n * 400);
+    for i in 0..n {
+        body.push_str(&link(&format!("l{i}")));
+    }
+    for i in 1..n {
+        body.push_str(&joint(
+            &format!("j{i}"),
+            &format!("l{}", i - 1),
+            &format!("l{i}"),
+            r#"<origin xyz="0 0 0.01"/>"#,
+        ));
+    }
+    body
+}
+
+#[test]
+fn dev_zero_is_refused_not_read_to_the_end() {
+    let p = Path::new("/dev/zero");
+    if !p.exists() {
+        return;
+    }
+    let e = load_file(p, &LoadOptions::default()).unwrap_err();
+    assert!(matches!(e, Error::FileTooLarge { .. }), "{e:?}");
+    assert!(e.to_string().contains("larger than 64 MiB"), "{e}");
+}
+
+#[test]
+fn twenty_thousand_links_are_refused() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let p = write(tmp.path(), "chain20k.urdf", &chain(20_000));
+    let e = expect_error(&p, "more than 10000 links");
+    assert!(matches!(e, Error::TooMany { what: "links", .. }), "{e:?}");
+}
+
+#[test]
+fn a_ten_thousand_link_chain_loads_and_is_refused_as_one_multibody() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let p = write(tmp.path(), "chain10k.urdf", &chain(10_000));
+    let model = load_file(&p, &LoadOptions::default()).expect("10,000 links load");
+    assert_eq!((model.links.len(), model.joints.len()), (10_000, 9_999));
+    let e = match engine::Sim::new(&model, &engine::SimConfig::default()) {
+        Ok(_) => panic!("a 9,999-joint multibody was built"),
+        Err(e) => e,
+    };
+    assert!(matches!(e, Error::ChainTooLong { .. }), "{e:?}");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("chain10k.urdf") && msg.contains("more than 128"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn deep_nesting_is_an_error_not_a_stack_overflow() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let n = 200_000;
+    let body = format!(
+        "<link name=\"a\">{}{}</link>",
+        "<x>".repeat(n),
+        "</x>".repeat(n)
+    );
+    let p = write(tmp.path(), "deep.urdf", &body);
+    let e = expect_error(&p, "nested more than 256");
+    assert!(matches!(e, Error::TooDeep { line: 2, .. }), "{e:?}");
+}
+
+#[test]
+fn misspelt_root_element() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let p = tmp.path().join("robt.urdf");
+    std::fs::write(
+        &p,
+        "<?xml version=\"1.0\"?>\n<robt name=\"t\"><link name=\"a\"/></robt>\n",
+    )
+    .expect("write");
+    let e = expect_error(&p, "root element is `<robt>`, expected `<robot>`");
+    assert!(e.to_string().contains("robt.urdf:2:"), "{e}");
+}
+
+#[test]
+fn huge_origin_is_an_error_naming_the_line() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let body = format!(
+        "{}\n{}\n{}",
+        link("a"),
+        link("b"),
+        joint("j", "a", "b", r#"<origin xyz="1e308 0 0" rpy="0 0 0"/>"#)
+    );
+    let p = write(tmp.path(), "far.urdf", &body);
+    let e = expect_error(&p, "joint \"j\"");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("far.urdf:4:") && msg.contains("origin xyz"),
+        "{msg}"
+    );
+    // Finite as f64 and within f32, but kilometres away: refused too.
+    let body = format!(
+        "{}{}{}",
+        link("a"),
+        link("b"),
+        joint("j", "a", "b", r#"<origin xyz="0 5000 0"/>"#)
+    );
+    let p = write(tmp.path(), "km.urdf", &body);
+    let e = expect_error(&p, "joint \"j\"");
+    assert!(e.to_string().contains("beyond ±1000 m"), "{e}");
+}
+
+#[test]
+fn negative_inertia_is_an_error_and_an_unphysical_one_a_warning() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let neg = LINK
+        .replace("NAME", "a")
+        .replace(r#"iyy="1e-5""#, r#"iyy="-1e-5""#);
+    let p = write(tmp.path(), "neg_inertia.urdf", &neg);
+    let e = expect_error(&p, "link \"a\" inertial");
+    assert!(
+        e.to_string().contains("inertia iyy = -0.00001 is negative"),
+        "{e}"
+    );
+    let odd = LINK
+        .replace("NAME", "a")
+        .replace(r#"izz="1e-5""#, r#"izz="1e-3""#);
+    let p = write(tmp.path(), "odd_inertia.urdf", &odd);
+    let m = load_file(&p, &LoadOptions::default()).expect("loads with a warning");
+    assert!(
+        m.warnings
+            .iter()
+            .any(|w| w.contains("link \"a\" inertial") && w.contains("triangle inequality")),
+        "{:?}",
+        m.warnings
+    );
+}
+
+#[test]
+fn zero_mesh_scale_is_an_error() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let body = mesh_link("m.stl").replace("0.001 0.001 0.001", "1 0 1");
+    let p = write(tmp.path(), "flat.urdf", &body);
+    let e = expect_error(&p, "link \"m\" collision 0");
+    assert!(
+        e.to_string()
+            .contains("mesh scale [1.0, 0.0, 1.0] has a zero component"),
+        "{e}"
+    );
+}
