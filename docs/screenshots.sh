@@ -2,10 +2,13 @@
 # Makes the README's screenshots from the current build: the trainer window running the demo
 # session (docs/screenshot.png) and Training mode mid-lesson (docs/training.png), on a virtual
 # X display (Xvfb :99) with Mesa's software Vulkan. Needs `xvfb` and `mesa-vulkan-drivers`.
+# `.ci/run` runs it after the tests, so a screenshot of an older build cannot survive: both
+# files are removed first, and the script fails unless both are made again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-cargo build -p taskman --bin taskman --example training_screenshot
+# The same flags as the CI's test build, so nothing is compiled again.
+cargo build --all-features -p taskman --bin taskman --example training_screenshot
 Xvfb :99 -screen 0 1600x1000x24 -nolisten tcp &
 xvfb=$!
 trap 'kill $xvfb' EXIT
@@ -15,7 +18,15 @@ export XDG_RUNTIME_DIR
 # Xvfb takes a moment to accept clients: wait for its socket.
 for _ in $(seq 100); do [[ -S /tmp/.X11-unix/X99 ]] && break; sleep 0.1; done
 
+shots=(docs/screenshot.png docs/training.png)
+rm -f "${shots[@]}"
 # Enough frames for the synthetic operator to have grasped the box.
 target/debug/taskman window --seed 3 --object box --frames 240 --screenshot docs/screenshot.png
 target/debug/examples/training_screenshot docs/training.png
-echo "wrote docs/screenshot.png and docs/training.png"
+for f in "${shots[@]}"; do
+  if [[ ! -s $f ]]; then
+    echo "docs/screenshots.sh: $f was not made" >&2
+    exit 1
+  fi
+done
+echo "wrote ${shots[*]}"

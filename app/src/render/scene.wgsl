@@ -71,9 +71,15 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let sky = 0.5 + 0.5 * n.z;
     let h = normalize(l + view);
     let spec = pow(max(dot(n, h), 0.0), 48.0) * 0.25;
-    let base = in.color.rgb;
+    // Dark materials (black anodised hands such as the Allegro) keep a floor of albedo, so
+    // their shading reads, and get a colourless rim where they turn away from the eye, so
+    // their outline stands out against the dark background; bright ones are unchanged.
+    let albedo = max(in.color.rgb, vec3<f32>(0.03));
+    let darkness = 1.0 - clamp(dot(in.color.rgb, vec3<f32>(0.2126, 0.7152, 0.0722)) * 12.0, 0.0, 1.0);
+    let rim = pow(1.0 - head, 2.0) * 0.3 * darkness;
     // A faint colourless head-light term keeps black materials' shapes readable.
-    let lit = base * (0.12 + 0.10 * sky + 0.55 * key + 0.30 * head) + vec3<f32>(spec + 0.035 * head);
+    let lit = albedo * (0.12 + 0.10 * sky + 0.55 * key + 0.30 * head)
+        + vec3<f32>(spec + (0.035 + 0.03 * darkness) * head + rim);
     // The target is plain Rgba8Unorm holding sRGB-encoded values (no sRGB view formats
     // needed, which GL-class adapters lack).
     return vec4<f32>(linear_to_srgb(clamp(lit, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);

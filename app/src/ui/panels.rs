@@ -107,6 +107,7 @@ pub fn sensor_legend(ui: &mut egui::Ui) {
     let names = handyman::training::text::SENSOR_NAMES;
     egui::Grid::new("sensor legend")
         .num_columns(4)
+        .min_col_width(0.0)
         .spacing([6.0, 1.0])
         .show(ui, |ui| {
             for row in 0..5 {

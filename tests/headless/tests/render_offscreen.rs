@@ -208,3 +208,55 @@ fn renders_a_mesh_hand_framed() {
         "centre row empty (centre pixel {centre:?})"
     );
 }
+
+/// Mean sRGB luminance (0–255) of a pixel.
+fn luma(p: [u8; 4]) -> f64 {
+    0.2126 * f64::from(p[0]) + 0.7152 * f64::from(p[1]) + 0.0722 * f64::from(p[2])
+}
+
+#[test]
+fn a_black_hand_stands_out_from_the_background() {
+    let Some(dir) = corpus() else {
+        eprintln!("skipped: TASKMAN_HAND_CORPUS is unset (CI: ../shared/hands)");
+        return;
+    };
+    let Some(mut gpu) = offscreen() else { return };
+    // The Allegro hand is black anodised: its links are near the background's darkness.
+    let path = dir.join("allegro_hand/allegro_hand_right.urdf");
+    let mut frame = scene_of(&path.to_string_lossy(), ObjectKind::None);
+    let (lo, hi) = frame.bounds().unwrap();
+    let camera = Camera::default().framing(lo, hi);
+    // The hand alone (no tray, no floor), so every pixel that is not background is the hand.
+    if let Some(n) = frame.subject {
+        frame.items.truncate(n);
+    }
+    // Only its black links (not the white fingertips).
+    frame.items.retain(|d| {
+        let c = d.instance.color;
+        0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2] < 0.15
+    });
+    let img = gpu.render(&frame, &camera, W, H).unwrap();
+    let bg = img.pixel(0, 0).unwrap();
+    let hand: Vec<f64> = img
+        .pixels
+        .chunks(4)
+        .map(|p| [p[0], p[1], p[2], p[3]])
+        .filter(|p| !is_background(*p, bg))
+        .map(luma)
+        .collect();
+    assert!(hand.len() > 500, "{} hand pixels", hand.len());
+    let mean = hand.iter().sum::<f64>() / hand.len() as f64;
+    let spread = (hand.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / hand.len() as f64).sqrt();
+    let contrast = (mean - luma(bg)).abs();
+    println!(
+        "hand luma {mean:.1} ± {spread:.1}, background {:.1}",
+        luma(bg)
+    );
+    // Visible: the hand differs from the background, and its shading shows its shape.
+    assert!(
+        contrast >= 25.0,
+        "hand {mean:.1} vs background {:.1}",
+        luma(bg)
+    );
+    assert!(spread >= 10.0, "flat shading: ± {spread:.1}");
+}
