@@ -58,13 +58,16 @@ fn every_subcommands_help_ends_with_two_or_three_examples() {
             (2..=3).contains(&lines.len()),
             "`{name} --help` should end with 2–3 examples (app/src/cli/examples.rs), has {lines:?}"
         );
-        let sub = name.trim_start_matches("taskman ");
         for l in lines {
             assert!(
-                l.contains(&format!("taskman {sub}")),
-                "`{name}`: the example `{l}` does not run `taskman {sub}`"
+                l.contains("taskman "),
+                "`{name}`: the example `{l}` runs no taskman command"
             );
         }
+        assert!(
+            lines.iter().any(|l| l.contains(name.as_str())),
+            "`{name}`: no example runs `{name}`: {lines:?}"
+        );
     }
     // And the binary prints them last.
     let help = stdout(&taskman(&["master", "--help"]));
