@@ -44,18 +44,16 @@ pub enum Error {
         /// The limit.
         limit: usize,
     },
-    /// A trace spans more time than [`crate::glove::MAX_TRACE_SPAN_S`].
+    /// A trace sample lies past [`crate::glove::MAX_TRACE_TIME_S`] (24 h).
     #[error(
-        "{path}:{line}: field `t`: the trace spans more than {limit_s} s (from t = {first} to t = {t}); split it"
+        "{path}:{line}: field `t`: {t} s is past the {limit_s} s (24 h) a trace may last (times run from 0); split the trace"
     )]
     TraceTooLong {
         /// The trace file.
         path: PathBuf,
-        /// 1-based line of the first sample past the limit.
+        /// 1-based line of the sample.
         line: usize,
-        /// Time of the first sample.
-        first: f64,
-        /// Time of the sample past the limit.
+        /// Its time (s).
         t: f64,
         /// The limit (s).
         limit_s: f64,

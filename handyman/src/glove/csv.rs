@@ -9,14 +9,14 @@
 //! - The header is `t` followed by the 22 [`Sensor::NAMES`] in glove order, exactly (fields are
 //!   trimmed of surrounding spaces). More columns may follow; their values are ignored, except the
 //!   first one named `label`, which becomes [`Trace::labels`] (empty fields give `""`).
-//! - `t` is in seconds, at any (even non-uniform) rate, and must increase by at least 1 µs
-//!   from row to row ([`MIN_SAMPLE_STEP_S`]), within ±1e10 s; values are canonical radians
-//!   (see [`GloveSample`]). All numbers must be finite.
+//! - `t` is in seconds from 0 to 86,400 (24 h), at any (even non-uniform) rate, and must
+//!   increase by at least 1 µs from row to row ([`MIN_SAMPLE_STEP_S`]); values are canonical
+//!   radians (see [`GloveSample`]). All numbers must be finite.
 //! - At most [`MAX_COLUMNS`] (256) columns; every data row has exactly as many fields as the
 //!   header (a missing or an extra field would shift the values after it, so either is an
 //!   error naming the line).
-//! - At least one data row; at most 10 million rows, 24 h and 256 MiB (see
-//!   [`crate::glove`]'s limits).
+//! - At least one data row; at most 10 million rows and 256 MiB (see [`crate::glove`]'s
+//!   limits).
 //! - Every problem is an error naming the file, the 1-based line and the 1-based column
 //!   (field) where there is one ([`Error::Format`], [`Error::TooManySamples`],
 //!   [`Error::TraceTooLong`], [`Error::NoSamples`]) — nothing is skipped silently.
@@ -32,9 +32,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::glove::sample::{GloveSample, SENSORS, Sensor};
-use crate::glove::{
-    MAX_ABS_TIME_S, MIN_SAMPLE_STEP_S, Trace, TraceBudget, format_error, read_text, strip_bom,
-};
+use crate::glove::{MIN_SAMPLE_STEP_S, Trace, TraceBudget, format_error, read_text, strip_bom};
 
 /// Name of the optional label column.
 pub const LABEL_COLUMN: &str = "label";
@@ -137,18 +135,15 @@ pub fn parse_csv(text: &str, origin: &Path) -> Result<Trace> {
     Ok(Trace { samples, labels })
 }
 
-/// Checks a row's `t` against [`MAX_ABS_TIME_S`] and the previous row's `t`
-/// ([`MIN_SAMPLE_STEP_S`], allowing for the rounding of decimal times).
+/// Checks that a row's `t` is not negative and lies at least [`MIN_SAMPLE_STEP_S`] after the
+/// previous row's (allowing for the rounding of decimal times).
 fn check_time(t: f64, prev: Option<f64>, line: usize, origin: &Path) -> Result<()> {
-    if t.abs() > MAX_ABS_TIME_S {
+    if t < 0.0 {
         return Err(format_error(
             origin,
             line,
             1,
-            format!(
-                "`t`: {t} s is outside ±{MAX_ABS_TIME_S:e} s (times that large cannot resolve \
-                 the recognition cycle)"
-            ),
+            format!("`t`: {t} s is negative; trace times run from 0"),
         ));
     }
     let Some(p) = prev else { return Ok(()) };
@@ -605,22 +600,25 @@ mod tests {
         let text = format!(
             "{}\n{}\n{}\n",
             header(),
-            row("1700000000.000001"),
-            row("1700000000.000002")
+            row("86399.000001"),
+            row("86399.000002")
         );
         assert_eq!(parse_csv(&text, mem()).unwrap().samples.len(), 2);
     }
 
     #[test]
-    fn huge_times_and_spans_are_refused() {
+    fn huge_and_negative_times_are_refused() {
         let text = format!("{}\n{}\n", header(), row("1e15"));
-        expect_format(parse_csv(&text, mem()), 2, 1, "outside");
+        let e = parse_csv(&text, mem()).unwrap_err();
+        assert!(matches!(e, Error::TraceTooLong { line: 2, .. }), "{e:?}");
+        assert!(e.to_string().starts_with("<memory>:2: field `t`"), "{e}");
         let text = format!("{}\n{}\n{}\n", header(), row("0"), row("86400.5"));
         let e = parse_csv(&text, mem()).unwrap_err();
         assert!(matches!(e, Error::TraceTooLong { line: 3, .. }), "{e:?}");
-        assert!(e.to_string().starts_with("<memory>:3: field `t`"), "{e}");
         let text = format!("{}\n{}\n{}\n", header(), row("0"), row("86400"));
         assert!(parse_csv(&text, mem()).is_ok());
+        let text = format!("{}\n{}\n", header(), row("-0.5"));
+        expect_format(parse_csv(&text, mem()), 2, 1, "negative");
     }
 
     #[test]

@@ -14,11 +14,12 @@
 //! one), what no real recording needs and what would make the recognizer misbehave:
 //! - files over [`MAX_TRACE_BYTES`] (256 MiB; only that much + 1 byte is read, so `/dev/zero`
 //!   or a FIFO is refused at once);
-//! - more than [`MAX_TRACE_SAMPLES`] samples (10 million) or a span over
-//!   [`MAX_TRACE_SPAN_S`] (24 h);
-//! - timestamps beyond ±[`MAX_ABS_TIME_S`] (1e10 s, i.e. Unix times work), and timestamps
-//!   that do not increase by at least [`MIN_SAMPLE_STEP_S`] (1 µs) from one row to the next
-//!   (equal or nearly equal times would collapse into one recognition cycle);
+//! - more than [`MAX_TRACE_SAMPLES`] samples (10 million);
+//! - times outside 0 ≤ `t` ≤ [`MAX_TRACE_TIME_S`] (24 h): traces are replayed in real (or
+//!   simulated) time from `t` = 0, so a trace starting at a Unix time would wait for decades,
+//!   and one at 1e15 s cannot even resolve a recognition cycle;
+//! - times that do not increase by at least [`MIN_SAMPLE_STEP_S`] (1 µs) from one row to the
+//!   next (equal or nearly equal times would collapse into one recognition cycle);
 //! - traces without samples.
 
 pub mod calibration;
@@ -40,24 +41,25 @@ use tasklib::ParseError;
 pub const MAX_TRACE_BYTES: u64 = 256 << 20;
 /// Most samples a trace may hold: 10 million (about 14 h at 200 Hz).
 pub const MAX_TRACE_SAMPLES: usize = 10_000_000;
-/// Longest time a trace may span (s): 24 h.
-pub const MAX_TRACE_SPAN_S: f64 = 86_400.0;
+/// Latest sample time in a trace (s): 24 h (times run from 0).
+pub const MAX_TRACE_TIME_S: f64 = 86_400.0;
 /// Smallest step between consecutive sample times (s): 1 µs (a 1 MHz glove).
 pub const MIN_SAMPLE_STEP_S: f64 = 1e-6;
-/// Largest magnitude of a sample time (s): 1e10 (≈ 317 years, so Unix times fit), where an
-/// `f64` still resolves 2 µs; beyond it the 40 ms recognition clock would stop advancing.
+/// Largest magnitude of a sample time the recognizer takes from a live source (s): 1e10
+/// (≈ 317 years, so Unix times fit), where an `f64` still resolves 2 µs; beyond it the 40 ms
+/// recognition clock would stop advancing.
 pub const MAX_ABS_TIME_S: f64 = 1e10;
 
 /// Counts samples as a reader adds them and enforces [`MAX_TRACE_SAMPLES`] and
-/// [`MAX_TRACE_SPAN_S`].
+/// [`MAX_TRACE_TIME_S`].
 #[derive(Debug, Default)]
 pub(crate) struct TraceBudget {
-    first: Option<f64>,
     count: usize,
 }
 
 impl TraceBudget {
-    /// Accounts for one more sample at time `t`, read from `line` of `origin`.
+    /// Accounts for one more sample at time `t` (not negative: the reader checks), read from
+    /// `line` of `origin`.
     pub(crate) fn add(&mut self, origin: &Path, line: usize, t: f64) -> Result<()> {
         if self.count >= MAX_TRACE_SAMPLES {
             return Err(Error::TooManySamples {
@@ -67,14 +69,12 @@ impl TraceBudget {
             });
         }
         self.count += 1;
-        let first = *self.first.get_or_insert(t);
-        if t - first > MAX_TRACE_SPAN_S {
+        if t > MAX_TRACE_TIME_S {
             return Err(Error::TraceTooLong {
                 path: origin.to_path_buf(),
                 line,
-                first,
                 t,
-                limit_s: MAX_TRACE_SPAN_S,
+                limit_s: MAX_TRACE_TIME_S,
             });
         }
         Ok(())
@@ -243,10 +243,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn budget_counts_samples_and_span() {
+    fn budget_counts_samples_and_time() {
         let p = Path::new("x.csv");
         let mut b = TraceBudget {
-            first: Some(0.0),
             count: MAX_TRACE_SAMPLES - 1,
         };
         b.add(p, 7, 1.0).unwrap();
@@ -254,10 +253,10 @@ mod tests {
         assert!(matches!(e, Error::TooManySamples { line: 8, .. }), "{e:?}");
         assert!(e.to_string().starts_with("x.csv:8: "), "{e}");
         let mut b = TraceBudget::default();
-        b.add(p, 1, 5.0).unwrap();
-        b.add(p, 2, 5.0 + MAX_TRACE_SPAN_S).unwrap();
-        let e = b.add(p, 3, 5.1 + MAX_TRACE_SPAN_S).unwrap_err();
+        b.add(p, 1, MAX_TRACE_TIME_S).unwrap();
+        let e = b.add(p, 3, 1e15).unwrap_err();
         assert!(matches!(e, Error::TraceTooLong { line: 3, .. }), "{e:?}");
+        assert!(e.to_string().starts_with("x.csv:3: field `t`"), "{e}");
     }
 
     #[test]

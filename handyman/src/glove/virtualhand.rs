@@ -13,7 +13,7 @@
 //! (missing or extra values, non-numbers, `*` wildcards, empty lines inside) is an
 //! [`Error::Format`] naming line and column (the 1-based value index). An empty recording is an
 //! error, and so is one over the trace limits of [`crate::glove`] (256 MiB; 24 h, i.e.
-//! 2,073,600 frames).
+//! 2,073,601 frames).
 //!
 //! # Sign convention
 //!
