@@ -27,27 +27,39 @@ impl SlaveSide {
         Self { link, cell, states }
     }
 
-    /// Takes in one datagram at `now` (the link's clock, s); returns what happened. The ack to
-    /// answer with, when the receipt asks for one, is [`Self::ack`].
+    /// Takes in one datagram at `now` (the link's clock, s); returns what happened and what to
+    /// answer the sender with (an ack, or a handshake's challenge).
     pub fn receive(&mut self, bytes: &[u8], now: f64) -> Receipt {
         let receipt = self.link.receive(bytes, now);
+        self.note_state();
+        receipt
+    }
+
+    fn note_state(&mut self) {
         let label = self.link.state().label();
         if self.states.last() != Some(&label) && self.states.len() < MAX_STATES {
             self.states.push(label);
         }
-        receipt
     }
 
-    /// The ack (or heartbeat) datagram at `now`.
-    pub fn ack(&self, now: f64) -> Datagram {
+    /// The ack (or heartbeat) datagram at `now`; `None` before any session.
+    pub fn ack(&self, now: f64) -> Option<Datagram> {
         self.link.ack(now)
+    }
+
+    /// The link's own deadline work at `now`: the fail-safe hold, a waiting command whose
+    /// turn came (see [`SlaveLink::poll`]). Returns whether the link holds.
+    pub fn poll(&mut self, now: f64) -> bool {
+        let hold = self.link.poll(now);
+        self.note_state();
+        hold
     }
 
     /// One control cycle at `now` (the link's clock): the fail-safe hold engages if nothing
     /// fresh arrived in time (a non-finite `now` engages it at once), then the workcell
     /// executes the slave's task. An adapter error is returned (the workcell keeps it too).
     pub fn control(&mut self, now: f64) -> workcell::Result<CycleReport> {
-        self.link.poll(now);
+        self.poll(now);
         self.cell.cycle(&TaskInput::from_slave(self.link.slave()))
     }
 

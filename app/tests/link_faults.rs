@@ -167,10 +167,12 @@ fn a_master_with_the_wrong_key_moves_nothing() {
     assert_eq!(done["link"]["acks"], 0, "{done}");
     assert_eq!(done["slave"], "no slave", "{done}");
     assert_eq!(done["sync"], false, "{done}");
+    // Its hellos (one per 0.2 s) fail authentication; nothing else reaches the slave.
     let s = slave
-        .until(|v| v["rejected"]["bad_tag"].as_u64() > Some(50))
+        .until(|v| v["rejected"]["bad_tag"].as_u64() > Some(10))
         .pop()
         .unwrap();
+    assert_eq!(s["sessions"], 0, "{s}");
     assert_eq!(s["applied"], 0, "{s}");
     assert_eq!(s["state"], "STANDBY", "{s}");
     assert_eq!(s["peer"], Value::Null, "{s}");

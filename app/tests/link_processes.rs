@@ -54,7 +54,21 @@ fn master_and_slave_processes_complete_a_session_like_the_in_process_run() {
     // The link: in sync, nothing lost or rejected on loopback, every command applied.
     assert_eq!(done["sync"], true, "{done}");
     assert_eq!(done["slave"], "in sync", "{done}");
-    assert_eq!(done["link"]["sent"], exit["received"], "{done} {exit}");
+    // Every datagram the slave got was the one hello or a command, and each command applied.
+    let (sent, hellos) = (
+        done["link"]["sent"].as_u64().unwrap(),
+        done["link"]["hellos"].as_u64().unwrap(),
+    );
+    assert_eq!(
+        sent + hellos,
+        exit["received"].as_u64().unwrap(),
+        "{done} {exit}"
+    );
+    assert_eq!(exit["applied"].as_u64().unwrap(), sent, "{exit}");
+    assert_eq!(
+        (done["link"]["sessions"].as_u64(), exit["keyed"].as_bool()),
+        (Some(1), Some(true))
+    );
     assert_eq!(exit["rejected"], serde_json::json!({}), "{exit}");
     assert!(done["rtt_p50_ms"].as_f64().unwrap() < 50.0, "{done}");
     // The slave went through exactly the in-process run's states, ending released.

@@ -63,6 +63,31 @@ pub enum Error {
         /// Which value (`position`, `stiffness`, `damping`).
         field: &'static str,
     },
+    /// A link key of the wrong length.
+    #[error("a link key of {len} bytes: it must have 16 to 64 bytes (32 recommended)")]
+    KeyLength {
+        /// The length given.
+        len: usize,
+    },
+    /// A key file larger than any key file (a wrong path, `/dev/zero`).
+    #[error("{path}: larger than {limit} bytes, so not a key file")]
+    KeyFileTooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The largest accepted size, bytes.
+        limit: u64,
+    },
+    /// A new key file would overwrite an existing one.
+    #[error(
+        "{path} exists already; a new key is written only to a new file (remove it first to pair again)"
+    )]
+    KeyFileExists {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The operating system's random number generator failed (no nonce, no key).
+    #[error("the operating system gave no random bytes: {0}")]
+    NoRandomness(String),
     /// An adapter cannot perform a task on its hand.
     #[error("{task} not supported: {reason}")]
     Unsupported {

@@ -35,7 +35,8 @@ pub struct Args {
     /// Operator seed.
     #[arg(long, default_value_t = 3)]
     pub seed: u64,
-    /// Use a pairing key (HMAC-tagged datagrams) instead of the CRC.
+    /// Use a pairing key (a fresh random one) instead of the `--insecure` public key; the
+    /// datagrams are the same size either way.
     #[arg(long)]
     pub keyed: bool,
     /// Offset of the slave's 10 ms control ticks from the glove's sample instants (ms): the
@@ -90,10 +91,7 @@ fn quantile(v: &mut [f64], p: f64) -> Option<f64> {
 /// Runs the benchmark.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let trace = session::session_trace(&args.script, args.seed, 100.0)?;
-    let key = args
-        .keyed
-        .then(|| LinkKey::from_bytes(&[0x42; 32]))
-        .transpose()?;
+    let key = args.keyed.then(LinkKey::generate).transpose()?;
     let slave_socket = UdpSocket::bind("127.0.0.1:0")?;
     let slave_addr = slave_socket.local_addr()?;
     let end = trace.samples.last().map_or(0.0, |s| s.t) + 1.0;
@@ -144,13 +142,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 let t = secs(Instant::now());
                 let r = side.receive(&buf[..n], t);
                 if let SlaveEvent::Applied { seq, .. } = r.event {
-                    pending.push(seq);
-                    let _ = tx_rx.send((seq, Instant::now()));
+                    pending.push(u64::from(seq));
+                    let _ = tx_rx.send((u64::from(seq), Instant::now()));
                 }
-                if r.reply {
-                    let ack = side.ack(t);
-                    slave_socket.send_to(&ack, from)?;
-                    ack_bytes += ack.len() as u64;
+                if let Some(reply) = r.reply {
+                    slave_socket.send_to(&reply, from)?;
+                    ack_bytes += reply.len() as u64;
                 }
             }
         }

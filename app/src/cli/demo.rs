@@ -65,7 +65,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             if (r.state, slave_label.clone()) == last {
                 continue;
             }
-            let frame = c.command.encode();
+            let Some(command) = c.command else {
+                continue;
+            };
+            let frame = command.encode();
             let object = slave.cell().object().map_or_else(String::new, |o| {
                 format!(
                     "{}{}",
@@ -86,7 +89,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 r.output.gesture.map_or_else(|| "-".into(), |g| g.code()),
                 r.state.label(),
                 slave_label,
-                c.command.dx,
+                command.dx,
                 frame[0],
                 frame[1],
                 frame[2]

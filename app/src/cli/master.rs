@@ -8,7 +8,7 @@
 //! slave" (nothing ever answered) or "lost" (a slave answered, then stopped). The command
 //! fails (non-zero exit) when the session ends with no slave ever answering, or lost.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
@@ -16,10 +16,11 @@ use handyman::glove::source::{GloveSource, SourcePoll};
 use handyman::glove::{Trace, load_trace};
 use handyman::recognizer::HandymanConfig;
 use serde::Serialize;
-use tasklib::link::{LinkKey, MasterLinkStats};
+use tasklib::link::MasterLinkStats;
 use tasklib::master::SyncStatus;
 
 use super::net::{self, r3};
+use super::pair::KeyArgs;
 use super::progress::{Progress, Unit};
 use super::session::session_trace;
 use crate::master_side::{MasterSide, SlaveEndpoint, UdpSlave};
@@ -39,9 +40,9 @@ pub struct Args {
     /// comma-separated (`FORM3,GRASP3,3:YTP,3:ZTN,FORM3,STANDBY`).
     #[arg(long, default_value = "session")]
     pub script: String,
-    /// Pairing key file: datagrams are tagged with it (HMAC-SHA256, truncated).
-    #[arg(long)]
-    pub key: Option<PathBuf>,
+    /// The pairing key, or `--insecure`.
+    #[command(flatten)]
+    pub link_key: KeyArgs,
     /// Glove sample rate of the synthetic operator (Hz).
     #[arg(long, default_value_t = 100.0)]
     pub rate: f64,
@@ -160,12 +161,7 @@ fn slave_word(s: SyncStatus) -> &'static str {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let start = Instant::now();
     let mut input = open_input(&args.input, &args.script, args.rate, start)?;
-    let key = args
-        .key
-        .as_ref()
-        .map(LinkKey::load)
-        .transpose()
-        .context("--key")?;
+    let key = args.link_key.resolve()?;
     let addr = net::resolve(&args.connect, "--connect")?;
     let mut remote = UdpSlave::connect(addr, key).context("--connect")?;
     let mut side = MasterSide::new(HandymanConfig::default())?;
@@ -182,6 +178,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let tick = Duration::from_secs_f64(1.0 / args.rate.clamp(1.0, 1000.0));
     let secs = |i: Instant| i.duration_since(start).as_secs_f64();
     let mut next = 0usize;
+    let mut live = Vec::new();
     let mut next_tick = start;
     let mut next_status = start + Duration::from_secs(1);
     let mut last_send = start;
@@ -244,23 +241,23 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             // Glove samples due by now, in real time.
             let mut sent = false;
             match &mut input {
+                // Every sample due goes in, but one command goes out for them: after a stall
+                // (the process stopped, a busy machine) the master sends where it is now,
+                // never a backlog.
                 Input::Trace(trace) => {
-                    while let Some(s) = trace.samples.get(next).filter(|s| s.t <= t) {
+                    let due = trace.samples[next..].partition_point(|s| s.t <= t);
+                    if due > 0 {
+                        let batch = &trace.samples[next..next + due];
                         sent |= !side
-                            .push(s, secs(Instant::now()), &mut remote, None)?
+                            .push_batch(batch, secs(Instant::now()), &mut remote, None)?
                             .is_empty();
-                        next += 1;
+                        next += due;
                     }
                     input_done = next >= trace.samples.len();
                 }
                 Input::Live(src) => loop {
                     match src.poll() {
-                        Ok(SourcePoll::Sample(s)) => {
-                            // A bad sample (time going back after a reconnect) is skipped.
-                            if let Ok(c) = side.push(&s, secs(Instant::now()), &mut remote, None) {
-                                sent |= !c.is_empty();
-                            }
-                        }
+                        Ok(SourcePoll::Sample(s)) => live.push(s),
                         Ok(SourcePoll::Pending) => break,
                         Ok(SourcePoll::Finished) => {
                             if !input_done {
@@ -277,6 +274,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                         }
                     }
                 },
+            }
+            if !live.is_empty() {
+                // A bad sample (time going back after a reconnect) ends the batch; the rest of
+                // this tick's samples are skipped.
+                if let Ok(c) = side.push_batch(&live, secs(Instant::now()), &mut remote, None) {
+                    sent |= !c.is_empty();
+                }
+                live.clear();
             }
             if sent {
                 last_send = Instant::now();
@@ -315,9 +320,23 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         p.finish();
     }
     print("done", &remote, &side, secs(Instant::now()), &input)?;
+    // A live glove that is not there at the end (never connected, or lost) made the master
+    // hold: the session did not do what it was run for.
+    if let Input::Live(src) = &input {
+        let h = src.health();
+        if h.connection != handyman::glove::source::Connection::Connected {
+            bail!(
+                "--input {}: the glove was {} at the end of the session, so the master held \
+                 ({})",
+                args.input,
+                h.connection,
+                h.detail
+            );
+        }
+    }
     match side.sync() {
         SyncStatus::NoSlave => bail!(
-            "no slave answered at {addr}: is `taskman slave --listen {addr}` running (with the same --key)?"
+            "no slave answered at {addr}: is `taskman slave --listen {addr}` running, with the same pairing key (--key) or both --insecure?"
         ),
         SyncStatus::Lost { cycles } => bail!(
             "the slave at {addr} stopped answering ({cycles} commands without an ack at the end)"

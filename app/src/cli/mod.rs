@@ -12,6 +12,7 @@ pub mod glove_emulator;
 pub mod hand_emulator;
 pub mod master;
 mod net;
+pub mod pair;
 mod progress;
 pub mod recognize;
 pub mod render;
@@ -60,6 +61,8 @@ pub enum Command {
     /// The operator's side of the link: glove → HandyMan → master → UDP commands.
     #[command(after_help = examples::MASTER)]
     Master(master::Args),
+    /// Make a new pairing key file for the link (mode 0600).
+    Pair(pair::Args),
     /// A reference `udp-joints` receiver that simulates the hand and answers with its state.
     #[command(after_help = examples::HAND_EMULATOR)]
     HandEmulator(hand_emulator::Args),
@@ -83,6 +86,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Window(a)) => window::run(&a),
         Some(Command::Slave(a)) => slave::run(&a),
         Some(Command::Master(a)) => master::run(&a),
+        Some(Command::Pair(a)) => pair::run(&a),
         Some(Command::HandEmulator(a)) => hand_emulator::run(&a),
         Some(Command::GloveEmulator(a)) => glove_emulator::run(&a),
         Some(Command::Scenario(a)) => scenario::run(&a),

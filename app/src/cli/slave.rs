@@ -14,11 +14,12 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, bail};
 use serde::Serialize;
 use tasklib::effector::EndEffector;
-use tasklib::link::{LinkKey, SlaveLinkConfig};
+use tasklib::link::SlaveLinkConfig;
 use workcell::{CONTROL_PERIOD, Gravity, ObjectStatus, Workcell, WorkcellConfig};
 
 use super::args::{HandArgs, ObjectArgs};
 use super::net::{self, r3};
+use super::pair::KeyArgs;
 use crate::slave_side::SlaveSide;
 
 /// Arguments of `taskman slave`.
@@ -40,9 +41,9 @@ pub struct Args {
     /// Joint ↔ servo map (TOML) for `--output dynamixel:…`.
     #[arg(long)]
     pub dynamixel_map: Option<PathBuf>,
-    /// Pairing key file: only datagrams tagged with it are accepted.
-    #[arg(long)]
-    pub key: Option<PathBuf>,
+    /// The pairing key, or `--insecure`.
+    #[command(flatten)]
+    pub link_key: KeyArgs,
     /// Print one JSON status line per second (else a short text line).
     #[arg(long)]
     pub json_status: bool,
@@ -56,7 +57,7 @@ pub struct Args {
     /// `on-grasp` is the same) or `off` (zero gravity throughout).
     #[arg(long, value_enum, default_value_t = Gravity::On)]
     pub gravity: Gravity,
-    /// Fail-safe hold after this many milliseconds without a fresh command.
+    /// Fail-safe hold after this many milliseconds without a fresh command (10 to 10 000).
     #[arg(long, default_value_t = 100.0)]
     pub hold_ms: f64,
     /// Grasps run open loop, as the paper's hand did: the fingertips follow the targets
@@ -80,6 +81,17 @@ struct Status<'a> {
     hold: bool,
     holds: u64,
     resumes: u64,
+    /// The longest time from the last fresh command to the hold engaging, ms.
+    hold_latency_max_ms: Option<f64>,
+    /// Whether the link is keyed (`false`: `--insecure`).
+    keyed: bool,
+    /// Whether a session with a master runs.
+    in_session: bool,
+    /// Sessions begun (handshakes a command proved).
+    sessions: u64,
+    /// Fresh commands that waited for the rate limit, and those a newer one replaced.
+    deferred: u64,
+    coalesced: u64,
     peer: Option<SocketAddr>,
     /// Round-trip time as seen here: the slave has no clock of the master's in its 8-byte
     /// commands, so `null`; the master measures and prints it.
@@ -159,15 +171,15 @@ const CATCH_UP: u32 = 10;
 
 /// Runs the subcommand.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    if !(args.hold_ms.is_finite() && args.hold_ms > 0.0) {
-        bail!("--hold-ms {}: must be > 0", args.hold_ms);
+    let link_config = SlaveLinkConfig {
+        key: None,
+        hold_after: args.hold_ms * 1e-3,
+        ..SlaveLinkConfig::default()
+    };
+    if let Err(e) = link_config.check() {
+        bail!("--hold-ms {}: {e}", args.hold_ms);
     }
-    let key = args
-        .key
-        .as_ref()
-        .map(LinkKey::load)
-        .transpose()
-        .context("--key")?;
+    let key = args.link_key.resolve()?;
     let keyed = key.is_some();
     let cell = workcell(args)?;
     let output_kind = args.output.split(':').next().unwrap_or("sim").to_string();
@@ -178,13 +190,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "event": "listening", "addr": local.to_string(), "keyed": keyed,
         "hand": args.hand.hand, "output": args.output,
     }))?;
-    let mut side = SlaveSide::new(
-        cell,
-        SlaveLinkConfig {
-            key,
-            hold_after: args.hold_ms * 1e-3,
-        },
-    );
+    let mut side = SlaveSide::new(cell, SlaveLinkConfig { key, ..link_config });
     let start = Instant::now();
     let secs = |i: Instant| i.duration_since(start).as_secs_f64();
     let period = Duration::from_secs_f64(CONTROL_PERIOD);
@@ -221,6 +227,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             hold: link.hold(),
             holds: c.holds,
             resumes: c.resumes,
+            hold_latency_max_ms: (c.holds > 0).then(|| r3(c.hold_latency_max_us as f64 * 1e-3)),
+            keyed,
+            in_session: link.in_session(),
+            sessions: c.sessions,
+            deferred: c.deferred,
+            coalesced: c.coalesced,
             peer: extra.0,
             rtt_ms: None,
             last_heard_ms: link.last_heard().map(|t| r3((secs(now) - t) * 1e3)),
@@ -287,9 +299,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             let _ = side.control(if output_ok { t } else { f64::NAN });
             if let Some(p) = peer
                 && now.duration_since(last_ack) >= Duration::from_millis(100)
+                && let Some(ack) = side.ack(t)
             {
                 // Heartbeat: the master sees the hold even when its commands are lost.
-                if socket.send_to(&side.ack(t), p).is_ok() {
+                if socket.send_to(&ack, p).is_ok() {
                     acks_sent += 1;
                 }
                 last_ack = now;
@@ -316,7 +329,30 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             )?;
             next_status += Duration::from_secs(1);
         }
-        match net::recv_until(&socket, &mut buf, next_tick.min(next_status)) {
+        // The link's own deadline (the fail-safe hold, a command waiting for its turn) is kept
+        // to the microsecond, not to the next control tick.
+        let link_due = side
+            .link()
+            .next_deadline()
+            .map(|d| start + Duration::from_secs_f64(d.max(0.0)));
+        if let Some(due) = link_due
+            && now >= due
+        {
+            let held = side.link().hold();
+            if side.poll(t)
+                && !held
+                && let (Some(p), Some(ack)) = (peer, side.ack(t))
+            {
+                // The hold engaged: tell the master at once.
+                if socket.send_to(&ack, p).is_ok() {
+                    acks_sent += 1;
+                }
+                last_ack = Instant::now();
+            }
+            continue;
+        }
+        let wake = link_due.map_or(next_tick, |d| d.min(next_tick));
+        match net::recv_until(&socket, &mut buf, wake.min(next_status)) {
             Ok(Some(_)) if !output_ok => {
                 // Not even taken in (the master learns of the hold from the heartbeat).
                 ignored += 1;
@@ -324,9 +360,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             Ok(Some((n, from))) => {
                 let t = secs(Instant::now());
                 let receipt = side.receive(&buf[..n], t);
-                if receipt.reply {
+                // Only a fresh command of the running session names the master: a replayed
+                // or forged datagram never redirects the heartbeats.
+                if receipt.fresh() {
                     peer = Some(from);
-                    if socket.send_to(&side.ack(t), from).is_ok() {
+                }
+                if let Some(reply) = receipt.reply {
+                    if socket.send_to(&reply, from).is_ok() {
                         acks_sent += 1;
                     }
                     last_ack = Instant::now();

@@ -2,7 +2,9 @@
 //! and decoded by the slave's ([`crate::slave_side::SlaveSide`]), as over UDP but without a
 //! socket, and the workcell beside the slave runs in simulated time ([`InProcess::advance_to`]).
 
-use tasklib::link::{AckDatagram, MasterLink, MasterLinkConfig, MasterLinkStats, SlaveLinkConfig};
+use tasklib::link::{
+    AckDatagram, MasterEvent, MasterLink, MasterLinkConfig, MasterLinkStats, SlaveLinkConfig,
+};
 use tasklib::master::Master;
 use tasklib::wire::TaskCommand;
 use workcell::Workcell;
@@ -22,7 +24,8 @@ pub struct InProcess {
 }
 
 impl InProcess {
-    /// A slave driving `cell`, unkeyed, with the default fail-safe hold.
+    /// A slave driving `cell` (no pairing key: nothing leaves the process), with the default
+    /// fail-safe hold.
     pub fn new(cell: Workcell) -> Self {
         let clock = cell.time();
         Self {
@@ -78,16 +81,26 @@ impl InProcess {
 
 impl SlaveEndpoint for InProcess {
     fn send(&mut self, command: TaskCommand, now: f64) -> usize {
-        let d = self.link.command(command, now);
-        self.bytes_sent += d.len() as u64;
+        let out = self.link.command(command, now);
         let t = self.tick(now);
-        if self.slave.receive(&d, t).reply {
-            let ack = self.slave.ack(t);
-            if let Ok(a) = self.link.receive_ack(&ack, now) {
-                self.acks.push(a);
+        let mut bytes = 0;
+        for d in out.iter() {
+            bytes += d.len();
+            let Some(reply) = self.slave.receive(d, t).reply else {
+                continue;
+            };
+            match self.link.receive(&reply, now) {
+                Ok(MasterEvent::Ack(a)) => self.acks.push(a),
+                // The first cycle's hello opened the session: the master learns the slave's
+                // state, and its next command is built from it.
+                Ok(MasterEvent::Session { state, hold }) => {
+                    self.acks.push(super::udp::session_ack(state, hold));
+                }
+                Err(_) => {}
             }
         }
-        d.len()
+        self.bytes_sent += bytes as u64;
+        bytes
     }
 
     fn acks(&mut self, _now: f64, out: &mut Vec<AckDatagram>) {

@@ -16,9 +16,10 @@ use crate::error::Result;
 pub struct MasterCycle {
     /// What HandyMan and the master made of the cycle.
     pub report: CycleReport,
-    /// The command sent.
-    pub command: TaskCommand,
-    /// Payload bytes on the link (0: the send failed).
+    /// The command sent after this cycle; `None` for a cycle that a later one in the same
+    /// batch superseded ([`MasterSide::push_batch`]).
+    pub command: Option<TaskCommand>,
+    /// Payload bytes on the link (0: the send failed, or nothing was sent).
     pub bytes: usize,
 }
 
@@ -47,39 +48,65 @@ impl MasterSide {
         })
     }
 
-    /// Feeds one glove sample at `now` (the master's clock, s): every recognition cycle it
-    /// completes sends its command to `to` (and the same command to `mirror`, whose acks are
-    /// ignored — a local hand that mirrors a remote one), then the acks that arrived go to the
-    /// master. Returns the cycles run. A bad sample is an error and changes nothing.
+    /// Feeds one glove sample at `now` (the master's clock, s) — see [`Self::push_batch`].
     pub fn push(
         &mut self,
         sample: &GloveSample,
         now: f64,
         to: &mut dyn SlaveEndpoint,
-        mut mirror: Option<&mut dyn SlaveEndpoint>,
+        mirror: Option<&mut dyn SlaveEndpoint>,
+    ) -> Result<&[MasterCycle]> {
+        self.push_batch(std::slice::from_ref(sample), now, to, mirror)
+    }
+
+    /// Feeds glove samples that are due at once at `now` (the master's clock, s): one per call
+    /// when the loop keeps up; a backlog after a stall or a busy moment. When they complete
+    /// recognition cycles, **one** command goes to `to` (and the same to `mirror`, whose acks
+    /// are ignored — a local hand that mirrors a remote one): the master's current state with
+    /// the last cycle's displacement, never a burst of commands built from passed cycles. Then
+    /// the acks that arrived go to the master. Returns the cycles run; only the last carries
+    /// the command. A bad sample is an error: the samples before it are taken, it and those
+    /// after are not.
+    pub fn push_batch(
+        &mut self,
+        samples: &[GloveSample],
+        now: f64,
+        to: &mut dyn SlaveEndpoint,
+        mirror: Option<&mut dyn SlaveEndpoint>,
     ) -> Result<&[MasterCycle]> {
         self.cycles.clear();
         self.reports.clear();
-        self.pipeline.push(sample, &mut self.reports)?;
-        for i in 0..self.reports.len() {
-            let report = self.reports[i];
-            let dx = report.output.active_dx();
+        let mut fed = Ok(());
+        for sample in samples {
+            fed = self.pipeline.push(sample, &mut self.reports);
+            if fed.is_err() {
+                break;
+            }
+        }
+        if let Some(last) = self.reports.last() {
+            let dx = last.output.active_dx();
             let command = self.pipeline.master_mut().command(dx);
             self.last_dx = dx;
             self.commands += 1;
             let bytes = to.send(command, now);
-            if let Some(m) = mirror.as_deref_mut() {
+            if let Some(m) = mirror {
                 m.send(command, now);
                 let mut ignored = Vec::new();
                 m.acks(now, &mut ignored);
             }
-            self.take_acks(now, to);
-            self.cycles.push(MasterCycle {
-                report,
-                command,
-                bytes,
-            });
+            let n = self.reports.len();
+            self.cycles
+                .extend(self.reports.iter().enumerate().map(|(i, &report)| {
+                    let sent = i + 1 == n;
+                    MasterCycle {
+                        report,
+                        command: sent.then_some(command),
+                        bytes: if sent { bytes } else { 0 },
+                    }
+                }));
         }
+        self.take_acks(now, to);
+        fed?;
         Ok(&self.cycles)
     }
 

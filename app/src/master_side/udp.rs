@@ -7,7 +7,9 @@
 
 use std::net::{SocketAddr, UdpSocket};
 
-use tasklib::link::{AckDatagram, LinkKey, MasterLink, MasterLinkConfig, MasterLinkStats};
+use tasklib::link::{
+    AckDatagram, LinkKey, MasterEvent, MasterLink, MasterLinkConfig, MasterLinkStats,
+};
 use tasklib::master::Master;
 use tasklib::wire::TaskCommand;
 
@@ -30,7 +32,7 @@ fn io(remote: SocketAddr, what: &str, e: &std::io::Error) -> Error {
 }
 
 impl UdpSlave {
-    /// A non-blocking socket aimed at `remote`; `key` pairs the link (HMAC tags).
+    /// A non-blocking socket aimed at `remote`; `key` pairs the link (`None`: `--insecure`).
     pub fn connect(remote: SocketAddr, key: Option<LinkKey>) -> Result<Self> {
         let local: SocketAddr = if remote.is_ipv4() {
             ([0, 0, 0, 0], 0).into()
@@ -67,6 +69,11 @@ impl UdpSlave {
         self.link.next_seq()
     }
 
+    /// Whether a session with the slave runs (a challenge answered the hello).
+    pub const fn in_session(&self) -> bool {
+        self.link.in_session()
+    }
+
     /// Sends that failed (the slave not listening yet, no route).
     pub const fn send_errors(&self) -> u64 {
         self.send_errors
@@ -78,10 +85,20 @@ impl UdpSlave {
     }
 }
 
-impl SlaveEndpoint for UdpSlave {
-    fn send(&mut self, command: TaskCommand, now: f64) -> usize {
-        let d = self.link.command(command, now);
-        match self.socket.send(&d) {
+/// The state a challenge reports, as the ack the master side hands to its master.
+pub(super) const fn session_ack(state: tasklib::state::SlaveState, hold: bool) -> AckDatagram {
+    AckDatagram {
+        state,
+        hold,
+        last_seq: 0,
+        slave_time_us: 0,
+    }
+}
+
+impl UdpSlave {
+    /// Sends one datagram; returns the bytes sent (0: failed, counted).
+    fn transmit(&mut self, d: &[u8]) -> usize {
+        match self.socket.send(d) {
             Ok(n) => {
                 self.bytes_sent += n as u64;
                 n
@@ -91,6 +108,13 @@ impl SlaveEndpoint for UdpSlave {
                 0
             }
         }
+    }
+}
+
+impl SlaveEndpoint for UdpSlave {
+    fn send(&mut self, command: TaskCommand, now: f64) -> usize {
+        let out = self.link.command(command, now);
+        out.iter().map(|d| self.transmit(d)).sum()
     }
 
     fn acks(&mut self, now: f64, out: &mut Vec<AckDatagram>) {
@@ -102,8 +126,11 @@ impl SlaveEndpoint for UdpSlave {
                 // An ICMP error from an earlier send (nobody listening): nothing arrived.
                 Err(_) => continue,
             };
-            if let Ok(ack) = self.link.receive_ack(&self.buf[..n], now) {
-                out.push(ack);
+            match self.link.receive(&self.buf[..n], now) {
+                Ok(MasterEvent::Ack(ack)) => out.push(ack),
+                // A session began: the slave's state reaches the master as an ack's would.
+                Ok(MasterEvent::Session { state, hold }) => out.push(session_ack(state, hold)),
+                Err(_) => {}
             }
         }
     }
@@ -140,25 +167,39 @@ mod tests {
             .unwrap();
         let mut slave = SlaveLink::new(SlaveLinkConfig::default());
         let mut remote = UdpSlave::connect(slave_socket.local_addr().unwrap(), None).unwrap();
+        let wait = |remote: &UdpSlave| {
+            // The reply is on loopback: wait for it with the socket's own readiness.
+            let mut fds = [rustix::event::PollFd::new(
+                remote.socket(),
+                rustix::event::PollFlags::IN,
+            )];
+            rustix::event::poll(&mut fds, None).unwrap();
+        };
         let mut master = Master::new();
         master.apply(Gesture::Formation(Formation::Three)).unwrap();
         master
             .apply(Gesture::Grasp(FingerMode::Three.grasp()))
             .unwrap();
         let mut buf = [0u8; 64];
-        for i in 0..5 {
+        // The first cycle opens the session: a hello, its challenge, then the command.
+        assert_eq!(remote.send(master.command(0.0), 0.0), 25);
+        let (n, from) = slave_socket.recv_from(&mut buf).unwrap();
+        let r = slave.receive(&buf[..n], 0.0);
+        slave_socket.send_to(&r.reply.unwrap(), from).unwrap();
+        wait(&remote);
+        let mut acks = Vec::new();
+        remote.acks(0.001, &mut acks);
+        assert_eq!(acks.len(), 1, "the challenge tells the slave's state");
+        assert!(remote.in_session());
+        master.on_ack(acks[0].state);
+        for i in 1..=5 {
             let t = f64::from(i) * 0.04;
-            assert_eq!(remote.send(master.command(0.0), t), 8);
+            assert_eq!(remote.send(master.command(0.0), t), 16);
             let (n, from) = slave_socket.recv_from(&mut buf).unwrap();
             let r = slave.receive(&buf[..n], t);
-            assert!(r.reply);
-            slave_socket.send_to(&slave.ack(t), from).unwrap();
-            // The ack is on loopback: wait for it with the socket's own readiness.
-            let mut fds = [rustix::event::PollFd::new(
-                remote.socket(),
-                rustix::event::PollFlags::IN,
-            )];
-            rustix::event::poll(&mut fds, None).unwrap();
+            assert!(r.fresh());
+            slave_socket.send_to(&r.reply.unwrap(), from).unwrap();
+            wait(&remote);
             let mut acks = Vec::new();
             remote.acks(t + 0.001, &mut acks);
             assert_eq!(acks.len(), 1);
@@ -167,7 +208,7 @@ mod tests {
         assert_eq!(slave.state(), SlaveState::Grasp(FingerMode::Three));
         let s = remote.stats(&master);
         assert!(s.sync.is_in_sync(), "{s:?}");
-        assert_eq!((s.sent, s.acks, s.confirmed), (5, 5, 5));
-        assert_eq!(remote.bytes_sent(), 40);
+        assert_eq!((s.sent, s.acks, s.confirmed, s.sessions), (5, 5, 5, 1));
+        assert_eq!(remote.bytes_sent(), 25 + 5 * 16);
     }
 }

@@ -259,7 +259,9 @@ impl Trainer {
         for c in cycles {
             let r = c.report;
             let p = &mut self.panels;
-            p.link.record(r.output.t, c.command.encode(), c.bytes);
+            if let Some(command) = c.command {
+                p.link.record(r.output.t, command.encode(), c.bytes);
+            }
             p.link.cycle_compute_s = compute;
             if !remote {
                 p.link.slave_rejections = refused;

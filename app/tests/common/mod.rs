@@ -38,6 +38,9 @@ impl Proc {
     fn start(args: &[&str], capture: bool) -> Self {
         let mut child = Command::new(env!("CARGO_BIN_EXE_taskman"))
             .args(args)
+            // Masters and slaves of this test binary share a default pairing key, made by the
+            // first of them, in a directory of their own (never the user's).
+            .env("XDG_CONFIG_HOME", config_home())
             .stdout(Stdio::piped())
             .stderr(if capture {
                 Stdio::piped()
@@ -121,6 +124,13 @@ impl Proc {
         let s = self.child.wait().unwrap();
         assert!(s.success(), "{s}");
     }
+}
+
+/// The `XDG_CONFIG_HOME` of the children: a temporary directory for this test binary.
+pub fn config_home() -> &'static std::path::Path {
+    static DIR: std::sync::OnceLock<tempfile::TempDir> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| tempfile::tempdir().expect("a temporary directory"))
+        .path()
 }
 
 /// `taskman slave --listen 127.0.0.1:0 --json-status EXTRA…`, and the address it listens on.

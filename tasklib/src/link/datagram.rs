@@ -1,25 +1,30 @@
 //! The link's datagrams: layout, encoding and the decoder that rejects with a reason.
 //!
 //! ```text
-//! header byte (both directions)
-//!  bit  7 6 5 4 | 3       | 2    | 1    | 0
-//!       magic   | version | flag | auth | direction
-//!  magic      1010 (0xA_)
-//!  version    0 (1 is rejected)
+//! header byte (every datagram)
+//!  bit  7 6 5 4 | 3       | 2    | 1     | 0
+//!       class   | version | flag | keyed | direction
+//!  class      1010 (0xA_) task traffic: command, ack
+//!             1011 (0xB_) handshake: hello, challenge
+//!  version    1 (0, the CRC-16 layout without sessions, is rejected)
 //!  flag       command: RESUME (the master saw the slave's hold and resumes it)
 //!             ack:     HOLD (the slave is in its fail-safe hold)
-//!  auth       0: CRC-16 trailer, 16-bit sequence (commands)  1: HMAC tag, 32-bit sequence
-//!  direction  0: command (master → slave)  1: ack (slave → master)
+//!             hello: 0;  challenge: HOLD
+//!  keyed      1: tagged with a pairing key's session keys
+//!             0: `--insecure`, tagged with the public key's (corruption check only)
+//!  direction  0: master → slave (command, hello)  1: slave → master (ack, challenge)
 //!
-//! command, no key (8 bytes)   hdr | seq u16 LE | task byte | dx i16 LE | CRC-16 LE
-//! command, keyed (16 bytes)   hdr | seq u32 LE | task byte | dx i16 LE | tag (8)
-//! ack, no key (16 bytes)      hdr | state byte | last seq u32 LE | slave time µs u64 LE | CRC-16 LE
-//! ack, keyed (22 bytes)       hdr | state byte | last seq u32 LE | slave time µs u64 LE | tag (8)
+//! command   (16 bytes)  hdr | seq u32 LE | task byte | dx i16 LE | tag (8)
+//! ack       (22 bytes)  hdr | state byte | last seq u32 LE | slave time µs u64 LE | tag (8)
+//! hello     (25 bytes)  hdr | master nonce (16) | tag (8)
+//! challenge (42 bytes)  hdr | master nonce (16) | slave nonce (16) | state byte | tag (8)
 //! ```
 //!
-//! The CRC is CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF) over every byte before it; the
-//! tag is HMAC-SHA256 over every byte before it, truncated to its first 8 bytes
-//! ([`LinkKey`]). Anything accepted re-encodes to the same bytes.
+//! The tag is HMAC-SHA256 over every byte before it, truncated to its first 8 bytes: with the
+//! session's command key on commands, its ack key on acks ([`super::session`]), and the
+//! pairing key on the handshake. The challenge carries the slave's state, so that a new master
+//! learns what the hand holds before its first command. Anything accepted re-encodes to the
+//! same bytes.
 
 use std::fmt;
 use std::ops::Deref;
@@ -27,32 +32,33 @@ use std::ops::Deref;
 use serde::{Deserialize, Serialize};
 
 use super::key::{LinkKey, TAG_LEN};
+use super::session::{NONCE_LEN, Nonce};
 use crate::state::SlaveState;
 use crate::wire::{self, FRAME_LEN, TaskCommand};
 
-/// The magic value in the header's high nibble.
+/// The class nibble of task traffic (commands, acks).
 pub const MAGIC: u8 = 0xA;
+/// The class nibble of the handshake (hello, challenge).
+pub const MAGIC_HANDSHAKE: u8 = 0xB;
 /// The link layout version (header bit 3).
-pub const LINK_VERSION: u8 = 0;
+pub const LINK_VERSION: u8 = 1;
 
 const BIT_VERSION: u8 = 0b1000;
 const BIT_FLAG: u8 = 0b0100;
-const BIT_AUTH: u8 = 0b0010;
-const BIT_ACK: u8 = 0b0001;
+const BIT_KEYED: u8 = 0b0010;
+const BIT_UP: u8 = 0b0001;
 
-/// Length of the CRC-16 trailer of unkeyed datagrams.
-pub const CRC_LEN: usize = 2;
-/// An unkeyed command: header, 16-bit sequence, task frame, CRC-16.
-pub const COMMAND_LEN: usize = 1 + 2 + FRAME_LEN + CRC_LEN;
-/// A keyed command: header, 32-bit sequence, task frame, tag.
-pub const COMMAND_AUTH_LEN: usize = 1 + 4 + FRAME_LEN + TAG_LEN;
-/// An unkeyed ack: header, state byte, last sequence, slave time, CRC-16.
-pub const ACK_LEN: usize = 1 + 1 + 4 + 8 + CRC_LEN;
-/// A keyed ack: header, state byte, last sequence, slave time, tag.
-pub const ACK_AUTH_LEN: usize = 1 + 1 + 4 + 8 + TAG_LEN;
+/// A command: header, 32-bit sequence, task frame, tag.
+pub const COMMAND_LEN: usize = 1 + 4 + FRAME_LEN + TAG_LEN;
+/// An ack: header, state byte, last sequence, slave time, tag.
+pub const ACK_LEN: usize = 1 + 1 + 4 + 8 + TAG_LEN;
+/// A hello: header, the master's nonce, tag.
+pub const HELLO_LEN: usize = 1 + NONCE_LEN + TAG_LEN;
+/// A challenge: header, the master's nonce, the slave's nonce, the slave's state, tag.
+pub const CHALLENGE_LEN: usize = 1 + 2 * NONCE_LEN + 1 + TAG_LEN;
 /// The longest datagram of the link; a receive buffer should be larger, so that oversize
 /// datagrams are seen as such.
-pub const MAX_DATAGRAM: usize = ACK_AUTH_LEN;
+pub const MAX_DATAGRAM: usize = CHALLENGE_LEN;
 
 /// Why a datagram was dropped. Every reason is counted ([`super::DropCounts`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -61,19 +67,17 @@ pub enum DropReason {
     Truncated,
     /// Longer than its header says.
     Oversize,
-    /// The header's magic nibble is not `0xA`.
+    /// The header's class nibble is neither `0xA` nor `0xB`.
     BadMagic,
     /// The header's version bit is not [`LINK_VERSION`].
     BadVersion,
-    /// An ack where a command was expected, or the other way round.
+    /// A datagram only the other end sends (an ack at the slave, a command at the master).
     WrongDirection,
-    /// No tag, but a key is configured.
-    MissingTag,
-    /// A tag, but no key is configured.
-    UnexpectedTag,
-    /// The CRC-16 of an unkeyed datagram does not match (corruption).
-    BadCrc,
-    /// The HMAC tag does not verify (corruption, a wrong key or a forgery).
+    /// An `--insecure` datagram at an end with a pairing key.
+    Insecure,
+    /// A keyed datagram at an `--insecure` end.
+    Keyed,
+    /// The tag does not verify (corruption, a wrong key, another session or a forgery).
     BadTag,
     /// The task or state byte is not a task ([`wire::decode_byte`]).
     BadTaskByte,
@@ -83,11 +87,16 @@ pub enum DropReason {
     Duplicate,
     /// An older sequence number than the last one accepted (reordered or replayed).
     Stale,
+    /// Task traffic before any handshake (this end restarted, or a recording of another
+    /// session).
+    NoSession,
+    /// A challenge that answers no hello this master is waiting on (a replay).
+    UnknownNonce,
 }
 
 impl DropReason {
     /// Number of reasons.
-    pub const COUNT: usize = 13;
+    pub const COUNT: usize = 14;
     /// All reasons, in declaration order ([`DropReason::index`]).
     pub const ALL: [DropReason; Self::COUNT] = [
         DropReason::Truncated,
@@ -95,14 +104,15 @@ impl DropReason {
         DropReason::BadMagic,
         DropReason::BadVersion,
         DropReason::WrongDirection,
-        DropReason::MissingTag,
-        DropReason::UnexpectedTag,
-        DropReason::BadCrc,
+        DropReason::Insecure,
+        DropReason::Keyed,
         DropReason::BadTag,
         DropReason::BadTaskByte,
         DropReason::BadDisplacement,
         DropReason::Duplicate,
         DropReason::Stale,
+        DropReason::NoSession,
+        DropReason::UnknownNonce,
     ];
 
     /// Position in [`DropReason::ALL`].
@@ -118,14 +128,35 @@ impl DropReason {
             DropReason::BadMagic => "bad_magic",
             DropReason::BadVersion => "bad_version",
             DropReason::WrongDirection => "wrong_direction",
-            DropReason::MissingTag => "missing_tag",
-            DropReason::UnexpectedTag => "unexpected_tag",
-            DropReason::BadCrc => "bad_crc",
+            DropReason::Insecure => "insecure_peer",
+            DropReason::Keyed => "keyed_peer",
             DropReason::BadTag => "bad_tag",
             DropReason::BadTaskByte => "bad_task_byte",
             DropReason::BadDisplacement => "bad_displacement",
             DropReason::Duplicate => "duplicate",
             DropReason::Stale => "stale",
+            DropReason::NoSession => "no_session",
+            DropReason::UnknownNonce => "unknown_nonce",
+        }
+    }
+
+    /// What the reason means, as a sentence fragment (for status text).
+    pub const fn describe(self) -> &'static str {
+        match self {
+            DropReason::Truncated => "shorter than its kind",
+            DropReason::Oversize => "longer than its kind",
+            DropReason::BadMagic => "not a TaskMan datagram",
+            DropReason::BadVersion => "another version of the link",
+            DropReason::WrongDirection => "sent in the wrong direction",
+            DropReason::Insecure => "from an --insecure peer, but this end has a key",
+            DropReason::Keyed => "from a keyed peer, but this end runs --insecure",
+            DropReason::BadTag => "failed authentication (corrupt, another key or session)",
+            DropReason::BadTaskByte => "not a task byte",
+            DropReason::BadDisplacement => "an invalid displacement",
+            DropReason::Duplicate => "a duplicate",
+            DropReason::Stale => "older than one accepted (reordered or replayed)",
+            DropReason::NoSession => "task traffic before a handshake",
+            DropReason::UnknownNonce => "a challenge to no hello sent (replayed)",
         }
     }
 }
@@ -193,8 +224,7 @@ impl fmt::Debug for Datagram {
 /// A master → slave command as carried by one datagram.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CommandDatagram {
-    /// Sequence number. Unkeyed datagrams carry only its low 16 bits (and decode to them);
-    /// the slave extends them to the full number ([`super::SlaveLink`]).
+    /// Sequence number within the session (from 1).
     pub seq: u32,
     /// The RESUME flag: the master saw the slave's hold and resumes it.
     pub resume: bool,
@@ -209,74 +239,130 @@ pub struct AckDatagram {
     pub state: SlaveState,
     /// Whether the slave is in its fail-safe hold.
     pub hold: bool,
-    /// The highest sequence number the slave accepted (0 before any).
+    /// The highest sequence number the slave accepted in this session (0 before any).
     pub last_seq: u32,
     /// The slave's clock when it sent the ack, in microseconds (RTT and clock offset).
     pub slave_time_us: u64,
 }
 
-/// CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection, no final xor).
-pub fn crc16(data: &[u8]) -> u16 {
-    let mut crc: u16 = 0xFFFF;
-    for &b in data {
-        crc ^= u16::from(b) << 8;
-        for _ in 0..8 {
-            crc = if crc & 0x8000 != 0 {
-                (crc << 1) ^ 0x1021
-            } else {
-                crc << 1
-            };
-        }
-    }
-    crc
+/// What a datagram's header says it is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// Master → slave task command.
+    Command,
+    /// Slave → master acknowledgement.
+    Ack,
+    /// Master → slave handshake opening.
+    Hello,
+    /// Slave → master handshake answer.
+    Challenge,
 }
 
-const fn header(ack: bool, auth: bool, flag: bool) -> u8 {
-    let mut h = (MAGIC << 4) | (LINK_VERSION << 3);
+impl Kind {
+    const fn len(self) -> usize {
+        match self {
+            Kind::Command => COMMAND_LEN,
+            Kind::Ack => ACK_LEN,
+            Kind::Hello => HELLO_LEN,
+            Kind::Challenge => CHALLENGE_LEN,
+        }
+    }
+
+    /// Whether the slave sends it.
+    pub const fn from_slave(self) -> bool {
+        matches!(self, Kind::Ack | Kind::Challenge)
+    }
+}
+
+const fn header(kind: Kind, keyed: bool, flag: bool) -> u8 {
+    let class = match kind {
+        Kind::Command | Kind::Ack => MAGIC,
+        Kind::Hello | Kind::Challenge => MAGIC_HANDSHAKE,
+    };
+    let mut h = (class << 4) | (LINK_VERSION << 3);
     if flag {
         h |= BIT_FLAG;
     }
-    if auth {
-        h |= BIT_AUTH;
+    if keyed {
+        h |= BIT_KEYED;
     }
-    if ack {
-        h |= BIT_ACK;
+    if kind.from_slave() {
+        h |= BIT_UP;
     }
     h
 }
 
-fn seal(mut d: Datagram, key: Option<&LinkKey>) -> Datagram {
-    match key {
-        Some(k) => {
-            let tag = k.tag(d.as_bytes());
-            d.push(&tag);
-        }
-        None => {
-            let crc = crc16(d.as_bytes());
-            d.push(&crc.to_le_bytes());
-        }
+/// Checks a datagram's header and length against what an end expects — datagrams `from_slave`
+/// or not, keyed or `--insecure` — and returns its kind. The tag is checked by the decoder of
+/// that kind, with the key it needs.
+pub fn classify(bytes: &[u8], from_slave: bool, keyed: bool) -> Result<Kind, DropReason> {
+    let &h = bytes.first().ok_or(DropReason::Truncated)?;
+    let handshake = match h >> 4 {
+        MAGIC => false,
+        MAGIC_HANDSHAKE => true,
+        _ => return Err(DropReason::BadMagic),
+    };
+    if (h & BIT_VERSION) >> 3 != LINK_VERSION {
+        return Err(DropReason::BadVersion);
     }
+    let up = h & BIT_UP != 0;
+    if up != from_slave {
+        return Err(DropReason::WrongDirection);
+    }
+    match (h & BIT_KEYED != 0, keyed) {
+        (false, true) => return Err(DropReason::Insecure),
+        (true, false) => return Err(DropReason::Keyed),
+        _ => {}
+    }
+    let kind = match (handshake, up) {
+        (false, false) => Kind::Command,
+        (false, true) => Kind::Ack,
+        (true, false) => Kind::Hello,
+        (true, true) => Kind::Challenge,
+    };
+    if kind == Kind::Hello && h & BIT_FLAG != 0 {
+        return Err(DropReason::BadMagic);
+    }
+    match bytes.len().cmp(&kind.len()) {
+        std::cmp::Ordering::Less => Err(DropReason::Truncated),
+        std::cmp::Ordering::Greater => Err(DropReason::Oversize),
+        std::cmp::Ordering::Equal => Ok(kind),
+    }
+}
+
+fn seal(mut d: Datagram, key: &LinkKey) -> Datagram {
+    let tag = key.tag(d.as_bytes());
+    d.push(&tag);
     d
 }
 
-/// Encodes a command; with a key it is tagged and carries the full 32-bit sequence,
-/// without one it carries the sequence's low 16 bits and a CRC-16.
-pub fn encode_command(cmd: &CommandDatagram, key: Option<&LinkKey>) -> Datagram {
-    let mut d = Datagram::new();
-    d.push(&[header(false, key.is_some(), cmd.resume)]);
-    match key {
-        Some(_) => d.push(&cmd.seq.to_le_bytes()),
-        None => d.push(&(cmd.seq as u16).to_le_bytes()),
+/// Checks header, length and tag for a datagram of `kind`; returns the body (between header
+/// and tag) and the header's flag bit.
+fn open<'a>(bytes: &'a [u8], kind: Kind, key: &LinkKey) -> Result<(&'a [u8], bool), DropReason> {
+    if classify(bytes, kind.from_slave(), !key.is_insecure())? != kind {
+        return Err(DropReason::WrongDirection);
     }
+    let (signed, tag) = bytes.split_at(kind.len() - TAG_LEN);
+    if !key.verify(signed, tag) {
+        return Err(DropReason::BadTag);
+    }
+    Ok((&signed[1..], signed[0] & BIT_FLAG != 0))
+}
+
+/// Encodes a command, tagged with the session's command key.
+pub fn encode_command(cmd: &CommandDatagram, key: &LinkKey) -> Datagram {
+    let mut d = Datagram::new();
+    d.push(&[header(Kind::Command, !key.is_insecure(), cmd.resume)]);
+    d.push(&cmd.seq.to_le_bytes());
     d.push(&cmd.command.encode());
     seal(d, key)
 }
 
-/// Encodes an ack (tagged with a key, CRC-16 without).
-pub fn encode_ack(ack: &AckDatagram, key: Option<&LinkKey>) -> Datagram {
+/// Encodes an ack, tagged with the session's ack key.
+pub fn encode_ack(ack: &AckDatagram, key: &LinkKey) -> Datagram {
     let mut d = Datagram::new();
     d.push(&[
-        header(true, key.is_some(), ack.hold),
+        header(Kind::Ack, !key.is_insecure(), ack.hold),
         wire::encode_state(ack.state),
     ]);
     d.push(&ack.last_seq.to_le_bytes());
@@ -284,65 +370,44 @@ pub fn encode_ack(ack: &AckDatagram, key: Option<&LinkKey>) -> Datagram {
     seal(d, key)
 }
 
-/// Checks header, length and integrity; returns the body (between header and trailer) and
-/// the header's flag bit.
-fn open<'a>(
-    bytes: &'a [u8],
-    key: Option<&LinkKey>,
-    ack: bool,
-    lens: (usize, usize),
-) -> Result<(&'a [u8], bool), DropReason> {
-    let &h = bytes.first().ok_or(DropReason::Truncated)?;
-    if h >> 4 != MAGIC {
-        return Err(DropReason::BadMagic);
-    }
-    if (h & BIT_VERSION) >> 3 != LINK_VERSION {
-        return Err(DropReason::BadVersion);
-    }
-    if (h & BIT_ACK != 0) != ack {
-        return Err(DropReason::WrongDirection);
-    }
-    let auth = h & BIT_AUTH != 0;
-    match (auth, key.is_some()) {
-        (false, true) => return Err(DropReason::MissingTag),
-        (true, false) => return Err(DropReason::UnexpectedTag),
-        _ => {}
-    }
-    let want = if auth { lens.1 } else { lens.0 };
-    if bytes.len() < want {
-        return Err(DropReason::Truncated);
-    }
-    if bytes.len() > want {
-        return Err(DropReason::Oversize);
-    }
-    let trailer = if auth { TAG_LEN } else { CRC_LEN };
-    let (signed, tail) = bytes.split_at(want - trailer);
-    match key {
-        Some(k) => {
-            if !k.verify(signed, tail) {
-                return Err(DropReason::BadTag);
-            }
-        }
-        None => {
-            let crc = u16::from_le_bytes([tail[0], tail[1]]);
-            if crc16(signed) != crc {
-                return Err(DropReason::BadCrc);
-            }
-        }
-    }
-    Ok((&signed[1..], h & BIT_FLAG != 0))
+/// Encodes a hello carrying the master's nonce, tagged with the pairing key.
+pub fn encode_hello(master: &Nonce, pairing: &LinkKey) -> Datagram {
+    let mut d = Datagram::new();
+    d.push(&[header(Kind::Hello, !pairing.is_insecure(), false)]);
+    d.push(master);
+    seal(d, pairing)
 }
 
-/// Decodes a command datagram, or says why it is dropped. Freshness (duplicates, stale
-/// sequence numbers) is the receiver's to judge ([`super::SlaveLink`]).
-pub fn decode_command(bytes: &[u8], key: Option<&LinkKey>) -> Result<CommandDatagram, DropReason> {
-    let (body, resume) = open(bytes, key, false, (COMMAND_LEN, COMMAND_AUTH_LEN))?;
-    let (seq, frame) = match *body {
-        [a, b, ref frame @ ..] if key.is_none() => (u32::from(u16::from_le_bytes([a, b])), frame),
-        [a, b, c, d, ref frame @ ..] => (u32::from_le_bytes([a, b, c, d]), frame),
-        _ => return Err(DropReason::Truncated),
-    };
-    let &[task, lo, hi] = frame else {
+/// The slave's answer to a hello.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Challenge {
+    /// The hello's nonce, echoed.
+    pub master: Nonce,
+    /// The slave's fresh nonce.
+    pub slave: Nonce,
+    /// The slave's state (what the hand holds).
+    pub state: SlaveState,
+    /// Whether the slave is in its fail-safe hold.
+    pub hold: bool,
+}
+
+/// Encodes a challenge (the master's nonce echoed, the slave's, its state), tagged with the
+/// pairing key.
+pub fn encode_challenge(c: &Challenge, pairing: &LinkKey) -> Datagram {
+    let mut d = Datagram::new();
+    d.push(&[header(Kind::Challenge, !pairing.is_insecure(), c.hold)]);
+    d.push(&c.master);
+    d.push(&c.slave);
+    d.push(&[wire::encode_state(c.state)]);
+    seal(d, pairing)
+}
+
+/// Decodes a command datagram with the session's command key, or says why it is dropped.
+/// Freshness (duplicates, stale sequence numbers) is the receiver's to judge
+/// ([`super::SlaveLink`]).
+pub fn decode_command(bytes: &[u8], key: &LinkKey) -> Result<CommandDatagram, DropReason> {
+    let (body, resume) = open(bytes, Kind::Command, key)?;
+    let &[a, b, c, d, task, lo, hi] = body else {
         return Err(DropReason::Truncated);
     };
     if i16::from_le_bytes([lo, hi]) == i16::MIN {
@@ -351,15 +416,15 @@ pub fn decode_command(bytes: &[u8], key: Option<&LinkKey>) -> Result<CommandData
     let command =
         TaskCommand::decode_frame(&[task, lo, hi]).map_err(|_| DropReason::BadTaskByte)?;
     Ok(CommandDatagram {
-        seq,
+        seq: u32::from_le_bytes([a, b, c, d]),
         resume,
         command,
     })
 }
 
-/// Decodes an ack datagram, or says why it is dropped.
-pub fn decode_ack(bytes: &[u8], key: Option<&LinkKey>) -> Result<AckDatagram, DropReason> {
-    let (body, hold) = open(bytes, key, true, (ACK_LEN, ACK_AUTH_LEN))?;
+/// Decodes an ack datagram with the session's ack key, or says why it is dropped.
+pub fn decode_ack(bytes: &[u8], key: &LinkKey) -> Result<AckDatagram, DropReason> {
+    let (body, hold) = open(bytes, Kind::Ack, key)?;
     let &[state, s0, s1, s2, s3, t0, t1, t2, t3, t4, t5, t6, t7] = body else {
         return Err(DropReason::Truncated);
     };
@@ -369,6 +434,29 @@ pub fn decode_ack(bytes: &[u8], key: Option<&LinkKey>) -> Result<AckDatagram, Dr
         hold,
         last_seq: u32::from_le_bytes([s0, s1, s2, s3]),
         slave_time_us: u64::from_le_bytes([t0, t1, t2, t3, t4, t5, t6, t7]),
+    })
+}
+
+/// Decodes a hello with the pairing key: the master's nonce.
+pub fn decode_hello(bytes: &[u8], pairing: &LinkKey) -> Result<Nonce, DropReason> {
+    let (body, _) = open(bytes, Kind::Hello, pairing)?;
+    body.try_into().map_err(|_| DropReason::Truncated)
+}
+
+/// Decodes a challenge with the pairing key.
+pub fn decode_challenge(bytes: &[u8], pairing: &LinkKey) -> Result<Challenge, DropReason> {
+    let (body, hold) = open(bytes, Kind::Challenge, pairing)?;
+    let (m, rest) = body.split_at(NONCE_LEN);
+    let (s, state) = rest.split_at(NONCE_LEN);
+    let (Ok(master), Ok(slave), &[state]) = (m.try_into(), s.try_into(), state) else {
+        return Err(DropReason::Truncated);
+    };
+    let state = wire::decode_byte(state).map_err(|_| DropReason::BadTaskByte)?;
+    Ok(Challenge {
+        master,
+        slave,
+        state,
+        hold,
     })
 }
 

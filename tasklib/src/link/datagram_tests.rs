@@ -18,56 +18,63 @@ fn xtp(dx: f32) -> TaskCommand {
     }
 }
 
-#[test]
-fn crc16_check_value() {
-    assert_eq!(crc16(b"123456789"), 0x29B1);
+/// Re-tags `bytes` (a datagram whose body was edited) with `key`.
+fn retag(bytes: &mut [u8], key: &LinkKey) {
+    let n = bytes.len() - TAG_LEN;
+    let tag = key.tag(&bytes[..n]);
+    bytes[n..].copy_from_slice(&tag);
 }
 
 #[test]
 fn layouts_and_sizes() {
+    let k = key();
     let cmd = CommandDatagram {
         seq: 0x0001_0203,
-        resume: false,
+        resume: true,
         command: xtp(-12.3),
     };
-    let d = encode_command(&cmd, None);
+    let d = encode_command(&cmd, &k);
     assert_eq!(d.len(), COMMAND_LEN);
-    assert_eq!(COMMAND_LEN, 8, "≤ 8 bytes of payload per cycle");
-    assert_eq!(&d[..6], &[0xA0, 0x03, 0x02, 0x24, 0x85, 0xFF]);
-    let crc = crc16(&d[..6]).to_le_bytes();
-    assert_eq!(&d[6..], &crc);
-    let back = decode_command(&d, None).unwrap();
-    assert_eq!(back.seq, 0x0203, "unkeyed datagrams carry the low 16 bits");
-    assert_eq!(back.command, cmd.command.quantized());
-    let k = key();
-    let d = encode_command(
-        &CommandDatagram {
-            resume: true,
-            ..cmd
-        },
-        Some(&k),
-    );
-    assert_eq!(d.len(), COMMAND_AUTH_LEN);
-    assert_eq!(COMMAND_AUTH_LEN, 16);
-    assert_eq!(&d[..8], &[0xA6, 0x03, 0x02, 0x01, 0x00, 0x24, 0x85, 0xFF]);
-    let back = decode_command(&d, Some(&k)).unwrap();
+    assert_eq!(COMMAND_LEN, 16, "16 bytes of payload per cycle");
+    assert_eq!(&d[..8], &[0xAE, 0x03, 0x02, 0x01, 0x00, 0x24, 0x85, 0xFF]);
+    assert_eq!(&d[8..], &k.tag(&d[..8]));
+    let back = decode_command(&d, &k).unwrap();
     assert_eq!(back.seq, 0x0001_0203);
     assert!(back.resume);
+    assert_eq!(back.command, cmd.command.quantized());
+    let open = LinkKey::insecure();
+    let d = encode_command(&cmd, &open);
+    assert_eq!(d[0], 0xAC, "--insecure: the keyed bit is clear");
+    assert_eq!(decode_command(&d, &open).unwrap().seq, cmd.seq);
     let ack = AckDatagram {
         state: SlaveState::Grasp(FingerMode::Five),
         hold: true,
         last_seq: 9,
         slave_time_us: 1_234_567,
     };
-    let a = encode_ack(&ack, None);
+    let a = encode_ack(&ack, &k);
     assert_eq!(a.len(), ACK_LEN);
-    assert_eq!(&a[..6], &[0xA5, 0x30, 9, 0, 0, 0]);
-    assert_eq!(decode_ack(&a, None).unwrap(), ack);
-    let a = encode_ack(&ack, Some(&k));
-    assert_eq!(a.len(), ACK_AUTH_LEN);
-    assert_eq!(a[0], 0xA7);
-    assert_eq!(decode_ack(&a, Some(&k)).unwrap(), ack);
-    assert!(format!("{a:?}").starts_with("Datagram[A7 30"));
+    assert_eq!(ACK_LEN, 22);
+    assert_eq!(&a[..6], &[0xAF, 0x30, 9, 0, 0, 0]);
+    assert_eq!(decode_ack(&a, &k).unwrap(), ack);
+    assert!(format!("{a:?}").starts_with("Datagram[AF 30"));
+    let (m, s) = ([1; NONCE_LEN], [2; NONCE_LEN]);
+    let h = encode_hello(&m, &k);
+    assert_eq!((h.len(), h[0], h[1]), (HELLO_LEN, 0xBA, 1));
+    assert_eq!(decode_hello(&h, &k).unwrap(), m);
+    let ch = Challenge {
+        master: m,
+        slave: s,
+        state: SlaveState::Grasp(FingerMode::Three),
+        hold: true,
+    };
+    let c = encode_challenge(&ch, &k);
+    assert_eq!(
+        (c.len(), c[0], c[17], c[33]),
+        (CHALLENGE_LEN, 0xBF, 2, 0x20)
+    );
+    assert_eq!(decode_challenge(&c, &k).unwrap(), ch);
+    assert_eq!(MAX_DATAGRAM, CHALLENGE_LEN);
 }
 
 #[test]
@@ -78,20 +85,22 @@ fn every_reason_is_reported() {
         resume: false,
         command: xtp(1.0),
     };
-    let plain = encode_command(&cmd, None);
-    let keyed = encode_command(&cmd, Some(&k));
-    let dc = |b: &[u8], k: Option<&LinkKey>| decode_command(b, k).unwrap_err();
-    assert_eq!(dc(&[], None), DropReason::Truncated);
-    assert_eq!(dc(&plain[..7], None), DropReason::Truncated);
-    assert_eq!(dc(&keyed[..15], Some(&k)), DropReason::Truncated);
-    let mut long = plain.to_vec();
+    let d = encode_command(&cmd, &k);
+    let dc = |b: &[u8], k: &LinkKey| decode_command(b, k).unwrap_err();
+    assert_eq!(dc(&[], &k), DropReason::Truncated);
+    assert_eq!(dc(&d[..15], &k), DropReason::Truncated);
+    let mut long = d.to_vec();
     long.push(0);
-    assert_eq!(dc(&long, None), DropReason::Oversize);
-    let mut b = plain.to_vec();
-    b[0] = 0x50;
-    assert_eq!(dc(&b, None), DropReason::BadMagic);
-    b[0] = 0xA8;
-    assert_eq!(dc(&b, None), DropReason::BadVersion);
+    assert_eq!(dc(&long, &k), DropReason::Oversize);
+    let mut b = d.to_vec();
+    b[0] = 0x5A;
+    assert_eq!(dc(&b, &k), DropReason::BadMagic);
+    b[0] = 0xA2;
+    assert_eq!(
+        dc(&b, &k),
+        DropReason::BadVersion,
+        "the CRC-16 layout (version 0)"
+    );
     let ack = encode_ack(
         &AckDatagram {
             state: SlaveState::Standby,
@@ -99,43 +108,49 @@ fn every_reason_is_reported() {
             last_seq: 0,
             slave_time_us: 0,
         },
-        None,
+        &k,
     );
-    assert_eq!(dc(&ack, None), DropReason::WrongDirection);
+    assert_eq!(dc(&ack, &k), DropReason::WrongDirection);
+    assert_eq!(decode_ack(&d, &k).unwrap_err(), DropReason::WrongDirection);
+    let hello = encode_hello(&[3; NONCE_LEN], &k);
+    assert_eq!(dc(&hello, &k), DropReason::WrongDirection);
     assert_eq!(
-        decode_ack(&plain, None).unwrap_err(),
-        DropReason::WrongDirection
+        classify(&hello, false, true).unwrap(),
+        Kind::Hello,
+        "a hello is classified, then decoded by its own decoder"
     );
-    assert_eq!(dc(&plain, Some(&k)), DropReason::MissingTag);
-    assert_eq!(dc(&keyed, None), DropReason::UnexpectedTag);
-    let mut b = plain.to_vec();
-    b[4] ^= 0x10;
-    assert_eq!(dc(&b, None), DropReason::BadCrc);
-    let mut b = keyed.to_vec();
+    let open = LinkKey::insecure();
+    assert_eq!(dc(&encode_command(&cmd, &open), &k), DropReason::Insecure);
+    assert_eq!(dc(&d, &open), DropReason::Keyed);
+    let mut b = d.to_vec();
     b[6] ^= 0x01;
-    assert_eq!(dc(&b, Some(&k)), DropReason::BadTag);
+    assert_eq!(dc(&b, &k), DropReason::BadTag);
     let other = LinkKey::from_bytes(&[8; 32]).unwrap();
-    assert_eq!(dc(&keyed, Some(&other)), DropReason::BadTag);
-    // Intact but meaningless contents: a reserved task byte, the never-sent i16::MIN.
-    let mut b = plain.to_vec();
-    b[3] = 0x00;
-    let crc = crc16(&b[..6]).to_le_bytes();
-    b[6..].copy_from_slice(&crc);
-    assert_eq!(dc(&b, None), DropReason::BadTaskByte);
-    let mut b = plain.to_vec();
-    b[4] = 0x00;
-    b[5] = 0x80;
-    let crc = crc16(&b[..6]).to_le_bytes();
-    b[6..].copy_from_slice(&crc);
-    assert_eq!(dc(&b, None), DropReason::BadDisplacement);
+    assert_eq!(dc(&d, &other), DropReason::BadTag);
+    // Authentic but meaningless contents: a reserved task byte, the never-sent i16::MIN.
+    let mut b = d.to_vec();
+    b[5] = 0x00;
+    retag(&mut b, &k);
+    assert_eq!(dc(&b, &k), DropReason::BadTaskByte);
+    let mut b = d.to_vec();
+    b[6] = 0x00;
+    b[7] = 0x80;
+    retag(&mut b, &k);
+    assert_eq!(dc(&b, &k), DropReason::BadDisplacement);
     let mut a = ack.to_vec();
     a[1] = 0x19;
-    let crc = crc16(&a[..14]).to_le_bytes();
-    a[14..].copy_from_slice(&crc);
-    assert_eq!(decode_ack(&a, None).unwrap_err(), DropReason::BadTaskByte);
+    retag(&mut a, &k);
+    assert_eq!(decode_ack(&a, &k).unwrap_err(), DropReason::BadTaskByte);
+    let mut h = hello.to_vec();
+    h[0] |= 0b0100;
+    assert_eq!(
+        decode_hello(&h, &k).unwrap_err(),
+        DropReason::BadMagic,
+        "a handshake never carries the flag bit"
+    );
     for r in DropReason::ALL {
         assert_eq!(DropReason::ALL[r.index()], r);
-        assert!(!r.to_string().is_empty());
+        assert!(!r.to_string().is_empty() && !r.describe().is_empty());
     }
 }
 
@@ -143,9 +158,9 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
 
     #[test]
-    fn decoders_never_panic_and_accepted_reencodes(bytes in proptest::collection::vec(any::<u8>(), 0..40)) {
+    fn decoders_never_panic_and_accepted_reencodes(bytes in proptest::collection::vec(any::<u8>(), 0..50)) {
         let k = key();
-        for key in [None, Some(&k)] {
+        for key in [&k, &LinkKey::insecure()] {
             if let Ok(d) = decode_command(&bytes, key) {
                 let re = encode_command(&d, key);
                 prop_assert_eq!(re.as_bytes(), &bytes[..]);
@@ -154,11 +169,19 @@ proptest! {
                 let re = encode_ack(&a, key);
                 prop_assert_eq!(re.as_bytes(), &bytes[..]);
             }
+            if let Ok(n) = decode_hello(&bytes, key) {
+                let re = encode_hello(&n, key);
+                prop_assert_eq!(re.as_bytes(), &bytes[..]);
+            }
+            if let Ok(c) = decode_challenge(&bytes, key) {
+                let re = encode_challenge(&c, key);
+                prop_assert_eq!(re.as_bytes(), &bytes[..]);
+            }
         }
     }
 
     #[test]
-    fn valid_datagrams_mutated_never_panic(
+    fn valid_datagrams_mutated_never_pass(
         seq in any::<u32>(), task in 0u8..=255, raw in any::<i16>(), resume in any::<bool>(),
         flip in 0usize..16, bit in 0u8..8, cut in 0usize..17,
     ) {
@@ -169,7 +192,7 @@ proptest! {
         }) else { return Ok(()) };
         cmd.dx = cmd.quantized().dx;
         let d = CommandDatagram { seq, resume, command: cmd };
-        for key in [None, Some(&k)] {
+        for key in [&k, &LinkKey::insecure()] {
             let bytes = encode_command(&d, key);
             let back = decode_command(&bytes, key);
             if raw != i16::MIN {
@@ -180,7 +203,7 @@ proptest! {
             let mut m = bytes.to_vec();
             let i = flip % m.len();
             m[i] ^= 1 << bit;
-            // A single flipped bit is always caught (CRC-16 or tag), or is a header error.
+            // A flipped bit is caught by the tag, or is a header error.
             prop_assert!(decode_command(&m, key).is_err());
             let c = cut.min(m.len());
             let _ = decode_command(&bytes[..c], key);

@@ -1,42 +1,39 @@
-//! The master's end of the link: one command datagram per cycle, acks in, link health.
+//! The master's end of the link: the handshake, one command datagram per cycle, acks in,
+//! link health.
 
-use std::cmp::Ordering;
 use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
-use super::datagram::{self, AckDatagram, CommandDatagram, Datagram, DropReason};
+use super::datagram::{self, AckDatagram, CommandDatagram, Datagram, DropReason, Kind};
 use super::key::LinkKey;
+use super::session::{self, Nonce, Nonces, SessionKeys};
 use super::stats::{DropCounts, RttStats};
 use crate::master::{Master, SyncStatus};
 use crate::wire::TaskCommand;
 
-/// Send times remembered for RTT matching (a power of two dividing 2¹⁶).
+/// Send times remembered for RTT matching.
 const RING: usize = 256;
 /// Recent (RTT, offset) samples the clock-offset estimate picks its minimum-RTT one from.
 const OFFSET_WINDOW: usize = 64;
+/// A hello is repeated after this long without its challenge (s).
+pub const HELLO_RETRY: f64 = 0.2;
+/// A running session with no fresh ack for this long (s) is renegotiated: hellos go out
+/// beside the commands, so that a restarted slave (which knows no session) is found again.
+pub const REKEY_AFTER: f64 = 0.5;
 
 /// What a [`MasterLink`] needs to know.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct MasterLinkConfig {
-    /// The pairing key; `None` for an unkeyed (CRC-only) link.
+    /// The pairing key; `None` for an `--insecure` link (the public key: corruption is
+    /// detected, nothing is authenticated).
     pub key: Option<LinkKey>,
-    /// The first sequence number sent (≥ 1). A restarted master catches up by itself from
-    /// the slave's acks, so 1 is fine.
-    pub first_seq: u32,
-}
-
-impl Default for MasterLinkConfig {
-    fn default() -> Self {
-        Self {
-            key: None,
-            first_seq: 1,
-        }
-    }
+    /// Where this end's handshake nonces come from ([`Nonces::Os`] on a real link).
+    pub nonces: Nonces,
 }
 
 impl MasterLinkConfig {
-    /// A keyed configuration starting at sequence 1.
+    /// A keyed configuration.
     pub fn keyed(key: LinkKey) -> Self {
         Self {
             key: Some(key),
@@ -68,30 +65,93 @@ pub struct MasterLinkStats {
     pub sync: SyncStatus,
     /// Whether the last fresh ack showed the slave in hold.
     pub slave_hold: bool,
-    /// Times the sequence jumped forward to the slave's (restarted master, long outage).
-    pub resyncs: u64,
-    /// Ack datagrams dropped, by reason.
+    /// Whether a session is running (a challenge answered the master's hello).
+    pub in_session: bool,
+    /// Sessions begun (the first, and one per renegotiation: a restarted slave, an outage).
+    pub sessions: u64,
+    /// Hello datagrams sent.
+    pub hellos: u64,
+    /// Ack and challenge datagrams dropped, by reason.
     pub dropped: DropCounts,
+}
+
+/// What a received datagram brought.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MasterEvent {
+    /// A fresh ack: its state goes to the caller's [`Master::on_ack`].
+    Ack(AckDatagram),
+    /// A challenge answered the hello: a session began. Its state goes to the caller's
+    /// [`Master::on_ack`] like an ack's, so that the first command of the session is built
+    /// knowing what the hand holds (a restarted master never releases by accident).
+    Session {
+        /// The slave's state.
+        state: crate::state::SlaveState,
+        /// Whether the slave holds (the next command then carries RESUME).
+        hold: bool,
+    },
+}
+
+/// The datagrams of one cycle: the command (once a session runs) and a hello (before, or
+/// while renegotiating). Iterate to send them.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Outgoing {
+    command: Option<Datagram>,
+    hello: Option<Datagram>,
+}
+
+impl Outgoing {
+    /// The command datagram, if a session runs.
+    pub const fn command(&self) -> Option<&Datagram> {
+        self.command.as_ref()
+    }
+
+    /// The hello datagram, if one is due.
+    pub const fn hello(&self) -> Option<&Datagram> {
+        self.hello.as_ref()
+    }
+
+    /// The datagrams in sending order.
+    pub fn iter(&self) -> impl Iterator<Item = &Datagram> {
+        self.command.iter().chain(self.hello.iter())
+    }
+
+    /// Bytes in all.
+    pub fn len(&self) -> usize {
+        self.iter().map(|d| d.len()).sum()
+    }
+
+    /// Whether there is nothing to send this cycle.
+    pub fn is_empty(&self) -> bool {
+        self.command.is_none() && self.hello.is_none()
+    }
 }
 
 /// The master's sans-IO link endpoint: the datagram layer under a [`Master`] the caller
 /// owns.
 ///
 /// Per cycle: the caller's master builds the command ([`Master::command`]) and
-/// [`MasterLink::command`] wraps it in the datagram to send; every received datagram goes to
-/// [`MasterLink::receive_ack`], whose fresh acks the caller hands to its master
-/// ([`Master::on_ack`]). Times are the master's clock in seconds, supplied by the caller.
+/// [`MasterLink::command`] wraps it in what to send — before a session a hello instead (the
+/// command is not sent: the challenge's [`MasterEvent::Session`] tells the master the slave's
+/// state first, and the next cycle's command is built from it).
+/// Every received datagram goes to [`MasterLink::receive`], whose fresh acks the caller
+/// hands to its master ([`Master::on_ack`]). Times are the master's clock in seconds,
+/// supplied by the caller.
 ///
 /// Acks are taken in order (the slave's clock or their last sequence must advance); an
 /// older one is dropped as stale. After a fresh ack with HOLD, commands carry RESUME until
-/// an ack without HOLD arrives. If an ack shows the slave ahead of the master's sequence (a
-/// restarted master, or an unkeyed link after an outage longer than half the 16-bit space),
-/// the sequence jumps to just after the slave's, never back.
+/// an ack without HOLD arrives. With no fresh ack for [`REKEY_AFTER`], hellos go out beside
+/// the commands, and the next challenge starts a new session.
 #[derive(Debug, Clone)]
 pub struct MasterLink {
-    key: Option<LinkKey>,
+    pairing: LinkKey,
+    nonces: Nonces,
+    session: Option<SessionKeys>,
+    /// The hello waiting for its challenge: its nonce and when it was last sent.
+    hello: Option<(Nonce, f64)>,
+    /// The nonces of the last session begun (a repeated challenge is a duplicate).
+    last_handshake: Option<(Nonce, Nonce)>,
     next_seq: u32,
-    exhausted: bool,
+    last_fresh: f64,
     ring: Vec<Option<(u32, f64)>>,
     best: Option<(u32, u64)>,
     resume: bool,
@@ -99,7 +159,9 @@ pub struct MasterLink {
     sent: u64,
     acks: u64,
     confirmed: u64,
-    resyncs: u64,
+    sessions: u64,
+    hellos: u64,
+    no_nonce: u64,
     rtt: RttStats,
     offsets: VecDeque<(f64, f64)>,
     dropped: DropCounts,
@@ -107,12 +169,16 @@ pub struct MasterLink {
 }
 
 impl MasterLink {
-    /// A link endpoint.
+    /// A link endpoint with no session yet.
     pub fn new(config: MasterLinkConfig) -> Self {
         Self {
-            key: config.key,
-            next_seq: config.first_seq.max(1),
-            exhausted: false,
+            pairing: config.key.unwrap_or_else(LinkKey::insecure),
+            nonces: config.nonces,
+            session: None,
+            hello: None,
+            last_handshake: None,
+            next_seq: 1,
+            last_fresh: f64::NEG_INFINITY,
             ring: vec![None; RING],
             best: None,
             resume: false,
@@ -120,7 +186,9 @@ impl MasterLink {
             sent: 0,
             acks: 0,
             confirmed: 0,
-            resyncs: 0,
+            sessions: 0,
+            hellos: 0,
+            no_nonce: 0,
             rtt: RttStats::default(),
             offsets: VecDeque::with_capacity(OFFSET_WINDOW),
             dropped: DropCounts::new(),
@@ -128,15 +196,19 @@ impl MasterLink {
         }
     }
 
-    /// The sequence number the next command gets.
+    /// The sequence number the next command gets in the running session.
     pub const fn next_seq(&self) -> u32 {
         self.next_seq
     }
 
-    /// Whether a keyed link used up its 32-bit sequence space: it then repeats the last
-    /// number, which the slave drops, so the slave holds. Pair again (new key) to go on.
-    pub const fn exhausted(&self) -> bool {
-        self.exhausted
+    /// Whether a session runs.
+    pub const fn in_session(&self) -> bool {
+        self.session.is_some()
+    }
+
+    /// Hellos that could not be made: the operating system gave no random nonce.
+    pub const fn nonce_failures(&self) -> u64 {
+        self.no_nonce
     }
 
     /// The last command sent and its sequence number.
@@ -149,26 +221,61 @@ impl MasterLink {
         self.resume
     }
 
-    /// The datagram carrying this cycle's `command` (from [`Master::command`]), sent at `now`.
-    pub fn command(&mut self, command: TaskCommand, now: f64) -> Datagram {
+    /// A hello at `now`, if one is due (none waiting, or the last one [`HELLO_RETRY`] ago).
+    fn hello_due(&mut self, now: f64) -> Option<Datagram> {
+        let nonce = match self.hello {
+            Some((_, at)) if now - at < HELLO_RETRY => return None,
+            Some((n, _)) => n,
+            None => match self.nonces.draw() {
+                Ok(n) => n,
+                Err(_) => {
+                    self.no_nonce = self.no_nonce.saturating_add(1);
+                    return None;
+                }
+            },
+        };
+        self.hello = Some((nonce, now));
+        self.hellos = self.hellos.saturating_add(1);
+        Some(datagram::encode_hello(&nonce, &self.pairing))
+    }
+
+    fn seal(&mut self, command: TaskCommand, now: f64) -> Option<Datagram> {
+        // Only called with a session (see `command`).
+        let keys = self.session.as_ref()?;
         let seq = self.next_seq;
         let d = CommandDatagram {
             seq,
             resume: self.resume,
             command,
         };
+        let bytes = datagram::encode_command(&d, &keys.command);
         self.ring[seq as usize % RING] = Some((seq, now));
         self.sent = self.sent.saturating_add(1);
         self.last_command = Some((seq, command));
-        if self.key.is_some() {
-            match seq.checked_add(1) {
-                Some(n) => self.next_seq = n,
-                None => self.exhausted = true,
-            }
-        } else {
-            self.next_seq = seq.wrapping_add(1);
+        match seq.checked_add(1) {
+            Some(n) => self.next_seq = n,
+            // The session's sequence space is used up: a new session starts.
+            None => self.session = None,
         }
-        datagram::encode_command(&d, self.key.as_ref())
+        Some(bytes)
+    }
+
+    /// What to send this cycle for `command` (from [`Master::command`]) at `now`: the command
+    /// datagram once a session runs, and a hello when one is due (see the type's doc).
+    pub fn command(&mut self, command: TaskCommand, now: f64) -> Outgoing {
+        if self.session.is_none() {
+            return Outgoing {
+                command: None,
+                hello: self.hello_due(now),
+            };
+        }
+        let command = self.seal(command, now);
+        let hello = if now - self.last_fresh >= REKEY_AFTER {
+            self.hello_due(now)
+        } else {
+            None
+        };
+        Outgoing { command, hello }
     }
 
     /// Whether `ack` is newer than the last fresh ack (its last sequence or the slave's
@@ -177,77 +284,68 @@ impl MasterLink {
         let Some((seq, time)) = self.best else {
             return Ok(());
         };
-        let order = if self.key.is_some() {
-            ack.last_seq.cmp(&seq)
-        } else {
-            let d = (ack.last_seq as u16).wrapping_sub(seq as u16);
-            if d == 0 {
-                Ordering::Equal
-            } else if d < 0x8000 {
-                Ordering::Greater
-            } else {
-                Ordering::Less
-            }
-        };
-        // Fresh when either advanced: the slave's clock within a session, the sequence
-        // across a slave restart (whose clock may start again).
-        let clock = ack.slave_time_us.cmp(&time);
-        match (order, clock) {
-            (Ordering::Greater, _) | (_, Ordering::Greater) => Ok(()),
-            (Ordering::Equal, Ordering::Equal) => Err(DropReason::Duplicate),
+        use std::cmp::Ordering::{Equal, Greater};
+        match (ack.last_seq.cmp(&seq), ack.slave_time_us.cmp(&time)) {
+            (Greater, _) | (_, Greater) => Ok(()),
+            (Equal, Equal) => Err(DropReason::Duplicate),
             _ => Err(DropReason::Stale),
         }
     }
 
-    /// Jumps the sequence past the slave's when the ack shows the slave ahead.
-    fn catch_up(&mut self, last_seq: u32) {
-        if self.key.is_some() {
-            if last_seq >= self.next_seq {
-                match last_seq.checked_add(1) {
-                    Some(n) => self.next_seq = n,
-                    None => self.exhausted = true,
-                }
-                self.resyncs = self.resyncs.saturating_add(1);
-            }
-        } else {
-            let last_sent = self.next_seq.wrapping_sub(1) as u16;
-            let d = (last_seq as u16).wrapping_sub(last_sent);
-            if d != 0 && d < 0x8000 {
-                self.next_seq = self.next_seq.wrapping_add(u32::from(d));
-                self.resyncs = self.resyncs.saturating_add(1);
-            }
+    /// Handles one received datagram at `now`: a challenge to the waiting hello begins a
+    /// session; a fresh ack updates hold, RTT and the clock offset and is returned (its state
+    /// goes to the caller's [`Master::on_ack`]); anything else is dropped and counted.
+    pub fn receive(&mut self, bytes: &[u8], now: f64) -> Result<MasterEvent, DropReason> {
+        let res = match datagram::classify(bytes, true, !self.pairing.is_insecure()) {
+            Ok(Kind::Challenge) => self.challenge(bytes, now),
+            Ok(Kind::Ack) => self.ack(bytes, now).map(MasterEvent::Ack),
+            Ok(Kind::Command | Kind::Hello) => Err(DropReason::WrongDirection),
+            Err(reason) => Err(reason),
+        };
+        if let Err(reason) = res {
+            self.dropped.record(reason);
         }
+        res
     }
 
-    /// Handles one received datagram at `now`: a fresh ack updates hold, RTT and the clock
-    /// offset and is returned (its state goes to the caller's [`Master::on_ack`]); anything
-    /// else is dropped and counted.
-    pub fn receive_ack(&mut self, bytes: &[u8], now: f64) -> Result<AckDatagram, DropReason> {
-        let res = datagram::decode_ack(bytes, self.key.as_ref())
-            .and_then(|ack| self.freshness(&ack).map(|()| ack));
-        let ack = match res {
-            Ok(a) => a,
-            Err(reason) => {
-                self.dropped.record(reason);
-                return Err(reason);
-            }
-        };
+    fn challenge(&mut self, bytes: &[u8], now: f64) -> Result<MasterEvent, DropReason> {
+        let c = datagram::decode_challenge(bytes, &self.pairing)?;
+        let (m, s) = (c.master, c.slave);
+        if self.last_handshake == Some((m, s)) {
+            return Err(DropReason::Duplicate);
+        }
+        if self.hello.map(|h| h.0) != Some(m) {
+            return Err(DropReason::UnknownNonce);
+        }
+        let keys = session::derive(&self.pairing, &m, &s).map_err(|_| DropReason::BadTag)?;
+        self.session = Some(keys);
+        self.hello = None;
+        self.last_handshake = Some((m, s));
+        self.next_seq = 1;
+        self.best = None;
+        self.ring.iter_mut().for_each(|r| *r = None);
+        self.last_fresh = now;
+        self.sessions = self.sessions.saturating_add(1);
+        self.slave_hold = c.hold;
+        self.resume = c.hold;
+        Ok(MasterEvent::Session {
+            state: c.state,
+            hold: c.hold,
+        })
+    }
+
+    fn ack(&mut self, bytes: &[u8], now: f64) -> Result<AckDatagram, DropReason> {
+        let keys = self.session.as_ref().ok_or(DropReason::NoSession)?;
+        let ack = datagram::decode_ack(bytes, &keys.ack)?;
+        self.freshness(&ack)?;
         self.best = Some((ack.last_seq, ack.slave_time_us));
         self.acks = self.acks.saturating_add(1);
+        self.last_fresh = now;
         self.slave_hold = ack.hold;
         self.resume = ack.hold;
-        self.catch_up(ack.last_seq);
-        let keyed = self.key.is_some();
         let slot = &mut self.ring[ack.last_seq as usize % RING];
-        let matches = |s: u32| {
-            if keyed {
-                s == ack.last_seq
-            } else {
-                s as u16 == ack.last_seq as u16
-            }
-        };
         if let Some((s, sent_at)) = *slot
-            && matches(s)
+            && s == ack.last_seq
         {
             *slot = None;
             let rtt = now - sent_at;
@@ -287,7 +385,9 @@ impl MasterLink {
             clock_offset_error: best.map(|b| b.0 / 2.0),
             sync: master.sync(),
             slave_hold: self.slave_hold,
-            resyncs: self.resyncs,
+            in_session: self.session.is_some(),
+            sessions: self.sessions,
+            hellos: self.hellos,
             dropped: self.dropped.clone(),
         }
     }

@@ -24,14 +24,22 @@
 pub mod datagram;
 pub mod key;
 mod master_link;
+pub mod session;
 mod slave_link;
 mod stats;
 
 pub use datagram::{
-    ACK_AUTH_LEN, ACK_LEN, AckDatagram, COMMAND_AUTH_LEN, COMMAND_LEN, CommandDatagram, Datagram,
-    DropReason, MAX_DATAGRAM, decode_ack, decode_command, encode_ack, encode_command,
+    ACK_LEN, AckDatagram, CHALLENGE_LEN, COMMAND_LEN, Challenge, CommandDatagram, Datagram,
+    DropReason, HELLO_LEN, Kind, MAX_DATAGRAM, classify, decode_ack, decode_challenge,
+    decode_command, decode_hello, encode_ack, encode_challenge, encode_command, encode_hello,
 };
-pub use key::{LinkKey, TAG_LEN};
-pub use master_link::{MasterLink, MasterLinkConfig, MasterLinkStats};
-pub use slave_link::{HOLD_AFTER, Receipt, SlaveCounters, SlaveEvent, SlaveLink, SlaveLinkConfig};
+pub use key::{KeyWarning, LinkKey, MAX_KEY_FILE, TAG_LEN};
+pub use master_link::{
+    HELLO_RETRY, MasterEvent, MasterLink, MasterLinkConfig, MasterLinkStats, Outgoing, REKEY_AFTER,
+};
+pub use session::{NONCE_LEN, Nonce, Nonces};
+pub use slave_link::{
+    HOLD_AFTER, HOLD_EARLY, HOLD_RANGE, MIN_APPLY_INTERVAL, Receipt, SlaveCounters, SlaveEvent,
+    SlaveLink, SlaveLinkConfig,
+};
 pub use stats::{DropCounts, RttStats};

@@ -2,7 +2,8 @@
 
 use super::*;
 use crate::gesture::{Dof, FingerMode, Manipulation};
-use crate::link::datagram::{decode_ack, encode_command};
+use crate::link::datagram::{decode_ack, decode_challenge, encode_command, encode_hello};
+use crate::link::session::NONCE_LEN;
 use crate::wire::TaskCommand;
 
 fn key() -> LinkKey {
@@ -23,60 +24,37 @@ fn ztp(dx: f32) -> TaskCommand {
     }
 }
 
-fn dgram(seq: u32, command: TaskCommand, resume: bool, key: Option<&LinkKey>) -> Datagram {
+fn config(key: Option<LinkKey>) -> SlaveLinkConfig {
+    SlaveLinkConfig {
+        key,
+        nonces: Nonces::seeded(11),
+        ..SlaveLinkConfig::default()
+    }
+}
+
+/// Opens a session with `s` as a master with `pairing` would (nonce `m`); returns its keys.
+fn handshake(s: &mut SlaveLink, pairing: &LinkKey, m: u8, now: f64) -> SessionKeys {
+    let r = s.receive(&encode_hello(&[m; NONCE_LEN], pairing), now);
+    assert_eq!(r.event, SlaveEvent::Handshake { answered: true });
+    let c = decode_challenge(&r.reply.unwrap(), pairing).unwrap();
+    assert_eq!(c.master, [m; NONCE_LEN]);
+    assert_eq!(
+        (c.state, c.hold),
+        (s.state(), s.hold()),
+        "the challenge tells the state"
+    );
+    session::derive(pairing, &c.master, &c.slave).unwrap()
+}
+
+fn dgram(seq: u32, command: TaskCommand, resume: bool, keys: &SessionKeys) -> Datagram {
     encode_command(
         &CommandDatagram {
             seq,
             resume,
             command,
         },
-        key,
+        &keys.command,
     )
-}
-
-#[test]
-fn applies_only_fresh_datagrams_in_order() {
-    let mut s = SlaveLink::new(SlaveLinkConfig::default());
-    assert!(!s.poll(10.0), "no hold before the first contact");
-    let r = s.receive(&dgram(1, grasp5(), false, None), 0.0);
-    assert!(matches!(r.event, SlaveEvent::Applied { seq: 1, .. }) && r.reply);
-    s.receive(&dgram(3, ztp(3.0), false, None), 0.01);
-    let r = s.receive(&dgram(2, ztp(2.0), false, None), 0.02);
-    assert_eq!(r.event, SlaveEvent::Dropped(DropReason::Stale));
-    assert!(r.reply, "stale but intact: answered, for resync");
-    let r = s.receive(&dgram(3, ztp(3.0), false, None), 0.03);
-    assert_eq!(r.event, SlaveEvent::Dropped(DropReason::Duplicate));
-    let r = s.receive(&[0xA0, 1, 2], 0.03);
-    assert_eq!(r.event, SlaveEvent::Dropped(DropReason::Truncated));
-    assert!(!r.reply);
-    assert_eq!(s.target(Dof::ZT), 3.0);
-    let r = s.receive(
-        &dgram(
-            4,
-            TaskCommand::new(SlaveState::Pistol(crate::state::TriggerState::Released)),
-            false,
-            None,
-        ),
-        0.04,
-    );
-    assert!(matches!(r.event, SlaveEvent::Refused { seq: 4, .. }));
-    let c = s.counters();
-    assert_eq!((c.received, c.accepted, c.applied, c.refused), (6, 3, 2, 1));
-    assert_eq!(c.dropped.get(DropReason::Stale), 1);
-    assert_eq!(c.dropped.get(DropReason::Duplicate), 1);
-    assert_eq!(c.dropped.total(), 3);
-    let ack = decode_ack(&s.ack(0.05), None).unwrap();
-    assert_eq!(
-        ack.state,
-        SlaveState::Manipulate {
-            mode: FingerMode::Five,
-            manip: "ZTP".parse().unwrap()
-        }
-    );
-    assert_eq!(
-        (ack.last_seq, ack.slave_time_us, ack.hold),
-        (4, 50_000, false)
-    );
 }
 
 impl SlaveLink {
@@ -86,30 +64,80 @@ impl SlaveLink {
 }
 
 #[test]
-fn hold_engages_after_100_ms_and_resumes_only_on_resume() {
-    let mut s = SlaveLink::new(SlaveLinkConfig::default());
-    s.receive(&dgram(1, grasp5(), false, None), 0.0);
-    s.receive(&dgram(2, ztp(5.0), false, None), 0.040);
-    assert!(!s.poll(0.1399), "99.9 ms of silence: no hold yet");
-    assert!(s.poll(0.140), "100 ms: hold");
+fn applies_only_fresh_datagrams_in_order_and_answers_only_those() {
+    let open = LinkKey::insecure();
+    let mut s = SlaveLink::new(config(None));
+    assert!(!s.poll(10.0), "no hold before the first contact");
+    assert!(s.ack(0.0).is_none(), "no session: no ack to tag");
+    let keys = handshake(&mut s, &open, 1, 0.0);
+    assert!(!s.in_session(), "the session starts with its first command");
+    let r = s.receive(&dgram(1, grasp5(), false, &keys), 0.0);
+    assert!(matches!(r.event, SlaveEvent::Applied { seq: 1, .. }) && r.fresh());
+    assert!(r.reply.is_some() && s.in_session());
+    s.receive(&dgram(3, ztp(3.0), false, &keys), 0.03);
+    let r = s.receive(&dgram(2, ztp(2.0), false, &keys), 0.06);
+    assert_eq!(r.event, SlaveEvent::Dropped(DropReason::Stale));
+    assert!(r.reply.is_none() && !r.fresh(), "a replay gets no ack");
+    let r = s.receive(&dgram(3, ztp(3.0), false, &keys), 0.09);
+    assert_eq!(r.event, SlaveEvent::Dropped(DropReason::Duplicate));
+    assert!(r.reply.is_none());
+    let r = s.receive(&[0xA8, 1, 2], 0.09);
+    assert_eq!(r.event, SlaveEvent::Dropped(DropReason::Truncated));
+    assert_eq!(s.target(Dof::ZT), 3.0);
+    let r = s.receive(
+        &dgram(
+            4,
+            TaskCommand::new(SlaveState::Pistol(crate::state::TriggerState::Released)),
+            false,
+            &keys,
+        ),
+        0.12,
+    );
+    assert!(matches!(r.event, SlaveEvent::Refused { seq: 4, .. }));
+    let c = s.counters();
+    assert_eq!((c.received, c.accepted, c.applied, c.refused), (7, 3, 2, 1));
+    assert_eq!((c.hellos, c.sessions), (1, 1));
+    assert_eq!(c.dropped.get(DropReason::Stale), 1);
+    assert_eq!(c.dropped.get(DropReason::Duplicate), 1);
+    assert_eq!(c.dropped.total(), 3);
+    let ack = decode_ack(&s.ack(0.15).unwrap(), &keys.ack).unwrap();
+    assert_eq!(ack.state, ztp(0.0).state);
+    assert_eq!(
+        (ack.last_seq, ack.slave_time_us, ack.hold),
+        (4, 150_000, false)
+    );
+}
+
+#[test]
+fn hold_engages_by_100_ms_and_resumes_only_on_resume() {
+    let k = key();
+    let mut s = SlaveLink::new(config(Some(k.clone())));
+    let keys = handshake(&mut s, &k, 1, 0.0);
+    s.receive(&dgram(1, grasp5(), false, &keys), 0.0);
+    s.receive(&dgram(2, ztp(5.0), false, &keys), 0.040);
+    assert_eq!(s.next_deadline(), Some(0.040 + HOLD_AFTER - HOLD_EARLY));
+    assert!(!s.poll(0.1389), "98.9 ms of silence: no hold yet");
+    assert!(s.poll(0.139), "99 ms: hold, so that it is on by 100 ms");
     assert_eq!(s.counters().holds, 1);
-    assert!(decode_ack(&s.ack(0.14), None).unwrap().hold);
+    assert_eq!(s.counters().hold_latency_max_us, 99_000);
+    assert_eq!(s.next_deadline(), None);
+    assert!(decode_ack(&s.ack(0.14).unwrap(), &keys.ack).unwrap().hold);
     // Late commands without RESUME, even a release, change nothing.
-    let r = s.receive(&dgram(3, ztp(9.0), false, None), 0.2);
+    let r = s.receive(&dgram(3, ztp(9.0), false, &keys), 0.2);
     assert_eq!(r.event, SlaveEvent::Held { seq: 3 });
     let r = s.receive(
-        &dgram(4, TaskCommand::new(SlaveState::Standby), false, None),
-        0.21,
+        &dgram(4, TaskCommand::new(SlaveState::Standby), false, &keys),
+        0.23,
     );
     assert_eq!(r.event, SlaveEvent::Held { seq: 4 });
     assert!(s.hold());
     assert_eq!(s.target(Dof::ZT), 5.0, "the pose is kept");
     assert_eq!(s.state(), ztp(5.0).state, "the grasp is kept");
     // A stale RESUME does not resume either.
-    let r = s.receive(&dgram(2, ztp(7.0), true, None), 0.22);
+    let r = s.receive(&dgram(2, ztp(7.0), true, &keys), 0.26);
     assert_eq!(r.event, SlaveEvent::Dropped(DropReason::Stale));
     assert!(s.hold());
-    let r = s.receive(&dgram(5, ztp(6.0), true, None), 0.23);
+    let r = s.receive(&dgram(5, ztp(6.0), true, &keys), 0.29);
     assert!(
         matches!(r.event, SlaveEvent::Applied { seq: 5, .. }),
         "{r:?}"
@@ -120,97 +148,149 @@ fn hold_engages_after_100_ms_and_resumes_only_on_resume() {
     assert_eq!((c.held, c.resumes, c.holds), (2, 1, 1));
     // Releasing is an explicit command.
     s.receive(
-        &dgram(6, TaskCommand::new(SlaveState::Standby), false, None),
-        0.24,
+        &dgram(6, TaskCommand::new(SlaveState::Standby), false, &keys),
+        0.32,
     );
     assert_eq!(s.targets(), [0.0; 6]);
-    assert!(!s.poll(0.3));
+    assert!(!s.poll(0.35));
     assert!(s.poll(f64::NAN), "a broken clock holds");
 }
 
 #[test]
-fn sixteen_bit_sequence_extends_across_the_wrap() {
-    let mut s = SlaveLink::new(SlaveLinkConfig::default());
-    let mut t = 0.0;
-    for seq in [65_534_u32, 65_535, 65_536, 65_537] {
-        t += 0.01;
-        let r = s.receive(&dgram(seq, grasp5(), false, None), t);
-        assert!(
-            matches!(r.event, SlaveEvent::Applied { .. }),
-            "{seq}: {r:?}"
-        );
+fn hold_times_that_disable_the_fail_safe_are_refused() {
+    for ms in [0.0, 5.0, 10_001.0, 1e15, f64::NAN, f64::INFINITY] {
+        let c = SlaveLinkConfig {
+            hold_after: ms * 1e-3,
+            ..SlaveLinkConfig::default()
+        };
+        let e = c.check().unwrap_err();
+        assert!(e.contains("10 to 10000 ms"), "{ms}: {e}");
     }
-    assert_eq!(s.last_seq(), 65_537);
-    let r = s.receive(&dgram(65_535, grasp5(), false, None), t);
-    assert_eq!(
-        r.event,
-        SlaveEvent::Dropped(DropReason::Stale),
-        "65535 is before 65537"
-    );
-    assert_eq!(decode_ack(&s.ack(t), None).unwrap().last_seq, 65_537);
+    assert!(SlaveLinkConfig::default().check().is_ok());
 }
 
 #[test]
-fn keyed_link_rejects_foreign_and_replayed_datagrams() {
+fn a_burst_is_applied_one_per_interval_newest_first() {
     let k = key();
-    let mut s = SlaveLink::new(SlaveLinkConfig::keyed(k.clone()));
-    let first = dgram(1, grasp5(), false, Some(&k));
-    s.receive(&first, 0.0);
-    s.receive(&dgram(2, ztp(1.0), false, Some(&k)), 0.01);
-    let wrong = LinkKey::from_bytes(&[4; 32]).unwrap();
-    for (i, seq) in (3..10).enumerate() {
+    let mut s = SlaveLink::new(config(Some(k.clone())));
+    let keys = handshake(&mut s, &k, 1, 0.0);
+    s.receive(&dgram(1, grasp5(), false, &keys), 0.0);
+    s.receive(&dgram(2, ztp(1.0), false, &keys), 0.040);
+    // A stalled master's backlog: 20 commands within 2 ms.
+    for i in 0..20u32 {
         let r = s.receive(
-            &dgram(
-                seq,
-                TaskCommand::new(SlaveState::Standby),
-                false,
-                Some(&wrong),
-            ),
-            0.02 + i as f64 * 0.001,
+            &dgram(3 + i, ztp(2.0 + i as f32), false, &keys),
+            0.050 + f64::from(i) * 1e-4,
         );
-        assert_eq!(r.event, SlaveEvent::Dropped(DropReason::BadTag));
-        assert!(!r.reply, "nothing is answered to a stranger");
+        assert_eq!(r.event, SlaveEvent::Deferred { seq: 3 + i });
+        assert!(r.reply.is_some(), "a fresh command is acknowledged");
     }
-    let r = s.receive(
-        &dgram(3, TaskCommand::new(SlaveState::Standby), false, None),
-        0.03,
-    );
-    assert_eq!(r.event, SlaveEvent::Dropped(DropReason::MissingTag));
-    let r = s.receive(&first, 0.04);
-    assert_eq!(r.event, SlaveEvent::Dropped(DropReason::Stale), "a replay");
-    assert_eq!(s.target(Dof::ZT), 1.0);
+    assert_eq!(s.target(Dof::ZT), 1.0, "nothing of the burst applied yet");
+    assert_eq!(s.next_deadline(), Some(0.060));
+    assert!(!s.poll(0.0599));
+    s.poll(0.060);
+    assert_eq!(s.target(Dof::ZT), 21.0, "the newest of the burst, once");
     let c = s.counters();
-    assert_eq!(c.dropped.get(DropReason::BadTag), 7);
-    assert_eq!(c.applied, 2);
-    let a = s.ack(0.05);
-    assert_eq!(a.len(), crate::link::ACK_AUTH_LEN);
-    assert!(decode_ack(&a, Some(&k)).is_ok());
-    assert_eq!(
-        decode_ack(&a, Some(&wrong)).unwrap_err(),
-        DropReason::BadTag
+    assert_eq!((c.applied, c.deferred, c.coalesced), (3, 20, 19));
+}
+
+#[test]
+fn a_replayed_recording_is_not_applied_by_a_restarted_slave() {
+    let k = key();
+    let mut first = SlaveLink::new(SlaveLinkConfig::keyed(k.clone()));
+    let keys = handshake(&mut first, &k, 1, 0.0);
+    let hello = encode_hello(&[1; NONCE_LEN], &k);
+    let recording: Vec<Datagram> = (1..=30)
+        .map(|i| {
+            dgram(
+                i,
+                if i < 3 { grasp5() } else { ztp(i as f32) },
+                false,
+                &keys,
+            )
+        })
+        .collect();
+    for (i, d) in recording.iter().enumerate() {
+        first.receive(d, i as f64 * 0.04);
+    }
+    assert_eq!(first.counters().applied, 30);
+    // The same key, a new process: the recording, its hello first, changes nothing.
+    let mut restarted = SlaveLink::new(SlaveLinkConfig::keyed(k.clone()));
+    let r = restarted.receive(&hello, 0.0);
+    assert!(r.reply.is_some(), "a replayed hello costs one challenge");
+    for (i, d) in recording.iter().enumerate() {
+        let r = restarted.receive(d, 0.01 + i as f64 * 0.04);
+        assert_eq!(r.event, SlaveEvent::Dropped(DropReason::BadTag));
+        assert!(r.reply.is_none());
+    }
+    let mut fresh = SlaveLink::new(SlaveLinkConfig::keyed(k));
+    let r = fresh.receive(&recording[0], 0.0);
+    assert_eq!(r.event, SlaveEvent::Dropped(DropReason::NoSession));
+    let c = restarted.counters();
+    assert_eq!((c.applied, c.accepted, c.sessions), (0, 0, 0));
+    assert_eq!(restarted.state(), SlaveState::Standby);
+    assert!(!restarted.poll(10.0), "nothing heard: nothing to hold");
+}
+
+#[test]
+fn a_running_session_survives_replayed_hellos_and_moves_to_a_proven_one() {
+    let k = key();
+    let mut s = SlaveLink::new(config(Some(k.clone())));
+    let a = handshake(&mut s, &k, 1, 0.0);
+    s.receive(&dgram(1, grasp5(), false, &a), 0.0);
+    // Someone replays an old hello: the session goes on.
+    let _ = handshake(&mut s, &k, 9, 0.01);
+    let r = s.receive(&dgram(2, ztp(1.0), false, &a), 0.04);
+    assert!(matches!(r.event, SlaveEvent::Applied { seq: 2, .. }));
+    // The master renegotiates (a lost challenge first: the repeat gets the same answer).
+    let b = handshake(&mut s, &k, 2, 0.05);
+    let again = handshake(&mut s, &k, 2, 0.06);
+    assert_eq!(b.command.tag(b"x"), again.command.tag(b"x"));
+    let r = s.receive(&dgram(1, ztp(2.0), false, &b), 0.08);
+    assert!(
+        matches!(r.event, SlaveEvent::Applied { seq: 1, .. }),
+        "{r:?}"
     );
+    assert_eq!(s.counters().sessions, 2);
+    assert_eq!(decode_ack(&r.reply.unwrap(), &b.ack).unwrap().last_seq, 1);
+    let r = s.receive(&dgram(3, ztp(9.0), false, &a), 0.12);
+    assert_eq!(
+        r.event,
+        SlaveEvent::Dropped(DropReason::BadTag),
+        "the old session is over"
+    );
+    assert_eq!(s.target(Dof::ZT), 2.0);
+    let wrong = LinkKey::from_bytes(&[4; 32]).unwrap();
+    let r = s.receive(&encode_hello(&[5; NONCE_LEN], &wrong), 0.13);
+    assert_eq!(r.event, SlaveEvent::Dropped(DropReason::BadTag));
+    assert!(r.reply.is_none(), "nothing is answered to a stranger");
+    let r = s.receive(&encode_hello(&[5; NONCE_LEN], &LinkKey::insecure()), 0.13);
+    assert_eq!(r.event, SlaveEvent::Dropped(DropReason::Insecure));
     // Foreign datagrams keep nothing alive: the hold still engages.
-    assert!(s.poll(0.2));
+    assert!(s.poll(0.3));
 }
 
 proptest::proptest! {
     #[test]
     fn arbitrary_datagrams_never_panic_nor_move_unless_applied(
         input in proptest::collection::vec(
-            (proptest::collection::vec(proptest::prelude::any::<u8>(), 0..24), 0u32..40, 0u8..4),
+            (proptest::collection::vec(proptest::prelude::any::<u8>(), 0..44), 0u32..40, 0u8..5),
             1..60,
         ),
     ) {
-        let mut s = SlaveLink::new(SlaveLinkConfig::default());
+        let open = LinkKey::insecure();
+        let mut s = SlaveLink::new(config(None));
+        let keys = handshake(&mut s, &open, 1, 0.0);
         let mut t = 0.0;
         let mut last = 0;
         for (bytes, seq, kind) in input {
             t += 0.02;
             let d = match kind {
                 0 => bytes,
-                1 => dgram(seq, grasp5(), false, None).to_vec(),
-                2 => dgram(seq, ztp(f32::from(bytes.first().copied().unwrap_or(0))), seq % 3 == 0, None).to_vec(),
-                _ => dgram(seq, TaskCommand::new(SlaveState::Standby), false, None).to_vec(),
+                1 => dgram(seq, grasp5(), false, &keys).to_vec(),
+                2 => dgram(seq, ztp(f32::from(bytes.first().copied().unwrap_or(0))), seq % 3 == 0, &keys).to_vec(),
+                3 => encode_hello(&[seq as u8; NONCE_LEN], &open).to_vec(),
+                _ => dgram(seq, TaskCommand::new(SlaveState::Standby), false, &keys).to_vec(),
             };
             let before = (s.state(), s.targets());
             let r = s.receive(&d, t);
@@ -219,13 +299,14 @@ proptest::proptest! {
                     proptest::prop_assert!(seq > last);
                     last = seq;
                 }
-                SlaveEvent::Held { seq } | SlaveEvent::Refused { seq, .. } => {
+                SlaveEvent::Held { seq } | SlaveEvent::Refused { seq, .. } | SlaveEvent::Deferred { seq } => {
                     proptest::prop_assert!(seq > last);
                     last = seq;
                     proptest::prop_assert_eq!(before, (s.state(), s.targets()));
                 }
-                SlaveEvent::Dropped(_) => {
+                SlaveEvent::Dropped(_) | SlaveEvent::Handshake { .. } => {
                     proptest::prop_assert_eq!(before, (s.state(), s.targets()));
+                    proptest::prop_assert!(!r.fresh());
                 }
             }
             s.poll(t + 0.01);

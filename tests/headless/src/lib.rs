@@ -70,21 +70,31 @@ impl MasterEnd {
         &mut self.master
     }
 
-    /// This cycle's datagram: the master's command with `dx`, sent at `now`.
-    pub fn command(&mut self, dx: f32, now: f64) -> tasklib::link::Datagram {
+    /// This cycle's datagrams: the master's command with `dx`, sent at `now` (before a
+    /// session, a hello instead).
+    pub fn command(&mut self, dx: f32, now: f64) -> tasklib::link::Outgoing {
         let c = self.master.command(dx);
         self.link.command(c, now)
     }
 
-    /// One received datagram at `now`; a fresh ack goes to the master.
-    pub fn receive_ack(
+    /// One received datagram at `now`: a fresh ack's state goes to the master, and so does a
+    /// challenge's (which opens the session).
+    pub fn receive(
         &mut self,
         bytes: &[u8],
         now: f64,
-    ) -> Result<tasklib::link::AckDatagram, tasklib::link::DropReason> {
-        let a = self.link.receive_ack(bytes, now)?;
-        self.master.on_ack(a.state);
-        Ok(a)
+    ) -> Result<tasklib::link::MasterEvent, tasklib::link::DropReason> {
+        let e = self.link.receive(bytes, now)?;
+        match e {
+            tasklib::link::MasterEvent::Ack(a) => self.master.on_ack(a.state),
+            tasklib::link::MasterEvent::Session { state, .. } => self.master.on_ack(state),
+        };
+        Ok(e)
+    }
+
+    /// The master's link end.
+    pub fn link(&self) -> &tasklib::link::MasterLink {
+        &self.link
     }
 
     /// The link's health with the master's sync.

@@ -16,7 +16,8 @@ use std::time::Duration;
 use headless::MasterEnd;
 use tasklib::Gesture;
 use tasklib::link::{
-    DropReason, LinkKey, MasterLinkConfig, SlaveEvent, SlaveLink, SlaveLinkConfig,
+    CommandDatagram, DropReason, LinkKey, MasterLinkConfig, Nonces, SlaveEvent, SlaveLink,
+    SlaveLinkConfig, encode_command, encode_hello,
 };
 use tasklib::state::SlaveState;
 use tasklib::wire::TaskCommand;
@@ -202,8 +203,11 @@ struct Sim {
     s: SlaveLink,
     t: f64,
     k: u64,
-    sent: HashMap<u64, (TaskCommand, bool)>,
-    last_seq: u64,
+    /// What the master sent, by (its session number, sequence number).
+    sent: HashMap<(u64, u32), (TaskCommand, bool)>,
+    /// The master session the slave's running session is, and the slave's session count then.
+    slave_session: (u64, u64),
+    last_seq: u32,
     hold_engaged: Vec<(f64, f64)>,
     command_bytes: u64,
     ack_bytes: u64,
@@ -221,15 +225,19 @@ impl Sim {
             back: Pipe::new(seed ^ 0xABCD),
             m: MasterEnd::new(MasterLinkConfig {
                 key: key.clone(),
-                first_seq: 1,
+                nonces: Nonces::seeded(seed),
             }),
             s: SlaveLink::new(SlaveLinkConfig {
                 key,
+                // This simulation cycles every 10 ms: the rate limit is half of that.
+                min_interval: DT / 2.0,
+                nonces: Nonces::seeded(seed ^ 1),
                 ..SlaveLinkConfig::default()
             }),
             t: 0.0,
             k: 0,
             sent: HashMap::new(),
+            slave_session: (0, 0),
             last_seq: 0,
             hold_engaged: Vec::new(),
             command_bytes: 0,
@@ -246,8 +254,26 @@ impl Sim {
         }
     }
 
-    /// Hands one datagram to the slave and checks what it did; returns whether to reply.
-    fn slave_receive(&mut self, bytes: &[u8], now: f64) -> bool {
+    /// The master session of an applied command `(seq, command)`: the slave's session is the
+    /// earliest master session, from the one it ran before, that sent exactly this.
+    fn master_session(&mut self, seq: u32, command: TaskCommand) -> Option<(TaskCommand, bool)> {
+        let slave_sessions = self.s.counters().sessions;
+        if slave_sessions != self.slave_session.1 {
+            let from = self.slave_session.0 + 1;
+            let to = self.m.stats().sessions;
+            let found = (from..=to).find(|k| {
+                self.sent
+                    .get(&(*k, seq))
+                    .is_some_and(|(c, _)| *c == command)
+            })?;
+            self.slave_session = (found, slave_sessions);
+            self.last_seq = 0;
+        }
+        self.sent.get(&(self.slave_session.0, seq)).copied()
+    }
+
+    /// Hands one datagram to the slave and checks what it did; returns the reply.
+    fn slave_receive(&mut self, bytes: &[u8], now: f64) -> Option<tasklib::link::Datagram> {
         self.poll(now);
         let (state, targets, hold) = (self.s.state(), self.s.targets(), self.s.hold());
         let r = self.s.receive(bytes, now);
@@ -261,13 +287,15 @@ impl Sim {
                 command,
                 transition,
             } => {
+                let (sent, resume) = self
+                    .master_session(seq, command)
+                    .expect("applied something the master did not send");
                 assert!(
                     seq > self.last_seq,
                     "applied out of order: {seq} after {}",
                     self.last_seq
                 );
                 self.last_seq = seq;
-                let (sent, resume) = self.sent[&seq];
                 assert_eq!(command, sent, "applied something the master did not send");
                 assert!(!hold || resume, "resumed without RESUME");
                 let mut want = if transition.released {
@@ -280,31 +308,45 @@ impl Sim {
                 }
                 assert_eq!(self.s.targets(), want, "targets other than commanded");
             }
-            SlaveEvent::Refused { seq, .. } | SlaveEvent::Held { seq } => {
-                assert!(seq > self.last_seq, "accepted out of order");
+            SlaveEvent::Refused { seq, .. }
+            | SlaveEvent::Held { seq }
+            | SlaveEvent::Deferred { seq } => {
+                if self.s.counters().sessions == self.slave_session.1 {
+                    assert!(seq > self.last_seq, "accepted out of order");
+                }
                 self.last_seq = seq;
-                assert!(matches!(r.event, SlaveEvent::Refused { .. }) || hold);
+                assert!(!matches!(r.event, SlaveEvent::Held { .. }) || hold);
                 unchanged(&self.s);
             }
-            SlaveEvent::Dropped(_) => unchanged(&self.s),
+            SlaveEvent::Dropped(_) | SlaveEvent::Handshake { .. } => unchanged(&self.s),
         }
         r.reply
+    }
+
+    /// Records the master's last command (just sealed) under its session.
+    fn record(&mut self) {
+        let (seq, cmd) = self.m.last_command().unwrap();
+        let session = self.m.stats().sessions;
+        self.sent
+            .insert((session, seq), (cmd.quantized(), self.m.resuming()));
     }
 
     /// One cycle: master → proxy → slave → proxy → master, all over the sockets.
     fn cycle(&mut self, gesture: Option<Gesture>, dx: f32) {
         let _ = self.m.master_mut().step(gesture);
-        let d = self.m.command(dx, self.t);
-        let (seq, cmd) = self.m.last_command().unwrap();
-        self.sent
-            .insert(u64::from(seq), (cmd.quantized(), self.m.resuming()));
-        self.command_bytes += d.len() as u64;
-        if self.genuine.len() < 20 {
-            self.genuine.push(d.to_vec());
+        let out = self.m.command(dx, self.t);
+        if let Some(d) = out.command() {
+            self.record();
+            self.command_bytes += d.len() as u64;
+            if self.genuine.len() < 20 {
+                self.genuine.push(d.to_vec());
+            }
         }
-        self.master_sock.send_to(&d, addr(&self.proxy_m)).unwrap();
-        let (bytes, _) = recv(&self.proxy_m);
-        self.fwd.push(&bytes, self.t);
+        for d in out.iter() {
+            self.master_sock.send_to(d, addr(&self.proxy_m)).unwrap();
+            let (bytes, _) = recv(&self.proxy_m);
+            self.fwd.push(&bytes, self.t);
+        }
         let arrive = self.t + LATENCY;
         let out = self.fwd.due(arrive);
         for b in &out {
@@ -313,10 +355,9 @@ impl Sim {
         let mut replies = 0;
         for _ in 0..out.len() {
             let (b, from) = recv(&self.slave_sock);
-            if self.slave_receive(&b, arrive) {
-                let ack = self.s.ack(arrive);
-                self.ack_bytes += ack.len() as u64;
-                self.slave_sock.send_to(&ack, from).unwrap();
+            if let Some(reply) = self.slave_receive(&b, arrive) {
+                self.ack_bytes += reply.len() as u64;
+                self.slave_sock.send_to(&reply, from).unwrap();
                 replies += 1;
             }
         }
@@ -331,7 +372,7 @@ impl Sim {
         }
         for _ in 0..back.len() {
             let (b, _) = recv(&self.master_sock);
-            let _ = self.m.receive_ack(&b, arrive + LATENCY);
+            let _ = self.m.receive(&b, arrive + LATENCY);
         }
         self.t += DT;
         self.k += 1;
@@ -371,9 +412,13 @@ fn run_scenario(key: Option<LinkKey>, seed: u64) {
     sim.scripted(300);
     assert!(sim.converged(), "clean link in sync");
     assert_eq!(sim.s.counters().dropped.total(), 0);
-    let per_cycle = sim.command_bytes as f64 / sim.k as f64;
+    // The first cycle opens the session (a hello, no command); every other sends one command.
+    let per_cycle = sim.command_bytes as f64 / (sim.k - 1) as f64;
     let ack_per_cycle = sim.ack_bytes as f64 / sim.k as f64;
-    assert_eq!(per_cycle, if keyed { 16.0 } else { 8.0 });
+    assert_eq!(
+        per_cycle, 16.0,
+        "one 16-byte command per cycle, keyed or not"
+    );
 
     // B. Harsh faults both ways for 3000 cycles (every receipt is checked in `Sim`).
     sim.set_faults(HARSH);
@@ -413,7 +458,7 @@ fn run_scenario(key: Option<LinkKey>, seed: u64) {
     let &(at, heard) = sim.hold_engaged.last().unwrap();
     let reaction = at - heard;
     assert!(
-        (0.1 - 1e-9..=0.1 + DT + 1e-9).contains(&reaction),
+        (0.099 - 1e-9..=0.1 + 1e-9).contains(&reaction),
         "hold after {reaction} s of silence"
     );
     sim.fwd.outage = false;
@@ -444,26 +489,36 @@ fn run_scenario(key: Option<LinkKey>, seed: u64) {
     // E. Strangers and replays.
     let before = (sim.s.state(), sim.s.targets(), sim.s.counters().applied);
     let rogue_key = LinkKey::from_bytes(&[0x5A; 32]).unwrap();
-    let mut rogue = MasterEnd::new(MasterLinkConfig {
-        key: Some(rogue_key),
-        first_seq: 1_000_000,
-    });
-    rogue.master_mut().apply(g("GRASP5")).unwrap();
     let rogue_sock = bind();
     let n_rogue = 50;
-    for _ in 0..n_rogue {
-        let d = rogue.command(0.0, sim.t);
+    for i in 0..n_rogue {
+        // A stranger's hellos and commands, tagged with another key.
+        let d = if i % 2 == 0 {
+            encode_hello(&[i as u8; 16], &rogue_key)
+        } else {
+            let command = TaskCommand::new(SlaveState::Standby);
+            let c = CommandDatagram {
+                seq: 1_000_000 + i as u32,
+                resume: true,
+                command,
+            };
+            encode_command(&c, &rogue_key)
+        };
         rogue_sock.send_to(&d, addr(&sim.slave_sock)).unwrap();
         let (b, _) = recv(&sim.slave_sock);
         assert!(
-            !sim.slave_receive(&b, sim.t + LATENCY),
+            sim.slave_receive(&b, sim.t + LATENCY).is_none(),
             "no reply to a stranger"
         );
     }
+    let dropped_before = sim.s.counters().dropped.clone();
     for old in sim.genuine.clone() {
         rogue_sock.send_to(&old, addr(&sim.slave_sock)).unwrap();
         let (b, _) = recv(&sim.slave_sock);
-        let _ = sim.slave_receive(&b, sim.t + LATENCY);
+        assert!(
+            sim.slave_receive(&b, sim.t + LATENCY).is_none(),
+            "no ack to a replay"
+        );
     }
     assert_eq!(
         (sim.s.state(), sim.s.targets(), sim.s.counters().applied),
@@ -473,21 +528,24 @@ fn run_scenario(key: Option<LinkKey>, seed: u64) {
     let foreign = if keyed {
         DropReason::BadTag
     } else {
-        DropReason::UnexpectedTag
+        DropReason::Keyed
     };
     assert!(
-        c.dropped.get(foreign) >= n_rogue,
+        c.dropped.get(foreign) >= n_rogue as u64,
         "{:?}",
         c.dropped.by_name()
     );
-    assert!(c.dropped.get(DropReason::Stale) >= 20, "replays are stale");
+    let replayed = [DropReason::Stale, DropReason::Duplicate, DropReason::BadTag]
+        .iter()
+        .map(|r| c.dropped.get(*r) - dropped_before.get(*r))
+        .sum::<u64>();
+    assert_eq!(
+        replayed, 20,
+        "every replay is dropped: stale, or of an old session"
+    );
 
     // The faults were all seen, and all counted.
-    let integrity = if keyed {
-        DropReason::BadTag
-    } else {
-        DropReason::BadCrc
-    };
+    let integrity = DropReason::BadTag;
     for r in [
         DropReason::Truncated,
         DropReason::Oversize,
@@ -528,14 +586,14 @@ fn run_scenario(key: Option<LinkKey>, seed: u64) {
     );
     println!(
         "{label}: master sent {} acks {} loss {:.1} % rtt p50 {:.1} ms p99 {:.1} ms (simulated \
-         clock) resyncs {}; re-converged {settle} cycles after the faults; hold after \
+         clock) sessions {}; re-converged {settle} cycles after the faults; hold after \
          {:.0} ms of silence; released {cycles_to_release} cycles after the outage",
         st.sent,
         st.acks,
         st.loss * 100.0,
         st.rtt_p50.unwrap() * 1e3,
         st.rtt_p99.unwrap() * 1e3,
-        st.resyncs,
+        st.sessions,
         reaction * 1e3,
     );
 }

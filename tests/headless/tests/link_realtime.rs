@@ -10,7 +10,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use tasklib::Gesture;
-use tasklib::link::{LinkKey, MasterLinkConfig, SlaveLink, SlaveLinkConfig, decode_ack};
+use tasklib::link::{
+    LinkKey, MasterEvent, MasterLink, MasterLinkConfig, SlaveLink, SlaveLinkConfig,
+};
 
 fn g(code: &str) -> Gesture {
     code.parse().unwrap()
@@ -32,7 +34,11 @@ fn real_time_round_trips_and_hold_reaction() {
         let stop = Arc::clone(&stop);
         let key = key.clone();
         std::thread::spawn(move || {
-            let mut s = SlaveLink::new(SlaveLinkConfig::keyed(key));
+            // The rate limit off: this test ping-pongs as fast as loopback goes.
+            let mut s = SlaveLink::new(SlaveLinkConfig {
+                min_interval: 0.0,
+                ..SlaveLinkConfig::keyed(key)
+            });
             let mut peer = None;
             let mut buf = [0u8; 512];
             while !stop.load(Ordering::Relaxed) {
@@ -40,18 +46,21 @@ fn real_time_round_trips_and_hold_reaction() {
                 let now = epoch.elapsed().as_secs_f64();
                 match got {
                     Ok((n, from)) => {
-                        if s.receive(&buf[..n], now).reply {
+                        let r = s.receive(&buf[..n], now);
+                        if r.fresh() {
                             peer = Some(from);
-                            let _ = slave_sock.send_to(&s.ack(now), from);
+                        }
+                        if let Some(reply) = r.reply {
+                            let _ = slave_sock.send_to(&reply, from);
                         }
                     }
                     Err(_) => {
                         let was = s.hold();
                         if s.poll(now)
                             && !was
-                            && let Some(p) = peer
+                            && let (Some(p), Some(ack)) = (peer, s.ack(now))
                         {
-                            let _ = slave_sock.send_to(&s.ack(now), p);
+                            let _ = slave_sock.send_to(&ack, p);
                         }
                     }
                 }
@@ -62,18 +71,24 @@ fn real_time_round_trips_and_hold_reaction() {
     let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
     sock.set_read_timeout(Some(Duration::from_millis(500)))
         .unwrap();
-    let mut m = headless::MasterEnd::new(MasterLinkConfig::keyed(key.clone()));
+    let mut m = headless::MasterEnd::new(MasterLinkConfig::keyed(key));
     m.master_mut().apply(g("GRASP5")).unwrap();
     let mut buf = [0u8; 512];
+    // The handshake: a hello out, its challenge back.
+    let hello = m.command(0.0, epoch.elapsed().as_secs_f64());
+    sock.send_to(hello.hello().unwrap(), slave_addr).unwrap();
+    let (len, _) = sock.recv_from(&mut buf).expect("challenge");
+    let e = m.receive(&buf[..len], epoch.elapsed().as_secs_f64());
+    assert!(matches!(e, Ok(MasterEvent::Session { .. })), "{e:?}");
     let n = 3000;
     for i in 0..n {
         if i >= 10 {
             m.master_mut().apply(g("5:XTP")).unwrap();
         }
-        let d = m.command(i as f32 * 0.01, epoch.elapsed().as_secs_f64());
-        sock.send_to(&d, slave_addr).unwrap();
+        let out = m.command(i as f32 * 0.01, epoch.elapsed().as_secs_f64());
+        sock.send_to(out.command().unwrap(), slave_addr).unwrap();
         let (len, _) = sock.recv_from(&mut buf).expect("ack");
-        m.receive_ack(&buf[..len], epoch.elapsed().as_secs_f64())
+        m.receive(&buf[..len], epoch.elapsed().as_secs_f64())
             .unwrap();
     }
     let st = m.stats();
@@ -85,7 +100,11 @@ fn real_time_round_trips_and_hold_reaction() {
     let silent_from = epoch.elapsed().as_secs_f64();
     let (len, _) = sock.recv_from(&mut buf).expect("hold heartbeat");
     let reported = epoch.elapsed().as_secs_f64() - silent_from;
-    let ack = decode_ack(&buf[..len], Some(&key)).unwrap();
+    let mut probe: MasterLink = m.link().clone();
+    let Ok(MasterEvent::Ack(ack)) = probe.receive(&buf[..len], epoch.elapsed().as_secs_f64())
+    else {
+        panic!("the heartbeat is an ack of the session");
+    };
     assert!(ack.hold, "{ack:?}");
     assert!(
         (0.095..0.250).contains(&reported),
