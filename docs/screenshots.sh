@@ -20,8 +20,9 @@ for _ in $(seq 100); do [[ -S /tmp/.X11-unix/X99 ]] && break; sleep 0.1; done
 
 shots=(docs/screenshot.png docs/training.png)
 rm -f "${shots[@]}"
-# Enough frames for the synthetic operator to have grasped the box.
-target/debug/taskman window --seed 3 --object box --frames 240 --screenshot docs/screenshot.png
+# On lavapipe a frame takes longer than the logic step's 0.1 s cap, so 120 frames are ~12 s
+# of the demo session: the synthetic operator holds the box in a 3-finger grasp.
+target/debug/taskman window --seed 3 --object box --frames 120 --screenshot docs/screenshot.png
 target/debug/examples/training_screenshot docs/training.png
 for f in "${shots[@]}"; do
   if [[ ! -s $f ]]; then
