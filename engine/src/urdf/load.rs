@@ -56,7 +56,7 @@ pub fn load_str(text: &str, source: &Path, dir: &Path, options: &LoadOptions) ->
         nodes_limit: MAX_XML_NODES,
         ..roxmltree::ParsingOptions::default()
     };
-    let lines = match roxmltree::Document::parse_with_options(text, opts) {
+    let pre = match roxmltree::Document::parse_with_options(text, opts) {
         Ok(doc) => precheck(&doc, source)?,
         Err(roxmltree::Error::NodesLimitReached) => {
             return Err(Error::TooMany {
@@ -86,16 +86,17 @@ pub fn load_str(text: &str, source: &Path, dir: &Path, options: &LoadOptions) ->
         dir,
         options,
         meshes: HashMap::new(),
-        warnings: Vec::new(),
-        lines,
+        warnings: pre.warnings,
+        lines: pre.lines,
     }
     .build(&robot)
 }
 
 /// The checks on the parsed XML that urdf-rs does not make: a `<robot>` root, link and joint
-/// counts. Returns
-/// the line of every link and joint (`link "name"` → line) for the errors.
-fn precheck(doc: &roxmltree::Document<'_>, source: &Path) -> Result<HashMap<String, u32>> {
+/// counts. Returns the line of every link and joint (`link "name"` → line) for the errors, and
+/// a warning for every unknown element under `<robot>`, `<link>` or `<joint>` (urdf-rs ignores
+/// them silently).
+fn precheck(doc: &roxmltree::Document<'_>, source: &Path) -> Result<Prechecked> {
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
         return Err(Error::NotARobot {
@@ -106,23 +107,65 @@ fn precheck(doc: &roxmltree::Document<'_>, source: &Path) -> Result<HashMap<Stri
     }
     let (mut links, mut joints) = (0usize, 0usize);
     let mut lines = HashMap::new();
-    // Lines counted incrementally (children come in document order): linear, where
+    let mut warnings = Vec::new();
+    // Lines counted incrementally (elements visited in document order): linear, where
     // `text_pos_at` per element would rescan the text from its start.
     let text = doc.input_text().as_bytes();
     let (mut at, mut line) = (0usize, 1u32);
-    for child in root.children().filter(roxmltree::Node::is_element) {
-        let kind = child.tag_name().name();
-        match kind {
-            "link" => links += 1,
-            "joint" => joints += 1,
-            _ => continue,
-        }
-        let start = child.range().start;
+    let mut line_of = |n: roxmltree::Node<'_, '_>| -> u32 {
+        let start = n.range().start;
         let newlines = text.get(at..start).map_or(0, bytecount_newlines);
         line = line.saturating_add(u32::try_from(newlines).unwrap_or(u32::MAX));
         at = start.max(at);
-        if let Some(name) = child.attribute("name") {
-            lines.entry(format!("{kind} \"{name}\"")).or_insert(line);
+        line
+    };
+    for child in root.children().filter(roxmltree::Node::is_element) {
+        let kind = child.tag_name().name();
+        let known: &[&str] = match kind {
+            "link" => {
+                links += 1;
+                &["inertial", "visual", "collision"]
+            }
+            "joint" => {
+                joints += 1;
+                &[
+                    "origin",
+                    "parent",
+                    "child",
+                    "axis",
+                    "calibration",
+                    "dynamics",
+                    "limit",
+                    "mimic",
+                    "safety_controller",
+                ]
+            }
+            "material" | "transmission" | "gazebo" | "ros2_control" => continue,
+            other => {
+                let l = line_of(child);
+                warnings.push(format!(
+                    "line {l}: unknown element `<{other}>` in `<robot>` (ignored)"
+                ));
+                continue;
+            }
+        };
+        let l = line_of(child);
+        let el = match child.attribute("name") {
+            Some(name) => {
+                let el = format!("{kind} \"{name}\"");
+                lines.entry(el.clone()).or_insert(l);
+                el
+            }
+            None => kind.to_string(),
+        };
+        for g in child.children().filter(roxmltree::Node::is_element) {
+            let name = g.tag_name().name();
+            if !known.contains(&name) {
+                let l = line_of(g);
+                warnings.push(format!(
+                    "line {l}: {el}: unknown element `<{name}>` (ignored; a misspelling?)"
+                ));
+            }
         }
     }
     for (what, n, limit) in [("links", links, MAX_LINKS), ("joints", joints, MAX_JOINTS)] {
@@ -134,7 +177,15 @@ fn precheck(doc: &roxmltree::Document<'_>, source: &Path) -> Result<HashMap<Stri
             });
         }
     }
-    Ok(lines)
+    Ok(Prechecked { lines, warnings })
+}
+
+/// What [`precheck`] found: the line of every link and joint, and warnings.
+struct Prechecked {
+    /// `link "name"` / `joint "name"` → 1-based line.
+    lines: HashMap<String, u32>,
+    /// Unknown elements (ignored), named with their line.
+    warnings: Vec<String>,
 }
 
 /// Refuses elements nested deeper than [`MAX_XML_DEPTH`] (and DTD internal subsets, whose

@@ -405,3 +405,27 @@ fn zero_mesh_scale_is_an_error() {
         "{e}"
     );
 }
+
+#[test]
+fn misspelt_elements_load_with_a_warning_naming_the_line() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let body = format!(
+        "{}\n<link name=\"b\"><inertail><mass value=\"1\"/></inertail></link>\n<lnk name=\"c\"/>\n{}",
+        link("a"),
+        joint("j", "a", "b", "<orgin xyz=\"0 0 1\"/>")
+    );
+    let p = write(tmp.path(), "typo.urdf", &body);
+    let m = load_file(&p, &LoadOptions::default()).expect("loads with warnings");
+    let has = |needle: &str| m.warnings.iter().any(|w| w.contains(needle));
+    assert!(
+        has("line 3: link \"b\": unknown element `<inertail>`"),
+        "{:?}",
+        m.warnings
+    );
+    assert!(has("line 4: unknown element `<lnk>`"), "{:?}", m.warnings);
+    assert!(
+        has("line 5: joint \"j\": unknown element `<orgin>`"),
+        "{:?}",
+        m.warnings
+    );
+}
