@@ -429,3 +429,22 @@ fn misspelt_elements_load_with_a_warning_naming_the_line() {
         m.warnings
     );
 }
+
+#[test]
+fn a_mesh_over_256_mib_or_pointing_to_dev_zero_is_refused() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    // A sparse file one byte over the limit: read up to the limit + 1, then refused.
+    let big = std::fs::File::create(tmp.path().join("big.stl")).expect("create");
+    big.set_len((256 << 20) + 1).expect("set_len");
+    let p = write(tmp.path(), "big_mesh.urdf", &mesh_link("big.stl"));
+    let e = expect_error(&p, "link \"m\" collision 0");
+    assert!(matches!(e, Error::BadMesh { .. }), "{e:?}");
+    assert!(e.to_string().contains("larger than 256 MiB"), "{e}");
+    // Not a regular file: never read.
+    if Path::new("/dev/zero").exists() {
+        std::os::unix::fs::symlink("/dev/zero", tmp.path().join("zero.stl")).expect("symlink");
+        let p = write(tmp.path(), "zero_mesh.urdf", &mesh_link("zero.stl"));
+        let e = expect_error(&p, "link \"m\" collision 0");
+        assert!(matches!(e, Error::MissingMesh { .. }), "{e:?}");
+    }
+}
