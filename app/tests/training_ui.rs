@@ -398,3 +398,24 @@ fn a_still_hand_without_the_synthetic_operator_raises_no_alarm_and_scores_nothin
     h.run_steps(2);
     h.get_by_label_contains(&format!("Attempt {}: 0 / 100", a.target.code()));
 }
+
+#[test]
+fn the_synthetic_operators_lone_glove_glitches_are_no_lost_glove() {
+    // Operator 6's glove sends three one-sample spikes within 0.4 s at t ≈ 49.4–49.7 s while
+    // its hand holds still: a recognizer matter (it filters them), not a lost glove.
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness(app(&dir.path().join("h.sqlite")));
+    h.state_mut().send(UiCommand::UseSynthetic(6));
+    h.state_mut().send(UiCommand::StartLesson {
+        lesson: "manip3".into(),
+        operator: "still".into(),
+        demonstrate: false,
+    });
+    run_until(&mut h, 60.0, |a| a.trainer().input_loss().is_some());
+    assert!(h.state().trainer().time() > 55.0);
+    assert!(
+        h.state().trainer().input_loss().is_none(),
+        "{:?}",
+        h.state().trainer().input_loss()
+    );
+}

@@ -98,6 +98,8 @@ pub struct InputGuard {
     last: Option<GloveSample>,
     last_seen: f64,
     spikes: Vec<f64>,
+    /// The last sample jumped away from the one before (its way back is the same spike).
+    in_spike: bool,
     lost: bool,
 }
 
@@ -110,6 +112,7 @@ impl Default for InputGuard {
             last: None,
             last_seen: 0.0,
             spikes: Vec::new(),
+            in_spike: false,
             lost: false,
         }
     }
@@ -121,6 +124,7 @@ impl InputGuard {
         self.last = None;
         self.last_seen = t;
         self.spikes.clear();
+        self.in_spike = false;
         self.lost = false;
     }
 
@@ -149,7 +153,14 @@ impl InputGuard {
                 .map(|i| (s.values[i] - prev.values[i]).abs())
                 .fold(0.0f32, f32::max);
             if jump > self.spike_rad {
-                self.spikes.push(now);
+                // A one-sample spike jumps away and straight back: the way back is the same
+                // spike, not a second one (a glove's lone glitches are no burst).
+                if !self.in_spike {
+                    self.spikes.push(now);
+                }
+                self.in_spike = !self.in_spike;
+            } else {
+                self.in_spike = false;
             }
         }
         self.spikes.retain(|&t| now - t < 1.0);
@@ -229,9 +240,23 @@ mod tests {
                 break e;
             }
             k += 1;
-            assert!(k < 10);
+            // Six spikes, each away and back: within 12 samples.
+            assert!(k < 13);
         };
         assert!(r.contains("spikes"), "{r}");
+    }
+
+    #[test]
+    fn lone_spikes_close_together_are_no_burst() {
+        // Three one-sample glitches within 0.4 s, as the synthetic operator's glove sends
+        // them (each jumps away and back: three spikes, not six).
+        let mut g = InputGuard::default();
+        for k in 0..100 {
+            let v = if [10, 30, 50].contains(&k) { 0.9 } else { 0.1 };
+            let t = f64::from(k) * 0.01;
+            assert!(g.check(&sample(t, v), t).is_ok(), "sample {k}");
+        }
+        assert!(!g.is_lost());
     }
 
     #[test]
