@@ -1,13 +1,13 @@
-//! Bounded file reads: every file HandyMan reads (traces, configuration) goes through
-//! [`read_text`], which reads at most `limit + 1` bytes, so a huge file, `/dev/zero` or a
-//! FIFO that never ends is refused quickly instead of filling memory.
+//! Bounded file reads: every file HandyMan reads (traces, configuration, calibration) goes
+//! through [`read_text`], which reads at most `limit + 1` bytes, so a huge file, `/dev/zero`
+//! or a FIFO that never ends is refused quickly instead of filling memory.
 
 use std::io::Read as _;
 use std::path::Path;
 
 use crate::error::{Error, Result};
 
-/// Largest configuration file (`handyman.toml`) read: 1 MiB.
+/// Largest configuration file (`handyman.toml`, a glove calibration) read: 1 MiB.
 pub const MAX_CONFIG_BYTES: u64 = 1 << 20;
 
 /// Reads the UTF-8 text file at `path`, refusing it with [`Error::FileTooLarge`] when it holds

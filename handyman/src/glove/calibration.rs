@@ -67,8 +67,9 @@ use std::path::Path;
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
+use crate::file::{MAX_CONFIG_BYTES, read_text};
+use crate::glove::format_error;
 use crate::glove::sample::{GloveSample, SENSORS, Sensor};
-use crate::glove::{format_error, read_text};
 
 /// Glove sensor calibrated by each line of an ASR two-point `.cal` file (see module doc).
 #[rustfmt::skip]
@@ -149,9 +150,10 @@ impl Calibration {
         Self { gain, offset }
     }
 
-    /// Reads an ASR two-point `.cal` file (see the module doc).
+    /// Reads an ASR two-point `.cal` file (see the module doc; at most
+    /// [`MAX_CONFIG_BYTES`]).
     pub fn from_two_point_file(path: &Path) -> Result<Self> {
-        Self::parse_two_point(&read_text(path)?, path)
+        Self::parse_two_point(&read_text(path, MAX_CONFIG_BYTES)?, path)
     }
 
     /// Parses two-point text (`rad1:raw1 rad2:raw2` per line, ASR line order and angle
@@ -197,9 +199,10 @@ impl Calibration {
     }
 
     /// Loads a calibration file: two-point (`.cal`) or TOML gain/offset (`.toml`); other
-    /// extensions are decided by content (see the module doc).
+    /// extensions are decided by content (see the module doc). At most [`MAX_CONFIG_BYTES`]
+    /// are read.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = read_text(path)?;
+        let text = read_text(path, MAX_CONFIG_BYTES)?;
         let ext = path
             .extension()
             .and_then(|e| e.to_str())
