@@ -178,7 +178,7 @@ pub fn show(
                         reference_hand(ui, &r.values(), egui::vec2(170.0, 170.0));
                     }
                     ui.vertical(|ui| {
-                        ui.small("reference: an ideal operator");
+                        ui.label("reference: an ideal operator");
                         if ui.button("Restart attempt (R)").clicked() {
                             cmds.push(UiCommand::RestartAttempt);
                         }
@@ -239,7 +239,7 @@ pub fn show(
             });
         }
     });
-    ui.small(format!("History: {}", hist.path.display()));
+    ui.label(format!("History: {}", hist.path.display()));
     if let Some(m) = &hist.message {
         ui.label(m);
     }
