@@ -8,11 +8,20 @@ mod common;
 
 use taskman::trainer::{Trainer, TrainerConfig};
 
+/// A trainer keyed like the slaves of this test binary (their default key file, which the
+/// first slave made).
+fn trainer() -> Trainer {
+    let mut tr = Trainer::new(TrainerConfig::default()).unwrap();
+    let key = common::config_home().join("taskman/link.key");
+    tr.set_link_key(Some(tasklib::link::LinkKey::load(key).unwrap()));
+    tr
+}
+
 #[test]
 fn the_trainer_drives_a_remote_slave_and_mirrors_it_locally() {
     let (slave, addr) =
         common::slave(&["--output", "sim", "--idle-exit", "1.0", "--duration", "120"]);
-    let mut tr = Trainer::new(TrainerConfig::default()).unwrap();
+    let mut tr = trainer();
     tr.set_remote(Some(addr.parse().unwrap())).unwrap();
     let mut grasped_locally = false;
     // The demo session to past its first grasp and manipulations (simulated time).
@@ -49,6 +58,7 @@ fn with_nothing_listening_the_trainer_says_no_slave_and_lost_when_it_dies() {
     let addr = free.local_addr().unwrap();
     drop(free);
     let mut tr = Trainer::new(TrainerConfig::default()).unwrap();
+    tr.set_link_key(None);
     tr.set_remote(Some(addr)).unwrap();
     for _ in 0..50 {
         tr.step(0.04).unwrap();
@@ -62,6 +72,8 @@ fn with_nothing_listening_the_trainer_says_no_slave_and_lost_when_it_dies() {
     assert_eq!(tr.sync().to_string(), "no slave");
     // A slave that answers, then is killed: lost.
     let (mut slave, addr) = common::slave(&["--output", "sim", "--duration", "120"]);
+    let key = common::config_home().join("taskman/link.key");
+    tr.set_link_key(Some(tasklib::link::LinkKey::load(key).unwrap()));
     tr.set_remote(Some(addr.parse().unwrap())).unwrap();
     let mut answered = false;
     for _ in 0..2000 {

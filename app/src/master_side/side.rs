@@ -176,3 +176,69 @@ impl MasterSide {
         self.commands
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use std::collections::HashMap;
+
+    use workcell::{Workcell, WorkcellConfig};
+
+    use super::*;
+    use crate::cli::session::{ACCEPTANCE_SCRIPT, session_trace};
+    use crate::master_side::InProcess;
+
+    /// The commands a master side sends for a session fed `batch` samples at a time, by the
+    /// time of the cycle they were built after.
+    fn commands(batch: usize) -> (HashMap<u64, TaskCommand>, u64, u64) {
+        let trace = session_trace(ACCEPTANCE_SCRIPT, 3, 100.0).unwrap();
+        let mut side = MasterSide::new(HandymanConfig::default()).unwrap();
+        let mut slave = InProcess::new(Workcell::new(WorkcellConfig::default()).unwrap());
+        let mut sent = HashMap::new();
+        let mut cycles = 0;
+        for chunk in trace.samples.chunks(batch) {
+            let now = chunk[chunk.len() - 1].t;
+            for c in side.push_batch(chunk, now, &mut slave, None).unwrap() {
+                cycles += 1;
+                if let Some(command) = c.command {
+                    sent.insert(
+                        (c.report.output.t * 1e3).round() as u64,
+                        command.quantized(),
+                    );
+                }
+            }
+            slave.advance_to(now, usize::MAX);
+        }
+        let received = slave.slave().link().counters().received;
+        (sent, cycles, received)
+    }
+
+    #[test]
+    fn a_backlog_sends_one_command_built_from_its_last_cycle() {
+        let (live, cycles, _) = commands(1);
+        assert_eq!(
+            live.len() as u64,
+            cycles,
+            "one command per cycle when keeping up"
+        );
+        // 250 ms of samples at once, as after a stall: one command per batch, and it is the
+        // one the master would have sent at that cycle (state and displacement of the same
+        // DoF), never one built from a cycle that passed.
+        let (batched, batch_cycles, received) = commands(25);
+        assert_eq!(batch_cycles, cycles, "every cycle is still recognized");
+        assert!(
+            batched.len() < live.len() / 5,
+            "{} of {}",
+            batched.len(),
+            live.len()
+        );
+        assert_eq!(
+            received,
+            batched.len() as u64,
+            "one datagram per batch (the first a hello, which opens the session)"
+        );
+        for (t, command) in &batched {
+            assert_eq!(Some(command), live.get(t), "at {t} ms");
+        }
+    }
+}

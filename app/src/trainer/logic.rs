@@ -377,6 +377,12 @@ impl Trainer {
         self.output.set_remote(addr)
     }
 
+    /// The pairing key for remote slaves connected from now on (`None`: `--insecure`);
+    /// without it, the default key file (see `taskman pair`).
+    pub fn set_link_key(&mut self, key: Option<tasklib::link::LinkKey>) {
+        self.output.set_key(key);
+    }
+
     /// The remote slave's link, when the output goes there too.
     pub fn remote(&self) -> Option<&UdpSlave> {
         self.output.remote()

@@ -4,6 +4,7 @@
 
 use std::net::SocketAddr;
 
+use tasklib::link::LinkKey;
 use workcell::Workcell;
 
 use crate::error::Result;
@@ -14,6 +15,9 @@ use crate::master_side::{InProcess, SlaveEndpoint, UdpSlave};
 pub struct Output {
     local: InProcess,
     remote: Option<UdpSlave>,
+    /// The pairing key for remote slaves: `None` until set (then the default key file);
+    /// `Some(None)` for `--insecure`.
+    key: Option<Option<LinkKey>>,
 }
 
 impl Output {
@@ -22,6 +26,7 @@ impl Output {
         Self {
             local: InProcess::new(cell),
             remote: None,
+            key: None,
         }
     }
 
@@ -43,10 +48,27 @@ impl Output {
     }
 
     /// Sends every command also to the remote slave at `addr`, or (`None`) to the local hand
-    /// only.
+    /// only. The link is keyed with the key of [`Self::set_key`], else with the default
+    /// pairing key file, as `taskman slave` without `--key` is (made on first use; see
+    /// `taskman pair`).
     pub fn set_remote(&mut self, addr: Option<SocketAddr>) -> Result<()> {
-        self.remote = addr.map(|a| UdpSlave::connect(a, None)).transpose()?;
+        let Some(a) = addr else {
+            self.remote = None;
+            return Ok(());
+        };
+        let key = match &self.key {
+            Some(k) => k.clone(),
+            None => crate::cli::pair::KeyArgs::default()
+                .resolve()
+                .map_err(|e| crate::error::Error::Invalid(format!("the pairing key: {e:#}")))?,
+        };
+        self.remote = Some(UdpSlave::connect(a, key)?);
         Ok(())
+    }
+
+    /// The pairing key for remote slaves connected from now on (`None`: `--insecure`).
+    pub fn set_key(&mut self, key: Option<LinkKey>) {
+        self.key = Some(key);
     }
 
     /// The remote slave, when commands go there too.

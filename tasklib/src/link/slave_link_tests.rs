@@ -2,7 +2,9 @@
 
 use super::*;
 use crate::gesture::{Dof, FingerMode, Manipulation};
-use crate::link::datagram::{decode_ack, decode_challenge, encode_command, encode_hello};
+use crate::link::datagram::{
+    COMMAND_LEN, HELLO_LEN, decode_ack, decode_challenge, encode_command, encode_hello,
+};
 use crate::link::session::NONCE_LEN;
 use crate::wire::TaskCommand;
 
@@ -311,5 +313,79 @@ proptest::proptest! {
             }
             s.poll(t + 0.01);
         }
+    }
+}
+
+/// SplitMix64, for the mutants (seeded: the same million every run).
+struct Mix(u64);
+
+impl Mix {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+}
+
+/// A million corrupted and random datagrams per mode (keyed, `--insecure`; an idle slave and
+/// one in a session): none is taken in. Half are genuine commands and hellos with 1 to 8
+/// flipped bits, half random bytes behind a valid header (so that they reach the tag check).
+#[test]
+fn no_mutant_of_a_million_is_accepted_in_any_mode() {
+    const N: u64 = 1_000_000;
+    for keyed in [true, false] {
+        let pairing = if keyed { key() } else { LinkKey::insecure() };
+        let key = keyed.then(|| pairing.clone());
+        let mut idle = SlaveLink::new(config(key.clone()));
+        let mut busy = SlaveLink::new(config(key));
+        let keys = handshake(&mut busy, &pairing, 1, 0.0);
+        busy.receive(&dgram(1, grasp5(), false, &keys), 0.0);
+        let genuine = [
+            dgram(2, ztp(4.0), true, &keys),
+            dgram(2, TaskCommand::new(SlaveState::Standby), false, &keys),
+            encode_hello(&[9; NONCE_LEN], &pairing),
+        ];
+        let headers = [genuine[0][0], genuine[1][0], genuine[2][0]];
+        let mut rng = Mix(if keyed { 1 } else { 2 });
+        let mut accepted = 0u64;
+        for i in 0..N {
+            let mut m = if i % 2 == 0 {
+                let mut m = genuine[(i / 2 % 3) as usize].to_vec();
+                for _ in 0..=(rng.next() % 8) {
+                    let bit = rng.next() as usize % (m.len() * 8);
+                    m[bit / 8] ^= 1 << (bit % 8);
+                }
+                m
+            } else {
+                let len = [COMMAND_LEN, HELLO_LEN][(rng.next() % 2) as usize];
+                (0..len).map(|_| rng.next() as u8).collect()
+            };
+            if i % 2 == 1 {
+                m[0] = headers[(rng.next() % 3) as usize];
+            }
+            if m.iter()
+                .zip(genuine[(i / 2 % 3) as usize].iter())
+                .all(|(a, b)| a == b)
+            {
+                continue; // the flips cancelled out: not a mutant
+            }
+            let t = 0.001;
+            for s in [&mut idle, &mut busy] {
+                let r = s.receive(&m, t);
+                if r.fresh() || matches!(r.event, SlaveEvent::Handshake { .. }) {
+                    accepted += 1;
+                }
+            }
+        }
+        let mode = if keyed { "keyed" } else { "--insecure" };
+        println!(
+            "{mode}: {accepted} of {} mutants taken in (2 slaves × {N})",
+            2 * N
+        );
+        assert_eq!(accepted, 0, "{mode}");
+        assert_eq!(busy.state(), SlaveState::Grasp(FingerMode::Five));
+        assert_eq!((idle.counters().sessions, idle.counters().hellos), (0, 0));
     }
 }
