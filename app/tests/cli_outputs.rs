@@ -129,6 +129,23 @@ fn a_cyberglove_port_that_does_not_exist_fails_at_once() {
 }
 
 #[test]
+fn a_glove_that_never_connects_fails_the_session_and_says_why() {
+    // /dev/null exists but is no serial port: the driver keeps trying; the master holds.
+    let out = taskman(&[
+        "master",
+        "--connect",
+        "127.0.0.1:9",
+        "--insecure",
+        "--input",
+        "cyberglove:/dev/null",
+        "--duration",
+        "1.5",
+    ]);
+    let err = fails_saying(&out, "the glove was disconnected at the end of the session");
+    assert!(err.contains("cannot open /dev/null"), "{err}");
+}
+
+#[test]
 fn bad_task_codes_and_amounts_say_what_is_wrong() {
     let out = taskman(&["scenario", "--tasks", "GRASP4"]);
     let err = fails_saying(&out, "unknown grasp");

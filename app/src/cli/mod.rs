@@ -70,7 +70,7 @@ pub enum Command {
     #[command(after_help = examples::GLOVE_EMULATOR)]
     GloveEmulator(glove_emulator::Args),
     /// Drive the simulated hand from a task list or a glove trace and report each task.
-    #[command(after_help = examples::SCENARIO)]
+    #[command(after_help = examples::SCENARIO, long_about = scenario::long_about())]
     Scenario(scenario::Args),
 }
 

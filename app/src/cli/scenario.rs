@@ -12,13 +12,23 @@ use super::args::{HandArgs, ObjectArgs};
 
 use super::progress::{Progress, Unit};
 use crate::master_side::InProcess;
+use crate::scenario::measure::percent;
 use crate::scenario::{
     DirectSlave, TaskResult, parse_tasks, run_steps, run_trace_with_progress, tally,
 };
 
+/// What `taskman scenario --help` says first: what it does and how it judges a task.
+pub fn long_about() -> clap::builder::StyledStr {
+    format!(
+        "Drive the simulated hand from a task list or a glove trace and report each task.\n\n\
+         How a task is judged: {}",
+        crate::scenario::measure::SUCCESS_RULE
+    )
+    .into()
+}
+
 /// Arguments of `taskman scenario`.
 #[derive(Debug, Clone, clap::Args)]
-#[command(after_long_help = crate::scenario::measure::SUCCESS_RULE)]
 pub struct Args {
     /// The hand.
     #[command(flatten)]
@@ -166,7 +176,7 @@ fn print_table(results: &[TaskResult]) {
         };
         let reached = r
             .reached
-            .map_or_else(|| "-".to_string(), |x| format!("{:.0} %", x * 100.0));
+            .map_or_else(|| "-".to_string(), |x| format!("{:.0} %", percent(x)));
         let limit = if r.unit.is_empty() {
             "-"
         } else {

@@ -121,6 +121,12 @@ impl TaskResult {
     }
 }
 
+/// `share` as a whole percentage that never rounds up across a threshold (79.7 % is 79 %, so
+/// "79 %, under 80 %" reads right), after rounding off float noise (0.1 %).
+pub fn percent(share: f32) -> f32 {
+    ((share * 1000.0).round() / 10.0).trunc()
+}
+
 /// Tasks succeeded, tasks applicable, in `results`.
 pub fn tally(results: &[TaskResult]) -> (usize, usize) {
     let applicable = results.iter().filter(|r| r.applicable).count();
@@ -229,7 +235,7 @@ pub fn manipulation(
         r.achieved,
         commanded,
         r.unit,
-        reached * 100.0
+        percent(reached)
     );
     if !holds {
         r.note = Some("the hand no longer holds the object".into());
@@ -327,6 +333,17 @@ mod tests {
         assert!(note.contains("reached 5.4 of 10.0 mm (54 %)"), "{note}");
         assert!(note.contains("no workspace limit"), "{note}");
         assert!(judged(8.1, false).success);
+    }
+
+    #[test]
+    fn percentages_never_round_up_across_the_threshold() {
+        assert_eq!(percent(0.797), 79.0);
+        assert_eq!(percent(0.54), 54.0);
+        assert_eq!(percent(0.8), 80.0);
+        assert_eq!(percent(-0.354), -35.0);
+        let r = judged(7.97, false);
+        assert!(!r.success);
+        assert!(r.note.unwrap().contains("(79 %), under 80 %"));
     }
 
     #[test]

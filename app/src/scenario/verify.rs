@@ -36,6 +36,10 @@ pub struct Verdict {
     pub achieved: f32,
     /// `mm`, `deg`, or empty.
     pub unit: &'static str,
+    /// `achieved / commanded` for a manipulation; `null` otherwise.
+    pub reached: Option<f32>,
+    /// Whether the adapter reported the grasp's workspace limit during the task.
+    pub workspace_limit: bool,
     /// Largest motion in the other controlled DoF of the same kind (mm or deg).
     pub unintended: f32,
     /// What happened, in words.
@@ -166,6 +170,8 @@ fn verdict(r: &TaskResult) -> Verdict {
         ok: r.success && r.applicable,
         achieved: r.achieved,
         unit: r.unit,
+        reached: r.reached,
+        workspace_limit: r.workspace_limit,
         unintended: r.unintended,
         note,
     }
@@ -180,6 +186,8 @@ fn refuse(verdicts: &mut BTreeMap<String, Verdict>, p: &Probe, why: &str) {
                 ok: false,
                 achieved: 0.0,
                 unit: "",
+                reached: None,
+                workspace_limit: false,
                 unintended: 0.0,
                 note: why.to_string(),
             },

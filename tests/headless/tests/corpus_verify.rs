@@ -6,7 +6,7 @@
 //! builds its own, so it checks that the two agree (same scene, same judgement, deterministic
 //! on every core), not that the task works more widely. That harder measure — how many kept
 //! manipulations still pass a third round out and back, one more than the verification runs —
-//! is printed with the hand × task-family table, not asserted (the right Allegro: 14 of 15).
+//! is printed with the hand × task-family table, not asserted (the right Allegro: 12 of 13).
 //!
 //! Unset, the test says so and passes (the corpus is third-party data, never copied here).
 
