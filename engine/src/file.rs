@@ -8,7 +8,7 @@
 //! | URDF file | [`MAX_URDF_BYTES`] (64 MiB) |
 //! | links, joints | [`MAX_LINKS`], [`MAX_JOINTS`] (10,000 each) |
 //! | XML elements nested in one another | [`MAX_XML_DEPTH`] (256) |
-//! | XML nodes (elements, text, comments) | [`MAX_XML_NODES`] (4 million) |
+//! | XML nodes (elements, text, comments) | [`MAX_XML_NODES`] (500,000; a real hand has a few thousand) |
 //! | mesh file (and a glTF's buffer) | [`MAX_MESH_BYTES`] (256 MiB) |
 //! | `package.xml` | [`MAX_PACKAGE_XML_BYTES`] (1 MiB) |
 //! | hand TOML (the generic adapter's overrides) | [`MAX_CONFIG_BYTES`] (1 MiB) |
@@ -36,7 +36,7 @@ pub const MAX_JOINTS: usize = 10_000;
 /// Deepest nesting of XML elements in a URDF (a real one nests 5–6 deep).
 pub const MAX_XML_DEPTH: usize = 256;
 /// Most XML nodes (elements, text, comments) in a URDF.
-pub const MAX_XML_NODES: u32 = 4_000_000;
+pub const MAX_XML_NODES: u32 = 500_000;
 /// Longest chain of mimic joints following mimic joints.
 pub const MAX_MIMIC_DEPTH: usize = 32;
 /// Largest magnitude of an origin coordinate (m).
