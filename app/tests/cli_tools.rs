@@ -34,7 +34,7 @@ fn stdout(out: &Output) -> String {
 fn examples_of(cmd: &clap::Command, path: &str, out: &mut Vec<(String, Vec<String>)>) {
     for sub in cmd.get_subcommands() {
         let name = format!("{path} {}", sub.get_name());
-        let lines = sub
+        let lines: Vec<String> = sub
             .get_after_help()
             .map(|h| h.to_string())
             .unwrap_or_default()
@@ -43,6 +43,15 @@ fn examples_of(cmd: &clap::Command, path: &str, out: &mut Vec<(String, Vec<Strin
             .skip(1)
             .map(|l| l.trim().to_string())
             .collect();
+        // `--help` prints the long text when there is one: it must end with them too.
+        if let Some(long) = sub.get_after_long_help() {
+            let long = long.to_string();
+            assert!(
+                long.trim_end()
+                    .ends_with(lines.last().map_or("", String::as_str)),
+                "`{name} --help` (after_long_help) does not end with its examples:\n{long}"
+            );
+        }
         out.push((name.clone(), lines));
         examples_of(sub, &name, out);
     }
@@ -69,10 +78,24 @@ fn every_subcommands_help_ends_with_two_or_three_examples() {
             "`{name}`: no example runs `{name}`: {lines:?}"
         );
     }
-    // And the binary prints them last.
-    let help = stdout(&taskman(&["master", "--help"]));
-    let tail: Vec<&str> = help.trim_end().lines().rev().take(4).collect();
-    assert_eq!(tail.last(), Some(&"Examples:"), "{help}");
+    // And the binary's `--help` prints them last.
+    for (name, lines) in &all {
+        let mut args: Vec<&str> = name.split(' ').skip(1).collect();
+        args.push("--help");
+        let help = stdout(&taskman(&args));
+        let tail: Vec<String> = help
+            .trim_end()
+            .lines()
+            .rev()
+            .take(lines.len())
+            .map(|l| l.trim().to_string())
+            .collect();
+        let want: Vec<String> = lines.iter().rev().cloned().collect();
+        assert_eq!(
+            tail, want,
+            "`{name} --help` does not end with its examples:\n{help}"
+        );
+    }
 }
 
 #[test]
