@@ -266,3 +266,29 @@ fn bench_link_without_json_prints_sentences() {
     assert_no_debug_text(&text);
     assert!(!text.contains("Report"), "{text}");
 }
+
+#[test]
+fn urdf_values_are_quoted_as_the_file_writes_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = |joint_xyz: &str, box_size: &str| {
+        let path = dir.path().join("hand.urdf");
+        std::fs::write(
+            &path,
+            format!(
+                r#"<robot name="r"><link name="a"/><link name="b"><visual><geometry><box size="{box_size}"/></geometry></visual></link><joint name="j" type="revolute"><parent link="a"/><child link="b"/><origin xyz="{joint_xyz}"/><axis xyz="0 0 1"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>"#
+            ),
+        )
+        .unwrap();
+        taskman(&["check-urdf", path.to_str().unwrap()])
+    };
+    let err = fails_saying(
+        &urdf("1e308 0 0", "0.1 0.1 0.1"),
+        r#"origin xyz "1e308 0 0""#,
+    );
+    assert!(!err.contains('['), "{err}");
+    let err = fails_saying(
+        &urdf("0 0 0", "0.1 -1 0.1"),
+        r#"box size must be positive: "0.1 -1 0.1""#,
+    );
+    assert!(!err.contains('['), "{err}");
+}

@@ -267,7 +267,7 @@ pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Resu
                 demonstrate,
             } => {
                 let l = handyman::training::lessons::by_id(lesson)
-                    .ok_or_else(|| crate::Error::Invalid(format!("no lesson {lesson:?}")))?;
+                    .ok_or_else(|| crate::Error::Invalid(format!("no lesson `{lesson}`")))?;
                 let op = hist.select(operator)?;
                 if let Some(s) = hist.session.take() {
                     hist.store()?.finish_session(s)?;

@@ -304,7 +304,8 @@ impl Builder<'_> {
         }
     }
 
-    /// Every value finite and within `f32` (what the simulation computes in).
+    /// Every value finite and within `f32` (what the simulation computes in); errors quote
+    /// the values as a URDF attribute lists them.
     fn finite(&self, element: &str, what: &str, values: &[f64]) -> Result<()> {
         match values
             .iter()
@@ -313,7 +314,11 @@ impl Builder<'_> {
             None => Ok(()),
             Some(bad) => Err(self.err(
                 element,
-                format!("{what} {values:?}: {bad} is not a finite number within ±3.4e38"),
+                format!(
+                    "{what} \"{}\": {} is not a finite number within ±3.4e38",
+                    listed(values),
+                    number(*bad)
+                ),
             )),
         }
     }
@@ -682,7 +687,7 @@ impl Builder<'_> {
         let positive = |this: &Self, what: &str, v: &[f64]| -> Result<()> {
             this.finite(el, what, v)?;
             if v.iter().any(|&x| x <= 0.0) {
-                return Err(this.err(el, format!("{what} must be positive: {v:?}")));
+                return Err(this.err(el, format!("{what} must be positive: \"{}\"", listed(v))));
             }
             Ok(())
         };
@@ -768,6 +773,24 @@ fn rgba(c: &[f64; 4]) -> [f32; 4] {
             1.0
         }
     })
+}
+
+/// Numbers as a URDF attribute lists them: `1e308 0 0.5`.
+fn listed(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|&v| number(v))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// `v` as a person writes it: `0.5`, `1e308`, `NaN`.
+fn number(v: f64) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
 }
 
 fn mesh_color(g: &Geometry) -> Option<[f32; 4]> {
