@@ -80,6 +80,22 @@ fn a_scenario_reports_how_much_of_the_command_was_reached_and_the_workspace_limi
     let achieved = rows[1]["achieved"].as_f64().unwrap();
     assert!((reached - achieved / 5.0).abs() < 1e-3, "{}", rows[1]);
     assert!(rows[1]["workspace_limit"].is_boolean(), "{}", rows[1]);
+    assert!(rows[1]["object_held_back"].is_boolean(), "{}", rows[1]);
+    // A command far beyond the grasp's reach is stopped at the workspace's edge, reported,
+    // and a move of more than 3 mm there is the task done.
+    let out = taskman(&["scenario", "--tasks", "GRASP3,3:YTP:40mm", "--json"]);
+    let last: serde_json::Value =
+        serde_json::from_str(stdout(&out).lines().last().unwrap()).unwrap();
+    assert_eq!(last["workspace_limit"], true, "{last}");
+    assert!(last["reached"].as_f64().unwrap() < 0.8, "{last}");
+    assert_eq!(last["success"], true, "{last}");
+    assert!(
+        last["note"]
+            .as_str()
+            .unwrap()
+            .contains("the grasp's workspace ends there"),
+        "{last}"
+    );
     // The same in the table, in words.
     let out = taskman(&["scenario", "--tasks", "GRASP3,3:XTP:5mm"]);
     let text = stdout(&out);

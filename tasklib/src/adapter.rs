@@ -187,6 +187,9 @@ pub struct CycleReport {
     /// Whether a displacement target lay beyond the grasp's workspace this cycle (the fingers
     /// hold the last reachable pose; measured by the grasp controller's IK).
     pub at_workspace_limit: bool,
+    /// Whether the grasp controller held the displacement back this cycle because the
+    /// measured object did not follow the fingertips (closed loop only; no workspace limit).
+    pub object_held_back: bool,
 }
 
 impl CycleReport {
@@ -198,6 +201,7 @@ impl CycleReport {
             in_contact: 0,
             ik_error_mm: 0.0,
             at_workspace_limit: false,
+            object_held_back: false,
         }
     }
 }

@@ -118,6 +118,8 @@ pub struct Workcell {
     cycles: u64,
     /// Cycles whose adapter report said the target lay beyond the grasp's workspace.
     limited: u64,
+    /// Cycles whose adapter report said the object did not follow and was held back.
+    held_back: u64,
 }
 
 impl std::fmt::Debug for Workcell {
@@ -185,6 +187,7 @@ impl Workcell {
             errors: 0,
             cycles: 0,
             limited: 0,
+            held_back: 0,
         })
     }
 
@@ -234,6 +237,7 @@ impl Workcell {
                 self.last = Some(*r);
                 self.error = None;
                 self.limited += u64::from(r.at_workspace_limit);
+                self.held_back += u64::from(r.object_held_back);
             }
             Err(e) => {
                 self.errors += 1;
@@ -505,6 +509,12 @@ impl Workcell {
     /// compares this before and after to tell a workspace limit from a failure.
     pub const fn workspace_limited(&self) -> u64 {
         self.limited
+    }
+
+    /// Control cycles so far in which the adapter held the displacement back because the
+    /// measured object did not follow ([`CycleReport::object_held_back`]).
+    pub const fn held_back(&self) -> u64 {
+        self.held_back
     }
 
     /// Commands clamped by the limits so far.

@@ -228,6 +228,7 @@ impl DlrHitHand {
             in_contact: touching,
             ik_error_mm: 0.0,
             at_workspace_limit: false,
+            object_held_back: false,
         })
     }
 }

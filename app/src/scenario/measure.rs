@@ -59,6 +59,10 @@ pub struct TaskResult {
     /// Whether the adapter reported during the task that the command lay beyond the grasp's
     /// workspace (the fingers held the last reachable pose).
     pub workspace_limit: bool,
+    /// Whether the adapter reported during the task that the object did not follow the
+    /// fingertips and the displacement was held back (closed loop; no workspace limit, so it
+    /// does not excuse a short move).
+    pub object_held_back: bool,
     /// `mm`, `deg`, or empty.
     pub unit: &'static str,
     /// Largest motion in the other DoF of the same kind that the grasp controls (mm or deg).
@@ -94,6 +98,7 @@ impl TaskResult {
             commanded: 0.0,
             reached: None,
             workspace_limit: false,
+            object_held_back: false,
             unit: "",
             unintended: 0.0,
             unintended_other: 0.0,
@@ -141,23 +146,36 @@ pub struct Watch {
     drops: u64,
     replaced: u64,
     limited: u64,
+    held_back: u64,
 }
 
 impl Watch {
     /// The tracker's and the workcell's counts in `cell` now.
     pub fn start(cell: &Workcell) -> Self {
-        let limited = cell.workspace_limited();
+        let (limited, held_back) = (cell.workspace_limited(), cell.held_back());
         cell.object().map_or(
             Self {
                 limited,
+                held_back,
                 ..Self::default()
             },
             |o| Self {
                 drops: o.drops,
                 replaced: o.replaced,
                 limited,
+                held_back,
             },
         )
+    }
+
+    /// What the adapter reported since [`Watch::start`]: whether it hit the grasp's
+    /// workspace limit, and whether it held the displacement back because the object did not
+    /// follow.
+    pub fn reported(&self, cell: &Workcell) -> Reported {
+        Reported {
+            workspace_limit: self.hit_workspace_limit(cell),
+            held_back: cell.held_back() > self.held_back,
+        }
     }
 
     /// Whether the adapter reported a target beyond the grasp's workspace since
@@ -182,18 +200,29 @@ impl Watch {
     }
 }
 
+/// What the adapter reported during a task, besides its phase.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Reported {
+    /// A displacement target lay beyond the grasp's workspace.
+    pub workspace_limit: bool,
+    /// The object did not follow the fingertips; the displacement was held back.
+    pub held_back: bool,
+}
+
 /// Object motion `d` (the task frame's six DoF) of a `(mode, manip)` manipulation commanded
 /// `commanded`, split as [`TaskResult`] reports it and judged by the rule in the module
-/// docs. `held`: whether the hand still holds the object; `limited`: whether the adapter
-/// reported a target beyond the grasp's workspace during the task.
+/// docs. `held`: whether the hand still holds the object; `reported`: what the adapter
+/// reported during the task (only a workspace limit excuses a short move).
 pub fn manipulation(
     r: &mut TaskResult,
     (mode, manip): (FingerMode, Manipulation),
     commanded: f32,
     d: [f32; 6],
     held: Option<bool>,
-    limited: bool,
+    reported: Reported,
 ) {
+    let limited = reported.workspace_limit;
+    r.object_held_back = reported.held_back;
     let i = manip.dof.index();
     r.unit = manip.dof.unit();
     r.commanded = commanded;
@@ -243,6 +272,12 @@ pub fn manipulation(
         r.note = Some(format!(
             "{of}: the grasp's workspace ended before {needed:.1} {}",
             r.unit
+        ));
+    } else if !right_way && reported.held_back {
+        r.note = Some(format!(
+            "{of}, under {:.0} %: the object did not follow the fingertips and the grasp \
+             held the command back (no workspace limit reported)",
+            MIN_SHARE * 100.0
         ));
     } else if !right_way {
         r.note = Some(format!(
@@ -308,6 +343,16 @@ mod tests {
     }
 
     fn judged(achieved: f32, limited: bool) -> TaskResult {
+        judged_with(
+            achieved,
+            Reported {
+                workspace_limit: limited,
+                held_back: false,
+            },
+        )
+    }
+
+    fn judged_with(achieved: f32, reported: Reported) -> TaskResult {
         let mut r = TaskResult::new("3:XTP".parse::<Gesture>().unwrap());
         let mut d = [0.0; 6];
         d[Dof::XT.index()] = achieved;
@@ -318,9 +363,22 @@ mod tests {
             10.0,
             d,
             Some(true),
-            limited,
+            reported,
         );
         r
+    }
+
+    #[test]
+    fn an_object_held_back_is_told_but_excuses_nothing() {
+        let r = judged_with(
+            5.4,
+            Reported {
+                workspace_limit: false,
+                held_back: true,
+            },
+        );
+        assert!(!r.success && r.object_held_back, "{r:?}");
+        assert!(r.note.unwrap().contains("did not follow the fingertips"));
     }
 
     #[test]

@@ -199,8 +199,8 @@ fn run_manipulation(
     };
     let moved = frame.displacement_of(end * start.inverse());
     let held = d.cell().object().map(|o| o.held);
-    let limited = watch.hit_workspace_limit(d.cell());
-    measure::manipulation(r, (mode, manip), amount, moved, held, limited);
+    let reported = watch.reported(d.cell());
+    measure::manipulation(r, (mode, manip), amount, moved, held, reported);
     Ok(())
 }
 
@@ -244,8 +244,8 @@ impl Episode {
                     (Some(frame), Some(start), Some(end)) => {
                         let d = frame.displacement_of(end * start.inverse());
                         let held = cell.object().map(|o| o.held);
-                        let limited = self.watch.hit_workspace_limit(cell);
-                        measure::manipulation(&mut r, (mode, manip), commanded, d, held, limited);
+                        let reported = self.watch.reported(cell);
+                        measure::manipulation(&mut r, (mode, manip), commanded, d, held, reported);
                     }
                     _ => measure::without_frame(&mut r, commanded, cell.object().map(|o| o.held)),
                 }

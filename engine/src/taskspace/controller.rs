@@ -72,6 +72,8 @@ struct Active {
     /// IK warm start / last solution, per model DoF.
     q_ik: Vec<f32>,
     saturated: bool,
+    /// The last cycle held the displacement back: the object did not follow.
+    held_back: bool,
     latched: bool,
     /// The object's measured pose at the latch (root frame), where the effector measures it.
     object_at_latch: Option<rapier3d::math::Pose>,
@@ -92,6 +94,9 @@ pub struct GraspStep {
     /// Whether the displacement target was beyond the grasp's reach this cycle
     /// ([`GraspController::saturated`]).
     pub saturated: bool,
+    /// Whether the controller held the displacement back this cycle because the measured
+    /// object did not follow the fingertips ([`TaskSpace::held_back`]).
+    pub held_back: bool,
 }
 
 impl GraspStep {
@@ -103,6 +108,7 @@ impl GraspStep {
             in_contact: self.in_contact,
             ik_error_mm: self.ik_error * 1e3,
             at_workspace_limit: self.saturated,
+            object_held_back: self.held_back,
         }
     }
 }
@@ -304,6 +310,7 @@ impl GraspController {
             offset: vec![0.0; n],
             q_ik: vec![0.0; n],
             saturated: false,
+            held_back: false,
             latched: false,
             object_at_latch: None,
         });
@@ -414,6 +421,7 @@ impl GraspController {
                     )
                     .map_err(|e| tasklib::Error::Effector(e.to_string()))?;
                 a.saturated = saturated;
+                a.held_back = self.space.held_back();
                 self.ik_error = r.max_error;
                 for (i, &f) in plan.fingers.iter().enumerate() {
                     for (j, &k) in self.layout[f].dofs.iter().enumerate().take(N) {
@@ -447,6 +455,7 @@ impl GraspController {
             in_contact: in_contact as u8,
             ik_error: self.ik_error,
             saturated: a.saturated,
+            held_back: a.held_back,
         };
         self.active = Some(a);
         Ok(step)

@@ -66,6 +66,9 @@ pub(super) struct Tracking {
     /// Set when it did not follow for long: [`TaskSpace::step`] drops what the command asked
     /// meanwhile.
     pub gave_up: bool,
+    /// Whether the last [`TaskSpace::step`] held a DoF back (or dropped what it asked)
+    /// because the object did not follow.
+    pub held: bool,
     /// How long it has not followed (s).
     lag_time: f32,
     /// The offset accepted as the object's place in the grasp (on the measurement's right).
@@ -78,6 +81,7 @@ impl Default for Tracking {
             correction: Pose::IDENTITY,
             lagging: false,
             gave_up: false,
+            held: false,
             lag_time: 0.0,
             accepted: Pose::IDENTITY,
         }
@@ -160,5 +164,11 @@ impl TaskSpace {
     /// Whether the measured object does not follow the displacement (see [`Self::correct`]).
     pub fn lagging(&self) -> bool {
         self.tracking.lagging
+    }
+
+    /// Whether the last [`Self::step`] held a DoF back, or dropped the command beyond it,
+    /// because the measured object did not follow the fingertips (closed loop only).
+    pub fn held_back(&self) -> bool {
+        self.tracking.held
     }
 }

@@ -115,6 +115,7 @@ impl TaskSpace {
         let mut wanted = before;
         grasp::ramp(&mut wanted, &goal, max_step);
         let gave_up = std::mem::take(&mut self.tracking.gave_up);
+        self.tracking.held = false;
         if self.tracking.lagging || gave_up {
             // The object does not follow (it lags, it slips, it is held back): no DoF goes
             // further out until it does. Once it has not followed for long, what the command
@@ -126,6 +127,7 @@ impl TaskSpace {
                         self.reach.edge[k] = (wanted[k] - before[k]).signum();
                     }
                     wanted[k] = before[k];
+                    self.tracking.held = true;
                 }
             }
         }
