@@ -303,6 +303,11 @@ fn urdf_values_are_quoted_as_the_file_writes_them() {
     );
     assert!(!err.contains('['), "{err}");
     let err = fails_saying(
+        &urdf("5000 0 0", "0.1 0.1 0.1"),
+        r#"origin xyz "5000 0 0": 5000 m is beyond"#,
+    );
+    assert!(!err.contains('['), "{err}");
+    let err = fails_saying(
         &urdf("0 0 0", "0.1 -1 0.1"),
         r#"box size must be positive: "0.1 -1 0.1""#,
     );

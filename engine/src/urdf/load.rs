@@ -330,8 +330,9 @@ impl Builder<'_> {
             return Err(self.err(
                 element,
                 format!(
-                    "origin xyz {:?}: {bad} m is beyond ±{MAX_COORDINATE_M} m",
-                    p.xyz.0
+                    "origin xyz \"{}\": {} m is beyond ±{MAX_COORDINATE_M} m",
+                    listed(&p.xyz.0),
+                    number(*bad)
                 ),
             ));
         }

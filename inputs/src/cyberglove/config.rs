@@ -160,8 +160,9 @@ impl CyberGloveConfig {
             return Err(Error::invalid(
                 "backoff_max",
                 format!(
-                    "{:?} is shorter than backoff_min {:?}",
-                    self.backoff_max, self.backoff_min
+                    "{} ms is shorter than backoff_min {} ms",
+                    self.backoff_max.as_millis(),
+                    self.backoff_min.as_millis()
                 ),
             ));
         }

@@ -160,9 +160,10 @@ impl GloveSource for GamepadSource {
 
     fn health(&self) -> SourceHealth {
         match self.seen().name {
-            Some(n) => {
-                SourceHealth::connected(format!("gamepad {n} · pose {:?}", self.mapper.pose()))
-            }
+            Some(n) => SourceHealth::connected(format!(
+                "gamepad {n} · pose {}",
+                self.mapper.pose().gesture()
+            )),
             None => SourceHealth {
                 connection: Connection::Disconnected,
                 detail: "no gamepad connected".into(),
