@@ -313,3 +313,12 @@ fn urdf_values_are_quoted_as_the_file_writes_them() {
     );
     assert!(!err.contains('['), "{err}");
 }
+
+#[test]
+fn bench_sim_says_what_happened_to_the_object_in_words() {
+    let out = taskman(&["bench", "sim", "--seconds", "0.3"]);
+    let text = stdout(&out);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(text.contains("the object stayed held"), "{text}");
+    assert!(!text.contains("true") && !text.contains("false"), "{text}");
+}

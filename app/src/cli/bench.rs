@@ -135,7 +135,12 @@ fn sim(a: &SimArgs) -> anyhow::Result<()> {
     );
     if let (Some(s), Some(d)) = (r.slip_mm, r.object_dropped) {
         let window = a.seconds.min(workcell::bench::SLIP_WINDOW);
-        println!("  slip {s:.4} mm over the last {window} s of the hold, dropped: {d}");
+        let object = if d {
+            "the object was dropped"
+        } else {
+            "the object stayed held"
+        };
+        println!("  slip {s:.4} mm over the last {window} s of the hold; {object}");
     }
     println!(
         "  max mimic coupling error {:.2e} rad",
