@@ -322,3 +322,43 @@ fn bench_sim_says_what_happened_to_the_object_in_words() {
     assert!(text.contains("the object stayed held"), "{text}");
     assert!(!text.contains("true") && !text.contains("false"), "{text}");
 }
+
+/// `taskman ARGS` under a virtual X server, or `None` (said) where `xvfb-run` is missing.
+fn under_xvfb(args: &[&str]) -> Option<Output> {
+    let run = Command::new("xvfb-run")
+        .arg("-a")
+        .arg(env!("CARGO_BIN_EXE_taskman"))
+        .args(args)
+        .output();
+    match run {
+        Ok(out) => Some(out),
+        Err(e) => {
+            println!("skipped: xvfb-run: {e}");
+            None
+        }
+    }
+}
+
+#[test]
+fn a_screenshot_the_window_cannot_write_fails_after_it_closes() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = dir.path().join("shot.png");
+    let Some(out) = under_xvfb(&[
+        "window",
+        "--frames",
+        "5",
+        "--screenshot",
+        good.to_str().unwrap(),
+    ]) else {
+        return;
+    };
+    if !out.status.success() && stderr(&out).contains("wgpu") {
+        println!("skipped: no wgpu adapter under Xvfb: {}", stderr(&out));
+        return;
+    }
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(good.exists());
+    // /proc exists, but no file can be made in it: found only when the window saves.
+    let out = under_xvfb(&["window", "--frames", "5", "--screenshot", "/proc/x.png"]).unwrap();
+    fails_saying(&out, "--screenshot /proc/x.png: no screenshot was saved");
+}
