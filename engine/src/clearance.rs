@@ -2,7 +2,7 @@
 //! uses it to keep an object clear of the palm and of phalanges that should not touch it.
 
 use rapier3d::parry::query;
-use rapier3d::parry::shape::{Cuboid, SharedShape};
+use rapier3d::parry::shape::{Ball, Cuboid, Shape, SharedShape};
 
 use crate::hand::shape_for;
 use crate::model::HandModel;
@@ -53,6 +53,30 @@ impl HandShapes {
         skip: &[usize],
     ) -> Vec<usize> {
         let cuboid = Cuboid::new((half + Vec3::splat(margin)).max(Vec3::ZERO));
+        self.overlapping_shape(poses, pose, &cuboid, skip)
+    }
+
+    /// The links (other than `skip`) whose shapes overlap a ball of `radius` at `centre`
+    /// grown by `margin`, with the links at `poses`; in link order.
+    pub fn overlapping_ball(
+        &self,
+        poses: &[Pose],
+        centre: Vec3,
+        radius: f32,
+        margin: f32,
+        skip: &[usize],
+    ) -> Vec<usize> {
+        let ball = Ball::new((radius + margin).max(0.0));
+        self.overlapping_shape(poses, Pose::from_translation(centre), &ball, skip)
+    }
+
+    fn overlapping_shape(
+        &self,
+        poses: &[Pose],
+        pose: Pose,
+        probe: &dyn Shape,
+        skip: &[usize],
+    ) -> Vec<usize> {
         let mut hit: Vec<usize> = Vec::new();
         for (l, shape, local) in &self.shapes {
             if skip.contains(l) || hit.last() == Some(l) {
@@ -62,7 +86,7 @@ impl HandShapes {
                 continue;
             };
             let at = *link * *local;
-            let overlaps = query::intersection_test(&pose, &cuboid, &at, shape.as_ref())
+            let overlaps = query::intersection_test(&pose, probe, &at, shape.as_ref())
                 .is_ok_and(|i| i.intersecting);
             if overlaps {
                 hit.push(*l);

@@ -255,6 +255,10 @@ pub struct GraspSite {
     /// The object's pose: its x axis from the thumb towards the opposing fingers, its y axis
     /// across the opposing fingertips (where there are several).
     pub pose: FramePose,
+    /// Whether the site is round: the fingertips press at the object's centre from around it
+    /// (three equal fingers of a claw), so the object is a ball of diameter `width`; else a
+    /// block across the grasp axis.
+    pub round: bool,
     /// The object's size between the thumb and the opposing fingers (m).
     pub width: f32,
 }

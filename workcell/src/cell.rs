@@ -73,7 +73,7 @@ impl Default for WorkcellConfig {
         Self {
             hand: engine::builtin::DEFAULT_HAND.into(),
             hand_toml: None,
-            object: ObjectKind::Box,
+            object: ObjectKind::Auto,
             mode: FingerMode::Three,
             gravity: Gravity::On,
             physics_dt: 0.001,

@@ -12,6 +12,9 @@ pub const OBJECT_MASS: f32 = 0.1;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ObjectKind {
+    /// The shape the hand's grasp site is made for: a box, or a sphere where the fingertips
+    /// press at it from around (a claw's three equal fingers cannot hold a cube square).
+    Auto,
     /// No object: the hand closes on air.
     None,
     /// A cube as wide as the grasp site (5 cm for the built-in hand).
@@ -28,7 +31,8 @@ pub enum ObjectKind {
 
 impl ObjectKind {
     /// Every kind, in the order `--help` lists them.
-    pub const ALL: [ObjectKind; 6] = [
+    pub const ALL: [ObjectKind; 7] = [
+        ObjectKind::Auto,
         ObjectKind::None,
         ObjectKind::Box,
         ObjectKind::Cylinder,
@@ -40,6 +44,7 @@ impl ObjectKind {
     /// The name on the command line.
     pub const fn name(self) -> &'static str {
         match self {
+            ObjectKind::Auto => "auto",
             ObjectKind::None => "none",
             ObjectKind::Box => "box",
             ObjectKind::Cylinder => "cylinder",
@@ -49,13 +54,28 @@ impl ObjectKind {
         }
     }
 
+    /// The kind to place at a grasp site that is `round` or not: [`ObjectKind::Auto`]
+    /// resolved (a sphere for a round site, else a box); any other kind as it is.
+    pub const fn for_site(self, round: bool) -> ObjectKind {
+        match self {
+            ObjectKind::Auto if round => ObjectKind::Sphere,
+            ObjectKind::Auto => ObjectKind::Box,
+            kind => kind,
+        }
+    }
+
+    /// Whether it is a plain object (box, cylinder, sphere, or the shape the site asks for).
+    pub const fn is_plain(self) -> bool {
+        matches!(
+            self,
+            ObjectKind::Auto | ObjectKind::Box | ObjectKind::Cylinder | ObjectKind::Sphere
+        )
+    }
+
     /// Whether it rests on a support under the grasp site (the puck hangs on its springs,
     /// the pistol floats: it is held without gravity).
     pub const fn rests_on_support(self) -> bool {
-        matches!(
-            self,
-            ObjectKind::Box | ObjectKind::Cylinder | ObjectKind::Sphere
-        )
+        self.is_plain()
     }
 
     /// How far `to` is turned from `from` (rad), counting orientations in which the object
@@ -190,6 +210,13 @@ mod tests {
     fn a_cube_turned_a_quarter_is_where_it_was() {
         let q = Rotation::from_rotation_z(std::f32::consts::FRAC_PI_2);
         assert!(ObjectKind::Box.turned(Rotation::IDENTITY, q) < 1e-3);
+        assert_eq!(ObjectKind::Auto.for_site(true), ObjectKind::Sphere);
+        assert_eq!(ObjectKind::Auto.for_site(false), ObjectKind::Box);
+        assert_eq!(
+            ObjectKind::Cylinder.for_site(true),
+            ObjectKind::Cylinder,
+            "as asked"
+        );
         let tilt = Rotation::from_rotation_x(0.3);
         assert!((ObjectKind::Box.turned(Rotation::IDENTITY, tilt) - 0.3).abs() < 1e-3);
         assert!(
@@ -231,7 +258,7 @@ mod tests {
             "cube"
                 .parse::<ObjectKind>()
                 .unwrap_err()
-                .contains("expected none, box")
+                .contains("expected auto, none, box")
         );
     }
 }

@@ -118,6 +118,7 @@ pub(crate) fn build(
         what,
         object: object.to_string(),
     };
+    let mut kind = config.object;
     let (site, width) = match config.object {
         ObjectKind::None => return Ok((sim, None)),
         ObjectKind::Pistol => {
@@ -126,22 +127,23 @@ pub(crate) fn build(
                 .ok_or_else(|| placement("pistol grip".into(), "the pistol"))?;
             (from_frame_pose(&pose), 0.05)
         }
-        kind => {
+        asked => {
             let s = adapter.grasp_site(config.mode).ok_or_else(|| {
                 placement(
                     format!("{}-finger grasp", config.mode),
-                    &format!("a {kind}"),
+                    &format!("a {asked}"),
                 )
             })?;
+            kind = asked.for_site(s.round);
             (from_frame_pose(&s.pose), s.width)
         }
     };
     // A floor only where something can fall: the pistol is held weightless, and without
     // gravity nothing falls.
-    if g.length() > 0.0 && config.object != ObjectKind::Pistol {
+    if g.length() > 0.0 && kind != ObjectKind::Pistol {
         add_floor(&mut sim, site);
     }
-    let id = match config.object {
+    let id = match kind {
         ObjectKind::Pistol => {
             let id = sim.add_pistol(&object::pistol_spec(site))?;
             // Known limitation: the grip holds the tool against the trigger, not its weight.
@@ -162,7 +164,7 @@ pub(crate) fn build(
     }
     // Without gravity nothing needs carrying.
     let weighs = g.length() > 0.0;
-    let tray = support::tray(config.object, site, width, down(g))
+    let tray = support::tray(kind, site, width, down(g))
         .filter(|_| weighs)
         .map(|t| {
             let id = sim.add_support(&t.spec);
@@ -174,7 +176,7 @@ pub(crate) fn build(
             id,
             site,
             tray,
-            tracker: Tracker::new(config.object, width),
+            tracker: Tracker::new(kind, width),
             set_down: None,
         })),
     ))

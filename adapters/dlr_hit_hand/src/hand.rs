@@ -314,6 +314,7 @@ impl Adapter for DlrHitHand {
         // Every mode grasps the same box: its plans differ in which fingers close on it.
         Some(GraspSite {
             pose: to_frame_pose(BOX_GRASP.pose()),
+            round: false,
             width: BOX_GRASP.size,
         })
     }

@@ -51,8 +51,11 @@ pub struct GraspSite {
     /// single opposing finger): a box's edge goes along it, so its face is centred under them.
     pub spread: [f32; 3],
     /// Distance between the thumb and the opposing fingertips there (m); an object somewhat
-    /// narrower than this fits.
+    /// narrower than this fits. For a round site, the ball's diameter.
     pub width: f32,
+    /// A round site: a ball of diameter `width` at `centre`, the fingertips pressing at its
+    /// centre from around it (a tripod of equal fingers); else a box across the grasp axis.
+    pub round: bool,
 }
 
 impl GraspSite {
@@ -201,7 +204,14 @@ impl GenericUrdf {
             .into_iter()
             .map(|mode| {
                 let found = assigned(&analysis.fingers, mode).and_then(|set| {
-                    site::search(&chains, &fingers, &radii, &set, &rest, &clearance)
+                    let boxed = site::search(&chains, &fingers, &radii, &set, &rest, &clearance);
+                    // Where no box is held by the fingertips alone, a ball pressed from around
+                    // may be (three equal fingers at 120° cannot press square on a box).
+                    match boxed {
+                        Some(f) if f.touch == site::Touch::Fingertips => Some(f),
+                        other => round::search(&chains, &fingers, &radii, &set, &rest, &clearance)
+                            .or(other),
+                    }
                 });
                 (mode, found)
             })
@@ -438,6 +448,7 @@ impl Adapter for GenericUrdf {
     fn grasp_site(&self, mode: FingerMode) -> Option<tasklib::adapter::GraspSite> {
         GenericUrdf::grasp_site(self, mode).map(|s| tasklib::adapter::GraspSite {
             pose: to_frame_pose(s.pose()),
+            round: s.round,
             // The grasp search sized the object: its faces are where the fingertip pads meet it.
             width: s.width,
         })
@@ -453,6 +464,7 @@ impl Adapter for GenericUrdf {
     }
 }
 
+mod round;
 mod site;
 
 #[cfg(test)]

@@ -55,15 +55,16 @@ impl HandArgs {
 /// `--object`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::Args)]
 pub struct ObjectArgs {
-    /// The object in front of the hand, on its tray at the hand's grasp site.
-    #[arg(long, value_enum, default_value_t = ObjectKind::Box)]
+    /// The object in front of the hand, on its tray at the hand's grasp site (`auto`: a box,
+    /// or a sphere where the hand's grasp site is round).
+    #[arg(long, value_enum, default_value_t = ObjectKind::Auto)]
     pub object: ObjectKind,
 }
 
 impl Default for ObjectArgs {
     fn default() -> Self {
         Self {
-            object: ObjectKind::Box,
+            object: ObjectKind::Auto,
         }
     }
 }

@@ -189,8 +189,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     for (mode, site) in &sites {
         let [x, y, z] = site.centre_mm;
         println!(
-            "  grasp site ({mode} fingers): a {:.1} mm object at ({x:.1}, {y:.1}, {z:.1}) mm",
-            site.width_mm
+            "  grasp site ({mode} fingers): a {:.1} mm {} at ({x:.1}, {y:.1}, {z:.1}) mm",
+            site.width_mm, site.shape
         );
     }
     Ok(())
@@ -201,8 +201,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 struct SiteReport {
     /// The object's centre in the hand's root frame (mm).
     centre_mm: [f32; 3],
-    /// The object's width (mm).
+    /// The object's width (mm): a box's side, a ball's diameter.
     width_mm: f32,
+    /// What the site is made for: `box` (the thumb and fingers press across it) or `ball`
+    /// (the fingertips press at its centre from around it); `--object auto` places that.
+    shape: &'static str,
     /// Its orientation as a unit quaternion `[x, y, z, w]`: its x axis from the thumb
     /// towards the opposing fingers.
     rotation: [f32; 4],
@@ -222,6 +225,7 @@ fn grasp_sites(
                 SiteReport {
                     centre_mm: s.pose.origin.map(|v| v * 1000.0),
                     width_mm: s.width * 1000.0,
+                    shape: if s.round { "ball" } else { "box" },
                     rotation: s.pose.rotation,
                 },
             ))

@@ -23,7 +23,7 @@ pub struct Args {
     #[arg(long, default_value_t = 100.0)]
     pub rate: f64,
     /// The object in front of the hand.
-    #[arg(long, value_enum, default_value_t = ObjectKind::Box)]
+    #[arg(long, value_enum, default_value_t = ObjectKind::Auto)]
     pub object: ObjectKind,
 }
 

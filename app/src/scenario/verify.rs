@@ -114,7 +114,7 @@ fn probes(declared: &[TaskSupport]) -> Vec<Probe> {
                 // Closed, released and closed again: a grasp that works once only is no use.
                 out.push(Probe {
                     mode,
-                    object: ObjectKind::Box,
+                    object: ObjectKind::Auto,
                     steps: vec![
                         step(*g, 0.0),
                         step(Gesture::Standby, 0.0),
@@ -141,7 +141,7 @@ fn probes(declared: &[TaskSupport]) -> Vec<Probe> {
             };
             out.push(Probe {
                 mode,
-                object: ObjectKind::Box,
+                object: ObjectKind::Auto,
                 steps: vec![
                     step(Gesture::Grasp(mode.grasp()), 0.0),
                     step(*g, amount),
@@ -264,7 +264,7 @@ fn judge(verdicts: &mut BTreeMap<String, Verdict>, p: &Probe, results: &[TaskRes
         }
         // A grasp is verified by the whole close–release–close cycle.
         if *i == 0
-            && p.object == ObjectKind::Box
+            && p.object.is_plain()
             && let Some(bad) = results.iter().find(|r| !r.success)
             && v.ok
         {

@@ -51,7 +51,7 @@ impl Default for TrainerConfig {
             rate_hz: 100.0,
             sim_dt: 0.001,
             log_s: 10.0,
-            object: ObjectKind::Box,
+            object: ObjectKind::Auto,
             hand_toml: None,
             max_sim_steps: 200,
         }

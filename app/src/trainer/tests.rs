@@ -69,8 +69,16 @@ fn the_session_reaches_grasp_and_manipulation_in_sync() -> Result<()> {
     assert_eq!(l.frames, tr.cycles());
     // The first cycle's hello (25 bytes) opens the session; every other cycle sends one
     // 16-byte command datagram.
-    assert_eq!(l.bytes, 25 + 16 * (l.frames - 1), "16-byte command datagrams");
-    assert!((l.bytes_per_s - 400.0).abs() < 10.0, "{} B/s", l.bytes_per_s);
+    assert_eq!(
+        l.bytes,
+        25 + 16 * (l.frames - 1),
+        "16-byte command datagrams"
+    );
+    assert!(
+        (l.bytes_per_s - 400.0).abs() < 10.0,
+        "{} B/s",
+        l.bytes_per_s
+    );
     assert!((l.cycle_period_s - 0.04).abs() < 1e-6);
     assert_eq!((l.decode_errors, l.slave_rejections), (0, 0));
     let s = tr.link_stats();

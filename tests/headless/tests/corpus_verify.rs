@@ -67,13 +67,13 @@ fn sequence(task: Gesture, rounds: usize) -> Option<(FingerMode, ObjectKind, Vec
                 steps.push(step(back, -amount));
             }
             steps.push(step(task, amount));
-            (mode, ObjectKind::Box, steps)
+            (mode, ObjectKind::Auto, steps)
         }
         Gesture::Grasp(k) => match k.mode() {
             Some(mode) => {
                 let grasp = step(task, 0.0);
                 let release = step(Gesture::Standby, 0.0);
-                (mode, ObjectKind::Box, vec![grasp, release, grasp])
+                (mode, ObjectKind::Auto, vec![grasp, release, grasp])
             }
             None => (FingerMode::Five, ObjectKind::Pistol, vec![step(task, 0.0)]),
         },

@@ -128,7 +128,7 @@ fn refused_grasp(model: &engine::HandModel, mode: FingerMode) -> String {
 }
 
 #[test]
-fn dclaw_declares_no_pinch_its_fingers_cannot_make() {
+fn dclaw_holds_a_ball_from_around_and_moves_it_with_its_fingertips() {
     let Some(dir) = corpus_dir() else {
         return skip();
     };
@@ -143,7 +143,6 @@ fn dclaw_declares_no_pinch_its_fingers_cannot_make() {
             .and_then(|s| s.refusal.clone())
     };
     assert_eq!(reason("GRASP3"), None, "{support:?}");
-    assert!(adapter.grasp_site(FingerMode::Three).is_some());
     assert!(adapter.grasp_site(FingerMode::Two).is_none());
     for code in ["GRASP2", "2:XTP", "2:YRN"] {
         let r = reason(code).unwrap_or_default();
@@ -151,14 +150,49 @@ fn dclaw_declares_no_pinch_its_fingers_cannot_make() {
     }
     let r = reason("GRASP5").unwrap_or_default();
     assert!(r.contains("has 3 finger(s), 2 of them opposing"), "{r}");
-    // Every 3-finger pose found holds the box against the base and the proximal links too
-    // (measured: 57–165 N there, nothing on the fingertips), so the fingertips cannot move it:
-    // its manipulations are refused before anyone tries them.
+    // Three equal fingers at 120° press square on no box face (every box pose found rests
+    // on the base and the proximal links too), but on a ball they press at its centre from
+    // around it: a round site, and the fingertips alone touch the ball, so 3-finger
+    // manipulations are declared (and verification keeps those that work).
+    let site = adapter.grasp_site(FingerMode::Three).unwrap();
+    assert!(site.round, "{site:?}");
+    assert!((0.03..0.12).contains(&site.width), "{site:?}");
     for code in ["3:XTP", "3:ZRN", "3:YTP"] {
-        let r = reason(code).unwrap_or_default();
-        assert!(
-            r.contains("only the fingertips touch") && r.contains("inner phalanges"),
-            "{code}: {r}"
+        assert_eq!(reason(code), None, "{code}");
+    }
+    // A session as a user runs it, through the slave with the default object (a ball here):
+    // grasp, one stroke, release, for three strokes in turn. (A stroke and its way back in
+    // one grasp does not work yet: the way back reaches 67 %.)
+    let config = workcell::WorkcellConfig {
+        hand: "dclaw".into(),
+        mode: FingerMode::Three,
+        ..workcell::WorkcellConfig::default()
+    };
+    let cell = workcell::Workcell::with_model(model, config).unwrap();
+    let step = |code: &str, amount: f32| taskman::scenario::TaskStep {
+        task: code.parse().unwrap(),
+        amount,
+    };
+    let steps: Vec<_> = [("3:YTP", 5.0), ("3:ZTN", -5.0), ("3:XRP", 5.0)]
+        .into_iter()
+        .flat_map(|(code, amount)| {
+            [
+                step("GRASP3", 0.0),
+                step(code, amount),
+                step("STANDBY", 0.0),
+            ]
+        })
+        .collect();
+    let results =
+        taskman::scenario::run_steps(&mut taskman::scenario::DirectSlave::new(cell), &steps);
+    for (i, r) in results.iter().enumerate() {
+        println!("dclaw step {i} {}: {:?} {:?}", r.task, r.success, r.note);
+        assert!(r.success && !r.dropped, "step {i} {}: {:?}", r.task, r.note);
+        assert_eq!(
+            r.held,
+            Some(i % 3 != 2),
+            "step {i} {}: held while grasped",
+            r.task
         );
     }
 }

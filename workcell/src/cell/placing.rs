@@ -38,10 +38,7 @@ impl Workcell {
     /// for it afresh, the session's counts kept. Returns whether it was.
     pub(super) fn place_for(&mut self, mode: FingerMode) -> Result<bool> {
         if mode == self.config.mode
-            || !matches!(
-                self.config.object,
-                ObjectKind::Box | ObjectKind::Cylinder | ObjectKind::Sphere
-            )
+            || !self.config.object.is_plain()
             || self.object().is_some_and(|o| o.held)
         {
             return Ok(false);

@@ -29,17 +29,17 @@ pub(super) const MIN_GAP_SHARE: f32 = 0.25;
 /// rotations leaked ~1° into the other axes).
 const PREFERRED_GAP_SHARE: f32 = 0.5;
 /// Poses whose pressing directions are within this (cosine) of the best count as as good.
-const SCORE_SLACK: f32 = 0.05;
+pub(super) const SCORE_SLACK: f32 = 0.05;
 /// Points checked along the preshape sweep.
 const SWEEP_STEPS: usize = 8;
 /// Closure steps (share of the way from open to closed) the search tries.
-const CLOSURE_STEPS: usize = 18;
+pub(super) const CLOSURE_STEPS: usize = 18;
 /// Values tried per free thumb DoF across its range.
-const PRESHAPE_STEPS: usize = 7;
+pub(super) const PRESHAPE_STEPS: usize = 7;
 /// At most this many non-closing thumb DoF are searched (the rest stay open).
-const MAX_FREE_DOF: usize = 2;
+pub(super) const MAX_FREE_DOF: usize = 2;
 /// Closure step for the tips' closing directions.
-const DS: f32 = 0.02;
+pub(super) const DS: f32 = 0.02;
 /// How far (m) every link but the grasping fingertips stays from the object.
 const CLEARANCE: f32 = 0.002;
 /// Points checked along the approach, from open to where the tips meet the object.
@@ -47,7 +47,7 @@ const APPROACH_STEPS: usize = 4;
 
 /// At most this many candidates (best pressing first) are tested for clearance before the
 /// search gives up on a kind of grasp.
-const MAX_CHECKED: usize = 400;
+pub(super) const MAX_CHECKED: usize = 400;
 
 /// Which links of the grasping fingers a found grasp lets touch its object.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,7 +75,7 @@ pub(super) struct Clearance<'a> {
 impl Clearance<'_> {
     /// The links that overlap the object of `site` at the model DoF values `q`, other than
     /// those of the `assigned` fingers that `touch` allows.
-    fn touching(
+    pub(super) fn touching(
         &self,
         q: &[f32],
         site: &GraspSite,
@@ -93,6 +93,15 @@ impl Clearance<'_> {
             .flatten()
             .copied()
             .collect();
+        if site.round {
+            return self.shapes.overlapping_ball(
+                &poses,
+                Vec3::from_array(site.centre),
+                site.width / 2.0,
+                CLEARANCE,
+                &skip,
+            );
+        }
         let half = Vec3::splat(site.width / 2.0);
         self.shapes
             .overlapping(&poses, site.pose(), half, CLEARANCE, &skip)
@@ -112,7 +121,13 @@ pub(super) struct Found {
 }
 
 /// The fingers' pose at closure `s_thumb` / `s_others` with the thumb preshape `pre`.
-fn pose(q: &mut [f32], fingers: &[&FingerCtl], pre: &[(usize, f32)], s_thumb: f32, s_others: f32) {
+pub(super) fn pose(
+    q: &mut [f32],
+    fingers: &[&FingerCtl],
+    pre: &[(usize, f32)],
+    s_thumb: f32,
+    s_others: f32,
+) {
     for (i, f) in fingers.iter().enumerate().rev() {
         let s = if i == 0 { s_thumb } else { s_others };
         for (j, &k) in f.dofs.iter().enumerate().take(N) {
@@ -221,6 +236,7 @@ pub(super) fn search(
                             axis: axis.to_array(),
                             spread: spread.to_array(),
                             width: gap,
+                            round: false,
                         },
                         preshape: pre.clone(),
                         touch: Touch::Fingertips,
@@ -264,7 +280,7 @@ pub(super) fn search(
 
 /// Whether no link but those `touch` allows comes near `found`'s object while the fingers
 /// close from open (at the preshape) to where the tips meet it (closure `s`).
-fn approach_is_clear(
+pub(super) fn approach_is_clear(
     q: &mut [f32],
     ctl: &[&FingerCtl],
     found: &Found,
@@ -284,7 +300,7 @@ fn approach_is_clear(
 
 /// Whether the open fingertips stay out of the object while the thumb's free DoF move from
 /// open to `found`'s preshape (the object's bounding sphere, plus the tip radius).
-fn sweep_is_clear(
+pub(super) fn sweep_is_clear(
     q: &mut [f32],
     open: &[f32],
     ctl: &[&FingerCtl],
@@ -294,7 +310,12 @@ fn sweep_is_clear(
     found: &Found,
 ) -> bool {
     let centre = Vec3::from_array(found.site.centre);
-    let half_diagonal = found.site.width * 3f32.sqrt() / 2.0;
+    // The object's bounding sphere: a ball's own, a box's through its corners.
+    let half_diagonal = if found.site.round {
+        found.site.width / 2.0
+    } else {
+        found.site.width * 3f32.sqrt() / 2.0
+    };
     let mut pre = found.preshape.clone();
     (0..=SWEEP_STEPS).all(|u| {
         let share = u as f32 / SWEEP_STEPS as f32;

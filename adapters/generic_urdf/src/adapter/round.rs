@@ -1,0 +1,185 @@
+//! The round grasp search: a ball the fingertips press at from around it, for hands whose
+//! fingers cannot press square on a box (three equal fingers at 120°, a claw).
+//!
+//! As in [`super::site`], the assigned fingers close along straight lines in joint space and
+//! the first finger's free DoF are searched. At each pose the ball touching every tip surface
+//! has its centre on the line through the tips' circumcentre normal to their plane; the search
+//! tries heights along that line and keeps the poses where each tip's closing motion points
+//! at the centre (the worst cosine is the score). The ball must stay clear of every link but
+//! the fingertips where they meet it and on the way there.
+
+use engine::Vec3;
+use engine::taskspace::HandChains;
+
+use super::site::{
+    self, CLOSURE_STEPS, Clearance, DS, Found, MAX_CHECKED, MAX_FREE_DOF, PRESHAPE_STEPS,
+    SCORE_SLACK, Touch,
+};
+use super::{FingerCtl, GraspSite, N};
+
+/// Heights of the ball's centre above and below the tips' plane tried, as shares of the
+/// circumradius.
+const HEIGHTS: [f32; 7] = [-0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75];
+/// The smallest ball, as a share of the fingers' mean length, and the size preferred among
+/// the poses that press about as straight: smaller than a box's ([`site::MIN_GAP_SHARE`]),
+/// since a ball the fingers hold from around it sits where they are still nearly straight,
+/// and a smaller one leaves them room to move it (on the D'Claw, 80 mm at half the finger
+/// length verified 2 strokes, 70 mm at a quarter 4).
+const MIN_BALL_SHARE: f32 = 0.15;
+const PREFERRED_BALL_SHARE: f32 = 0.25;
+/// The worst pressing cosine a round grasp needs (about 35°): a tip pressing more obliquely
+/// slides off the ball.
+const MIN_SCORE: f32 = 0.6;
+
+/// The centre of the circle through `a`, `b`, `c`, and the unit normal of their plane.
+fn circumcentre(a: Vec3, b: Vec3, c: Vec3) -> Option<(Vec3, Vec3)> {
+    let (u, v) = (b - a, c - a);
+    let n = u.cross(v);
+    let n2 = n.length_squared();
+    if n2 < 1e-12 {
+        return None;
+    }
+    let centre =
+        a + (n.cross(u) * v.length_squared() + v.cross(n) * u.length_squared()) / (2.0 * n2);
+    Some((centre, n / n2.sqrt()))
+}
+
+/// Searches a round grasp of exactly three `assigned` fingers from the open pose `open`.
+pub(super) fn search(
+    chains: &HandChains,
+    fingers: &[FingerCtl],
+    radii: &[f32],
+    assigned: &[usize],
+    open: &[f32],
+    clearance: &Clearance<'_>,
+) -> Option<Found> {
+    let &[first, second, third] = assigned else {
+        return None;
+    };
+    let ctl: Vec<&FingerCtl> = assigned
+        .iter()
+        .map(|&f| fingers.get(f))
+        .collect::<Option<_>>()?;
+    let radius = |f: usize| radii.get(f).copied().unwrap_or(0.0);
+    let length = assigned
+        .iter()
+        .filter_map(|&f| {
+            let c = &chains.fingers().get(f)?.chain;
+            Some((c.tip(open, None) - c.base(open)).length())
+        })
+        .sum::<f32>()
+        / 3.0;
+    let (min_d, preferred) = (MIN_BALL_SHARE * length, PREFERRED_BALL_SHARE * length);
+    let free: Vec<(usize, f32, f32)> = ctl[0]
+        .dofs
+        .iter()
+        .enumerate()
+        .take(N)
+        .filter(|&(j, _)| ctl[0].closing[j] == 0.0 && ctl[0].range[j].1 > ctl[0].range[j].0)
+        .map(|(j, &k)| (k, ctl[0].range[j].0, ctl[0].range[j].1))
+        .take(MAX_FREE_DOF)
+        .collect();
+    let tip = |q: &[f32], f: usize| chains.tip(f, q).unwrap_or(Vec3::ZERO);
+    let mut q = open.to_vec();
+    let mut pre: Vec<(usize, f32)> = Vec::new();
+    let mut candidates: Vec<(f32, f32, Found, [f32; 2])> = Vec::new();
+    for combo in 0..PRESHAPE_STEPS.pow(free.len() as u32) {
+        pre.clear();
+        let mut c = combo;
+        for &(k, lo, hi) in &free {
+            let step = c % PRESHAPE_STEPS;
+            c /= PRESHAPE_STEPS;
+            pre.push((
+                k,
+                lo + (hi - lo) * step as f32 / (PRESHAPE_STEPS - 1) as f32,
+            ));
+        }
+        // One closure for all three: equal fingers close alike.
+        for a in 1..=CLOSURE_STEPS {
+            let s = a as f32 / (CLOSURE_STEPS + 1) as f32;
+            site::pose(&mut q, &ctl, &pre, s, s);
+            let tips = [tip(&q, first), tip(&q, second), tip(&q, third)];
+            site::pose(&mut q, &ctl, &pre, s + DS, s + DS);
+            let moves = [
+                tip(&q, first) - tips[0],
+                tip(&q, second) - tips[1],
+                tip(&q, third) - tips[2],
+            ];
+            let Some((cc, normal)) = circumcentre(tips[0], tips[1], tips[2]) else {
+                continue;
+            };
+            let r_circle = (tips[0] - cc).length();
+            for h in HEIGHTS {
+                let centre = cc + normal * (h * r_circle);
+                let score = tips
+                    .iter()
+                    .zip(&moves)
+                    .map(|(p, m)| m.normalize_or_zero().dot((centre - *p).normalize_or_zero()))
+                    .fold(f32::INFINITY, f32::min);
+                let reach = (tips[0] - centre).length();
+                let r_tip = assigned.iter().map(|&f| radius(f)).sum::<f32>() / 3.0;
+                let diameter = 2.0 * (reach - r_tip);
+                if score < MIN_SCORE || diameter < min_d || !diameter.is_finite() {
+                    continue;
+                }
+                let axis = (centre - tips[0]).normalize_or_zero();
+                let across = tips[2] - tips[1];
+                let spread = (across - axis * across.dot(axis)).normalize_or_zero();
+                let found = Found {
+                    site: GraspSite {
+                        centre: centre.to_array(),
+                        axis: axis.to_array(),
+                        spread: spread.to_array(),
+                        width: diameter,
+                        round: true,
+                    },
+                    preshape: pre.clone(),
+                    touch: Touch::Fingertips,
+                };
+                candidates.push((score, diameter, found, [s, s]));
+            }
+        }
+    }
+    candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut q = open.to_vec();
+    let mut clear = |c: &(f32, f32, Found, [f32; 2])| {
+        site::sweep_is_clear(&mut q, open, &ctl, assigned, chains, radii, &c.2)
+            && site::approach_is_clear(
+                &mut q,
+                &ctl,
+                &c.2,
+                c.3,
+                assigned,
+                clearance,
+                Touch::Fingertips,
+            )
+    };
+    let top = candidates.iter().take(MAX_CHECKED).find(|c| clear(c))?.0;
+    let mut pool: Vec<&(f32, f32, Found, [f32; 2])> = candidates
+        .iter()
+        .filter(|c| c.0 >= top - SCORE_SLACK)
+        .collect();
+    pool.sort_by(|a, b| {
+        (a.1 - preferred)
+            .abs()
+            .total_cmp(&(b.1 - preferred).abs())
+            .then(b.0.total_cmp(&a.0))
+    });
+    pool.into_iter().find(|c| clear(c)).map(|c| c.2.clone())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn circumcentre_of_a_right_triangle_is_its_hypotenuse_midpoint() {
+        let (c, n) = circumcentre(Vec3::ZERO, Vec3::X * 2.0, Vec3::Y * 2.0).unwrap_or_default();
+        assert!((c - Vec3::new(1.0, 1.0, 0.0)).length() < 1e-6, "{c}");
+        assert!((n - Vec3::Z).length() < 1e-6, "{n}");
+        assert!(
+            circumcentre(Vec3::ZERO, Vec3::X, Vec3::X * 2.0).is_none(),
+            "collinear"
+        );
+    }
+}
