@@ -431,9 +431,15 @@ impl Workcell {
         }
     }
 
-    /// The object's kind.
+    /// The object's kind: the one placed (`--object auto` resolved to a box or a sphere for
+    /// the grasp site), else the one configured.
     pub fn object_kind(&self) -> ObjectKind {
-        self.config.object
+        match &self.hand {
+            Hand::Sim {
+                object: Some(p), ..
+            } => p.tracker.kind(),
+            _ => self.config.object,
+        }
     }
 
     /// The object's measured state (a simulated object only).

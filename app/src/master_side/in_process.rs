@@ -30,7 +30,17 @@ impl InProcess {
         let clock = cell.time();
         Self {
             link: MasterLink::new(MasterLinkConfig::default()),
-            slave: SlaveSide::new(cell, SlaveLinkConfig::default()),
+            // The rate limit guards a slave against bursts from the network; this one hears
+            // only this master, which sends one command per batch of samples. With the limit
+            // on, a trainer's two commands a few ms apart (a cycle and a keep-alive) made its
+            // runs depend on the frame rate (the waiting command applied at another poll).
+            slave: SlaveSide::new(
+                cell,
+                SlaveLinkConfig {
+                    min_interval: 0.0,
+                    ..SlaveLinkConfig::default()
+                },
+            ),
             acks: Vec::new(),
             bytes_sent: 0,
             clock,

@@ -13,6 +13,8 @@
 //!   least [`LIMITED_ENOUGH`] (or [`MIN_SHARE`] of the command, if less); and the motion in
 //!   the other controlled DoF of its kind stays under [`MAX_UNINTENDED`] of the achieved
 //!   motion or under [`NOISE_FLOOR`];
+//! - `commanded` is what the command asked of the object ([`Asked`]); a manipulation of a
+//!   glove trace is measured when the hold after it ends (`run_trace`);
 //! - a drop fails any task.
 
 use serde::Serialize;
@@ -39,8 +41,12 @@ pub const SUCCESS_RULE: &str = "A grasp succeeds when the hand holds the object;
     the command the right way (the `reached` column: achieved / commanded) — or, when the \
     adapter reported that the command lay beyond the grasp's workspace (`limit`), at least \
     3 mm or 3° — and the largest motion in the other DoF of its kind is under 10 % of the \
-    achieved motion (or 0.5 mm / 0.5°). A drop fails any task. Any failed task makes the \
-    command exit with status 1.";
+    achieved motion (or 0.5 mm / 0.5°). `commanded` is what the command asked of the object: \
+    from where it was to the new target (the operator's stroke, less what an earlier stroke \
+    asked beyond the grasp's reach; never more than the stroke); a manipulation recognized \
+    from a glove is measured when the hold after it ends (the object is still on its way when \
+    the stroke ends). A drop fails any task. Any failed task makes the command exit with \
+    status 1.";
 
 /// The outcome of one task.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -51,8 +57,12 @@ pub struct TaskResult {
     pub success: bool,
     /// Motion along/about the commanded DoF (mm or deg; 0 for other tasks).
     pub achieved: f32,
-    /// The commanded displacement (mm or deg; 0 for other tasks).
+    /// The motion the command asked of the object (mm or deg; 0 for other tasks): from
+    /// where the object was to the new target — the operator's stroke, less what an earlier
+    /// stroke asked beyond what the grasp could reach (see `stroke`).
     pub commanded: f32,
+    /// The operator's stroke: the change of the DoF's target (mm or deg).
+    pub stroke: f32,
     /// `achieved / commanded` for a manipulation with a displacement commanded; `null`
     /// otherwise.
     pub reached: Option<f32>,
@@ -96,6 +106,7 @@ impl TaskResult {
             success: false,
             achieved: 0.0,
             commanded: 0.0,
+            stroke: 0.0,
             reached: None,
             workspace_limit: false,
             object_held_back: false,
@@ -200,6 +211,35 @@ impl Watch {
     }
 }
 
+/// What a manipulation asked: the motion from where the object was to the new target, and the
+/// operator's stroke (the target's change). They differ after a stroke the grasp could not
+/// follow in full: the command turning back first takes up what it asked beyond.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Asked {
+    /// From where the object was to the new target (mm or deg).
+    pub commanded: f32,
+    /// The target's change (mm or deg).
+    pub stroke: f32,
+}
+
+impl Asked {
+    /// A stroke from `target` (the DoF's target before) by `stroke`, with the object's
+    /// displacement in that DoF at the start `object` (since the grasp latched; `None`: not
+    /// measured, taken as at its target). What is asked is never more than the stroke, nor
+    /// the other way: an object left short of the last target in the stroke's direction is
+    /// asked only the rest, one left behind the other way is asked the stroke.
+    pub fn new(target: f32, stroke: f32, object: Option<f32>) -> Self {
+        let from = object.unwrap_or(target);
+        let to_target = target + stroke - from;
+        let commanded = if to_target * stroke > 0.0 {
+            stroke.signum() * to_target.abs().min(stroke.abs())
+        } else {
+            stroke
+        };
+        Self { commanded, stroke }
+    }
+}
+
 /// What the adapter reported during a task, besides its phase.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Reported {
@@ -216,11 +256,12 @@ pub struct Reported {
 pub fn manipulation(
     r: &mut TaskResult,
     (mode, manip): (FingerMode, Manipulation),
-    commanded: f32,
+    Asked { commanded, stroke }: Asked,
     d: [f32; 6],
     held: Option<bool>,
     reported: Reported,
 ) {
+    r.stroke = stroke;
     let limited = reported.workspace_limit;
     r.object_held_back = reported.held_back;
     let i = manip.dof.index();
@@ -237,7 +278,7 @@ pub fn manipulation(
         }
     }
     let holds = held != Some(false);
-    if commanded.abs() < NOISE_FLOOR {
+    if stroke.abs() < NOISE_FLOOR || commanded.abs() < NOISE_FLOOR {
         // Recognized for a moment, nothing commanded: the grasp only has to hold still.
         r.success = holds;
         r.note = Some(if holds {
@@ -318,6 +359,21 @@ pub fn without_frame(r: &mut TaskResult, commanded: f32, held: Option<bool>) {
 mod tests {
     use super::*;
 
+    #[test]
+    fn what_a_stroke_asks_after_one_the_grasp_could_not_follow() {
+        // The last +20 mm stroke stopped the object at +8 (its edge); turning back 15 mm asks
+        // the object for 3 mm (to +5), not 15.
+        let a = Asked::new(20.0, -15.0, Some(8.0));
+        assert_eq!((a.commanded, a.stroke), (-3.0, -15.0), "{a:?}");
+        let a = Asked::new(20.0, 5.0, Some(8.0));
+        assert_eq!(a.commanded, 5.0, "never more than the stroke: {a:?}");
+        let a = Asked::new(0.0, 10.0, Some(4.0));
+        assert_eq!(a.commanded, 6.0, "the object already 4 mm along: {a:?}");
+        let a = Asked::new(0.0, -10.0, Some(-14.0));
+        assert_eq!(a.commanded, -10.0, "already beyond: the stroke");
+        assert_eq!(Asked::new(3.0, 2.0, None).commanded, 2.0);
+    }
+
     fn manipulation() -> TaskResult {
         TaskResult::new("2:YTN".parse::<Gesture>().unwrap())
     }
@@ -360,7 +416,7 @@ mod tests {
         super::manipulation(
             &mut r,
             (FingerMode::Three, manip),
-            10.0,
+            Asked::new(0.0, 10.0, None),
             d,
             Some(true),
             reported,

@@ -184,6 +184,7 @@ fn run_manipulation(
     let start = d.cell().object_pose();
     let watch = Watch::start(d.cell());
     let base = d.slave().target(manip.dof);
+    let at = d.cell().object().map(|o| o.displacement[manip.dof.index()]);
     let state = SlaveState::Manipulate { mode, manip };
     let ramp = cycles(amount.abs() / RAMP_RATE);
     for i in 1..=ramp + cycles(SETTLE) {
@@ -200,7 +201,8 @@ fn run_manipulation(
     let moved = frame.displacement_of(end * start.inverse());
     let held = d.cell().object().map(|o| o.held);
     let reported = watch.reported(d.cell());
-    measure::manipulation(r, (mode, manip), amount, moved, held, reported);
+    let asked = measure::Asked::new(base, amount, at);
+    measure::manipulation(r, (mode, manip), asked, moved, held, reported);
     Ok(())
 }
 
@@ -210,20 +212,28 @@ struct Episode {
     start_cycle: u64,
     object: Option<Pose>,
     target: f32,
+    /// The object's displacement since the grasp in the manipulated DoF, at the start.
+    at: Option<f32>,
     watch: Watch,
 }
 
 impl Episode {
     fn begin(side: &InProcess, state: SlaveState) -> Self {
-        let target = match state {
-            SlaveState::Manipulate { manip, .. } => side.slave().link().slave().target(manip.dof),
-            _ => 0.0,
+        let (target, at) = match state {
+            SlaveState::Manipulate { manip, .. } => (
+                side.slave().link().slave().target(manip.dof),
+                side.cell()
+                    .object()
+                    .map(|o| o.displacement[manip.dof.index()]),
+            ),
+            _ => (0.0, None),
         };
         Self {
             state,
             start_cycle: side.cell().cycles(),
             object: side.cell().object_pose(),
             target,
+            at,
             watch: Watch::start(side.cell()),
         }
     }
@@ -239,13 +249,15 @@ impl Episode {
         }
         match self.state {
             SlaveState::Manipulate { mode, manip } => {
-                let commanded = side.slave().link().slave().target(manip.dof) - self.target;
+                let stroke = side.slave().link().slave().target(manip.dof) - self.target;
+                let asked = measure::Asked::new(self.target, stroke, self.at);
+                let commanded = asked.commanded;
                 match (cell.task_frame(), self.object, cell.object_pose()) {
                     (Some(frame), Some(start), Some(end)) => {
                         let d = frame.displacement_of(end * start.inverse());
                         let held = cell.object().map(|o| o.held);
                         let reported = self.watch.reported(cell);
-                        measure::manipulation(&mut r, (mode, manip), commanded, d, held, reported);
+                        measure::manipulation(&mut r, (mode, manip), asked, d, held, reported);
                     }
                     _ => measure::without_frame(&mut r, commanded, cell.object().map(|o| o.held)),
                 }
@@ -271,7 +283,8 @@ impl Episode {
 /// encoded and decoded on its way to the slave ([`InProcess`]), the workcell every control
 /// cycle — and reports every slave state it went through as a task (a manipulation episode
 /// measured like [`run_steps`]' manipulations, with the master's displacement as the
-/// commanded amount).
+/// commanded amount, at the end of the hold that follows it: the object is still on its way
+/// when the operator's stroke ends).
 pub fn run_trace(side: &mut InProcess, trace: &Trace) -> Result<Vec<TaskResult>> {
     run_trace_with_progress(side, trace, &mut |_, _| {})
 }
@@ -285,18 +298,32 @@ pub fn run_trace_with_progress(
     let mut master = MasterSide::new(HandymanConfig::default())?;
     let mut results = Vec::new();
     let mut episode = Episode::begin(side, SlaveState::Standby);
+    // A manipulation whose hold follows: its motion goes on while the hand holds the targets
+    // (the grasp moves the object at a bounded speed), so it is measured when the hold ends.
+    let mut stroke: Option<Episode> = None;
     let total = trace.samples.len();
     for (i, s) in trace.samples.iter().enumerate() {
         progress(i, total);
         master.push(s, s.t, side, None)?;
         let now = side.slave().state();
         if now != episode.state {
-            results.push(episode.close(side));
-            episode = Episode::begin(side, now);
+            let ended = std::mem::replace(&mut episode, Episode::begin(side, now));
+            if let Some(m) = stroke.take() {
+                results.push(m.close(side));
+            }
+            match ended.state {
+                SlaveState::Manipulate { mode, .. } if now == SlaveState::Grasp(mode) => {
+                    stroke = Some(ended);
+                }
+                _ => results.push(ended.close(side)),
+            }
         }
         side.advance_to(s.t, usize::MAX);
     }
     progress(total, total);
+    if let Some(m) = stroke.take() {
+        results.push(m.close(side));
+    }
     results.push(episode.close(side));
     results.retain(|r| r.task != Gesture::Standby.code() || r.seconds > 0.0);
     Ok(results)

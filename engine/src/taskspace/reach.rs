@@ -99,8 +99,9 @@ impl TaskSpace {
     /// workspace, the command turning back moves it back at once, and the excess bleeds off
     /// in proportion on the way, so the object is back at the grasp's zero when the command
     /// is. While the measured object does not follow ([`Self::correct`]) no DoF moves further
-    /// out; when it has not followed for long, the command beyond is dropped as at the edge.
-    /// Returns the report and whether a DoF was out of reach.
+    /// out; when it has not followed for long, the command beyond is dropped as at the edge —
+    /// the edge of the grasp's workspace as the object measures it (its contacts can move it
+    /// no further), reported as one. Returns the report and whether a DoF was out of reach.
     pub fn step(
         &mut self,
         targets: &[f32; 6],
@@ -116,6 +117,9 @@ impl TaskSpace {
         grasp::ramp(&mut wanted, &goal, max_step);
         let gave_up = std::mem::take(&mut self.tracking.gave_up);
         self.tracking.held = false;
+        // Whether the object's edge stopped a DoF: it did not follow for long, and what the
+        // command asked beyond is dropped — the grasp's workspace as the object measures it.
+        let mut object_edge = false;
         if self.tracking.lagging || gave_up {
             // The object does not follow (it lags, it slips, it is held back): no DoF goes
             // further out until it does. Once it has not followed for long, what the command
@@ -125,6 +129,7 @@ impl TaskSpace {
                     if gave_up {
                         self.reach.windup[k] = targets[k] - before[k];
                         self.reach.edge[k] = (wanted[k] - before[k]).signum();
+                        object_edge = true;
                     }
                     wanted[k] = before[k];
                     self.tracking.held = true;
@@ -135,7 +140,7 @@ impl TaskSpace {
         let report = self.solve_displacement(moved, q)?;
         if report.max_error <= tolerance {
             self.reach.moved_to(wanted, moved, &goal);
-            return Ok((report, false));
+            return Ok((report, object_edge));
         }
         // Out of reach together: one DoF at a time, from the last pose that was reached. A
         // step that misses by no more than that pose does (it may itself be marginal) is
