@@ -5,12 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn taskman(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_taskman"))
-        .args(args)
-        .output()
-        .expect("run taskman")
-}
+mod common;
+
+use common::taskman;
 
 fn shared(rel: &str) -> Option<PathBuf> {
     let p = Path::new(env!("CARGO_MANIFEST_DIR"))

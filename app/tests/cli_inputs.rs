@@ -6,14 +6,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn taskman(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_taskman"))
-        .args(args)
-        .output()
-        .expect("run taskman")
-}
+mod common;
+
+use common::taskman;
 
 /// Runs `args`, expects a failure whose one-line error contains every `needle`.
 #[track_caller]

@@ -8,12 +8,9 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
-fn taskman(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_taskman"))
-        .args(args)
-        .output()
-        .expect("run taskman")
-}
+mod common;
+
+use common::taskman;
 
 fn stdout(out: &Output) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()

@@ -14,12 +14,9 @@ use handyman::glove::calibration::Calibration;
 use handyman::recognizer::{HandymanConfig, RecognizerKind};
 use inputs::emulator::{raw_from_sample, raw_from_trace};
 
-fn taskman(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_taskman"))
-        .args(args)
-        .output()
-        .expect("run taskman")
-}
+mod common;
+
+use common::taskman;
 
 fn stdout(out: &Output) -> String {
     assert!(

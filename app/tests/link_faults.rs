@@ -22,21 +22,7 @@ fn master(addr: &str, script: &str, extra: &[&str]) -> Proc {
     Proc::spawn(&master_args(addr, script, extra))
 }
 
-/// `taskman master` on the synthetic operator performing `script`, JSON status lines.
-fn master_args<'a>(addr: &'a str, script: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
-    let mut args = vec![
-        "master",
-        "--connect",
-        addr,
-        "--input",
-        "synthetic:3",
-        "--script",
-        script,
-        "--json-status",
-    ];
-    args.extend_from_slice(extra);
-    args
-}
+use common::master_args;
 
 #[test]
 fn udp_joints_output_drives_the_hand_emulator_and_reports_its_loss() {

@@ -59,18 +59,11 @@ fn relay(slave: SocketAddr, stop: Arc<AtomicBool>) -> (SocketAddr, Recording) {
 }
 
 fn master(addr: &str, script: &str, duration: &str) -> Proc {
-    Proc::spawn(&[
-        "master",
-        "--connect",
+    Proc::spawn(&common::master_args(
         addr,
-        "--input",
-        "synthetic:3",
-        "--script",
         script,
-        "--json-status",
-        "--duration",
-        duration,
-    ])
+        &["--duration", duration],
+    ))
 }
 
 #[test]
@@ -212,13 +205,13 @@ fn a_stopped_and_resumed_master_sends_no_burst() {
     assert_eq!(exit["state"], "STANDBY", "{exit}");
 }
 
-/// `taskman ARGS` with its own config directory; (success, stdout + stderr).
+/// `taskman ARGS` with the config directory `config`; (success, stdout + stderr).
 fn run(args: &[&str], config: &std::path::Path) -> (bool, String) {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_taskman"))
         .args(args)
         .env("XDG_CONFIG_HOME", config)
         .output()
-        .unwrap();
+        .expect("run taskman");
     let text = format!(
         "{}{}",
         String::from_utf8_lossy(&out.stdout),

@@ -16,8 +16,9 @@
 //! | mimic joints following each other | [`MAX_MIMIC_DEPTH`] (32) |
 //! | origin coordinates | ±[`MAX_COORDINATE_M`] (1000 m) |
 
-use std::io::Read as _;
 use std::path::Path;
+
+use tasklib::file::BoundedReadError;
 
 use crate::error::{Error, Result};
 
@@ -46,23 +47,17 @@ pub const MAX_COORDINATE_M: f64 = 1000.0;
 /// [`Error::FileTooLarge`] when it holds more than `limit` bytes; only `limit + 1` bytes are
 /// ever read.
 pub fn read_bounded(path: &Path, what: &'static str, limit: u64) -> Result<Vec<u8>> {
-    let io = |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let file = std::fs::File::open(path).map_err(io)?;
-    let mut bytes = Vec::new();
-    file.take(limit.saturating_add(1))
-        .read_to_end(&mut bytes)
-        .map_err(io)?;
-    if bytes.len() as u64 > limit {
-        return Err(Error::FileTooLarge {
+    tasklib::file::read_bounded(path, limit).map_err(|e| match e {
+        BoundedReadError::Io(source) => Error::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        BoundedReadError::TooLarge => Error::FileTooLarge {
             path: path.to_path_buf(),
             what,
             limit,
-        });
-    }
-    Ok(bytes)
+        },
+    })
 }
 
 /// [`read_bounded`] for a UTF-8 text file.
@@ -74,16 +69,7 @@ pub fn read_text_bounded(path: &Path, what: &'static str, limit: u64) -> Result<
     })
 }
 
-/// `n` bytes as a short text (`64 MiB`, `12 bytes`).
-pub(crate) fn human_bytes(n: u64) -> String {
-    if n >= 1 << 20 && n.is_multiple_of(1 << 20) {
-        format!("{} MiB", n >> 20)
-    } else if n >= 1 << 10 && n.is_multiple_of(1 << 10) {
-        format!("{} KiB", n >> 10)
-    } else {
-        format!("{n} bytes")
-    }
-}
+pub(crate) use tasklib::file::human_bytes;
 
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::expect_used)]

@@ -105,16 +105,7 @@ pub enum Error {
     TaskMan(#[from] tasklib::Error),
 }
 
-/// `n` bytes as a short text (`256 MiB`, `1 MiB`, `12 bytes`).
-pub(crate) fn human_bytes(n: u64) -> String {
-    if n >= 1 << 20 && n.is_multiple_of(1 << 20) {
-        format!("{} MiB", n >> 20)
-    } else if n >= 1 << 10 && n.is_multiple_of(1 << 10) {
-        format!("{} KiB", n >> 10)
-    } else {
-        format!("{n} bytes")
-    }
-}
+pub(crate) use tasklib::file::human_bytes;
 
 /// Result alias of HandyMan.
 pub type Result<T, E = Error> = std::result::Result<T, E>;

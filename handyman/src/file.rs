@@ -2,8 +2,9 @@
 //! through [`read_text`], which reads at most `limit + 1` bytes, so a huge file, `/dev/zero`
 //! or a FIFO that never ends is refused quickly instead of filling memory.
 
-use std::io::Read as _;
 use std::path::Path;
+
+use tasklib::file::BoundedReadError;
 
 use crate::error::{Error, Result};
 
@@ -13,21 +14,16 @@ pub const MAX_CONFIG_BYTES: u64 = 1 << 20;
 /// Reads the UTF-8 text file at `path`, refusing it with [`Error::FileTooLarge`] when it holds
 /// more than `limit` bytes (only `limit + 1` bytes are ever read).
 pub fn read_text(path: &Path, limit: u64) -> Result<String> {
-    let io = |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let file = std::fs::File::open(path).map_err(io)?;
-    let mut bytes = Vec::new();
-    file.take(limit.saturating_add(1))
-        .read_to_end(&mut bytes)
-        .map_err(io)?;
-    if bytes.len() as u64 > limit {
-        return Err(Error::FileTooLarge {
+    let bytes = tasklib::file::read_bounded(path, limit).map_err(|e| match e {
+        BoundedReadError::Io(source) => Error::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        BoundedReadError::TooLarge => Error::FileTooLarge {
             path: path.to_path_buf(),
             limit,
-        });
-    }
+        },
+    })?;
     String::from_utf8(bytes).map_err(|e| Error::NotUtf8 {
         path: path.to_path_buf(),
         offset: e.utf8_error().valid_up_to(),

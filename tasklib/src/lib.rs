@@ -12,6 +12,7 @@
 pub mod adapter;
 pub mod effector;
 pub mod error;
+pub mod file;
 pub mod gesture;
 pub mod link;
 pub mod master;

@@ -133,6 +133,33 @@ pub fn config_home() -> &'static std::path::Path {
         .path()
 }
 
+/// `taskman ARGS` run to its end, with the config directory of this test binary
+/// ([`config_home`]), so that no test touches the user's.
+pub fn taskman(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_taskman"))
+        .args(args)
+        .env("XDG_CONFIG_HOME", config_home())
+        .output()
+        .expect("run taskman")
+}
+
+/// `taskman master` on the synthetic operator (seed 3) performing `script`, JSON status lines,
+/// then `extra`.
+pub fn master_args<'a>(addr: &'a str, script: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec![
+        "master",
+        "--connect",
+        addr,
+        "--input",
+        "synthetic:3",
+        "--script",
+        script,
+        "--json-status",
+    ];
+    args.extend_from_slice(extra);
+    args
+}
+
 /// `taskman slave --listen 127.0.0.1:0 --json-status EXTRA…`, and the address it listens on.
 pub fn slave(extra: &[&str]) -> (Proc, String) {
     let mut args = vec!["slave", "--listen", "127.0.0.1:0", "--json-status"];

@@ -12,7 +12,7 @@
 //! session's keys are derived from it and both ends' nonces ([`super::session`]).
 
 use std::fmt;
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use hmac::{Hmac, Mac};
@@ -256,18 +256,14 @@ impl LinkKey {
             path: PathBuf::from(path),
             source,
         };
-        let file = std::fs::File::open(path).map_err(io)?;
-        let meta = file.metadata().map_err(io)?;
-        let mut bytes = Vec::new();
-        file.take(MAX_KEY_FILE + 1)
-            .read_to_end(&mut bytes)
-            .map_err(io)?;
-        if bytes.len() as u64 > MAX_KEY_FILE {
-            return Err(Error::KeyFileTooLarge {
+        let meta = std::fs::metadata(path).map_err(io)?;
+        let bytes = crate::file::read_bounded(path, MAX_KEY_FILE).map_err(|e| match e {
+            crate::file::BoundedReadError::Io(source) => io(source),
+            crate::file::BoundedReadError::TooLarge => Error::KeyFileTooLarge {
                 path: path.to_path_buf(),
                 limit: MAX_KEY_FILE,
-            });
-        }
+            },
+        })?;
         let text = String::from_utf8(bytes).map_err(|e| Error::Config {
             path: path.to_path_buf(),
             message: format!(

@@ -11,11 +11,8 @@
 use engine::Vec3;
 use engine::taskspace::HandChains;
 
-use super::site::{
-    self, CLOSURE_STEPS, Clearance, DS, Found, MAX_CHECKED, MAX_FREE_DOF, PRESHAPE_STEPS,
-    SCORE_SLACK, Touch,
-};
-use super::{FingerCtl, GraspSite, N};
+use super::site::{self, CLOSURE_STEPS, Candidate, Clearance, DS, Found, PRESHAPE_STEPS, Touch};
+use super::{FingerCtl, GraspSite};
 
 /// Heights of the ball's centre above and below the tips' plane tried, as shares of the
 /// circumradius.
@@ -61,39 +58,15 @@ pub(super) fn search(
         .map(|&f| fingers.get(f))
         .collect::<Option<_>>()?;
     let radius = |f: usize| radii.get(f).copied().unwrap_or(0.0);
-    let length = assigned
-        .iter()
-        .filter_map(|&f| {
-            let c = &chains.fingers().get(f)?.chain;
-            Some((c.tip(open, None) - c.base(open)).length())
-        })
-        .sum::<f32>()
-        / 3.0;
+    let length = site::mean_length(chains, assigned, open);
     let (min_d, preferred) = (MIN_BALL_SHARE * length, PREFERRED_BALL_SHARE * length);
-    let free: Vec<(usize, f32, f32)> = ctl[0]
-        .dofs
-        .iter()
-        .enumerate()
-        .take(N)
-        .filter(|&(j, _)| ctl[0].closing[j] == 0.0 && ctl[0].range[j].1 > ctl[0].range[j].0)
-        .map(|(j, &k)| (k, ctl[0].range[j].0, ctl[0].range[j].1))
-        .take(MAX_FREE_DOF)
-        .collect();
+    let free = site::free_dofs(ctl[0]);
     let tip = |q: &[f32], f: usize| chains.tip(f, q).unwrap_or(Vec3::ZERO);
     let mut q = open.to_vec();
     let mut pre: Vec<(usize, f32)> = Vec::new();
-    let mut candidates: Vec<(f32, f32, Found, [f32; 2])> = Vec::new();
+    let mut candidates: Vec<Candidate> = Vec::new();
     for combo in 0..PRESHAPE_STEPS.pow(free.len() as u32) {
-        pre.clear();
-        let mut c = combo;
-        for &(k, lo, hi) in &free {
-            let step = c % PRESHAPE_STEPS;
-            c /= PRESHAPE_STEPS;
-            pre.push((
-                k,
-                lo + (hi - lo) * step as f32 / (PRESHAPE_STEPS - 1) as f32,
-            ));
-        }
+        site::preshape(combo, &free, &mut pre);
         // One closure for all three: equal fingers close alike.
         for a in 1..=CLOSURE_STEPS {
             let s = a as f32 / (CLOSURE_STEPS + 1) as f32;
@@ -142,7 +115,7 @@ pub(super) fn search(
     }
     candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
     let mut q = open.to_vec();
-    let mut clear = |c: &(f32, f32, Found, [f32; 2])| {
+    let clear = |c: &Candidate| {
         site::sweep_is_clear(&mut q, open, &ctl, assigned, chains, radii, &c.2)
             && site::approach_is_clear(
                 &mut q,
@@ -154,18 +127,7 @@ pub(super) fn search(
                 Touch::Fingertips,
             )
     };
-    let top = candidates.iter().take(MAX_CHECKED).find(|c| clear(c))?.0;
-    let mut pool: Vec<&(f32, f32, Found, [f32; 2])> = candidates
-        .iter()
-        .filter(|c| c.0 >= top - SCORE_SLACK)
-        .collect();
-    pool.sort_by(|a, b| {
-        (a.1 - preferred)
-            .abs()
-            .total_cmp(&(b.1 - preferred).abs())
-            .then(b.0.total_cmp(&a.0))
-    });
-    pool.into_iter().find(|c| clear(c)).map(|c| c.2.clone())
+    site::pick(&candidates, preferred, clear).map(|c| c.2.clone())
 }
 
 #[cfg(test)]

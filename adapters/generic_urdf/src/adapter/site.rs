@@ -29,7 +29,7 @@ pub(super) const MIN_GAP_SHARE: f32 = 0.25;
 /// rotations leaked ~1° into the other axes).
 const PREFERRED_GAP_SHARE: f32 = 0.5;
 /// Poses whose pressing directions are within this (cosine) of the best count as as good.
-pub(super) const SCORE_SLACK: f32 = 0.05;
+const SCORE_SLACK: f32 = 0.05;
 /// Points checked along the preshape sweep.
 const SWEEP_STEPS: usize = 8;
 /// Closure steps (share of the way from open to closed) the search tries.
@@ -37,7 +37,7 @@ pub(super) const CLOSURE_STEPS: usize = 18;
 /// Values tried per free thumb DoF across its range.
 pub(super) const PRESHAPE_STEPS: usize = 7;
 /// At most this many non-closing thumb DoF are searched (the rest stay open).
-pub(super) const MAX_FREE_DOF: usize = 2;
+const MAX_FREE_DOF: usize = 2;
 /// Closure step for the tips' closing directions.
 pub(super) const DS: f32 = 0.02;
 /// How far (m) every link but the grasping fingertips stays from the object.
@@ -47,7 +47,7 @@ const APPROACH_STEPS: usize = 4;
 
 /// At most this many candidates (best pressing first) are tested for clearance before the
 /// search gives up on a kind of grasp.
-pub(super) const MAX_CHECKED: usize = 400;
+const MAX_CHECKED: usize = 400;
 
 /// Which links of the grasping fingers a found grasp lets touch its object.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -165,42 +165,17 @@ pub(super) fn search(
         .map(|&f| radii.get(f).copied().unwrap_or(0.0))
         .sum::<f32>()
         / others.len() as f32;
-    let length = others
-        .iter()
-        .filter_map(|&f| {
-            let c = &chains.fingers().get(f)?.chain;
-            Some((c.tip(open, None) - c.base(open)).length())
-        })
-        .sum::<f32>()
-        / others.len() as f32;
+    let length = mean_length(chains, others, open);
     let min_gap = MIN_GAP_SHARE * length;
     let preferred = PREFERRED_GAP_SHARE * length;
-    // The thumb's free DoF: those that do not close it, with a range to search.
-    let free: Vec<(usize, f32, f32)> = ctl[0]
-        .dofs
-        .iter()
-        .enumerate()
-        .take(N)
-        .filter(|&(j, _)| ctl[0].closing[j] == 0.0 && ctl[0].range[j].1 > ctl[0].range[j].0)
-        .map(|(j, &k)| (k, ctl[0].range[j].0, ctl[0].range[j].1))
-        .take(MAX_FREE_DOF)
-        .collect();
+    let free = free_dofs(ctl[0]);
     let combos = PRESHAPE_STEPS.pow(free.len() as u32);
     let mut q = open.to_vec();
-    let mut candidates: Vec<(f32, f32, Found, [f32; 2])> = Vec::new();
+    let mut candidates: Vec<Candidate> = Vec::new();
     let mut pre: Vec<(usize, f32)> = Vec::with_capacity(free.len());
     let tip = |q: &[f32], f: usize| chains.tip(f, q).unwrap_or(Vec3::ZERO);
     for combo in 0..combos {
-        pre.clear();
-        let mut c = combo;
-        for &(k, lo, hi) in &free {
-            let step = c % PRESHAPE_STEPS;
-            c /= PRESHAPE_STEPS;
-            pre.push((
-                k,
-                lo + (hi - lo) * step as f32 / (PRESHAPE_STEPS - 1) as f32,
-            ));
-        }
+        preshape(combo, &free, &mut pre);
         for a in 1..=CLOSURE_STEPS {
             let s_t = a as f32 / (CLOSURE_STEPS + 1) as f32;
             for b in 1..=CLOSURE_STEPS {
@@ -249,33 +224,85 @@ pub(super) fn search(
     candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
     let mut q = open.to_vec();
     // Fingertips only where the hand can; else a grasp its inner phalanges join (a power grasp).
-    for touch in [Touch::Fingertips, Touch::Fingers] {
-        let mut clear = |c: &(f32, f32, Found, [f32; 2])| {
-            sweep_is_clear(&mut q, open, &ctl, assigned, chains, radii, &c.2)
-                && approach_is_clear(&mut q, &ctl, &c.2, c.3, assigned, clearance, touch)
-        };
-        let Some(top) = candidates.iter().take(MAX_CHECKED).find(|c| clear(c)) else {
-            continue;
-        };
-        let top = top.0;
-        let mut pool: Vec<&(f32, f32, Found, [f32; 2])> = candidates
-            .iter()
-            .filter(|c| c.0 >= top - SCORE_SLACK)
-            .collect();
-        pool.sort_by(|a, b| {
-            (a.1 - preferred)
-                .abs()
-                .total_cmp(&(b.1 - preferred).abs())
-                .then(b.0.total_cmp(&a.0))
-        });
-        if let Some(c) = pool.into_iter().find(|c| clear(c)) {
-            return Some(Found {
+    [Touch::Fingertips, Touch::Fingers]
+        .into_iter()
+        .find_map(|touch| {
+            let clear = |c: &Candidate| {
+                sweep_is_clear(&mut q, open, &ctl, assigned, chains, radii, &c.2)
+                    && approach_is_clear(&mut q, &ctl, &c.2, c.3, assigned, clearance, touch)
+            };
+            pick(&candidates, preferred, clear).map(|c| Found {
                 touch,
                 ..c.2.clone()
-            });
-        }
+            })
+        })
+}
+
+/// The mean length (base to tip, open) of `fingers`.
+pub(super) fn mean_length(chains: &HandChains, fingers: &[usize], open: &[f32]) -> f32 {
+    let lengths: Vec<f32> = fingers
+        .iter()
+        .filter_map(|&f| {
+            let c = &chains.fingers().get(f)?.chain;
+            Some((c.tip(open, None) - c.base(open)).length())
+        })
+        .collect();
+    lengths.iter().sum::<f32>() / lengths.len().max(1) as f32
+}
+
+/// The first finger's free DoF (model index, range): those that do not close it, with a range
+/// to search (at most [`MAX_FREE_DOF`]).
+pub(super) fn free_dofs(first: &FingerCtl) -> Vec<(usize, f32, f32)> {
+    first
+        .dofs
+        .iter()
+        .enumerate()
+        .take(N)
+        .filter(|&(j, _)| first.closing[j] == 0.0 && first.range[j].1 > first.range[j].0)
+        .map(|(j, &k)| (k, first.range[j].0, first.range[j].1))
+        .take(MAX_FREE_DOF)
+        .collect()
+}
+
+/// The `combo`-th preshape of the grid over `free` ([`PRESHAPE_STEPS`] values per DoF), into
+/// `pre`.
+pub(super) fn preshape(combo: usize, free: &[(usize, f32, f32)], pre: &mut Vec<(usize, f32)>) {
+    pre.clear();
+    let mut c = combo;
+    for &(k, lo, hi) in free {
+        let step = c % PRESHAPE_STEPS;
+        c /= PRESHAPE_STEPS;
+        pre.push((
+            k,
+            lo + (hi - lo) * step as f32 / (PRESHAPE_STEPS - 1) as f32,
+        ));
     }
-    None
+}
+
+/// A grasp candidate: its pressing score, its size (m), what it places and the closure
+/// (thumb, others) where the tips meet the object.
+pub(super) type Candidate = (f32, f32, Found, [f32; 2]);
+
+/// The candidate to take from `candidates` (best pressing first): among those that press
+/// within [`SCORE_SLACK`] of the best one that is `clear` (of the first [`MAX_CHECKED`]), the
+/// one nearest `preferred` in size that is clear too.
+pub(super) fn pick(
+    candidates: &[Candidate],
+    preferred: f32,
+    mut clear: impl FnMut(&Candidate) -> bool,
+) -> Option<&Candidate> {
+    let top = candidates.iter().take(MAX_CHECKED).find(|c| clear(c))?.0;
+    let mut pool: Vec<&Candidate> = candidates
+        .iter()
+        .filter(|c| c.0 >= top - SCORE_SLACK)
+        .collect();
+    pool.sort_by(|a, b| {
+        (a.1 - preferred)
+            .abs()
+            .total_cmp(&(b.1 - preferred).abs())
+            .then(b.0.total_cmp(&a.0))
+    });
+    pool.into_iter().find(|c| clear(c))
 }
 
 /// Whether no link but those `touch` allows comes near `found`'s object while the fingers
