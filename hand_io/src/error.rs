@@ -47,6 +47,16 @@ pub enum Error {
         /// What is wrong, naming the field.
         message: String,
     },
+    /// A file larger than any file of its kind (a wrong path, `/dev/zero`): not read.
+    #[error("{path}: larger than {limit}, so not a {what}; refusing to read it")]
+    FileTooLarge {
+        /// The file.
+        path: PathBuf,
+        /// What it should have been.
+        what: &'static str,
+        /// The largest accepted size, in words.
+        limit: String,
+    },
     /// An argument is out of range or does not match the hand.
     #[error("{0}")]
     Invalid(String),

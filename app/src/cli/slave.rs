@@ -254,7 +254,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             net::json_line(&s)
         } else {
             net::text_line(&format!(
-                "t {:.1} s  state {}  received {} applied {} rejected {}  hold {}  peer {}  phase {}  output {}",
+                "t {:.1} s  state {}  received {} applied {} rejected {}  fail-safe hold {}  peer {}  phase {}  output {}",
                 s.t,
                 s.state,
                 s.received,
@@ -268,7 +268,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                         .collect::<Vec<_>>()
                         .join(", ")
                 },
-                s.hold,
+                if s.hold { "on" } else { "off" },
                 s.peer.map_or_else(|| "-".into(), |p| p.to_string()),
                 s.phase.as_deref().unwrap_or("-"),
                 if s.output_health.connected {

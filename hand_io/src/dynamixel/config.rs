@@ -25,6 +25,9 @@ use tasklib::effector::JointInfo;
 
 use crate::error::{Error, Result};
 
+/// The largest joint ↔ servo map read (bytes): 1 MiB; a map of a few dozen joints is a few KiB.
+pub const MAX_MAP_BYTES: u64 = 1 << 20;
+
 /// Ticks per radian of a 4096-tick-per-turn servo.
 pub const X_SERIES_TICKS_PER_RAD: f64 = 4096.0 / std::f64::consts::TAU;
 
@@ -177,11 +180,25 @@ impl DynamixelConfig {
         Ok(c)
     }
 
-    /// Reads and checks the map at `path`.
+    /// Reads and checks the map at `path` (at most [`MAX_MAP_BYTES`] of it).
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            what: format!("reading {}", path.display()),
-            source,
+        let bytes = tasklib::file::read_bounded(path, MAX_MAP_BYTES).map_err(|e| match e {
+            tasklib::file::BoundedReadError::Io(source) => Error::Io {
+                what: format!("reading {}", path.display()),
+                source,
+            },
+            tasklib::file::BoundedReadError::TooLarge => Error::FileTooLarge {
+                path: path.to_path_buf(),
+                what: "joint ↔ servo map",
+                limit: tasklib::file::human_bytes(MAX_MAP_BYTES),
+            },
+        })?;
+        let text = String::from_utf8(bytes).map_err(|e| Error::Config {
+            path: path.to_path_buf(),
+            message: format!(
+                "not UTF-8 text (byte {} is not part of a character)",
+                e.utf8_error().valid_up_to() + 1
+            ),
         })?;
         Self::parse(&text, path)
     }
@@ -196,6 +213,17 @@ impl DynamixelConfig {
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_map_that_is_no_map_is_refused_unread() {
+        let e = DynamixelConfig::load(Path::new("/dev/zero"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("/dev/zero") && e.contains("larger than 1 MiB"),
+            "{e}"
+        );
+    }
 
     const MAP: &str = r#"
         [[joint]]

@@ -12,9 +12,10 @@ use crate::state::SlaveState;
 
 /// Default time without a fresh datagram after which the slave holds (100 ms).
 pub const HOLD_AFTER: f64 = 0.100;
-/// The hold engages this much before its deadline, so that a loop waking up a little late
-/// still engages it within [`SlaveLinkConfig::hold_after`] of the last fresh command (1 ms).
-pub const HOLD_EARLY: f64 = 0.001;
+/// The hold engages this much before its deadline, so that a loop waking up late (a busy
+/// machine: up to 2.3 ms was measured with two compilers running) still engages it within
+/// [`SlaveLinkConfig::hold_after`] of the last fresh command (5 ms).
+pub const HOLD_EARLY: f64 = 0.005;
 /// The shortest and longest accepted hold times, seconds (10 ms to 10 s): a longer one would
 /// all but disable the fail-safe.
 pub const HOLD_RANGE: (f64, f64) = (0.010, 10.0);

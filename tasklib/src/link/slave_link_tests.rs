@@ -118,10 +118,14 @@ fn hold_engages_by_100_ms_and_resumes_only_on_resume() {
     s.receive(&dgram(1, grasp5(), false, &keys), 0.0);
     s.receive(&dgram(2, ztp(5.0), false, &keys), 0.040);
     assert_eq!(s.next_deadline(), Some(0.040 + HOLD_AFTER - HOLD_EARLY));
-    assert!(!s.poll(0.1389), "98.9 ms of silence: no hold yet");
-    assert!(s.poll(0.139), "99 ms: hold, so that it is on by 100 ms");
+    let on = 0.040 + HOLD_AFTER - HOLD_EARLY;
+    assert!(!s.poll(on - 1e-4), "just before: no hold yet");
+    assert!(
+        s.poll(on),
+        "{HOLD_EARLY} s early: hold, so that it is on by 100 ms"
+    );
     assert_eq!(s.counters().holds, 1);
-    assert_eq!(s.counters().hold_latency_max_us, 99_000);
+    assert_eq!(s.counters().hold_latency_max_us, 95_000);
     assert_eq!(s.next_deadline(), None);
     assert!(decode_ack(&s.ack(0.14).unwrap(), &keys.ack).unwrap().hold);
     // Late commands without RESUME, even a release, change nothing.

@@ -458,7 +458,7 @@ fn run_scenario(key: Option<LinkKey>, seed: u64) {
     let &(at, heard) = sim.hold_engaged.last().unwrap();
     let reaction = at - heard;
     assert!(
-        (0.099 - 1e-9..=0.1 + 1e-9).contains(&reaction),
+        (0.1 - tasklib::link::HOLD_EARLY - 1e-9..=0.1 + 1e-9).contains(&reaction),
         "hold after {reaction} s of silence"
     );
     sim.fwd.outage = false;
