@@ -312,7 +312,13 @@ pub fn run_trace_with_progress(
                 results.push(m.close(side));
             }
             match ended.state {
-                SlaveState::Manipulate { mode, .. } if now == SlaveState::Grasp(mode) => {
+                // Only a real stroke: a manipulation recognized for a moment while the grasp
+                // settles commands nothing, and the settling is no motion of its.
+                SlaveState::Manipulate { mode, manip }
+                    if now == SlaveState::Grasp(mode)
+                        && (side.slave().link().slave().target(manip.dof) - ended.target).abs()
+                            >= measure::NOISE_FLOOR =>
+                {
                     stroke = Some(ended);
                 }
                 _ => results.push(ended.close(side)),

@@ -170,13 +170,12 @@ fn an_object_lost_mid_grasp_is_re_grasped_and_the_session_goes_on() {
     assert!((results[0].achieved - 5.0).abs() < 1.5, "{results:?}");
 }
 
-/// Share of the applicable tasks of a synthetic session that must succeed. Under the success
-/// rule of `taskman scenario` (80 % of what the command asked of the object, measured when
-/// the hold after the stroke ends, or 3 mm / 3° where the adapter reports the grasp's edge)
-/// seeds 1–3 reach 96.2, 98.7 and 93.8 % today (150 of 156, 151 of 153, 135 of 144); the
-/// workcell issue's goal of 95 % was met under the earlier rule, which counted any motion the
-/// right way.
-const SESSION_FLOOR: f64 = 0.93;
+/// Share of the applicable tasks of a synthetic session that must succeed: the workcell
+/// issue's goal. Under the success rule of `taskman scenario` (80 % of what the command asked
+/// of the object, a glove stroke measured when the hold after it ends, or 3 mm / 3° where the
+/// adapter reports the grasp's edge) seeds 1–3 reach 96.8, 99.3 and 95.1 % today (151 of 156,
+/// 152 of 153, 137 of 144).
+const SESSION_FLOOR: f64 = 0.95;
 
 /// The synthetic operator's whole session (`seed`) through the chain on a default workcell
 /// with `object_feedback` as given: tasks succeeded and applicable.
