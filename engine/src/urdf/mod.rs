@@ -11,5 +11,6 @@ pub mod load;
 pub mod mesh;
 pub mod obj;
 pub mod resolve;
+mod xml;
 
 pub use load::{LoadOptions, load_file, load_str};
