@@ -24,7 +24,7 @@ const HEIGHTS: [f32; 7] = [-0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75];
 /// length verified 2 strokes, 70 mm at a quarter 4).
 const MIN_BALL_SHARE: f32 = 0.15;
 const PREFERRED_BALL_SHARE: f32 = 0.25;
-/// The worst pressing cosine a round grasp needs (about 35°): a tip pressing more obliquely
+/// The worst pressing cosine a round grasp needs (0.6, about 53°): a tip pressing more obliquely
 /// slides off the ball.
 const MIN_SCORE: f32 = 0.6;
 
