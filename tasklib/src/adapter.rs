@@ -247,7 +247,27 @@ pub trait Adapter: Send {
     fn open_pose(&self) -> Option<Vec<f32>> {
         None
     }
+
+    /// One cycle of the joint-space baseline (the paper's direct mapping, Sec. V-B):
+    /// `angles`, the calibrated glove's 22 joint angles in radians in the CyberGlove's sensor
+    /// order (`handyman::glove::sample::Sensor`; 0 is the flat open hand), drive the robot's
+    /// joints directly, clamped to their limits. Any task-space grasp is forgotten, so the
+    /// next [`Adapter::cycle`] starts afresh. Refused with [`Error::NoJointSpace`] by default.
+    fn joint_cycle(
+        &mut self,
+        angles: &[f32; GLOVE_ANGLES],
+        effector: &mut dyn EndEffector,
+    ) -> Result<CycleReport> {
+        let _ = (angles, effector);
+        Err(Error::NoJointSpace {
+            adapter: self.name().to_owned(),
+            reason: "it maps no glove joint to its hand's joints".into(),
+        })
+    }
 }
+
+/// The glove joint angles a joint-space cycle takes: the CyberGlove's 22 sensors.
+pub const GLOVE_ANGLES: usize = 22;
 
 /// Where an object goes for a grasp ([`Adapter::grasp_site`]), in the hand's root frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -362,6 +382,11 @@ mod tests {
         a.cycle(&TaskInput::STANDBY, &mut hand).unwrap();
         assert_eq!(hand.commands()[0].position, 0.0);
         assert_eq!(a.name(), "gripper");
+        let e = a.joint_cycle(&[0.5; GLOVE_ANGLES], &mut hand).unwrap_err();
+        assert!(
+            matches!(e, Error::NoJointSpace { .. }) && e.to_string().contains("gripper"),
+            "an adapter without a joint map refuses joint space with a reason: {e}"
+        );
     }
 
     #[test]

@@ -96,6 +96,14 @@ pub enum Error {
         /// Why not.
         reason: String,
     },
+    /// An adapter has no joint-space map (the glove's joint angles cannot drive its hand).
+    #[error("the {adapter} adapter cannot run joint space: {reason}")]
+    NoJointSpace {
+        /// The adapter's name.
+        adapter: String,
+        /// Why not.
+        reason: String,
+    },
 }
 
 /// Result alias for the task library.

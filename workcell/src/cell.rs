@@ -10,6 +10,7 @@ use tasklib::adapter::{Adapter, CycleReport, Phase, TaskInput};
 use tasklib::effector::{EffectorHealth, EffectorLimits, EndEffector, LimitedEffector};
 use tasklib::gesture::FingerMode;
 
+use crate::control::{Control, Ramp};
 use crate::error::{Error, Result};
 use crate::object::ObjectKind;
 use crate::recovery::{APPROACH_CYCLES, Action, Recovery};
@@ -66,6 +67,9 @@ pub struct WorkcellConfig {
     /// its normal with up to this length (m) times its normal force
     /// ([`engine::HandOptions::torsional_friction`]; 0, the default, is point contacts).
     pub torsional_friction: f32,
+    /// What the slave executes at the start: tasks, or the glove's joint angles
+    /// ([`Workcell::set_control`] switches at run time).
+    pub control: Control,
 }
 
 impl Default for WorkcellConfig {
@@ -79,6 +83,7 @@ impl Default for WorkcellConfig {
             physics_dt: 0.001,
             object_feedback: true,
             torsional_friction: engine::hand::TORSIONAL_FRICTION,
+            control: Control::Task,
         }
     }
 }
@@ -120,6 +125,12 @@ pub struct Workcell {
     limited: u64,
     /// Cycles whose adapter report said the object did not follow and was held back.
     held_back: u64,
+    /// What the slave executes now.
+    control: Control,
+    /// The rate limit on joint targets after a switch of control.
+    ramp: Ramp,
+    /// Cycles the hand has touched the object with the glove closed, in joint space.
+    joint_touch: u32,
 }
 
 impl std::fmt::Debug for Workcell {
@@ -173,6 +184,9 @@ impl Workcell {
     ) -> Result<Self> {
         Ok(Self {
             steps: steps_per_cycle(config.physics_dt)?,
+            control: config.control,
+            ramp: Ramp::default(),
+            joint_touch: 0,
             hand,
             config,
             model,
@@ -197,6 +211,7 @@ impl Workcell {
     /// (an unsupported task, a lost hand) is returned and kept for [`Self::error`]; the hand
     /// then holds its last commands.
     pub fn cycle(&mut self, input: &TaskInput) -> Result<CycleReport> {
+        self.expect_control(Control::Task)?;
         let grasping = input.state.is_grasping();
         if grasping && !self.grasping {
             let moved = match input.state.grasp_mode() {
@@ -227,8 +242,12 @@ impl Workcell {
         };
         let effective = self.setting_down(&wanted);
         let result = match &mut self.hand {
-            Hand::Sim { hand, .. } => self.adapter.cycle(&effective, hand.as_mut()),
-            Hand::Real(hand) => self.adapter.cycle(&effective, hand.as_mut()),
+            Hand::Sim { hand, .. } => self
+                .adapter
+                .cycle(&effective, &mut self.ramp.wrap(hand.as_mut())),
+            Hand::Real(hand) => self
+                .adapter
+                .cycle(&effective, &mut self.ramp.wrap(hand.as_mut())),
         };
         let approaching = grasping && matches!(&result, Ok(r) if r.phase == Phase::Approach);
         self.approaching = if approaching { self.approaching + 1 } else { 0 };
@@ -248,6 +267,14 @@ impl Workcell {
             .last
             .is_some_and(|r| matches!(r.phase, Phase::Hold | Phase::Manipulate));
         let closed = holding || self.last.is_some_and(|r| r.phase == Phase::Pistol);
+        self.advance(holding && grasping, closed, &effective)?;
+        Ok(result?)
+    }
+
+    /// Moves the tray (down when `tray_down`, else up, or under the object being set down),
+    /// advances the simulation one [`CONTROL_PERIOD`] and measures the object, for an
+    /// `effective` input whose grasp is `closed`.
+    fn advance(&mut self, tray_down: bool, closed: bool, effective: &TaskInput) -> Result<()> {
         let frame = self.task_frame();
         let dt = (CONTROL_PERIOD / self.steps as f64) as f32;
         let steps = self.steps;
@@ -272,7 +299,7 @@ impl Workcell {
                 }
                 let (to, speed) = if let Some(s) = p.set_down {
                     (if s.lined_up { s.at } else { s.beneath }, PLACE_SPEED)
-                } else if holding && grasping {
+                } else if tray_down {
                     (tray.down, DROP_SPEED)
                 } else {
                     (tray.up, RISE_SPEED)
@@ -281,10 +308,10 @@ impl Workcell {
             }
             sim.step_n(steps, dt);
             if let Some(p) = object {
-                observe(sim, p, frame, &effective, closed)?;
+                observe(sim, p, frame, effective, closed)?;
             }
         }
-        Ok(result?)
+        Ok(())
     }
 
     /// Whether the object was lost by a grasp that is still commanded (see [`crate::recovery`]).
@@ -554,4 +581,5 @@ fn steps_per_cycle(dt: f32) -> Result<usize> {
     Ok(n as usize)
 }
 
+mod joint;
 mod placing;

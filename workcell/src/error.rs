@@ -39,6 +39,15 @@ pub enum Error {
         /// What is wrong with it.
         message: String,
     },
+    /// A cycle of one control path while the workcell executes the other (a task command in
+    /// joint space, glove angles in task space).
+    #[error("the workcell executes {}: a {} cycle was refused", control.label(), asked.label())]
+    WrongControl {
+        /// What the workcell executes.
+        control: crate::control::Control,
+        /// What the cycle asked for.
+        asked: crate::control::Control,
+    },
     /// The hand or its driver failed.
     #[error(transparent)]
     TaskMan(#[from] tasklib::Error),

@@ -23,6 +23,7 @@
 
 pub mod bench;
 pub mod cell;
+pub mod control;
 pub mod error;
 pub mod hand;
 pub mod object;
@@ -32,6 +33,7 @@ pub mod support;
 pub mod tracker;
 
 pub use cell::{CONTROL_PERIOD, Gravity, Workcell, WorkcellConfig};
+pub use control::Control;
 pub use error::{Error, Result};
 pub use object::ObjectKind;
 pub use scene::GRAVITY;

@@ -323,6 +323,18 @@ impl Adapter for DlrHitHand {
         self.tool.map(to_frame_pose)
     }
 
+    fn joint_cycle(
+        &mut self,
+        angles: &[f32; tasklib::adapter::GLOVE_ANGLES],
+        effector: &mut dyn EndEffector,
+    ) -> tasklib::Result<CycleReport> {
+        let sample = handyman::GloveSample {
+            t: effector.time(),
+            values: *angles,
+        };
+        self.joint_space_cycle(&sample, effector)
+    }
+
     fn reset(&mut self) {
         self.grasp.release();
         self.pistol = None;

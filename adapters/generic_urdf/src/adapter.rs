@@ -24,6 +24,7 @@ use tasklib::gesture::FingerMode;
 
 use crate::analysis::{HandAnalysis, fingertip_links, rest_pose};
 use crate::error::{Error, Result};
+use crate::joint_map::JointMap;
 use crate::overrides::Overrides;
 use crate::support::{assigned, task_support};
 
@@ -88,6 +89,8 @@ pub struct GenericUrdf {
     support: Vec<TaskSupport>,
     /// The grasp pose search's result per finger mode ([`site::search`]).
     sites: Vec<(FingerMode, Option<site::Found>)>,
+    /// The joint-space baseline's glove-to-joint map.
+    joint_map: JointMap,
 }
 
 impl GenericUrdf {
@@ -246,6 +249,7 @@ impl GenericUrdf {
             .collect();
         let space = TaskSpace::new(chains, Vec3::from_array(analysis.palm_normal));
         Ok(Self {
+            joint_map: JointMap::new(model, &analysis.fingers, &rest),
             sites,
             plans,
             name: model.name.clone(),
@@ -456,6 +460,28 @@ impl Adapter for GenericUrdf {
 
     fn open_pose(&self) -> Option<Vec<f32>> {
         Some(self.rest.clone())
+    }
+
+    fn joint_cycle(
+        &mut self,
+        angles: &[f32; tasklib::adapter::GLOVE_ANGLES],
+        effector: &mut dyn EndEffector,
+    ) -> tasklib::Result<CycleReport> {
+        if self.joint_map.is_empty() {
+            return Err(tasklib::Error::NoJointSpace {
+                adapter: self.name.clone(),
+                reason: "none of its fingers' joints takes a glove joint".into(),
+            });
+        }
+        self.io.read(effector)?;
+        self.io.mark_time(effector.time());
+        self.grasp.release();
+        let q = self.joint_map.targets(angles, &self.rest);
+        let cfg = *self.config();
+        let stiffness = vec![cfg.free_stiffness; q.len()];
+        self.io
+            .send(&q, &stiffness, cfg.damping, cfg.free_stiffness, effector)?;
+        Ok(CycleReport::new(Phase::JointSpace))
     }
 
     fn reset(&mut self) {

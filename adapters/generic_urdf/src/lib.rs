@@ -14,11 +14,13 @@
 pub mod adapter;
 pub mod analysis;
 pub mod findings;
+pub mod joint_map;
 pub mod overrides;
 pub mod support;
 
 pub use adapter::{GenericUrdf, GraspSite};
 pub use analysis::{FingerAnalysis, HandAnalysis, analyse, analyse_hand, analyse_with_toml};
+pub use joint_map::JointMap;
 pub use overrides::Overrides;
 
 /// Errors of the generic URDF adapter.
