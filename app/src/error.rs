@@ -41,6 +41,17 @@ pub enum Error {
     /// The training history database failed.
     #[error("training history: {0}")]
     History(#[from] rusqlite::Error),
+    /// An experiment could not be run (`taskman experiment`).
+    #[error("experiment: {0}")]
+    Experiment(String),
+    /// A plot could not be drawn or written.
+    #[error("{path}: the plot could not be drawn: {message}")]
+    Plot {
+        /// The plot's file.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
     /// The window could not be opened.
     #[error("{0}")]
     Window(String),

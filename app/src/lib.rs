@@ -10,6 +10,7 @@
 
 pub mod cli;
 pub mod error;
+pub mod experiment;
 pub mod master_side;
 pub mod render;
 pub mod scenario;

@@ -90,3 +90,10 @@ Examples:
   taskman scenario --tasks \"GRASP3,3:XTP:10mm,3:ZRN:15deg,STANDBY\" --json
   taskman scenario --synthetic 3 --script \"FORM3,GRASP3,3:XTP,3:ZRP,FORM3,STANDBY\"
   taskman scenario --glove session.csv --json";
+
+/// `taskman experiment`.
+pub const EXPERIMENT: &str = "\
+Examples:
+  taskman experiment all --out report
+  taskman experiment table3 --out t3 --operators 2 --seed 7
+  taskman experiment fig12 --out drift --operators 10";

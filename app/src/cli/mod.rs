@@ -8,6 +8,7 @@ pub mod bench_link;
 pub mod check_urdf;
 pub mod demo;
 pub mod examples;
+pub mod experiment;
 pub mod glove_emulator;
 pub mod hand_emulator;
 pub mod master;
@@ -72,6 +73,9 @@ pub enum Command {
     /// Drive the simulated hand from a task list or a glove trace and report each task.
     #[command(after_help = examples::SCENARIO, long_about = scenario::long_about())]
     Scenario(scenario::Args),
+    /// Run the paper's experiments (Table III, Table IV, Fig. 12) and write a report.
+    #[command(after_help = examples::EXPERIMENT)]
+    Experiment(experiment::Args),
 }
 
 /// Runs the parsed command line.
@@ -90,6 +94,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::HandEmulator(a)) => hand_emulator::run(&a),
         Some(Command::GloveEmulator(a)) => glove_emulator::run(&a),
         Some(Command::Scenario(a)) => scenario::run(&a),
+        Some(Command::Experiment(a)) => experiment::run(&a),
         None => window::run(&window::Args::default()),
     }
 }

@@ -4,34 +4,15 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
 
-use handyman::operator::SyntheticOperator;
-use handyman::recognizer::{HandymanConfig, Pipeline, RecognizerKind};
-use tasklib::{Dof, Gesture};
+use handyman::recognizer::RecognizerKind;
+use taskman::experiment::fig12;
 
-/// Over 10 full-range XT cycles: largest |Y-rotate command|, the Y-rotate range, largest
-/// |X-translate command| and the X-translate command at the end.
+/// Over 10 full-range XT cycles (`taskman experiment fig12`'s run): largest |Y-rotate
+/// command|, the Y-rotate range, largest |X-translate command| and the X-translate command at
+/// the end.
 fn run(kind: RecognizerKind, seed: u64) -> (f32, f32, f32, f32) {
-    let cfg = HandymanConfig {
-        recognizer: kind,
-        ..HandymanConfig::default()
-    };
-    let range = cfg.range[Dof::YR.index()];
-    let mut op = SyntheticOperator::new(seed);
-    let g: Gesture = "3:XTP".parse().expect("code");
-    let (script, start) = op.gesture_script(g, 10).expect("script");
-    let trace = op.render(&script, 100.0).expect("render");
-    let mut p = Pipeline::new(cfg, start).expect("pipeline");
-    let reports = p.run(&trace.samples).expect("run");
-    let yr = reports
-        .iter()
-        .map(|r| r.output.dx[Dof::YR.index()].abs())
-        .fold(0.0, f32::max);
-    let xt = reports
-        .iter()
-        .map(|r| r.output.dx[Dof::XT.index()].abs())
-        .fold(0.0, f32::max);
-    let end = reports.last().map_or(0.0, |r| r.output.dx[Dof::XT.index()]);
-    (yr, range, xt, end)
+    let r = fig12::run(kind, seed).expect("run");
+    (r.max_yr, r.yr_range, r.max_xt, r.end_xt)
 }
 
 #[test]

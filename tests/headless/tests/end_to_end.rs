@@ -4,73 +4,17 @@
 //! glove trace of one operator forming, grasping, performing the direction once (half a full
 //! stroke) and holding still; it runs the whole chain — HandyMan recognition → master TaskMan →
 //! link datagrams → slave → workcell (DLR/HIT adapter, simulation) — and is classified like
-//! the paper:
+//! the paper (`taskman::experiment::classify`, which `taskman experiment table3` uses too):
 //! success, no movement, false movement (another manipulation recognized and moving the box,
 //! or unintended motion over 10 %), or drop. Every direction must succeed ≥ 95 %.
 
-use handyman::operator::{Builder, SyntheticOperator, Truth};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use tasklib::gesture::{Formation, Manipulation};
-use tasklib::state::MasterState;
+use handyman::operator::SyntheticOperator;
+use tasklib::gesture::Manipulation;
 use tasklib::{FingerMode, Gesture};
-use taskman::master_side::InProcess;
-use taskman::scenario::{TaskResult, run_trace};
-use workcell::{Workcell, WorkcellConfig};
+use taskman::experiment::task::attempt;
+use taskman::experiment::{Outcome, classify};
 
 const ATTEMPTS: u64 = 20;
-/// The operator's stroke, as a share of a full one.
-const STROKE: f32 = 0.5;
-/// Motion (mm or deg) that counts as movement.
-const MOVED: f32 = 1.0;
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Outcome {
-    Success,
-    NoMovement,
-    FalseMovement,
-    Drop,
-}
-
-fn classify(intended: &str, results: &[TaskResult]) -> Outcome {
-    if results.iter().any(|r| r.dropped) {
-        return Outcome::Drop;
-    }
-    let false_move = results
-        .iter()
-        .any(|r| r.task.contains(':') && r.task != intended && r.achieved.abs() >= MOVED);
-    let episodes: Vec<&TaskResult> = results.iter().filter(|r| r.task == intended).collect();
-    if false_move
-        || episodes
-            .iter()
-            .any(|r| r.note.as_deref().is_some_and(|n| n.contains("unintended")))
-    {
-        return Outcome::FalseMovement;
-    }
-    if episodes.iter().any(|r| r.success) {
-        Outcome::Success
-    } else {
-        Outcome::NoMovement
-    }
-}
-
-fn attempt(op: &mut SyntheticOperator, manip: Manipulation, seed: u64) -> Vec<TaskResult> {
-    let mode = FingerMode::Three;
-    let profile = op.profile.clone();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut b = Builder::new(&profile, &mut rng, MasterState::Standby);
-    b.pose(Gesture::Formation(Formation::Three));
-    b.pose(Gesture::Grasp(mode.grasp()));
-    b.manipulate(mode, manip, STROKE);
-    b.pause(Truth::Still);
-    let trace = op.render(&b.script, 100.0).unwrap();
-    let cell = Workcell::new(WorkcellConfig {
-        mode,
-        ..WorkcellConfig::default()
-    })
-    .unwrap();
-    run_trace(&mut InProcess::new(cell), &trace).unwrap()
-}
 
 #[test]
 fn twenty_attempts_per_direction_succeed_95_percent() {
@@ -94,9 +38,9 @@ fn twenty_attempts_per_direction_succeed_95_percent() {
         }
         let mut counts = [0u32; 4];
         for a in 0..ATTEMPTS {
-            let results = attempt(&mut op, manip, 1000 * manip_index(manip) + a);
+            let results = attempt(&mut op, manip, 1000 * manip_index(manip) + a).unwrap();
             let outcome = classify(&code, &results);
-            counts[outcome as usize] += 1;
+            counts[outcome.index()] += 1;
             if outcome != Outcome::Success {
                 let brief: Vec<String> = results
                     .iter()
