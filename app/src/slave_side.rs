@@ -8,6 +8,8 @@ use tasklib::link::{Datagram, Receipt, SlaveLink, SlaveLinkConfig};
 use tasklib::state::SlaveState;
 use workcell::Workcell;
 
+use crate::recorder::Recorder;
+
 /// Most slave states remembered in [`SlaveSide::states`].
 const MAX_STATES: usize = 10_000;
 
@@ -17,6 +19,7 @@ pub struct SlaveSide {
     link: SlaveLink,
     cell: Workcell,
     states: Vec<String>,
+    recorder: Option<Recorder>,
 }
 
 impl SlaveSide {
@@ -24,7 +27,23 @@ impl SlaveSide {
     pub fn new(cell: Workcell, config: SlaveLinkConfig) -> Self {
         let link = SlaveLink::new(config);
         let states = vec![link.state().label()];
-        Self { link, cell, states }
+        Self {
+            link,
+            cell,
+            states,
+            recorder: None,
+        }
+    }
+
+    /// Records every datagram in and out, the slave's states and each control cycle's joints,
+    /// object and adapter phase from now on into `recorder` (`None`: stop recording).
+    pub fn set_recorder(&mut self, recorder: Option<Recorder>) {
+        self.recorder = recorder;
+    }
+
+    /// The recorder, if recording.
+    pub const fn recorder(&self) -> Option<&Recorder> {
+        self.recorder.as_ref()
     }
 
     /// Takes in one datagram at `now` (the link's clock, s); returns what happened and what to
@@ -32,6 +51,12 @@ impl SlaveSide {
     pub fn receive(&mut self, bytes: &[u8], now: f64) -> Receipt {
         let receipt = self.link.receive(bytes, now);
         self.note_state();
+        if let Some(r) = &self.recorder {
+            r.wire(now, bytes);
+            if let Some(reply) = &receipt.reply {
+                r.wire(now, reply);
+            }
+        }
         receipt
     }
 
@@ -44,7 +69,11 @@ impl SlaveSide {
 
     /// The ack (or heartbeat) datagram at `now`; `None` before any session.
     pub fn ack(&self, now: f64) -> Option<Datagram> {
-        self.link.ack(now)
+        let ack = self.link.ack(now);
+        if let (Some(r), Some(a)) = (&self.recorder, &ack) {
+            r.wire(now, a);
+        }
+        ack
     }
 
     /// The link's own deadline work at `now`: the fail-safe hold, a waiting command whose
@@ -60,7 +89,19 @@ impl SlaveSide {
     /// executes the slave's task. An adapter error is returned (the workcell keeps it too).
     pub fn control(&mut self, now: f64) -> workcell::Result<CycleReport> {
         self.poll(now);
-        self.cell.cycle(&TaskInput::from_slave(self.link.slave()))
+        let report = self.cell.cycle(&TaskInput::from_slave(self.link.slave()));
+        if let Some(r) = &self.recorder {
+            r.slave_cycle(
+                if now.is_finite() {
+                    now
+                } else {
+                    self.cell.time()
+                },
+                self,
+            );
+            r.tick();
+        }
+        report
     }
 
     /// The slave link.

@@ -1,6 +1,7 @@
 //! Arguments every subcommand that takes a hand shares, defined once: the hand and its
 //! overrides ([`HandArgs`]: `--hand`, `--hand-toml`) and the object in front of it
-//! ([`ObjectArgs`]: `--object`, the workcell's one vocabulary).
+//! ([`ObjectArgs`]: `--object`, the workcell's one vocabulary), and `--record`
+//! ([`RecordArgs`]: the session's MCAP recording).
 
 use std::path::PathBuf;
 
@@ -67,4 +68,45 @@ impl Default for ObjectArgs {
             object: ObjectKind::Auto,
         }
     }
+}
+
+/// `--record FILE.mcap`.
+#[derive(Debug, Clone, Default, PartialEq, Eq, clap::Args)]
+pub struct RecordArgs {
+    /// Record the session to this MCAP file (glove, HandyMan cycles, states, every wire
+    /// frame, joints, object, link stats; see docs/recording.md), flushed every 250 ms.
+    #[arg(long, value_name = "FILE.mcap")]
+    pub record: Option<PathBuf>,
+}
+
+impl RecordArgs {
+    /// Starts the recording, if one was asked for: times of the session's clock are logged
+    /// at `epoch_ns + t` (the Unix time of `t = 0` for a live session, 0 for simulated time).
+    pub fn start(
+        &self,
+        epoch_ns: u64,
+        metadata: &[(&str, String)],
+    ) -> anyhow::Result<Option<crate::recorder::Recorder>> {
+        let Some(path) = &self.record else {
+            return Ok(None);
+        };
+        let r = crate::recorder::Recorder::create(path, epoch_ns, metadata)
+            .map_err(|e| anyhow::anyhow!("--record: {e}"))?;
+        Ok(Some(r))
+    }
+}
+
+/// Finishes `recorder` (if any) and says on stderr what it wrote.
+pub fn finish_recording(recorder: Option<&crate::recorder::Recorder>) -> anyhow::Result<()> {
+    let Some(r) = recorder else {
+        return Ok(());
+    };
+    r.finish().map_err(|e| anyhow::anyhow!("--record: {e}"))?;
+    let (messages, bytes) = r.written();
+    eprintln!(
+        "recorded {messages} messages ({}) to {}",
+        tasklib::file::human_bytes(bytes),
+        r.path().display()
+    );
+    Ok(())
 }

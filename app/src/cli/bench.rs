@@ -1,4 +1,4 @@
-//! `taskman bench`: benchmarks (`taskman bench sim`, more to come).
+//! `taskman bench`: benchmarks (`taskman bench sim`, `link`, `record`).
 
 use anyhow::Context;
 use engine::scenes::{GravityDir, Scene, SceneParams, run_hand};
@@ -26,6 +26,9 @@ pub enum Bench {
     /// glove sample to slave joint targets, round-trip time.
     #[command(after_help = super::examples::BENCH_LINK)]
     Link(super::bench_link::Args),
+    /// What recording a session (MCAP) costs per cycle, and its bytes per minute.
+    #[command(after_help = super::examples::BENCH_RECORD)]
+    Record(super::bench_record::Args),
 }
 
 /// Scene of `taskman bench sim`.
@@ -82,6 +85,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     match &args.which {
         Bench::Sim(a) => sim(a),
         Bench::Link(a) => super::bench_link::run(a),
+        Bench::Record(a) => super::bench_record::run_cli(a),
     }
 }
 

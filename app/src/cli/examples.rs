@@ -19,7 +19,7 @@ pub const RECOGNIZE: &str = "\
 Examples:
   taskman recognize --input session.csv
   taskman recognize --input xtp.csv --mode 3 --json
-  taskman recognize --print-config > handyman.toml && taskman recognize --input session.csv --config handyman.toml";
+  taskman recognize --input session.mcap --json";
 
 /// `taskman check-urdf`.
 pub const CHECK_URDF: &str = "\
@@ -45,6 +45,12 @@ Examples:
   taskman bench link
   taskman bench link --json --keyed";
 
+/// `taskman bench record`.
+pub const BENCH_RECORD: &str = "\
+Examples:
+  taskman bench record
+  taskman bench record --script \"FORM3,GRASP3,3:XTP,FORM3,STANDBY\" --json";
+
 /// `taskman render`.
 pub const RENDER: &str = "\
 Examples:
@@ -62,13 +68,14 @@ Examples:
 pub const SLAVE: &str = "\
 Examples:
   taskman slave --listen 0.0.0.0:7700 --output sim --json-status
-  taskman slave --listen 127.0.0.1:7700 --output udp-joints:127.0.0.1:7800";
+  taskman slave --listen 127.0.0.1:7700 --output udp-joints:127.0.0.1:7800
+  taskman slave --listen 0.0.0.0:7700 --record slave.mcap";
 
 /// `taskman master`.
 pub const MASTER: &str = "\
 Examples:
   taskman master --connect 127.0.0.1:7700 --input synthetic:3 --script session
-  taskman master --connect 127.0.0.1:7700 --input session.csv
+  taskman master --connect 127.0.0.1:7700 --input session.csv --record master.mcap
   taskman master --connect 127.0.0.1:7700 --input cyberglove:/dev/ttyUSB0,sensors=18";
 
 /// `taskman hand-emulator`.
@@ -89,7 +96,7 @@ pub const SCENARIO: &str = "\
 Examples:
   taskman scenario --tasks \"GRASP3,3:XTP:10mm,3:ZRN:15deg,STANDBY\" --json
   taskman scenario --synthetic 3 --script \"FORM3,GRASP3,3:XTP,3:ZRP,FORM3,STANDBY\"
-  taskman scenario --glove session.csv --json";
+  taskman scenario --glove session.csv --record session.mcap --json";
 
 /// `taskman experiment`.
 pub const EXPERIMENT: &str = "\

@@ -12,13 +12,14 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
+use handyman::glove::Trace;
 use handyman::glove::source::{GloveSource, SourcePoll};
-use handyman::glove::{Trace, load_trace};
 use handyman::recognizer::HandymanConfig;
 use serde::Serialize;
 use tasklib::link::MasterLinkStats;
 use tasklib::master::SyncStatus;
 
+use super::args::{RecordArgs, finish_recording};
 use super::net::{self, r3};
 use super::pair::KeyArgs;
 use super::progress::{Progress, Unit};
@@ -55,6 +56,10 @@ pub struct Args {
     /// Print one JSON status line per second and a JSON summary (else text lines).
     #[arg(long)]
     pub json_status: bool,
+    /// The MCAP recording of this side: glove, HandyMan cycles, master states, the wire
+    /// frames sent and received, link stats.
+    #[command(flatten)]
+    pub record: RecordArgs,
 }
 
 #[derive(Debug, Serialize)]
@@ -144,7 +149,8 @@ pub fn input_trace(input: &str, script: &str, rate: f64) -> anyhow::Result<Trace
     if input == "gamepad" || input.starts_with("cyberglove:") {
         bail!("--input {input}: a live glove input, not a trace (see `taskman master --help`)");
     }
-    load_trace(Path::new(input), None).with_context(|| format!("--input {input}"))
+    super::recognize::load_trace_arg(Path::new(input), None)
+        .with_context(|| format!("--input {input}"))
 }
 
 /// The one-word status of the slave for status lines and JSON.
@@ -165,6 +171,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let addr = net::resolve(&args.connect, "--connect")?;
     let mut remote = UdpSlave::connect(addr, key).context("--connect")?;
     let mut side = MasterSide::new(HandymanConfig::default())?;
+    let recorder = args.record.start(
+        crate::recorder::unix_now_ns().saturating_sub(start.elapsed().as_nanos() as u64),
+        &[
+            ("command", "master".into()),
+            ("input", args.input.clone()),
+            ("clock", "unix time".into()),
+        ],
+    )?;
+    side.set_recorder(recorder.clone());
+    remote.set_recorder(recorder.clone());
     let end = match &input {
         Input::Trace(t) => t.samples.last().map_or(0.0, |s| s.t) + args.linger.max(0.0),
         Input::Live(_) => f64::INFINITY,
@@ -320,6 +336,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         p.finish();
     }
     print("done", &remote, &side, secs(Instant::now()), &input)?;
+    finish_recording(recorder.as_ref())?;
     // A live glove that is not there at the end (never connected, or lost) made the master
     // hold: the session did not do what it was run for.
     if let Input::Live(src) = &input {

@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 pub mod args;
 pub mod bench;
 pub mod bench_link;
+pub mod bench_record;
 pub mod check_urdf;
 pub mod demo;
 pub mod examples;

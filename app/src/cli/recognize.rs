@@ -15,7 +15,8 @@ use tasklib::{FingerMode, Gesture};
 /// Arguments of `taskman recognize`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Glove trace (CSV or VirtualHand recording).
+    /// Glove trace (CSV or VirtualHand recording), or an MCAP session recording (its glove
+    /// channel).
     #[arg(long, required_unless_present = "print_config")]
     pub input: Option<PathBuf>,
     /// Trace format; by default chosen from the extension.
@@ -46,11 +47,19 @@ pub(super) fn parse_format(s: &str) -> Result<TraceFormat, String> {
 
 /// Loads the trace a command's option names, in `format` or the one its extension implies;
 /// when the extension tells none, the error says to pass `--format` (every command that
-/// takes a trace file this way has it).
+/// takes a trace file this way has it). An MCAP recording (`.mcap`) gives its glove channel;
+/// a recording cut short gives what was read, with a warning on stderr.
 pub(super) fn load_trace_arg(
     path: &std::path::Path,
     format: Option<TraceFormat>,
 ) -> anyhow::Result<handyman::glove::Trace> {
+    if format.is_none() && crate::recorder::replay::is_recording(path) {
+        let replay = crate::recorder::replay::Replay::open(path)?;
+        if let Some(damage) = &replay.damage {
+            eprintln!("warning: {damage}");
+        }
+        return Ok(replay.trace);
+    }
     if format.is_none() && TraceFormat::from_path(path).is_err() {
         let known = TraceFormat::ALL.map(TraceFormat::name).join(" or ");
         anyhow::bail!(

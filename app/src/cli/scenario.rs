@@ -8,7 +8,7 @@ use handyman::glove::TraceFormat;
 use tasklib::FingerMode;
 use workcell::{Gravity, Workcell, WorkcellConfig};
 
-use super::args::{HandArgs, ObjectArgs};
+use super::args::{HandArgs, ObjectArgs, RecordArgs, finish_recording};
 
 use super::progress::{Progress, Unit};
 use crate::master_side::InProcess;
@@ -69,6 +69,10 @@ pub struct Args {
     /// without correcting for where the simulated object really is (by default they do).
     #[arg(long)]
     pub open_loop: bool,
+    /// The MCAP recording (with `--glove` or `--synthetic`; `--glove F --record R.mcap`
+    /// records the samples read from F, so `--glove R.mcap` replays the same session).
+    #[command(flatten)]
+    pub record: RecordArgs,
 }
 
 /// The finger mode of the first grasp in `codes`, if any.
@@ -108,6 +112,9 @@ impl Args {
 /// [`crate::scenario::measure::SUCCESS_RULE`]).
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let results = if let Some(list) = &args.tasks {
+        if args.record.record.is_some() {
+            bail!("--record records a glove session: use it with --glove FILE or --synthetic SEED");
+        }
         let steps = parse_tasks(list)?;
         let mode = args
             .mode
@@ -131,11 +138,21 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .or_else(|| first_mode(&codes))
             .unwrap_or(FingerMode::Three);
         let mut side = InProcess::new(args.workcell(mode)?);
+        let recorder = args.record.start(
+            0,
+            &[
+                ("command", "scenario".into()),
+                ("hand", args.hand.hand.clone()),
+                ("clock", "simulated".into()),
+            ],
+        )?;
+        side.set_recorder(recorder.clone());
         let mut progress = Progress::new("glove samples", trace.samples.len() as f64, Unit::Count);
         let results = run_trace_with_progress(&mut side, &trace, &mut |done, _| {
             progress.update(done as f64, "");
         })?;
         progress.finish();
+        finish_recording(recorder.as_ref())?;
         results
     };
     print_results(&results, args.json)

@@ -17,7 +17,7 @@ use tasklib::effector::EndEffector;
 use tasklib::link::SlaveLinkConfig;
 use workcell::{CONTROL_PERIOD, Gravity, ObjectStatus, Workcell, WorkcellConfig};
 
-use super::args::{HandArgs, ObjectArgs};
+use super::args::{HandArgs, ObjectArgs, RecordArgs, finish_recording};
 use super::net::{self, r3};
 use super::pair::KeyArgs;
 use crate::slave_side::SlaveSide;
@@ -64,6 +64,10 @@ pub struct Args {
     /// without correcting for where the simulated object really is (by default they do).
     #[arg(long)]
     pub open_loop: bool,
+    /// The MCAP recording of this side: every wire frame in and out, slave states, joint
+    /// targets and states, the object and its contacts, the adapter's phase, link stats.
+    #[command(flatten)]
+    pub record: RecordArgs,
 }
 
 /// One status line.
@@ -192,6 +196,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }))?;
     let mut side = SlaveSide::new(cell, SlaveLinkConfig { key, ..link_config });
     let start = Instant::now();
+    let recorder = args.record.start(
+        crate::recorder::unix_now_ns(),
+        &[
+            ("command", "slave".into()),
+            ("hand", args.hand.hand.clone()),
+            ("output", args.output.clone()),
+            ("clock", "unix time".into()),
+        ],
+    )?;
+    side.set_recorder(recorder.clone());
     let secs = |i: Instant| i.duration_since(start).as_secs_f64();
     let period = Duration::from_secs_f64(CONTROL_PERIOD);
     let mut next_tick = start + period;
@@ -383,5 +397,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         (peer, acks_sent, overruns, ignored),
         Some(side.states()),
         Instant::now(),
-    )
+    )?;
+    finish_recording(recorder.as_ref())
 }

@@ -68,6 +68,12 @@ impl InProcess {
         n
     }
 
+    /// Records the slave side from now on into `recorder`; a master side run against this
+    /// endpoint by [`crate::scenario::run_trace`] records into it too.
+    pub fn set_recorder(&mut self, recorder: Option<crate::recorder::Recorder>) {
+        self.slave.set_recorder(recorder);
+    }
+
     /// The slave side.
     pub const fn slave(&self) -> &SlaveSide {
         &self.slave

@@ -10,6 +10,7 @@ use tasklib::wire::TaskCommand;
 
 use super::SlaveEndpoint;
 use crate::error::Result;
+use crate::recorder::Recorder;
 
 /// One recognition cycle and what it sent.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,6 +34,7 @@ pub struct MasterSide {
     /// The active DoF's displacement of the last cycle (repeated when resending).
     last_dx: f32,
     commands: u64,
+    recorder: Option<Recorder>,
 }
 
 impl MasterSide {
@@ -45,7 +47,19 @@ impl MasterSide {
             cycles: Vec::new(),
             last_dx: 0.0,
             commands: 0,
+            recorder: None,
         })
+    }
+
+    /// Records the glove samples, recognition cycles, master states and link statistics that
+    /// pass through from now on into `recorder` (`None`: stop recording).
+    pub fn set_recorder(&mut self, recorder: Option<Recorder>) {
+        self.recorder = recorder;
+    }
+
+    /// The recorder, if recording.
+    pub const fn recorder(&self) -> Option<&Recorder> {
+        self.recorder.as_ref()
     }
 
     /// Feeds one glove sample at `now` (the master's clock, s) — see [`Self::push_batch`].
@@ -82,6 +96,12 @@ impl MasterSide {
             if fed.is_err() {
                 break;
             }
+            if let Some(r) = &self.recorder {
+                r.glove(sample, now, None);
+            }
+        }
+        if let Some(r) = &self.recorder {
+            self.reports.iter().for_each(|c| r.cycle(c, now));
         }
         if let Some(last) = self.reports.last() {
             let dx = last.output.active_dx();
@@ -140,6 +160,10 @@ impl MasterSide {
         to.acks(now, &mut self.acks);
         for a in &self.acks {
             self.pipeline.master_mut().on_ack(a.state);
+        }
+        if let Some(r) = &self.recorder {
+            r.master_stats(now, || to.stats(self.pipeline.master()));
+            r.tick();
         }
         self.acks.len()
     }

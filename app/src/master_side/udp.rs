@@ -15,6 +15,7 @@ use tasklib::wire::TaskCommand;
 
 use super::SlaveEndpoint;
 use crate::error::{Error, Result};
+use crate::recorder::Recorder;
 
 /// The master's end of the link to one remote slave.
 #[derive(Debug)]
@@ -25,6 +26,7 @@ pub struct UdpSlave {
     bytes_sent: u64,
     send_errors: u64,
     buf: Vec<u8>,
+    recorder: Option<Recorder>,
 }
 
 fn io(remote: SocketAddr, what: &str, e: &std::io::Error) -> Error {
@@ -56,7 +58,13 @@ impl UdpSlave {
             bytes_sent: 0,
             send_errors: 0,
             buf: vec![0; 2048],
+            recorder: None,
         })
+    }
+
+    /// Records every datagram sent and received from now on into `recorder`.
+    pub fn set_recorder(&mut self, recorder: Option<Recorder>) {
+        self.recorder = recorder;
     }
 
     /// The slave's address.
@@ -114,6 +122,9 @@ impl UdpSlave {
 impl SlaveEndpoint for UdpSlave {
     fn send(&mut self, command: TaskCommand, now: f64) -> usize {
         let out = self.link.command(command, now);
+        if let Some(r) = &self.recorder {
+            out.iter().for_each(|d| r.wire(now, d));
+        }
         out.iter().map(|d| self.transmit(d)).sum()
     }
 
@@ -126,6 +137,9 @@ impl SlaveEndpoint for UdpSlave {
                 // An ICMP error from an earlier send (nobody listening): nothing arrived.
                 Err(_) => continue,
             };
+            if let Some(r) = &self.recorder {
+                r.wire(now, &self.buf[..n]);
+            }
             match self.link.receive(&self.buf[..n], now) {
                 Ok(MasterEvent::Ack(ack)) => out.push(ack),
                 // A session began: the slave's state reaches the master as an ack's would.

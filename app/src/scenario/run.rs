@@ -284,7 +284,8 @@ impl Episode {
 /// cycle — and reports every slave state it went through as a task (a manipulation episode
 /// measured like [`run_steps`]' manipulations, with the master's displacement as the
 /// commanded amount, at the end of the hold that follows it: the object is still on its way
-/// when the operator's stroke ends).
+/// when the operator's stroke ends). A recorder set on `side` ([`InProcess::set_recorder`])
+/// records the master side as well.
 pub fn run_trace(side: &mut InProcess, trace: &Trace) -> Result<Vec<TaskResult>> {
     run_trace_with_progress(side, trace, &mut |_, _| {})
 }
@@ -296,6 +297,8 @@ pub fn run_trace_with_progress(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Vec<TaskResult>> {
     let mut master = MasterSide::new(HandymanConfig::default())?;
+    // A recording of this session (`scenario --record`) holds the master side too.
+    master.set_recorder(side.slave().recorder().cloned());
     let mut results = Vec::new();
     let mut episode = Episode::begin(side, SlaveState::Standby);
     // A manipulation whose hold follows: its motion goes on while the hand holds the targets

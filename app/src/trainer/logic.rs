@@ -22,6 +22,7 @@ use super::training::Training;
 use crate::error::{Error, Result};
 use crate::master_side::{MasterSide, UdpSlave};
 
+mod recording;
 mod view;
 
 /// Settings of a [`Trainer`].
@@ -217,8 +218,15 @@ impl Trainer {
             return Ok(());
         };
         tr.animate(dt);
-        if let Some(now) = now
-            && let Some(target) = tr.begin_if_due(now, state)?
+        let prompt = match now {
+            Some(now) => tr.begin_if_due(now, state)?,
+            None => None,
+        };
+        if let (Some(r), Some(target)) = (self.output.recorder(), prompt) {
+            let lesson = tr.run().lesson().id;
+            r.training(self.time, lesson, &target.to_string(), None, "prompt");
+        }
+        if let Some(target) = prompt
             && tr.demonstrate
             && let Some(op) = self.source.operator_mut()
         {

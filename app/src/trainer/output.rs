@@ -9,6 +9,7 @@ use workcell::Workcell;
 
 use crate::error::Result;
 use crate::master_side::{InProcess, SlaveEndpoint, UdpSlave};
+use crate::recorder::Recorder;
 
 /// The local slave side and an optional remote slave.
 #[derive(Debug)]
@@ -18,6 +19,8 @@ pub struct Output {
     /// The pairing key for remote slaves: `None` until set (then the default key file);
     /// `Some(None)` for `--insecure`.
     key: Option<Option<LinkKey>>,
+    /// The session's recording, handed to every slave side made while it runs.
+    recorder: Option<Recorder>,
 }
 
 impl Output {
@@ -27,7 +30,23 @@ impl Output {
             local: InProcess::new(cell),
             remote: None,
             key: None,
+            recorder: None,
         }
+    }
+
+    /// Records the local slave side (and a remote link's datagrams) into `recorder`, also
+    /// after the hand or the remote slave changes (`None`: stop).
+    pub fn set_recorder(&mut self, recorder: Option<Recorder>) {
+        self.local.set_recorder(recorder.clone());
+        if let Some(r) = &mut self.remote {
+            r.set_recorder(recorder.clone());
+        }
+        self.recorder = recorder;
+    }
+
+    /// The recording, if one runs.
+    pub const fn recorder(&self) -> Option<&Recorder> {
+        self.recorder.as_ref()
     }
 
     /// The endpoint whose acks the master follows, and the mirror (the local hand while a
@@ -62,7 +81,9 @@ impl Output {
                 .resolve()
                 .map_err(|e| crate::error::Error::Invalid(format!("the pairing key: {e:#}")))?,
         };
-        self.remote = Some(UdpSlave::connect(a, key)?);
+        let mut remote = UdpSlave::connect(a, key)?;
+        remote.set_recorder(self.recorder.clone());
+        self.remote = Some(remote);
         Ok(())
     }
 
@@ -89,5 +110,6 @@ impl Output {
     /// Replaces the local hand's workcell (a fresh slave too); the remote slave stays.
     pub fn replace_local(&mut self, cell: Workcell) {
         self.local = InProcess::new(cell);
+        self.local.set_recorder(self.recorder.clone());
     }
 }

@@ -23,8 +23,13 @@ pub enum UiCommand {
     LocalOnly,
     /// The synthetic operator on request (gesture picker), seeded.
     UseSynthetic(u64),
-    /// Replay a trace file (any supported format).
+    /// Replay a trace file (any supported format) or a session recording (`.mcap`: its glove
+    /// channel).
     OpenReplay(PathBuf),
+    /// Record the session to an MCAP file.
+    StartRecording(PathBuf),
+    /// Finish the recording.
+    StopRecording,
     /// A CyberGlove from an option string (`/dev/ttyUSB0,sensors=18,mode=poll,cal=FILE`).
     OpenGlove(String),
     /// A gamepad (the `gamepad` feature).
@@ -146,11 +151,20 @@ impl HistoryState {
     /// Stores the attempts the trainer scored since the last call (each in its own
     /// transaction).
     pub fn record(&mut self, tr: &mut Trainer) {
+        let (recorder, now) = (tr.recorder().cloned(), tr.time());
         let Some(t) = tr.training_mut() else {
             return;
         };
         let scored = t.take_scored();
         let finished = t.is_finished();
+        if let Some(r) = &recorder {
+            // The session's recording holds the scores too (`/training`).
+            let lesson = t.run().lesson().id;
+            for (_, a) in &scored {
+                let target = a.target.to_string();
+                r.training(now, lesson, &target, Some(a.score), &a.feedback.join(" "));
+            }
+        }
         let Some(session) = self.session else {
             return;
         };
@@ -179,6 +193,14 @@ fn open_input(cmd: &UiCommand, tr: &Trainer) -> crate::Result<Option<LiveInput>>
         UiCommand::UseSynthetic(seed) => Some(LiveInput::Synthetic(Box::new(LiveOperator::new(
             *seed, rate,
         )?))),
+        UiCommand::OpenReplay(path) if crate::recorder::replay::is_recording(path) => {
+            let replay = crate::recorder::replay::Replay::open(path)
+                .map_err(|e| crate::Error::Invalid(format!("{e:#}")))?;
+            let name = path.display().to_string();
+            let mut r = ReplaySource::from_trace(name, replay.trace)?;
+            r.play();
+            Some(LiveInput::Replay(r))
+        }
         UiCommand::OpenReplay(path) => {
             let mut r = ReplaySource::load(path, None)?;
             r.play();
@@ -260,6 +282,8 @@ pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Resu
             UiCommand::Standby => {
                 tr.standby();
             }
+            UiCommand::StartRecording(path) => tr.start_recording(path)?,
+            UiCommand::StopRecording => tr.stop_recording()?,
             UiCommand::ReplaceObject => tr.replace_object()?,
             UiCommand::StartLesson {
                 lesson,

@@ -18,6 +18,8 @@ pub struct InputUi {
     pub replay_path: String,
     /// The CyberGlove option string.
     pub glove_spec: String,
+    /// The file the Record button records to.
+    pub record_path: String,
     /// Synthetic operator seed.
     pub seed: u64,
     /// The last error, shown until the next command.
@@ -30,6 +32,7 @@ impl Default for InputUi {
             gesture: "3:XTP".into(),
             replay_path: String::new(),
             glove_spec: "/dev/ttyUSB0,sensors=18,mode=poll".into(),
+            record_path: "session.mcap".into(),
             seed: 1,
             error: None,
         }
@@ -61,12 +64,48 @@ fn open_replay(st: &mut InputUi, cmds: &mut Vec<UiCommand>) {
     let path = st.replay_path.trim();
     if path.is_empty() {
         st.error = Some(
-            "Type the path of a glove trace in the Trace file field first \
-             (`taskman synth --session --out session.csv` makes one)."
+            "Type the path of a glove trace or a session recording (.mcap) in the Trace \
+             file field first (`taskman synth --session --out session.csv` makes one)."
                 .into(),
         );
     } else {
         cmds.push(UiCommand::OpenReplay(path.into()));
+    }
+}
+
+/// The session recording: the file, Record / Stop recording, and what was written.
+fn record_row(ui: &mut egui::Ui, tr: &Trainer, st: &mut InputUi, cmds: &mut Vec<UiCommand>) {
+    match tr.recorder() {
+        Some(r) => {
+            ui.horizontal(|ui| {
+                let (messages, bytes) = r.written();
+                ui.label(format!(
+                    "Recording to {}: {messages} messages, {}",
+                    r.path().display(),
+                    tasklib::file::human_bytes(bytes)
+                ));
+                if ui.button("Stop recording").clicked() {
+                    cmds.push(UiCommand::StopRecording);
+                }
+            });
+        }
+        None => {
+            if field_row(
+                ui,
+                "Record to",
+                &mut st.record_path,
+                "session.mcap (MCAP: Foxglove, the mcap CLI, File replay above)",
+                "Record",
+            ) {
+                let path = st.record_path.trim();
+                if path.is_empty() {
+                    st.error =
+                        Some("Type the file to record to in the Record to field first.".into());
+                } else {
+                    cmds.push(UiCommand::StartRecording(path.into()));
+                }
+            }
+        }
     }
 }
 
@@ -188,11 +227,12 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut InputUi, cmds: &mut Vec<Ui
         ui,
         "Trace file",
         &mut st.replay_path,
-        "session.csv (taskman synth --session --out session.csv)",
+        "session.csv or a recording, session.mcap",
         "Replay",
     ) {
         open_replay(st, cmds);
     }
+    record_row(ui, tr, st, cmds);
     if field_row(
         ui,
         "Glove",

@@ -1,0 +1,484 @@
+//! [`Recorder`]: one session's MCAP recording (`--record FILE.mcap`, the trainer's Record
+//! button), handed to the loops that already exist — the master side
+//! ([`crate::master_side::MasterSide::set_recorder`]) and the slave side
+//! ([`crate::slave_side::SlaveSide::set_recorder`]) — which write what passes through them.
+//! The format is the `recording` crate's.
+//!
+//! A recorder is a cheap handle (clones write to the same file), so an in-process session's
+//! master and slave sides record into one file on one clock. A write error stops the
+//! recording (the session goes on) and is returned by [`Recorder::finish`].
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use handyman::GloveSample;
+use handyman::recognizer::CycleReport;
+use recording::messages::{
+    Color, KeyValue, Pose as FoxPose, Primitive, Quaternion, SceneEntity, Time, Vector3,
+};
+use recording::{
+    Contact, CycleMsg, Direction, FrameTransform, GloveMsg, JointStateMsg, LinkStatsMsg, ObjectMsg,
+    PhaseMsg, SceneUpdate, StateMsg, Topic, TrainingMsg, WireFrame, Writer,
+};
+use tasklib::link::MasterLinkStats;
+
+use crate::slave_side::SlaveSide;
+
+pub mod replay;
+
+/// Link statistics are written once per this many seconds of the session's clock.
+const STATS_PERIOD_S: f64 = 1.0;
+
+/// Nominal size of the recorded object's shape in Foxglove's scene (m): the built-in hand's
+/// 5 cm cube or sphere (the pose is measured; the size is only for the picture).
+const OBJECT_SIZE_M: f64 = 0.05;
+
+/// A shared handle on one session's recording.
+#[derive(Debug, Clone)]
+pub struct Recorder {
+    inner: Arc<Mutex<Inner>>,
+}
+
+#[derive(Debug)]
+struct Inner {
+    writer: Option<Writer>,
+    path: PathBuf,
+    error: Option<recording::Error>,
+    master_state: Option<String>,
+    slave_state: Option<(String, bool)>,
+    phase: Option<(String, u8, u8, bool)>,
+    next_master_stats: f64,
+    next_slave_stats: f64,
+    /// The object's shape as last written (held, dropped) and when it is due again.
+    scene: Option<(bool, bool)>,
+    next_scene: f64,
+    messages: u64,
+    bytes: u64,
+}
+
+impl Inner {
+    fn write<M: serde::Serialize>(&mut self, topic: Topic, t: f64, message: &M) {
+        let Some(w) = self.writer.as_mut() else {
+            return;
+        };
+        if let Err(e) = w.write(topic, t, message) {
+            self.error = Some(e);
+            self.close();
+        }
+    }
+
+    fn close(&mut self) {
+        if let Some(w) = self.writer.take() {
+            self.messages = w.messages();
+            self.bytes = w.payload_bytes();
+            if let Err(e) = w.finish()
+                && self.error.is_none()
+            {
+                self.error = Some(e);
+            }
+        }
+    }
+}
+
+/// The Unix time now, in nanoseconds: the epoch of a live session's recording.
+pub fn unix_now_ns() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| u64::try_from(d.as_nanos()).unwrap_or(u64::MAX))
+}
+
+impl Recorder {
+    /// Starts recording to `path`: times `t` of the session's clock are logged at
+    /// `epoch_ns + t` (see [`recording::Writer::create`]); `metadata` describes the session.
+    pub fn create(
+        path: &Path,
+        epoch_ns: u64,
+        metadata: &[(&str, String)],
+    ) -> recording::Result<Self> {
+        let mut meta = vec![("tool", format!("taskman {}", env!("CARGO_PKG_VERSION")))];
+        meta.extend(metadata.iter().cloned());
+        let writer = Writer::create(path, epoch_ns, &meta)?;
+        Ok(Self {
+            inner: Arc::new(Mutex::new(Inner {
+                writer: Some(writer),
+                path: path.to_path_buf(),
+                error: None,
+                master_state: None,
+                slave_state: None,
+                phase: None,
+                next_master_stats: 0.0,
+                next_slave_stats: 0.0,
+                scene: None,
+                next_scene: 0.0,
+                messages: 0,
+                bytes: 0,
+            })),
+        })
+    }
+
+    fn lock(&self) -> MutexGuard<'_, Inner> {
+        // A panic while holding the lock leaves a recording whose state is still consistent
+        // (each write is whole or not at all).
+        self.inner
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    /// The file.
+    pub fn path(&self) -> PathBuf {
+        self.lock().path.clone()
+    }
+
+    /// Messages written so far, and their payload bytes.
+    pub fn written(&self) -> (u64, u64) {
+        let g = self.lock();
+        match &g.writer {
+            Some(w) => (w.messages(), w.payload_bytes()),
+            None => (g.messages, g.bytes),
+        }
+    }
+
+    /// Whether the recording is still being written (no error, not finished).
+    pub fn is_recording(&self) -> bool {
+        self.lock().writer.is_some()
+    }
+
+    /// One glove sample as HandyMan received it at `at` (the loop's clock; the message keeps
+    /// the sample's own time), calibrated, and `raw` where the source had it.
+    pub fn glove(&self, sample: &GloveSample, at: f64, raw: Option<&[f32]>) {
+        let m = GloveMsg {
+            t: sample.t,
+            calibrated: sample.values.to_vec(),
+            raw: raw.map(<[f32]>::to_vec),
+        };
+        self.lock().write(Topic::Glove, at, &m);
+    }
+
+    /// One recognition cycle completed at `at` (the loop's clock), and the master's state
+    /// when it changed.
+    pub fn cycle(&self, report: &CycleReport, at: f64) {
+        let o = &report.output;
+        let m = CycleMsg {
+            t: o.t,
+            rates: o.rates.to_vec(),
+            f_w: o.scores.to_vec(),
+            gesture: o.gesture.map_or_else(|| "NONE".into(), |g| g.to_string()),
+            dx: o.active_dx(),
+            state: report.state.label(),
+            rejected: report.rejection.map(|r| r.to_string()),
+            released: report.released,
+        };
+        let mut g = self.lock();
+        g.write(Topic::Cycle, at, &m);
+        if g.master_state.as_deref() != Some(m.state.as_str()) {
+            g.master_state = Some(m.state.clone());
+            let s = StateMsg {
+                t: o.t,
+                state: m.state,
+                hold: false,
+            };
+            g.write(Topic::MasterState, at, &s);
+        }
+    }
+
+    /// A link datagram at `t`; its direction and sequence number are read from its header.
+    pub fn wire(&self, t: f64, bytes: &[u8]) {
+        let (direction, seq) = frame_header(bytes);
+        let m = WireFrame {
+            t,
+            direction,
+            seq,
+            bytes: bytes.to_vec(),
+        };
+        self.lock().write(Topic::Wire, t, &m);
+    }
+
+    /// The master end's link statistics at `t`, from `stats` (called only once a second).
+    pub fn master_stats(&self, t: f64, stats: impl FnOnce() -> MasterLinkStats) {
+        let mut g = self.lock();
+        if t < g.next_master_stats {
+            return;
+        }
+        g.next_master_stats = t + STATS_PERIOD_S;
+        let s = stats();
+        let m = LinkStatsMsg {
+            t,
+            side: "master".into(),
+            sent: s.sent,
+            received: s.acks,
+            dropped: s.dropped.total(),
+            loss: Some(s.loss),
+            rtt_p50_ms: s.rtt_p50.map(|r| r * 1e3),
+            in_session: s.in_session,
+        };
+        g.write(Topic::LinkStats, t, &m);
+    }
+
+    /// A training prompt (`score` None) or an attempt's score.
+    pub fn training(&self, t: f64, lesson: &str, gesture: &str, score: Option<f32>, text: &str) {
+        let m = TrainingMsg {
+            t,
+            kind: if score.is_some() { "score" } else { "prompt" }.into(),
+            lesson: lesson.into(),
+            gesture: gesture.into(),
+            score,
+            text: text.into(),
+        };
+        self.lock().write(Topic::Training, t, &m);
+    }
+
+    /// What the slave side did in its control cycle at `t`: its state (when it changed), the
+    /// joint targets and states, the object, the adapter's phase (when it changed) and, once a
+    /// second, the link's statistics.
+    pub fn slave_cycle(&self, t: f64, side: &SlaveSide) {
+        let mut g = self.lock();
+        let link = side.link();
+        let state = (link.state().label(), link.hold());
+        if g.slave_state.as_ref() != Some(&state) {
+            let m = StateMsg {
+                t,
+                state: state.0.clone(),
+                hold: state.1,
+            };
+            g.slave_state = Some(state);
+            g.write(Topic::SlaveState, t, &m);
+        }
+        let cell = side.cell();
+        if let Some(sim) = cell.sim() {
+            let joints = sim.dof_info();
+            let name: Vec<String> = joints.iter().map(|j| j.name.clone()).collect();
+            let (mut pos, mut stiff) = (Vec::new(), Vec::new());
+            for i in 0..joints.len() {
+                let c = sim.impedance(i);
+                pos.push(c.map_or(0.0, |c| c.target));
+                stiff.push(c.map_or(0.0, |c| c.stiffness));
+            }
+            let targets = JointStateMsg {
+                t,
+                name: name.clone(),
+                position: pos,
+                velocity: Vec::new(),
+                effort: stiff,
+            };
+            g.write(Topic::JointTargets, t, &targets);
+            let states = sim.joint_states();
+            let m = JointStateMsg {
+                t,
+                name,
+                position: states.iter().map(|s| s.position).collect(),
+                velocity: states.iter().map(|s| s.velocity).collect(),
+                effort: states.iter().map(|s| s.effort).collect(),
+            };
+            g.write(Topic::JointStates, t, &m);
+            if let (Some(o), Some(pose)) = (cell.object(), cell.object_pose()) {
+                let contacts = sim
+                    .link_contacts()
+                    .into_iter()
+                    .filter(|c| c.in_contact)
+                    .map(|c| Contact {
+                        link: c.link,
+                        in_contact: c.in_contact,
+                        normal_force: c.normal_force,
+                    })
+                    .collect();
+                let m = ObjectMsg {
+                    t,
+                    position_mm: o.position_mm,
+                    displacement: o.displacement,
+                    held: o.held,
+                    dropped: o.dropped,
+                    in_reach: o.in_reach,
+                    contacts,
+                };
+                g.write(Topic::Object, t, &m);
+                let (tf, scene) = object_messages(t, &pose, &m, cell.object_kind());
+                g.write(Topic::ObjectPose, t, &tf);
+                // The shape follows the pose's frame: written when its colour changes and
+                // once a second (for a player that seeks).
+                let key = (m.held, m.dropped);
+                if g.scene != Some(key) || t >= g.next_scene {
+                    g.scene = Some(key);
+                    g.next_scene = t + STATS_PERIOD_S;
+                    g.write(Topic::ObjectScene, t, &scene);
+                }
+            }
+        }
+        if let Some(r) = cell.report() {
+            let phase = (
+                r.phase.to_string(),
+                r.assigned,
+                r.in_contact,
+                r.at_workspace_limit,
+            );
+            if g.phase.as_ref() != Some(&phase) {
+                let m = PhaseMsg {
+                    t,
+                    phase: phase.0.clone(),
+                    assigned: phase.1,
+                    in_contact: phase.2,
+                    at_workspace_limit: phase.3,
+                };
+                g.phase = Some(phase);
+                g.write(Topic::Phase, t, &m);
+            }
+        }
+        if t >= g.next_slave_stats {
+            g.next_slave_stats = t + STATS_PERIOD_S;
+            let c = link.counters();
+            let m = LinkStatsMsg {
+                t,
+                side: "slave".into(),
+                sent: 0,
+                received: c.accepted,
+                dropped: c.dropped.total(),
+                loss: None,
+                rtt_p50_ms: None,
+                in_session: link.in_session(),
+            };
+            g.write(Topic::LinkStats, t, &m);
+        }
+    }
+
+    /// Flushes when due (a loop that may stop writing calls this each iteration).
+    pub fn tick(&self) {
+        let mut g = self.lock();
+        if let Some(w) = g.writer.as_mut()
+            && let Err(e) = w.flush_if_due()
+        {
+            g.error = Some(e);
+            g.close();
+        }
+    }
+
+    /// Finishes the file (summary and index); returns the first error the recording met.
+    /// Later writes through any clone are ignored.
+    pub fn finish(&self) -> recording::Result<()> {
+        let mut g = self.lock();
+        g.close();
+        match g.error.take() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+}
+
+/// A datagram's direction (header bit 0) and sequence number: a command's own, an ack's last
+/// accepted one, 0 for the handshake (see `tasklib::link::datagram`).
+fn frame_header(bytes: &[u8]) -> (Direction, u64) {
+    let Some(&h) = bytes.first() else {
+        return (Direction::MasterToSlave, 0);
+    };
+    let up = h & 1 != 0;
+    let direction = if up {
+        Direction::SlaveToMaster
+    } else {
+        Direction::MasterToSlave
+    };
+    let at = if up { 2 } else { 1 };
+    let seq = match (h >> 4, bytes.get(at..at + 4)) {
+        (tasklib::link::datagram::MAGIC, Some(&[a, b, c, d])) => u32::from_le_bytes([a, b, c, d]),
+        _ => 0,
+    };
+    (direction, u64::from(seq))
+}
+
+/// The object's pose as Foxglove's transform and its shape as a scene entity.
+fn object_messages(
+    t: f64,
+    pose: &engine::Pose,
+    o: &ObjectMsg,
+    kind: workcell::ObjectKind,
+) -> (FrameTransform, SceneUpdate) {
+    let p = pose.translation;
+    let q = pose.rotation;
+    let translation = Vector3 {
+        x: f64::from(p.x),
+        y: f64::from(p.y),
+        z: f64::from(p.z),
+    };
+    let rotation = Quaternion {
+        x: f64::from(q.x),
+        y: f64::from(q.y),
+        z: f64::from(q.z),
+        w: f64::from(q.w),
+    };
+    let timestamp = Time::from_secs(t);
+    let tf = FrameTransform {
+        timestamp,
+        parent_frame_id: "hand".into(),
+        child_frame_id: "object".into(),
+        translation,
+        rotation,
+    };
+    let (r, gr, b) = if o.dropped {
+        (0.9, 0.2, 0.2)
+    } else if o.held {
+        (0.2, 0.8, 0.3)
+    } else {
+        (0.8, 0.7, 0.3)
+    };
+    let shape = Primitive {
+        pose: FoxPose {
+            position: Vector3 {
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+            },
+            orientation: Quaternion {
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+                w: 1.0,
+            },
+        },
+        size: Vector3 {
+            x: OBJECT_SIZE_M,
+            y: OBJECT_SIZE_M,
+            z: OBJECT_SIZE_M,
+        },
+        color: Color {
+            r,
+            g: gr,
+            b,
+            a: 1.0,
+        },
+    };
+    let sphere = kind == workcell::ObjectKind::Sphere;
+    let flag = |b: bool| if b { "yes" } else { "no" }.to_string();
+    let entity = SceneEntity {
+        timestamp,
+        frame_id: "object".into(),
+        id: "object".into(),
+        lifetime: Time { sec: 0, nsec: 0 },
+        frame_locked: true,
+        metadata: vec![
+            KeyValue {
+                key: "held".into(),
+                value: flag(o.held),
+            },
+            KeyValue {
+                key: "dropped".into(),
+                value: flag(o.dropped),
+            },
+        ],
+        cubes: if sphere { Vec::new() } else { vec![shape] },
+        spheres: if sphere { vec![shape] } else { Vec::new() },
+        arrows: Vec::new(),
+        cylinders: Vec::new(),
+        lines: Vec::new(),
+        triangles: Vec::new(),
+        texts: Vec::new(),
+        models: Vec::new(),
+    };
+    (
+        tf,
+        SceneUpdate {
+            deletions: Vec::new(),
+            entities: vec![entity],
+        },
+    )
+}
+
+#[cfg(test)]
+#[path = "recorder/tests.rs"]
+mod tests;
