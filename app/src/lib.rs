@@ -2,7 +2,8 @@
 //! (`master_side`: glove → HandyMan → master → a slave endpoint in this process or over UDP),
 //! the slave side's link end (`slave_side`), session recordings (`recorder`), the headless
 //! scenarios (`scenario`), the trainer's logic (`trainer`), the wgpu scene renderer
-//! (`render`: off-screen or inside egui) and the window (`ui`). The slave side's hand, object and tracker are the `workcell` crate.
+//! (`render`: off-screen or inside egui) and the window (`ui`). The slave side's hand, object
+//! and tracker are the `workcell` crate.
 //!
 //! The binary `taskman` (`main.rs`) only parses arguments and calls [`cli::run`]. Keeping the
 //! rest here lets `tests/headless/` drive the trainer, the renderer and the panels without a
