@@ -131,6 +131,10 @@ pub struct Workcell {
     ramp: Ramp,
     /// Cycles the hand has touched the object with the glove closed, in joint space.
     joint_touch: u32,
+    /// The tightest index flexion of the joint-space grasp in progress (rad).
+    joint_peak: f32,
+    /// Whether the glove has opened below the grip since the last joint-space grasp.
+    joint_armed: bool,
 }
 
 impl std::fmt::Debug for Workcell {
@@ -187,6 +191,8 @@ impl Workcell {
             control: config.control,
             ramp: Ramp::default(),
             joint_touch: 0,
+            joint_peak: 0.0,
+            joint_armed: true,
             hand,
             config,
             model,

@@ -11,8 +11,8 @@
 //!   prismatic DoF moves the same share of its stroke as the flexion is of a full 90°.
 //! - A finger's non-closing DoF is its spread: the glove's between-finger abduction, split as
 //!   the DLR/HIT Hand II's map splits it (index half the index–middle spread, ring half the
-//!   ring–middle, little half of both), turned away from the other fingers; the thumb's takes
-//!   the glove's thumb rotation, turned towards them.
+//!   ring–middle, little half of both), turned away from the other fingers; each of the
+//!   thumb's takes the glove's thumb rotation, turned towards them.
 //! - A DoF shared by several fingers is driven by the first that maps it (the thumb first);
 //!   every target is clamped into its joint's limits; unmapped DoF stay open.
 
@@ -207,7 +207,9 @@ impl JointMap {
                 let start = open.get(dof).copied().unwrap_or(0.0);
                 let (glove, sign) = match closing.iter().position(|&c| c == k) {
                     Some(n) => (flexion(digit, n, closing.len()), f.closing[k].signum()),
-                    None if !spread_done => {
+                    // A finger's first free DoF spreads it; every free DoF of the thumb
+                    // turns it (its abduction and its rotation alike) towards the fingers.
+                    None if !spread_done || digit == 0 => {
                         spread_done = true;
                         let mut q = open.to_vec();
                         q[dof] = start + PROBE;

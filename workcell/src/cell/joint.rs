@@ -5,7 +5,7 @@
 use tasklib::adapter::{CycleReport, GLOVE_ANGLES, TaskInput};
 use tasklib::state::SlaveState;
 
-use super::{Hand, Workcell};
+use super::{Hand, PLACE_CYCLES, Workcell};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::recovery::Recovery;
@@ -15,6 +15,9 @@ const INDEX_FLEXION: [usize; 2] = [4, 5];
 /// Mean index flexion (rad) from which the operator is taken to grasp in joint space (the
 /// open hand holds ~0.1, a precision grasp ~0.7, a formation keeps the index straight).
 pub const GRIP_FLEXION: f32 = 0.4;
+/// How far (rad) the index may open from its tightest flexion in a grasp before the grasp
+/// ends: an operator opening the glove releases the object, which is then no drop.
+pub const RELEASE_OPENING: f32 = 0.15;
 /// Cycles at least two hand links must touch the object, the glove closed, before the tray
 /// drops away from it (0.2 s: the fingers settle on it first).
 pub const SETTLE_CYCLES: u32 = 20;
@@ -40,6 +43,8 @@ impl Workcell {
         self.placing = 0;
         self.approaching = 0;
         self.joint_touch = 0;
+        self.joint_peak = 0.0;
+        self.joint_armed = true;
     }
 
     /// Whether a switch of control is still being ramped.
@@ -56,9 +61,12 @@ impl Workcell {
     /// `handyman::glove::sample::Sensor` order), drive the hand through the adapter's direct
     /// map. The operator grasps while the glove's index is flexed past [`GRIP_FLEXION`]: the
     /// object is re-placed at its grasp site if lost when such a grasp begins, the tray drops
-    /// away once the fingers have touched it for [`SETTLE_CYCLES`], and the tracker measures
+    /// away once the fingers have touched it for [`SETTLE_CYCLES`] (and comes back up under it at a
+    /// release), and the tracker measures
     /// holds and drops as for a task-space grasp. Refused with [`Error::WrongControl`] unless
-    /// the control is [`Control::Joint`].
+    /// the control is [`Control::Joint`]. The grasp ends when the glove opens by
+    /// [`RELEASE_OPENING`] from its tightest: an object that falls then is released, one that
+    /// falls while the glove stays closed is dropped.
     pub fn joint_cycle(&mut self, angles: &[f32; GLOVE_ANGLES]) -> Result<CycleReport> {
         self.expect_control(Control::Joint)?;
         let flexion = INDEX_FLEXION
@@ -67,7 +75,21 @@ impl Workcell {
             .filter(|v| v.is_finite())
             .sum::<f32>()
             / INDEX_FLEXION.len() as f32;
-        let grasping = flexion >= GRIP_FLEXION;
+        // A grasp begins at GRIP_FLEXION and ends when the glove opens: below it, or more than
+        // RELEASE_OPENING below the grasp's tightest flexion (a release, not a drop).
+        let peak = if self.grasping {
+            self.joint_peak.max(flexion)
+        } else {
+            flexion
+        };
+        let grasping = if self.grasping {
+            flexion >= GRIP_FLEXION && flexion > peak - RELEASE_OPENING
+        } else {
+            // After a release the glove opens below GRIP_FLEXION before the next grasp.
+            self.joint_armed && flexion >= GRIP_FLEXION
+        };
+        self.joint_peak = if grasping { peak } else { 0.0 };
+        self.joint_armed = flexion < GRIP_FLEXION;
         if grasping && !self.grasping {
             self.replace_if_lost()?;
         }
@@ -105,6 +127,14 @@ impl Workcell {
             0
         };
         let settled = self.joint_touch >= SETTLE_CYCLES;
+        // A release while the hand holds the object above its tray brings the tray up under
+        // it, as a task-space release sets it down (here the glove opens the fingers at once).
+        let held = self.object().is_some_and(|o| o.held);
+        self.placing = if !grasping && (held || self.placing > 0) && self.placing < PLACE_CYCLES {
+            self.placing + 1
+        } else {
+            0
+        };
         let mode = self.config.mode;
         let intent = TaskInput {
             state: if grasping {
