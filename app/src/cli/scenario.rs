@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::{Context, bail};
 use handyman::glove::TraceFormat;
 use tasklib::FingerMode;
-use workcell::{Gravity, Workcell, WorkcellConfig};
+use workcell::{Control, Gravity, Workcell, WorkcellConfig};
 
 use super::args::{HandArgs, ObjectArgs, RecordArgs, finish_recording};
 
@@ -65,6 +65,11 @@ pub struct Args {
     /// One JSON object per task on its own line.
     #[arg(long)]
     pub json: bool,
+    /// What the slave executes: `task` (TaskMan's tasks, recognized from the glove) or
+    /// `joint` (the paper's baseline: the glove's joint angles mapped directly onto the hand;
+    /// needs `--glove` or `--synthetic`, and reports each grasp instead of each task).
+    #[arg(long, value_enum, default_value_t = Control::Task)]
+    pub control: Control,
     /// Grasps run open loop, as the paper's hand did: the fingertips follow the targets
     /// without correcting for where the simulated object really is (by default they do).
     #[arg(long)]
@@ -102,6 +107,7 @@ impl Args {
             mode,
             gravity: self.gravity,
             object_feedback: !self.open_loop,
+            control: self.control,
             ..self.hand.workcell()
         })
         .with_context(|| self.hand.context())
@@ -111,6 +117,9 @@ impl Args {
 /// Runs `taskman scenario`; fails (non-zero exit) when a task fails (the rule:
 /// [`crate::scenario::measure::SUCCESS_RULE`]).
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    if args.control == Control::Joint {
+        return run_joint_space(args);
+    }
     let results = if let Some(list) = &args.tasks {
         if args.record.record.is_some() {
             bail!("--record records a glove session: use it with --glove FILE or --synthetic SEED");
@@ -156,6 +165,78 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         results
     };
     print_results(&results, args.json)
+}
+
+/// `scenario --control joint`: the glove trace in joint space, one line per grasp.
+fn run_joint_space(args: &Args) -> anyhow::Result<()> {
+    if args.tasks.is_some() {
+        bail!(
+            "--control joint drives the hand with the glove's joint angles: give --glove FILE or \
+             --synthetic SEED, not --tasks"
+        );
+    }
+    if args.record.record.is_some() {
+        bail!(
+            "--record does not record a joint-space scenario yet: leave it out with --control joint"
+        );
+    }
+    let (trace, codes) = if let Some(path) = &args.glove {
+        let t = super::recognize::load_trace_arg(path, args.format)
+            .with_context(|| format!("--glove {}", path.display()))?;
+        (t, String::new())
+    } else if let Some(seed) = args.synthetic {
+        (
+            super::session::session_trace(&args.script, seed, 100.0)?,
+            args.script.clone(),
+        )
+    } else {
+        bail!("give --glove FILE or --synthetic SEED");
+    };
+    let mode = args
+        .mode
+        .or_else(|| first_mode(&codes))
+        .unwrap_or(FingerMode::Three);
+    let mut cell = args.workcell(mode)?;
+    let mut progress = Progress::new("glove samples", trace.samples.len() as f64, Unit::Count);
+    let grasps = crate::scenario::run_joint(&mut cell, &trace, &mut |done, _| {
+        progress.update(done as f64, "");
+    })?;
+    progress.finish();
+    let drops = cell.object().map_or(0, |o| o.drops);
+    if args.json {
+        for g in &grasps {
+            println!("{}", serde_json::to_string(g)?);
+        }
+    } else {
+        println!(
+            "{:<6} {:>8} {:>8} {:>5} {:>7} {:>8} {:>7}",
+            "grasp", "start s", "length s", "held", "held s", "moved mm", "dropped"
+        );
+        let yes_no = |b: bool| if b { "yes" } else { "no" };
+        for (i, g) in grasps.iter().enumerate() {
+            println!(
+                "{:<6} {:>8.2} {:>8.2} {:>5} {:>7.2} {:>8.1} {:>7}",
+                i + 1,
+                g.start,
+                g.seconds,
+                yes_no(g.held),
+                g.held_seconds,
+                g.moved_mm,
+                yes_no(g.dropped)
+            );
+        }
+        let held = grasps.iter().filter(|g| g.held).count();
+        println!(
+            "joint space on {}: {} grasps, {held} held the object, {drops} drops, {} failed cycles",
+            cell.adapter().name(),
+            grasps.len(),
+            cell.errors()
+        );
+    }
+    if let Some(e) = cell.error() {
+        bail!("the last cycle failed: {e}");
+    }
+    Ok(())
 }
 
 fn print_results(results: &[TaskResult], json: bool) -> anyhow::Result<()> {

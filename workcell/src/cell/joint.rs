@@ -47,6 +47,12 @@ impl Workcell {
         self.joint_armed = true;
     }
 
+    /// Whether the hand is in a grasp: a task-space grasp commanded, or the glove closed in
+    /// joint space.
+    pub const fn is_grasping(&self) -> bool {
+        self.grasping
+    }
+
     /// Whether a switch of control is still being ramped.
     pub const fn ramping(&self) -> bool {
         self.ramp.active()
