@@ -45,6 +45,17 @@ fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
+/// The label of an axis of `n` categories centred on 0, 1, …: `name(i)` at `i`, nothing
+/// between.
+fn category(v: f32, n: usize, name: &dyn Fn(usize) -> &'static str) -> String {
+    let i = v.round();
+    if (v - i).abs() < 0.01 && i >= 0.0 && (i as usize) < n {
+        name(i as usize).to_string()
+    } else {
+        String::new()
+    }
+}
+
 /// Grouped bars per DoF: `values[dof][bar]` for the four [`BARS`].
 fn bars<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -59,27 +70,20 @@ fn bars<DB: DrawingBackend>(
         .margin(12)
         .x_label_area_size(36)
         .y_label_area_size(56)
-        .build_cartesian_2d(0f32..6f32, 0f32..y_max)
+        .build_cartesian_2d(-0.5f32..5.5f32, 0f32..y_max)
         .map_err(err)?;
     chart
         .configure_mesh()
         .disable_x_mesh()
-        .x_labels(12)
-        .x_label_formatter(&|x| {
-            let i = x.floor() as usize;
-            if (x - x.floor() - 0.5).abs() < 0.01 && i < 6 {
-                Dof::ALL[i].code().to_string()
-            } else {
-                String::new()
-            }
-        })
+        .x_labels(6)
+        .x_label_formatter(&|x| category(*x, 6, &|i| Dof::ALL[i].code()))
         .y_desc(y_label)
         .label_style((FONT, 15))
         .draw()
         .map_err(err)?;
     for (k, (color, name)) in BARS.iter().enumerate() {
         let rects = values.iter().enumerate().map(|(d, v)| {
-            let x0 = d as f32 + 0.1 + 0.2 * k as f32;
+            let x0 = d as f32 - 0.4 + 0.2 * k as f32;
             Rectangle::new([(x0, 0.0), (x0 + 0.18, v[k].max(0.0))], color.filled())
         });
         chart
@@ -87,6 +91,15 @@ fn bars<DB: DrawingBackend>(
             .map_err(err)?
             .label(*name)
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.filled()));
+        let values_text = values.iter().enumerate().map(|(d, v)| {
+            let x0 = d as f32 - 0.4 + 0.2 * k as f32;
+            Text::new(
+                format!("{:.0}", v[k]),
+                (x0 + 0.02, v[k].max(0.0) + y_max * 0.035),
+                (FONT, 12),
+            )
+        });
+        chart.draw_series(values_text).map_err(err)?;
     }
     chart
         .configure_series_labels()
@@ -220,25 +233,15 @@ fn confusion<DB: DrawingBackend>(
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(56)
-        .build_cartesian_2d(0f32..13f32, 12f32..0f32)
+        .build_cartesian_2d(-0.5f32..12.5f32, 11.5f32..-0.5f32)
         .map_err(err)?;
-    let label = |v: &f32| {
-        let i = v.floor() as usize;
-        if (v - v.floor() - 0.5).abs() > 0.01 {
-            String::new()
-        } else if i < 12 {
-            Manipulation::ALL[i].code().to_string()
-        } else if i == 12 {
-            "none".into()
-        } else {
-            String::new()
-        }
-    };
+    let name = |i: usize| Manipulation::ALL.get(i).map_or("none", |m| m.code());
+    let label = |v: &f32| category(*v, 13, &name);
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_labels(26)
-        .y_labels(24)
+        .x_labels(13)
+        .y_labels(12)
         .x_label_formatter(&label)
         .y_label_formatter(&label)
         .x_desc("recognized")
@@ -256,7 +259,7 @@ fn confusion<DB: DrawingBackend>(
             };
             let shade = (255.0 * (1.0 - share)) as u8;
             let fill = RGBColor(shade, shade, 255);
-            let (x, y) = (j as f32, i as f32);
+            let (x, y) = (j as f32 - 0.5, i as f32 - 0.5);
             chart
                 .draw_series([Rectangle::new([(x, y), (x + 1.0, y + 1.0)], fill.filled())])
                 .map_err(err)?;
@@ -316,8 +319,8 @@ pub fn write(results: &Results, dir: &Path) -> Result<Vec<PathBuf>> {
             dir,
             "table3_success",
             size,
-            &|r| bars(r, title, "success (%)", &v, 115.0),
-            &|r| bars(r, title, "success (%)", &v, 115.0),
+            &|r| bars(r, title, "success (%)", &v, 140.0),
+            &|r| bars(r, title, "success (%)", &v, 140.0),
         )?);
         let m = t3.confusion();
         files.extend(both(
@@ -330,7 +333,7 @@ pub fn write(results: &Results, dir: &Path) -> Result<Vec<PathBuf>> {
     }
     if let Some(t4) = &results.table4 {
         let v = range_values(t4);
-        let top = v.iter().flatten().fold(10.0f32, |a, &b| a.max(b)) * 1.3;
+        let top = v.iter().flatten().fold(10.0f32, |a, &b| a.max(b)) * 1.5;
         let title = "Table IV: maximum attained range of motion";
         let y = "range (deg for rotations, mm for translations)";
         files.extend(both(
