@@ -50,7 +50,7 @@ fn the_record_button_records_the_session_and_the_file_replays_in_the_window() {
     h.state_mut().logic_step(0.05);
     assert!(matches!(
         h.state().trainer().input(),
-        Some(LiveInput::Replay(_))
+        Some(LiveInput::Recording(_))
     ));
     let before = h.state().trainer().cycles();
     for _ in 0..40 {
@@ -61,6 +61,8 @@ fn the_record_button_records_the_session_and_the_file_replays_in_the_window() {
         "2 s of replay recognized"
     );
     h.run_steps(2);
+    // What the recording holds beside the glove is shown at the replay's position.
+    h.get_by_label_contains("Recorded: master");
     h.get_by_label("Pause replay").click();
     h.run_steps(1);
     h.state_mut().logic_step(0.05);

@@ -22,10 +22,14 @@ pub fn is_recording(path: &Path) -> bool {
 pub struct Replay {
     /// The glove samples, as HandyMan received them.
     pub trace: Trace,
-    /// The master side's recognition cycles (empty when only a slave was recorded).
-    pub cycles: Vec<CycleMsg>,
-    /// The object as the slave side measured it, by time (s).
-    pub objects: Vec<ObjectMsg>,
+    /// Each sample's log time (ns): the recording's one clock, which the cycles and the
+    /// object share.
+    pub glove_log: Vec<u64>,
+    /// The master side's recognition cycles with their log times (empty when only a slave
+    /// was recorded).
+    pub cycles: Vec<(u64, CycleMsg)>,
+    /// The object as the slave side measured it, with its log times.
+    pub objects: Vec<(u64, ObjectMsg)>,
     /// What is wrong with a file cut short or damaged (the rest was read).
     pub damage: Option<String>,
 }
@@ -38,14 +42,12 @@ impl Replay {
         let damage = reader.damage().map(ToString::to_string);
         let glove: Vec<(u64, GloveMsg)> = reader.decode(Topic::Glove)?;
         if glove.is_empty() {
-            match &damage {
-                Some(d) => bail!("{d}; no glove sample was read before it"),
-                None => bail!(
-                    "{}: the recording has no glove samples (/glove): it was recorded where \
-                     no glove was (a slave's recording holds the link and the hand only)",
-                    path.display()
-                ),
-            }
+            bail!(
+                "{}: the recording has no glove samples (/glove): it was recorded where no \
+                 glove was (a slave's recording holds the link and the hand only){}",
+                path.display(),
+                damage.map_or_else(String::new, |d| format!("; also, {d}"))
+            );
         }
         if glove.len() > MAX_TRACE_SAMPLES {
             bail!(
@@ -76,30 +78,69 @@ impl Replay {
             last = m.t;
             samples.push(GloveSample { t: m.t, values });
         }
-        let cycles = reader
-            .decode::<CycleMsg>(Topic::Cycle)?
-            .into_iter()
-            .map(|(_, m)| m)
-            .collect();
-        let objects = reader
-            .decode::<ObjectMsg>(Topic::Object)?
-            .into_iter()
-            .map(|(_, m)| m)
-            .collect();
+        let cycles = reader.decode::<CycleMsg>(Topic::Cycle)?;
+        let objects = reader.decode::<ObjectMsg>(Topic::Object)?;
+        let glove_log = glove.iter().map(|(log, _)| *log).collect();
         Ok(Self {
             trace: Trace {
                 samples,
                 labels: None,
             },
+            glove_log,
             cycles,
             objects,
             damage,
         })
     }
 
-    /// The recorded object at `t` (the last one at or before it).
-    pub fn object_at(&self, t: f64) -> Option<&ObjectMsg> {
-        let i = self.objects.partition_point(|o| o.t <= t);
-        i.checked_sub(1).and_then(|i| self.objects.get(i))
+    /// What was recorded beside the glove sample at (or last before) sample time `t`: the
+    /// master's last cycle and the object's last state by then.
+    pub fn recorded_at(&self, t: f64) -> (Option<&CycleMsg>, Option<&ObjectMsg>) {
+        let i = self.trace.samples.partition_point(|s| s.t <= t);
+        let Some(&log) = i.checked_sub(1).and_then(|i| self.glove_log.get(i)) else {
+            return (None, None);
+        };
+        let last = |n: usize| n.checked_sub(1);
+        let c = last(self.cycles.partition_point(|(l, _)| *l <= log));
+        let o = last(self.objects.partition_point(|(l, _)| *l <= log));
+        (
+            c.and_then(|c| self.cycles.get(c)).map(|(_, m)| m),
+            o.and_then(|o| self.objects.get(o)).map(|(_, m)| m),
+        )
+    }
+
+    /// [`Self::recorded_at`] in words, for the Input panel.
+    pub fn describe_at(&self, t: f64) -> String {
+        let (cycle, object) = self.recorded_at(t);
+        let master = cycle.map_or_else(
+            || "no master cycles recorded".to_string(),
+            |c| {
+                format!(
+                    "master {} (recognized {}, Δx {:.1})",
+                    c.state, c.gesture, c.dx
+                )
+            },
+        );
+        let object = object.map_or_else(
+            || "no object recorded".to_string(),
+            |o| {
+                let p = o.position_mm;
+                let what = if o.dropped {
+                    "dropped"
+                } else if o.held {
+                    "held"
+                } else {
+                    "not held"
+                };
+                format!(
+                    "object {what} at ({:.0}, {:.0}, {:.0}) mm, {} links touching",
+                    p[0],
+                    p[1],
+                    p[2],
+                    o.contacts.len()
+                )
+            },
+        );
+        format!("Recorded: {master}; {object}")
     }
 }

@@ -87,7 +87,7 @@ fn an_in_process_session_records_every_channel_and_replays_the_same_cycles() {
     .unwrap();
     let again = p.run(&replay.trace.samples).unwrap();
     assert_eq!(again.len(), replay.cycles.len());
-    for (a, c) in again.iter().zip(&replay.cycles) {
+    for (a, (_, c)) in again.iter().zip(&replay.cycles) {
         assert_eq!(
             a.output
                 .gesture
@@ -97,7 +97,15 @@ fn an_in_process_session_records_every_channel_and_replays_the_same_cycles() {
         assert_eq!(a.state.label(), c.state);
         assert_eq!(a.output.active_dx(), c.dx);
     }
-    assert!(replay.object_at(1e9).is_some());
+    let (cycle, object) = replay.recorded_at(1e9);
+    assert_eq!(cycle.map(|c| c.state.as_str()), Some("STANDBY"));
+    assert!(object.is_some());
+    assert!(
+        replay
+            .describe_at(1e9)
+            .starts_with("Recorded: master STANDBY")
+    );
+    assert_eq!(replay.recorded_at(-1.0), (None, None));
 }
 
 #[test]

@@ -14,6 +14,9 @@ pub enum LiveInput {
     Synthetic(Box<LiveOperator>),
     /// A recorded trace with play/pause/seek/speed.
     Replay(ReplaySource),
+    /// A session recording (MCAP): its glove channel replayed like a trace, with what the
+    /// recording holds beside it (the master's cycles, the object).
+    Recording(Box<(ReplaySource, crate::recorder::replay::Replay)>),
     /// A CyberGlove on a serial port.
     CyberGlove(Box<inputs::CyberGlove>),
     /// A gamepad through gilrs.
@@ -35,6 +38,7 @@ impl LiveInput {
         match self {
             Self::Synthetic(s) => s.as_ref(),
             Self::Replay(s) => s,
+            Self::Recording(r) => &r.0,
             Self::CyberGlove(s) => s.as_ref(),
             #[cfg(feature = "gamepad")]
             Self::Gamepad(s) => s,
@@ -47,6 +51,7 @@ impl LiveInput {
         match self {
             Self::Synthetic(s) => s.as_mut(),
             Self::Replay(s) => s,
+            Self::Recording(r) => &mut r.0,
             Self::CyberGlove(s) => s.as_mut(),
             #[cfg(feature = "gamepad")]
             Self::Gamepad(s) => s,
@@ -56,14 +61,35 @@ impl LiveInput {
 
     /// Whether the source is a device on its own clock (silence there means trouble).
     pub fn is_device(&self) -> bool {
-        !matches!(self, Self::Synthetic(_) | Self::Replay(_))
+        !matches!(
+            self,
+            Self::Synthetic(_) | Self::Replay(_) | Self::Recording(_)
+        )
+    }
+
+    /// The replayed trace or recording, with its play/pause/seek/speed controls.
+    pub fn replay(&self) -> Option<&ReplaySource> {
+        match self {
+            Self::Replay(s) => Some(s),
+            Self::Recording(r) => Some(&r.0),
+            _ => None,
+        }
+    }
+
+    /// The replay, mutably.
+    pub fn replay_mut(&mut self) -> Option<&mut ReplaySource> {
+        match self {
+            Self::Replay(s) => Some(s),
+            Self::Recording(r) => Some(&mut r.0),
+            _ => None,
+        }
     }
 
     /// A short name for the history ("synthetic", "replay", "cyberglove", "gamepad", "other").
     pub fn kind_name(&self) -> &'static str {
         match self {
             Self::Synthetic(_) => "synthetic",
-            Self::Replay(_) => "replay",
+            Self::Replay(_) | Self::Recording(_) => "replay",
             Self::CyberGlove(_) => "cyberglove",
             #[cfg(feature = "gamepad")]
             Self::Gamepad(_) => "gamepad",

@@ -197,9 +197,9 @@ fn open_input(cmd: &UiCommand, tr: &Trainer) -> crate::Result<Option<LiveInput>>
             let replay = crate::recorder::replay::Replay::open(path)
                 .map_err(|e| crate::Error::Invalid(format!("{e:#}")))?;
             let name = path.display().to_string();
-            let mut r = ReplaySource::from_trace(name, replay.trace)?;
+            let mut r = ReplaySource::from_trace(name, replay.trace.clone())?;
             r.play();
-            Some(LiveInput::Replay(r))
+            Some(LiveInput::Recording(Box::new((r, replay))))
         }
         UiCommand::OpenReplay(path) => {
             let mut r = ReplaySource::load(path, None)?;
@@ -264,18 +264,18 @@ pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Resu
                 }
             },
             UiCommand::ReplayToggle => {
-                if let Some(LiveInput::Replay(r)) = tr.input_mut() {
+                if let Some(r) = tr.input_mut().and_then(LiveInput::replay_mut) {
                     r.toggle();
                 }
             }
             UiCommand::ReplaySeek(t) => {
-                if let Some(LiveInput::Replay(r)) = tr.input_mut() {
+                if let Some(r) = tr.input_mut().and_then(LiveInput::replay_mut) {
                     let start = r.span().0;
                     r.seek(start + t);
                 }
             }
             UiCommand::ReplaySpeed(s) => {
-                if let Some(LiveInput::Replay(r)) = tr.input_mut() {
+                if let Some(r) = tr.input_mut().and_then(LiveInput::replay_mut) {
                     r.set_speed(*s)?;
                 }
             }

@@ -191,7 +191,10 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut InputUi, cmds: &mut Vec<Ui
                 op.label()
             ));
         }
-        Some(LiveInput::Replay(r)) => {
+        Some(input @ (LiveInput::Replay(_) | LiveInput::Recording(_))) => {
+            let Some(r) = input.replay() else {
+                return;
+            };
             ui.horizontal(|ui| {
                 let label = if r.is_playing() {
                     "Pause replay"
@@ -219,6 +222,9 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut InputUi, cmds: &mut Vec<Ui
                 .changed()
             {
                 cmds.push(UiCommand::ReplaySeek(pos));
+            }
+            if let LiveInput::Recording(rec) = input {
+                ui.label(rec.1.describe_at(r.position()));
             }
         }
         Some(_) => {}
