@@ -330,7 +330,7 @@ pub struct TrainingMsg {
     pub lesson: String,
     /// The gesture asked for.
     pub gesture: String,
-    /// The attempt's score (0..1), for a score.
+    /// The attempt's score (0–100), for a score.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub score: Option<f32>,
     /// The text shown.
