@@ -6,8 +6,9 @@
 //!       class   | version | flag | keyed | direction
 //!  class      1010 (0xA_) task traffic: command, ack
 //!             1011 (0xB_) handshake: hello, challenge
+//!             1100 (0xC_) joint traffic: joint frame (master → slave only)
 //!  version    1 (0, the CRC-16 layout without sessions, is rejected)
-//!  flag       command: RESUME (the master saw the slave's hold and resumes it)
+//!  flag       command, joint frame: RESUME (the master saw the slave's hold and resumes it)
 //!             ack:     HOLD (the slave is in its fail-safe hold)
 //!             hello: 0;  challenge: HOLD
 //!  keyed      1: tagged with a pairing key's session keys
@@ -18,7 +19,12 @@
 //! ack       (22 bytes)  hdr | state byte | last seq u32 LE | slave time µs u64 LE | tag (8)
 //! hello     (25 bytes)  hdr | master nonce (16) | tag (8)
 //! challenge (42 bytes)  hdr | master nonce (16) | slave nonce (16) | state byte | tag (8)
+//! joint     (57 bytes)  hdr | seq u32 LE | 22 glove angles i16 LE (1e-4 rad) | tag (8)
 //! ```
+//!
+//! A joint frame carries the calibrated glove's 22 joint angles for a slave in joint space
+//! (the paper's baseline), in the command's sequence space and tagged with its key; an angle
+//! is rounded to 1e-4 rad and saturated at ±3.2767 rad, and `i16::MIN` is never sent.
 //!
 //! The tag is HMAC-SHA256 over every byte before it, truncated to its first 8 bytes: with the
 //! session's command key on commands, its ack key on acks ([`super::session`]), and the
@@ -40,6 +46,8 @@ use crate::wire::{self, FRAME_LEN, TaskCommand};
 pub const MAGIC: u8 = 0xA;
 /// The class nibble of the handshake (hello, challenge).
 pub const MAGIC_HANDSHAKE: u8 = 0xB;
+/// The class nibble of joint traffic (joint frames).
+pub const MAGIC_JOINT: u8 = 0xC;
 /// The link layout version (header bit 3).
 pub const LINK_VERSION: u8 = 1;
 
@@ -56,9 +64,15 @@ pub const ACK_LEN: usize = 1 + 1 + 4 + 8 + TAG_LEN;
 pub const HELLO_LEN: usize = 1 + NONCE_LEN + TAG_LEN;
 /// A challenge: header, the master's nonce, the slave's nonce, the slave's state, tag.
 pub const CHALLENGE_LEN: usize = 1 + 2 * NONCE_LEN + 1 + TAG_LEN;
+/// Glove angles per joint frame (the CyberGlove's 22 sensors).
+pub const JOINT_ANGLES: usize = crate::adapter::GLOVE_ANGLES;
+/// A joint frame's angle unit: one count is this many radians.
+pub const JOINT_QUANTUM: f32 = 1e-4;
+/// A joint frame: header, 32-bit sequence, 22 angles of 2 bytes, tag.
+pub const JOINT_LEN: usize = 1 + 4 + 2 * JOINT_ANGLES + TAG_LEN;
 /// The longest datagram of the link; a receive buffer should be larger, so that oversize
 /// datagrams are seen as such.
-pub const MAX_DATAGRAM: usize = CHALLENGE_LEN;
+pub const MAX_DATAGRAM: usize = JOINT_LEN;
 
 /// Why a datagram was dropped. Every reason is counted ([`super::DropCounts`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -92,11 +106,16 @@ pub enum DropReason {
     NoSession,
     /// A challenge that answers no hello this master is waiting on (a replay).
     UnknownNonce,
+    /// A joint frame's angle is `i16::MIN`, which is never sent.
+    BadAngle,
+    /// A frame of the control the slave does not execute: a joint frame at a task-space
+    /// slave, or a task command at a joint-space one.
+    WrongControl,
 }
 
 impl DropReason {
     /// Number of reasons.
-    pub const COUNT: usize = 14;
+    pub const COUNT: usize = 16;
     /// All reasons, in declaration order ([`DropReason::index`]).
     pub const ALL: [DropReason; Self::COUNT] = [
         DropReason::Truncated,
@@ -113,6 +132,8 @@ impl DropReason {
         DropReason::Stale,
         DropReason::NoSession,
         DropReason::UnknownNonce,
+        DropReason::BadAngle,
+        DropReason::WrongControl,
     ];
 
     /// Position in [`DropReason::ALL`].
@@ -137,6 +158,8 @@ impl DropReason {
             DropReason::Stale => "stale",
             DropReason::NoSession => "no_session",
             DropReason::UnknownNonce => "unknown_nonce",
+            DropReason::BadAngle => "bad_angle",
+            DropReason::WrongControl => "wrong_control",
         }
     }
 
@@ -157,6 +180,10 @@ impl DropReason {
             DropReason::Stale => "older than one accepted (reordered or replayed)",
             DropReason::NoSession => "task traffic before a handshake",
             DropReason::UnknownNonce => "a challenge to no hello sent (replayed)",
+            DropReason::BadAngle => "an invalid joint angle",
+            DropReason::WrongControl => {
+                "of the other control (joint angles in task space or a task in joint space)"
+            }
         }
     }
 }
@@ -245,6 +272,28 @@ pub struct AckDatagram {
     pub slave_time_us: u64,
 }
 
+/// A master → slave joint frame: the glove's joint angles for a slave in joint space.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointDatagram {
+    /// Sequence number within the session (shared with commands).
+    pub seq: u32,
+    /// The RESUME flag, as on a command.
+    pub resume: bool,
+    /// Calibrated glove angles (rad, CyberGlove sensor order), as quantised on the wire.
+    pub angles: [f32; JOINT_ANGLES],
+}
+
+/// An angle (rad) as a joint frame carries it: counts of [`JOINT_QUANTUM`], saturated so
+/// that `i16::MIN` is never sent; non-finite angles are sent as 0.
+pub fn quantise_angle(rad: f32) -> i16 {
+    if !rad.is_finite() {
+        return 0;
+    }
+    (rad / JOINT_QUANTUM)
+        .round()
+        .clamp(-f32::from(i16::MAX), f32::from(i16::MAX)) as i16
+}
+
 /// What a datagram's header says it is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
@@ -256,6 +305,8 @@ pub enum Kind {
     Hello,
     /// Slave → master handshake answer.
     Challenge,
+    /// Master → slave joint frame.
+    Joint,
 }
 
 impl Kind {
@@ -265,6 +316,7 @@ impl Kind {
             Kind::Ack => ACK_LEN,
             Kind::Hello => HELLO_LEN,
             Kind::Challenge => CHALLENGE_LEN,
+            Kind::Joint => JOINT_LEN,
         }
     }
 
@@ -278,6 +330,7 @@ const fn header(kind: Kind, keyed: bool, flag: bool) -> u8 {
     let class = match kind {
         Kind::Command | Kind::Ack => MAGIC,
         Kind::Hello | Kind::Challenge => MAGIC_HANDSHAKE,
+        Kind::Joint => MAGIC_JOINT,
     };
     let mut h = (class << 4) | (LINK_VERSION << 3);
     if flag {
@@ -297,11 +350,10 @@ const fn header(kind: Kind, keyed: bool, flag: bool) -> u8 {
 /// that kind, with the key it needs.
 pub fn classify(bytes: &[u8], from_slave: bool, keyed: bool) -> Result<Kind, DropReason> {
     let &h = bytes.first().ok_or(DropReason::Truncated)?;
-    let handshake = match h >> 4 {
-        MAGIC => false,
-        MAGIC_HANDSHAKE => true,
-        _ => return Err(DropReason::BadMagic),
-    };
+    let class = h >> 4;
+    if !matches!(class, MAGIC | MAGIC_HANDSHAKE | MAGIC_JOINT) {
+        return Err(DropReason::BadMagic);
+    }
     if (h & BIT_VERSION) >> 3 != LINK_VERSION {
         return Err(DropReason::BadVersion);
     }
@@ -314,11 +366,14 @@ pub fn classify(bytes: &[u8], from_slave: bool, keyed: bool) -> Result<Kind, Dro
         (true, false) => return Err(DropReason::Keyed),
         _ => {}
     }
-    let kind = match (handshake, up) {
-        (false, false) => Kind::Command,
-        (false, true) => Kind::Ack,
-        (true, false) => Kind::Hello,
-        (true, true) => Kind::Challenge,
+    let kind = match (class, up) {
+        (MAGIC_JOINT, false) => Kind::Joint,
+        // No slave sends joint traffic.
+        (MAGIC_JOINT, true) => return Err(DropReason::WrongDirection),
+        (MAGIC, false) => Kind::Command,
+        (MAGIC, true) => Kind::Ack,
+        (_, false) => Kind::Hello,
+        (_, true) => Kind::Challenge,
     };
     if kind == Kind::Hello && h & BIT_FLAG != 0 {
         return Err(DropReason::BadMagic);
@@ -422,6 +477,41 @@ pub fn decode_command(bytes: &[u8], key: &LinkKey) -> Result<CommandDatagram, Dr
     })
 }
 
+/// Encodes a joint frame, tagged with the session's command key (angles quantised by
+/// [`quantise_angle`]).
+pub fn encode_joint(frame: &JointDatagram, key: &LinkKey) -> Datagram {
+    let mut d = Datagram::new();
+    d.push(&[header(Kind::Joint, !key.is_insecure(), frame.resume)]);
+    d.push(&frame.seq.to_le_bytes());
+    for &a in &frame.angles {
+        d.push(&quantise_angle(a).to_le_bytes());
+    }
+    seal(d, key)
+}
+
+/// Decodes a joint frame with the session's command key, or says why it is dropped.
+pub fn decode_joint(bytes: &[u8], key: &LinkKey) -> Result<JointDatagram, DropReason> {
+    let (body, resume) = open(bytes, Kind::Joint, key)?;
+    let (seq, rest) = body.split_at_checked(4).ok_or(DropReason::Truncated)?;
+    let seq: [u8; 4] = seq.try_into().map_err(|_| DropReason::Truncated)?;
+    if rest.len() != 2 * JOINT_ANGLES {
+        return Err(DropReason::Truncated);
+    }
+    let mut angles = [0.0; JOINT_ANGLES];
+    for (a, b) in angles.iter_mut().zip(rest.chunks_exact(2)) {
+        let q = i16::from_le_bytes([b[0], b[1]]);
+        if q == i16::MIN {
+            return Err(DropReason::BadAngle);
+        }
+        *a = f32::from(q) * JOINT_QUANTUM;
+    }
+    Ok(JointDatagram {
+        seq: u32::from_le_bytes(seq),
+        resume,
+        angles,
+    })
+}
+
 /// Decodes an ack datagram with the session's ack key, or says why it is dropped.
 pub fn decode_ack(bytes: &[u8], key: &LinkKey) -> Result<AckDatagram, DropReason> {
     let (body, hold) = open(bytes, Kind::Ack, key)?;
@@ -463,3 +553,7 @@ pub fn decode_challenge(bytes: &[u8], pairing: &LinkKey) -> Result<Challenge, Dr
 #[cfg(test)]
 #[path = "datagram_tests.rs"]
 mod tests;
+
+#[cfg(test)]
+#[path = "joint_frame_tests.rs"]
+mod joint_frame_tests;

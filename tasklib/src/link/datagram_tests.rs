@@ -74,7 +74,10 @@ fn layouts_and_sizes() {
         (CHALLENGE_LEN, 0xBF, 2, 0x20)
     );
     assert_eq!(decode_challenge(&c, &k).unwrap(), ch);
-    assert_eq!(MAX_DATAGRAM, CHALLENGE_LEN);
+    assert_eq!(
+        MAX_DATAGRAM, JOINT_LEN,
+        "the joint frame is the longest datagram"
+    );
 }
 
 #[test]

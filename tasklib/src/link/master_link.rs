@@ -5,7 +5,9 @@ use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
-use super::datagram::{self, AckDatagram, CommandDatagram, Datagram, DropReason, Kind};
+use super::datagram::{
+    self, AckDatagram, CommandDatagram, Datagram, DropReason, JOINT_ANGLES, JointDatagram, Kind,
+};
 use super::key::LinkKey;
 use super::session::{self, Nonce, Nonces, SessionKeys};
 use super::stats::{DropCounts, RttStats};
@@ -260,6 +262,40 @@ impl MasterLink {
         Some(bytes)
     }
 
+    /// What to send this cycle in joint space at `now`: a joint frame carrying the glove's
+    /// `angles` (rad, CyberGlove order) in the command's place (same sequence, RESUME flag and
+    /// key), and a hello when one is due — as [`Self::command`] does.
+    pub fn joint(&mut self, angles: &[f32; JOINT_ANGLES], now: f64) -> Outgoing {
+        let Some(keys) = self.session.as_ref() else {
+            return Outgoing {
+                command: None,
+                hello: self.hello_due(now),
+            };
+        };
+        let seq = self.next_seq;
+        let frame = JointDatagram {
+            seq,
+            resume: self.resume,
+            angles: *angles,
+        };
+        let bytes = datagram::encode_joint(&frame, &keys.command);
+        self.ring[seq as usize % RING] = Some((seq, now));
+        self.sent = self.sent.saturating_add(1);
+        match seq.checked_add(1) {
+            Some(n) => self.next_seq = n,
+            None => self.session = None,
+        }
+        let hello = if now - self.last_fresh >= REKEY_AFTER {
+            self.hello_due(now)
+        } else {
+            None
+        };
+        Outgoing {
+            command: Some(bytes),
+            hello,
+        }
+    }
+
     /// What to send this cycle for `command` (from [`Master::command`]) at `now`: the command
     /// datagram once a session runs, and a hello when one is due (see the type's doc).
     pub fn command(&mut self, command: TaskCommand, now: f64) -> Outgoing {
@@ -299,7 +335,7 @@ impl MasterLink {
         let res = match datagram::classify(bytes, true, !self.pairing.is_insecure()) {
             Ok(Kind::Challenge) => self.challenge(bytes, now),
             Ok(Kind::Ack) => self.ack(bytes, now).map(MasterEvent::Ack),
-            Ok(Kind::Command | Kind::Hello) => Err(DropReason::WrongDirection),
+            Ok(Kind::Command | Kind::Hello | Kind::Joint) => Err(DropReason::WrongDirection),
             Err(reason) => Err(reason),
         };
         if let Err(reason) = res {

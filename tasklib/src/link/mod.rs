@@ -5,7 +5,11 @@
 //! all) or, when the two sides share a [`LinkKey`], a truncated HMAC-SHA256 tag (16 bytes).
 //! The slave answers each intact datagram with an **ack**: its state, whether it holds, the
 //! last sequence number it accepted and its clock, from which the master measures round
-//! trip, loss and clock offset. Layouts: [`datagram`] and `docs/protocol.md`.
+//! trip, loss and clock offset. A master in joint space sends a **joint frame** (the glove's
+//! 22 angles, [`JointDatagram`]) instead of a command, under the same session, sequence,
+//! freshness, rate and hold rules; a slave takes only the frames of the control it executes
+//! and drops the others as [`DropReason::WrongControl`]. Layouts: [`datagram`] and
+//! `docs/protocol.md`.
 //!
 //! Nothing here touches a socket or a clock: [`MasterLink`] turns a cycle into bytes and
 //! consumes ack bytes, [`SlaveLink`] consumes command bytes and produces ack bytes, and the
@@ -30,8 +34,9 @@ mod stats;
 
 pub use datagram::{
     ACK_LEN, AckDatagram, CHALLENGE_LEN, COMMAND_LEN, Challenge, CommandDatagram, Datagram,
-    DropReason, HELLO_LEN, Kind, MAX_DATAGRAM, classify, decode_ack, decode_challenge,
-    decode_command, decode_hello, encode_ack, encode_challenge, encode_command, encode_hello,
+    DropReason, HELLO_LEN, JOINT_ANGLES, JOINT_LEN, JointDatagram, Kind, MAX_DATAGRAM, classify,
+    decode_ack, decode_challenge, decode_command, decode_hello, decode_joint, encode_ack,
+    encode_challenge, encode_command, encode_hello, encode_joint,
 };
 pub use key::{KeyWarning, LinkKey, MAX_KEY_FILE, TAG_LEN};
 pub use master_link::{

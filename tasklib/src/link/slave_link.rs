@@ -3,7 +3,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::datagram::{self, AckDatagram, Challenge, CommandDatagram, Datagram, DropReason, Kind};
+use super::datagram::{
+    self, AckDatagram, Challenge, CommandDatagram, Datagram, DropReason, JOINT_ANGLES,
+    JointDatagram, Kind,
+};
 use super::key::LinkKey;
 use super::session::{self, Nonce, Nonces, SessionKeys};
 use super::stats::DropCounts;
@@ -36,6 +39,9 @@ pub struct SlaveLinkConfig {
     pub min_interval: f64,
     /// Where this end's handshake nonces come from ([`Nonces::Os`] on a real link).
     pub nonces: Nonces,
+    /// The slave executes joint space: it takes joint frames and drops task commands as
+    /// [`DropReason::WrongControl`] (else the other way round).
+    pub joint: bool,
 }
 
 impl Default for SlaveLinkConfig {
@@ -45,6 +51,7 @@ impl Default for SlaveLinkConfig {
             hold_after: HOLD_AFTER,
             min_interval: MIN_APPLY_INTERVAL,
             nonces: Nonces::Os,
+            joint: false,
         }
     }
 }
@@ -93,6 +100,11 @@ pub enum SlaveEvent {
         /// The state change.
         transition: SlaveTransition,
     },
+    /// A fresh joint frame, applied: its angles are [`SlaveLink::angles`].
+    JointApplied {
+        /// The sequence number in its session.
+        seq: u32,
+    },
     /// Fresh, but the state machine refused the transition (counted there).
     Refused {
         /// The sequence number in its session.
@@ -139,6 +151,7 @@ impl Receipt {
         matches!(
             self.event,
             SlaveEvent::Applied { .. }
+                | SlaveEvent::JointApplied { .. }
                 | SlaveEvent::Refused { .. }
                 | SlaveEvent::Held { .. }
                 | SlaveEvent::Deferred { .. }
@@ -216,6 +229,12 @@ pub struct SlaveLink {
     deferred: Option<CommandDatagram>,
     hold: bool,
     counters: SlaveCounters,
+    /// Whether the slave executes joint space (see [`SlaveLinkConfig::joint`]).
+    joint: bool,
+    /// The glove angles of the last joint frame applied.
+    angles: Option<[f32; JOINT_ANGLES]>,
+    /// A fresh joint frame waiting for the rate limit.
+    deferred_joint: Option<JointDatagram>,
 }
 
 impl SlaveLink {
@@ -240,6 +259,9 @@ impl SlaveLink {
             deferred: None,
             hold: false,
             counters: SlaveCounters::default(),
+            joint: config.joint,
+            angles: None,
+            deferred_joint: None,
         }
     }
 
@@ -328,6 +350,12 @@ impl SlaveLink {
         {
             self.apply(&d, now);
         }
+        if self.deferred_joint.is_some()
+            && self.due(now)
+            && let Some(d) = self.deferred_joint.take()
+        {
+            self.apply_joint(&d, now);
+        }
         self.hold
     }
 
@@ -353,6 +381,7 @@ impl SlaveLink {
         match datagram::classify(bytes, false, !self.pairing.is_insecure()) {
             Ok(Kind::Hello) => self.hello(bytes),
             Ok(Kind::Command) => self.command(bytes, now),
+            Ok(Kind::Joint) => self.joint_frame(bytes, now),
             Ok(Kind::Ack | Kind::Challenge) => self.drop(DropReason::WrongDirection),
             Err(reason) => self.drop(reason),
         }
@@ -406,18 +435,19 @@ impl SlaveLink {
     /// Opens a command with the running session's keys, else with the pending session's
     /// (which it then proves); the error prefers a reason other than a bad tag (a datagram
     /// authentic under one of the keys, but malformed).
-    fn open(&self, bytes: &[u8]) -> Result<(CommandDatagram, bool), DropReason> {
-        let current = self
-            .session
-            .as_ref()
-            .map(|k| datagram::decode_command(bytes, &k.command));
+    fn open<T>(
+        &self,
+        bytes: &[u8],
+        decode: fn(&[u8], &LinkKey) -> Result<T, DropReason>,
+    ) -> Result<(T, bool), DropReason> {
+        let current = self.session.as_ref().map(|k| decode(bytes, &k.command));
         if let Some(Ok(d)) = current {
             return Ok((d, false));
         }
         let pending = self
             .pending
             .as_ref()
-            .map(|(_, _, k)| datagram::decode_command(bytes, &k.command));
+            .map(|(_, _, k)| decode(bytes, &k.command));
         match (current, pending) {
             (_, Some(Ok(d))) => Ok((d, true)),
             (None, None) => Err(DropReason::NoSession),
@@ -427,26 +457,39 @@ impl SlaveLink {
         }
     }
 
-    fn command(&mut self, bytes: &[u8], now: f64) -> Receipt {
-        let (d, new_session) = match self.open(bytes) {
-            Ok(x) => x,
-            Err(reason) => return self.drop(reason),
-        };
+    /// Takes an authentic frame `seq` (of a `new_session` or not) as fresh at `now`, or says
+    /// why not (a duplicate or stale sequence number).
+    fn accept(&mut self, seq: u32, new_session: bool, now: f64) -> Result<(), DropReason> {
         if new_session {
             self.session = self.pending.take().map(|(_, _, k)| k);
             self.last_seq = 0;
             self.deferred = None;
+            self.deferred_joint = None;
             self.counters.sessions = self.counters.sessions.saturating_add(1);
         }
-        if d.seq == self.last_seq {
-            return self.drop(DropReason::Duplicate);
+        if seq == self.last_seq {
+            return Err(DropReason::Duplicate);
         }
-        if d.seq < self.last_seq {
-            return self.drop(DropReason::Stale);
+        if seq < self.last_seq {
+            return Err(DropReason::Stale);
         }
-        self.last_seq = d.seq;
+        self.last_seq = seq;
         self.last_heard = Some(now);
         self.counters.accepted = self.counters.accepted.saturating_add(1);
+        Ok(())
+    }
+
+    fn command(&mut self, bytes: &[u8], now: f64) -> Receipt {
+        let (d, new_session) = match self.open(bytes, datagram::decode_command) {
+            Ok(x) => x,
+            Err(reason) => return self.drop(reason),
+        };
+        if self.joint {
+            return self.drop(DropReason::WrongControl);
+        }
+        if let Err(reason) = self.accept(d.seq, new_session, now) {
+            return self.drop(reason);
+        }
         let event = if self.due(now) && self.deferred.is_none() {
             self.apply(&d, now)
         } else {
@@ -509,6 +552,9 @@ impl SlaveLink {
 pub(crate) fn time_us(t: f64) -> u64 {
     (t * 1e6).round() as u64
 }
+
+#[path = "slave_joint.rs"]
+mod joint;
 
 #[cfg(test)]
 #[path = "slave_link_tests.rs"]

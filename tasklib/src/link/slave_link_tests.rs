@@ -301,7 +301,7 @@ proptest::proptest! {
             let before = (s.state(), s.targets());
             let r = s.receive(&d, t);
             match r.event {
-                SlaveEvent::Applied { seq, .. } => {
+                SlaveEvent::Applied { seq, .. } | SlaveEvent::JointApplied { seq } => {
                     proptest::prop_assert!(seq > last);
                     last = seq;
                 }
@@ -393,3 +393,6 @@ fn no_mutant_of_a_million_is_accepted_in_any_mode() {
         assert_eq!((idle.counters().sessions, idle.counters().hellos), (0, 0));
     }
 }
+
+#[path = "slave_link_joint_tests.rs"]
+mod joint;

@@ -208,7 +208,9 @@ impl Sim {
                 assert!(!matches!(r.event, SlaveEvent::Held { .. }) || hold);
                 unchanged(&self.s);
             }
-            SlaveEvent::Dropped(_) | SlaveEvent::Handshake { .. } => unchanged(&self.s),
+            SlaveEvent::Dropped(_)
+            | SlaveEvent::Handshake { .. }
+            | SlaveEvent::JointApplied { .. } => unchanged(&self.s),
         }
         r.reply
     }
