@@ -95,7 +95,6 @@ Examples:
 pub const SCENARIO: &str = "\
 Examples:
   taskman scenario --tasks \"GRASP3,3:XTP:10mm,3:ZRN:15deg,STANDBY\" --json
-  taskman scenario --synthetic 3 --script \"FORM3,GRASP3,3:XTP,3:ZRP,FORM3,STANDBY\"
   taskman scenario --glove session.csv --record session.mcap --json
   taskman scenario --synthetic 3 --script \"FORM3,GRASP5,FORM3,STANDBY\" --control joint";
 
