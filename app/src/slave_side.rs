@@ -6,7 +6,7 @@
 use tasklib::adapter::{CycleReport, TaskInput};
 use tasklib::link::{Datagram, Receipt, SlaveLink, SlaveLinkConfig};
 use tasklib::state::SlaveState;
-use workcell::Workcell;
+use workcell::{Control, Workcell};
 
 use crate::recorder::Recorder;
 
@@ -24,8 +24,13 @@ pub struct SlaveSide {
 
 impl SlaveSide {
     /// The slave side of `cell` with a link configured by `config`.
+    /// The link takes the frames of the control the workcell executes (joint frames for
+    /// [`Control::Joint`], task commands otherwise) and drops the others as wrong_control.
     pub fn new(cell: Workcell, config: SlaveLinkConfig) -> Self {
-        let link = SlaveLink::new(config);
+        let link = SlaveLink::new(SlaveLinkConfig {
+            joint: cell.control() == Control::Joint,
+            ..config
+        });
         let states = vec![link.state().label()];
         Self {
             link,
@@ -86,10 +91,17 @@ impl SlaveSide {
 
     /// One control cycle at `now` (the link's clock): the fail-safe hold engages if nothing
     /// fresh arrived in time (a non-finite `now` engages it at once), then the workcell
-    /// executes the slave's task. An adapter error is returned (the workcell keeps it too).
+    /// executes the slave's task — in joint space the last joint frame's glove angles (the
+    /// flat open hand before the first; a hold keeps the last). An adapter error is returned
+    /// (the workcell keeps it too).
     pub fn control(&mut self, now: f64) -> workcell::Result<CycleReport> {
         self.poll(now);
-        let report = self.cell.cycle(&TaskInput::from_slave(self.link.slave()));
+        let report = if self.link.joint() {
+            let angles = self.link.angles().copied().unwrap_or_default();
+            self.cell.joint_cycle(&angles)
+        } else {
+            self.cell.cycle(&TaskInput::from_slave(self.link.slave()))
+        };
         if let Some(r) = &self.recorder {
             r.slave_cycle(
                 if now.is_finite() {

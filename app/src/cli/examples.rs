@@ -67,7 +67,7 @@ Examples:
 /// `taskman slave`.
 pub const SLAVE: &str = "\
 Examples:
-  taskman slave --listen 0.0.0.0:7700 --output sim --json-status
+  taskman slave --listen 0.0.0.0:7700 --output sim --control joint --json-status
   taskman slave --listen 127.0.0.1:7700 --output udp-joints:127.0.0.1:7800
   taskman slave --listen 0.0.0.0:7700 --record slave.mcap";
 
@@ -76,7 +76,7 @@ pub const MASTER: &str = "\
 Examples:
   taskman master --connect 127.0.0.1:7700 --input synthetic:3 --script session
   taskman master --connect 127.0.0.1:7700 --input session.csv --record master.mcap
-  taskman master --connect 127.0.0.1:7700 --input cyberglove:/dev/ttyUSB0,sensors=18";
+  taskman master --connect 127.0.0.1:7700 --input cyberglove:/dev/ttyUSB0,sensors=18 --control joint";
 
 /// `taskman hand-emulator`.
 pub const HAND_EMULATOR: &str = "\

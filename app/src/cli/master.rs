@@ -56,6 +56,11 @@ pub struct Args {
     /// Print one JSON status line per second and a JSON summary (else text lines).
     #[arg(long)]
     pub json_status: bool,
+    /// What the master sends: `task` (the task commands HandyMan and the master recognize)
+    /// or `joint` (the glove's calibrated joint angles, one joint frame per tick, for a
+    /// `taskman slave --control joint` — the paper's baseline; nothing is recognized).
+    #[arg(long, value_enum, default_value_t = workcell::Control::Task)]
+    pub control: workcell::Control,
     /// The MCAP recording of this side: glove, HandyMan cycles, master states, the wire
     /// frames sent and received, link stats.
     #[command(flatten)]
@@ -190,6 +195,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .is_finite()
         .then(|| Progress::new("master session", stop_at, Unit::Seconds));
     let mut input_done = false;
+    let joint = args.control == workcell::Control::Joint;
+    let mut last_joint: Option<[f32; tasklib::link::JOINT_ANGLES]> = None;
     let cycle = Duration::from_secs_f64(HandymanConfig::default().cycle_s);
     let tick = Duration::from_secs_f64(1.0 / args.rate.clamp(1.0, 1000.0));
     let secs = |i: Instant| i.duration_since(start).as_secs_f64();
@@ -260,6 +267,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 // Every sample due goes in, but one command goes out for them: after a stall
                 // (the process stopped, a busy machine) the master sends where it is now,
                 // never a backlog.
+                // Joint space: the newest sample due goes out as this tick's joint frame, the
+                // last one again once the trace ended (the slave holds without frames).
+                Input::Trace(trace) if joint => {
+                    let due = trace.samples[next..].partition_point(|s| s.t <= t);
+                    next += due;
+                    if let Some(s) = trace.samples[..next].last() {
+                        sent |= remote.send_joint(&s.values, t) > 0;
+                    }
+                    input_done = next >= trace.samples.len();
+                }
                 Input::Trace(trace) => {
                     let due = trace.samples[next..].partition_point(|s| s.t <= t);
                     if due > 0 {
@@ -291,6 +308,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     }
                 },
             }
+            if joint {
+                if let Some(s) = live.last() {
+                    last_joint = Some(s.values);
+                }
+                live.clear();
+                if let Some(a) = &last_joint {
+                    sent |= remote.send_joint(a, t) > 0;
+                }
+            }
             if !live.is_empty() {
                 // A bad sample (time going back after a reconnect) ends the batch; the rest of
                 // this tick's samples are skipped.
@@ -303,7 +329,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 last_send = Instant::now();
             }
             // After the input ended: keep the last command flowing at the cycle rate.
-            if input_done && now.duration_since(last_send) >= cycle {
+            if !joint && input_done && now.duration_since(last_send) >= cycle {
                 side.resend(t, &mut remote, None);
                 last_send = now;
             }
@@ -348,6 +374,18 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 args.input,
                 h.connection,
                 h.detail
+            );
+        }
+    }
+    if joint {
+        // Joint frames bypass the master state machine: the link's own counts tell.
+        let stats = remote.stats(side.master());
+        if stats.acks == 0 {
+            bail!(
+                "the slave at {addr} acknowledged none of the {} joint frames sent: is it running \
+                 `taskman slave --control joint`, with the same pairing key? (a task-space slave \
+                 drops joint frames as wrong_control)",
+                stats.sent
             );
         }
     }

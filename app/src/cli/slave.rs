@@ -64,6 +64,12 @@ pub struct Args {
     /// without correcting for where the simulated object really is (by default they do).
     #[arg(long)]
     pub open_loop: bool,
+    /// What the slave executes: `task` (TaskMan's task commands) or `joint` (the glove's
+    /// joint angles from `taskman master --control joint`, mapped directly onto the hand — the
+    /// paper's baseline). Frames of the other control are dropped and counted as
+    /// `wrong_control`.
+    #[arg(long, value_enum, default_value_t = workcell::Control::Task)]
+    pub control: workcell::Control,
     /// The MCAP recording of this side: every wire frame in and out, slave states, joint
     /// targets and states, the object and its contacts, the adapter's phase, link stats.
     #[command(flatten)]
@@ -89,6 +95,8 @@ struct Status<'a> {
     hold_latency_max_ms: Option<f64>,
     /// Whether the link is keyed (`false`: `--insecure`).
     keyed: bool,
+    /// What the slave executes: `task` or `joint` (`--control`).
+    control: String,
     /// Whether a session with a master runs.
     in_session: bool,
     /// Sessions begun (handshakes a command proved).
@@ -126,6 +134,7 @@ fn workcell(args: &Args) -> anyhow::Result<Workcell> {
         object: args.object.object,
         gravity: args.gravity,
         object_feedback: !args.open_loop,
+        control: args.control,
         ..args.hand.workcell()
     };
     let o = args.output.as_str();
@@ -243,6 +252,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             resumes: c.resumes,
             hold_latency_max_ms: (c.holds > 0).then(|| r3(c.hold_latency_max_us as f64 * 1e-3)),
             keyed,
+            control: cell.control().to_string(),
             in_session: link.in_session(),
             sessions: c.sessions,
             deferred: c.deferred,
