@@ -77,7 +77,20 @@ fn a_lesson_attempt_is_scored_and_the_history_survives_a_restart() {
     };
     assert!(score > 70.0, "{score}");
     h.get_by_label_contains("Attempt STANDBY:");
+    // The attempt's metrics, measured by the simulation (drops and force known).
+    h.get_by_label_contains("drops 0 · peak force");
     h.get_by_label_contains("Lesson score:");
+    // The lesson's metrics against the built-in hand's pass marks, summed up, then opened.
+    h.get_by_label_contains("Lesson metrics: ").click();
+    h.run_steps(2);
+    h.get_by_label("pass mark");
+    h.get_by_label("completion time (s)");
+    assert!(
+        h.query_all_by_label_contains("(pass)").count() >= 2,
+        "score and more pass"
+    );
+    h.get_by_label_contains("Lesson metrics: ").click();
+    h.run_steps(2);
     h.get_by_label_contains("Lesson complete");
     h.get_by_label_contains("Progress of trainee: 1 sessions");
     let csv = dir.path().join("out.csv");
@@ -89,6 +102,12 @@ fn a_lesson_attempt_is_scored_and_the_history_survives_a_restart() {
     let text = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(text.lines().count(), 2, "{text}");
     assert!(text.lines().nth(1).unwrap().starts_with("trainee,"));
+    assert!(
+        text.lines()
+            .next()
+            .unwrap()
+            .ends_with("excessive_force_s,smoothness")
+    );
     drop(h);
 
     // A restart: a new window on the same history.
@@ -100,7 +119,9 @@ fn a_lesson_attempt_is_scored_and_the_history_survives_a_restart() {
     let p = &h.state().history().progress;
     assert_eq!(p.len(), 1);
     assert!((p[0].score.unwrap() - f64::from(score)).abs() < 1e-3);
+    assert!(p[0].metrics.completion_s.is_some() && p[0].metrics.drops == Some(0));
     h.get_by_label_contains("Progress of trainee: 1 sessions");
+    h.get_by_label("showing");
 }
 
 #[test]

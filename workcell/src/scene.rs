@@ -77,6 +77,7 @@ pub(crate) fn observe(
         pose,
         speed: sim.object_velocity(p.id)?.length(),
         contacts: sim.object_contacts(p.id),
+        grip_force_n: sim.hand_object_force(p.id),
         home,
         frame,
         state: input.state,

@@ -69,6 +69,8 @@ pub struct ObjectStatus {
     /// Times the slave re-grasped it after losing it while the grasp was still commanded
     /// (each also re-placed it).
     pub regrasps: u64,
+    /// The hand's total normal force on it over the last step (N; 0 when untouched).
+    pub grip_force_n: f32,
 }
 
 /// Follows the object cycle by cycle (see the module docs).
@@ -116,6 +118,8 @@ pub struct Observation {
     pub closed: bool,
     /// Whether it rests where a tray can carry it (a tray exists).
     pub has_tray: bool,
+    /// The hand's total normal force on it (N).
+    pub grip_force_n: f32,
 }
 
 impl Tracker {
@@ -201,6 +205,11 @@ impl Tracker {
     pub fn update(&mut self, o: &Observation) {
         let s = &mut self.status;
         s.position_mm = (o.pose.translation * 1e3).to_array();
+        s.grip_force_n = if o.grip_force_n.is_finite() {
+            o.grip_force_n.max(0.0)
+        } else {
+            0.0
+        };
         s.on_support = o.contacts.support;
         s.held = o.contacts.hand_links >= 1
             && !o.contacts.support
@@ -308,6 +317,7 @@ mod tests {
             state,
             hand_alone: true,
             closed: true,
+            grip_force_n: 0.0,
             has_tray: true,
         }
     }

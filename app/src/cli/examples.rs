@@ -104,3 +104,9 @@ Examples:
   taskman experiment all --out report
   taskman experiment table3 --out t3 --operators 2 --seed 7
   taskman experiment fig12 --out drift --operators 10";
+
+/// `taskman pass-marks`.
+pub const PASS_MARKS: &str = "\
+Examples:
+  taskman pass-marks --out assets/training/pass_marks.json
+  taskman pass-marks --lesson standby --operators 3 --out marks.json";

@@ -15,6 +15,7 @@ pub mod hand_emulator;
 pub mod master;
 mod net;
 pub mod pair;
+pub mod pass_marks;
 mod progress;
 pub mod recognize;
 pub mod render;
@@ -77,6 +78,9 @@ pub enum Command {
     /// Run the paper's experiments (Table III, Table IV, Fig. 12) and write a report.
     #[command(after_help = examples::EXPERIMENT)]
     Experiment(experiment::Args),
+    /// Set the training pass marks from a panel of good synthetic operators.
+    #[command(after_help = examples::PASS_MARKS)]
+    PassMarks(pass_marks::Args),
 }
 
 /// Runs the parsed command line.
@@ -96,6 +100,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::GloveEmulator(a)) => glove_emulator::run(&a),
         Some(Command::Scenario(a)) => scenario::run(&a),
         Some(Command::Experiment(a)) => experiment::run(&a),
+        Some(Command::PassMarks(a)) => pass_marks::run(&a),
         None => window::run(&window::Args::default()),
     }
 }

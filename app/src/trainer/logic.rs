@@ -485,6 +485,7 @@ fn outcome_of(o: &ObjectStatus) -> ObjectOutcome {
         held: o.held,
         displacement: o.displacement,
         dropped: o.dropped,
+        grip_force_n: Some(o.grip_force_n),
     }
 }
 

@@ -9,12 +9,14 @@
 //! - [`output`]: where the commands go;
 //! - [`cycle_log`]: what the panels plot;
 //! - [`training`]: a lesson inside the logic step;
+//! - [`panel`]: pass marks from a panel of good synthetic operators;
 //! - [`store`]: the SQLite training history.
 
 pub mod cycle_log;
 pub mod input;
 pub mod logic;
 pub mod output;
+pub mod panel;
 pub mod source;
 pub mod store;
 pub mod training;

@@ -12,13 +12,13 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use handyman::training::AttemptScore;
+use handyman::training::{AttemptMetrics, AttemptScore, LessonMetrics};
 use rusqlite::{Connection, OptionalExtension, params};
 
 use crate::error::{Error, Result};
 
 /// The schema version this code writes and reads.
-pub const SCHEMA_VERSION: i64 = 1;
+pub const SCHEMA_VERSION: i64 = 2;
 
 const SCHEMA_V1: &str = "
 CREATE TABLE operators (
@@ -55,6 +55,22 @@ CREATE TABLE attempts (
 CREATE INDEX attempts_by_session ON attempts(session_id, prompt);
 ";
 
+/// Version 2: the operator metrics of each attempt (NULL where not measured, and in attempts
+/// stored by version 1).
+const SCHEMA_V2: &str = "
+ALTER TABLE attempts ADD COLUMN completion_s REAL;
+ALTER TABLE attempts ADD COLUMN glove_path REAL;
+ALTER TABLE attempts ADD COLUMN object_path REAL;
+ALTER TABLE attempts ADD COLUMN range REAL;
+ALTER TABLE attempts ADD COLUMN drops INTEGER;
+ALTER TABLE attempts ADD COLUMN peak_force_n REAL;
+ALTER TABLE attempts ADD COLUMN excessive_force_s REAL;
+ALTER TABLE attempts ADD COLUMN smoothness REAL;
+";
+
+/// The metric columns of `attempts`, in [`AttemptMetrics`] order.
+const METRIC_COLUMNS: &str = "completion_s, glove_path, object_path, range, drops, peak_force_n, excessive_force_s, smoothness";
+
 /// An operator (trainee).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Operator {
@@ -79,6 +95,8 @@ pub struct SessionSummary {
     pub attempts: i64,
     /// Mean attempt score so far (`None` before the first attempt).
     pub score: Option<f64>,
+    /// The session's operator metrics (its attempts' means; the score as `score`).
+    pub metrics: LessonMetrics,
 }
 
 /// One stored attempt.
@@ -161,6 +179,12 @@ impl Store {
             tx.pragma_update(None, "user_version", 1)?;
             tx.commit()?;
         }
+        if v < 2 {
+            let tx = self.conn.transaction()?;
+            tx.execute_batch(SCHEMA_V2)?;
+            tx.pragma_update(None, "user_version", 2)?;
+            tx.commit()?;
+        }
         Ok(())
     }
 
@@ -213,10 +237,15 @@ impl Store {
     pub fn record_attempt(&mut self, session: i64, prompt: usize, a: &AttemptScore) -> Result<()> {
         let tx = self.conn.transaction()?;
         let false_gestures: Vec<String> = a.false_gestures.iter().map(|g| g.code()).collect();
+        let m = &a.metrics;
         tx.execute(
-            "INSERT INTO attempts (session_id, prompt, target, recognized, time_s,
-                 false_detections, false_gestures, drift, steadiness, score, feedback, at)
-             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
+            &format!(
+                "INSERT INTO attempts (session_id, prompt, target, recognized, time_s,
+                     false_detections, false_gestures, drift, steadiness, score, feedback, at,
+                     {METRIC_COLUMNS})
+                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12,
+                     ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20)"
+            ),
             params![
                 session,
                 prompt as i64,
@@ -230,6 +259,14 @@ impl Store {
                 f64::from(a.score),
                 a.feedback.join(" | "),
                 now(),
+                m.completion_s,
+                f64::from(m.glove_path),
+                m.object_path_mm_deg.map(f64::from),
+                m.range.map(f64::from),
+                m.drops,
+                m.peak_force_n.map(f64::from),
+                m.excessive_force_s,
+                m.smoothness.map(f64::from),
             ],
         )?;
         let changed = tx.execute(
@@ -269,6 +306,40 @@ impl Store {
                 started: r.get(3)?,
                 attempts: r.get(4)?,
                 score: r.get(5)?,
+                metrics: LessonMetrics::default(),
+            })
+        })?;
+        let mut out = rows.collect::<rusqlite::Result<Vec<_>>>()?;
+        for s in &mut out {
+            let attempts = self.metrics(s.id)?;
+            s.metrics = LessonMetrics {
+                score: s.score.map(|v| v as f32),
+                ..LessonMetrics::of(&attempts)
+            };
+        }
+        Ok(out)
+    }
+
+    /// The operator metrics of `session`'s attempts, in prompt order (attempts stored before
+    /// the metrics were have none: they are left out).
+    pub fn metrics(&self, session: i64) -> Result<Vec<AttemptMetrics>> {
+        let mut st = self.conn.prepare(&format!(
+            "SELECT {METRIC_COLUMNS} FROM attempts
+             WHERE session_id = ?1 AND glove_path IS NOT NULL ORDER BY prompt, id"
+        ))?;
+        let f32_at = |r: &rusqlite::Row<'_>, i| -> rusqlite::Result<Option<f32>> {
+            Ok(r.get::<_, Option<f64>>(i)?.map(|v| v as f32))
+        };
+        let rows = st.query_map(params![session], |r| {
+            Ok(AttemptMetrics {
+                completion_s: r.get(0)?,
+                glove_path: f32_at(r, 1)?.unwrap_or(0.0),
+                object_path_mm_deg: f32_at(r, 2)?,
+                range: f32_at(r, 3)?,
+                drops: r.get(4)?,
+                peak_force_n: f32_at(r, 5)?,
+                excessive_force_s: r.get(6)?,
+                smoothness: f32_at(r, 7)?,
             })
         })?;
         Ok(rows.collect::<rusqlite::Result<Vec<_>>>()?)
@@ -312,7 +383,9 @@ impl Store {
         let mut st = self.conn.prepare(
             "SELECT o.name, s.id, s.lesson, s.source, s.started, a.prompt, a.target,
                     a.recognized, a.time_s, a.false_detections, a.false_gestures, a.drift,
-                    a.steadiness, a.score, a.feedback
+                    a.steadiness, a.score, a.feedback, a.completion_s, a.glove_path,
+                    a.object_path, a.range, a.drops, a.peak_force_n, a.excessive_force_s,
+                    a.smoothness
              FROM attempts a JOIN sessions s ON a.session_id = s.id
                  JOIN operators o ON s.operator_id = o.id
              WHERE ?1 IS NULL OR o.id = ?1
@@ -321,7 +394,8 @@ impl Store {
         let mut out = String::from(
             "operator,session,lesson,source,started_unix,prompt,target,recognized,\
              time_to_recognition_s,false_detections,false_gestures,drift,steadiness,score,\
-             feedback\n",
+             feedback,completion_s,glove_path,object_path_mm_deg,range,drops,peak_force_n,\
+             excessive_force_s,smoothness\n",
         );
         let mut n = 0;
         let mut rows = st.query(params![operator_id])?;
@@ -343,6 +417,15 @@ impl Store {
                 format!("{:.3}", r.get::<_, f64>(12)?),
                 format!("{:.2}", r.get::<_, f64>(13)?),
                 csv_field(&r.get::<_, String>(14)?),
+                optional(r.get(15)?),
+                optional(r.get(16)?),
+                optional(r.get(17)?),
+                optional(r.get(18)?),
+                r.get::<_, Option<i64>>(19)?
+                    .map_or(String::new(), |v| v.to_string()),
+                optional(r.get(20)?),
+                optional(r.get(21)?),
+                optional(r.get(22)?),
             ];
             out.push_str(&fields.join(","));
             out.push('\n');
@@ -351,6 +434,11 @@ impl Store {
         write_atomic(path, out.as_bytes())?;
         Ok(n)
     }
+}
+
+/// A measured value with three decimals, empty where it was not measured.
+fn optional(v: Option<f64>) -> String {
+    v.map_or(String::new(), |v| format!("{v:.3}"))
 }
 
 /// Quotes a CSV field when it needs it (RFC 4180).

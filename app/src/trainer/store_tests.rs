@@ -21,6 +21,7 @@ fn attempt(code: &str, score: f32, recognized: bool) -> AttemptScore {
         score,
         feedback: vec!["your index knuckle bent: that reads as X-translate, \"XT\"".into()],
         outcome: None,
+        metrics: Default::default(),
     }
 }
 
@@ -142,5 +143,70 @@ fn csv_export_is_atomic_and_quoted() {
     assert!(
         s.export_csv(None, &dir.path().join("missing/dir/x.csv"))
             .is_err()
+    );
+}
+
+#[test]
+fn a_version_1_history_gains_the_metrics_and_keeps_its_attempts() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("old.sqlite");
+    {
+        // A history as TaskMan wrote it before the metrics.
+        let c = Connection::open(&path).unwrap();
+        c.execute_batch(SCHEMA_V1).unwrap();
+        c.pragma_update(None, "user_version", 1).unwrap();
+        c.execute(
+            "INSERT INTO operators (name, created) VALUES ('Ada', 0)",
+            [],
+        )
+        .unwrap();
+        c.execute(
+            "INSERT INTO sessions (operator_id, lesson, source, started, attempts, score)
+             VALUES (1, 'grasps', 'synthetic', 0, 1, 80)",
+            [],
+        )
+        .unwrap();
+        c.execute(
+            "INSERT INTO attempts (session_id, prompt, target, recognized, time_s,
+                 false_detections, false_gestures, drift, steadiness, score, feedback, at)
+             VALUES (1, 0, 'GRASP3', 1, 1.0, 0, '', 0, 1, 80, '', 0)",
+            [],
+        )
+        .unwrap();
+    }
+    let mut s = Store::open(&path).unwrap();
+    assert_eq!(s.schema_version().unwrap(), 2);
+    assert_eq!(s.attempts(1).unwrap().len(), 1, "the old attempt is kept");
+    assert!(s.metrics(1).unwrap().is_empty(), "with no metrics to show");
+    let mut a = attempt("GRASP3", 90.0, true);
+    a.metrics = AttemptMetrics {
+        completion_s: Some(2.5),
+        glove_path: 3.0,
+        drops: Some(1),
+        peak_force_n: Some(12.0),
+        ..AttemptMetrics::default()
+    };
+    s.record_attempt(1, 1, &a).unwrap();
+    assert_eq!(s.metrics(1).unwrap(), vec![a.metrics]);
+    let progress = s.progress(1).unwrap();
+    assert_eq!(progress[0].metrics.completion_s, Some(2.5));
+    assert_eq!(progress[0].metrics.drops, Some(1));
+    assert_eq!(progress[0].metrics.score, Some(85.0));
+    let out = dir.path().join("h.csv");
+    s.export_csv(None, &out).unwrap();
+    let text = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].ends_with(
+        "completion_s,glove_path,object_path_mm_deg,range,drops,peak_force_n,excessive_force_s,smoothness"
+    ));
+    assert!(
+        lines[1].ends_with(",,,,,,,"),
+        "the old attempt: nothing measured: {}",
+        lines[1]
+    );
+    assert!(
+        lines[2].ends_with(",2.500,3.000,,,1,12.000,,"),
+        "{}",
+        lines[2]
     );
 }

@@ -13,6 +13,7 @@ pub mod input_panel;
 pub mod output_panel;
 pub mod panels;
 pub mod states;
+pub mod training_metrics;
 pub mod training_panel;
 pub mod viewport;
 

@@ -2,12 +2,12 @@
 //! animated reference hand, each attempt's score and feedback, the lesson score, the
 //! operator's progress chart from the history, and CSV export. Only queues commands.
 
-use egui_plot::{Line, Plot, PlotPoints, Points};
-use handyman::training::lessons;
+use handyman::training::{LessonMetrics, Metric, lessons};
 
 use crate::trainer::Trainer;
 use crate::ui::commands::{HistoryState, UiCommand};
 use crate::ui::panels;
+use crate::ui::training_metrics::{self, CHART_METRICS, marks_for};
 
 /// The panel's own fields.
 #[derive(Debug, Clone)]
@@ -20,6 +20,8 @@ pub struct TrainingUi {
     pub demonstrate: bool,
     /// Where CSV export writes.
     pub export_path: String,
+    /// What the progress chart follows.
+    pub chart_metric: Metric,
 }
 
 impl Default for TrainingUi {
@@ -29,6 +31,7 @@ impl Default for TrainingUi {
             lesson: 0,
             demonstrate: true,
             export_path: "training-history.csv".into(),
+            chart_metric: Metric::Score,
         }
     }
 }
@@ -212,6 +215,7 @@ pub fn show(
                 a.drift,
                 a.steadiness
             ));
+            ui.label(training_metrics::attempt_line(&a.metrics));
             for f in &a.feedback {
                 ui.label(format!("• {f}"));
             }
@@ -224,10 +228,17 @@ pub fn show(
                 ))
                 .strong(),
             );
+            let marks = marks_for(tr.hand()).and_then(|m| m.lesson(run.lesson().id));
+            if marks.is_none() {
+                ui.label(
+                    "No pass marks for this lesson on this hand (taskman pass-marks sets them).",
+                );
+            }
+            training_metrics::lesson_table(ui, &LessonMetrics::of_attempts(run.results()), marks);
         }
     }
     ui.separator();
-    progress_chart(ui, hist, &st.operator);
+    progress_chart(ui, tr, hist, st);
     ui.horizontal(|ui| {
         let l = ui.label("CSV");
         ui.add(egui::TextEdit::singleline(&mut st.export_path).desired_width(170.0))
@@ -265,33 +276,29 @@ pub fn progress_hint(typed: &str) -> String {
     }
 }
 
-/// The operator's lesson scores over their sessions (`typed`: the name in the Operator field).
-fn progress_chart(ui: &mut egui::Ui, hist: &HistoryState, typed: &str) {
+/// The operator's progress over their sessions: the chosen metric per session and its pass
+/// mark (the Operator field names whose progress is loaded).
+fn progress_chart(ui: &mut egui::Ui, tr: &Trainer, hist: &HistoryState, st: &mut TrainingUi) {
+    let typed = st.operator.as_str();
     let Some((_, name)) = hist.operator.as_ref().filter(|(_, n)| n == typed.trim()) else {
         ui.label(progress_hint(typed));
         return;
     };
-    let pts: Vec<[f64; 2]> = hist
-        .progress
-        .iter()
-        .enumerate()
-        .filter_map(|(i, s)| s.score.map(|v| [(i + 1) as f64, v]))
-        .collect();
-    ui.label(format!(
-        "Progress of {name}: {} sessions (lesson score per session)",
-        hist.progress.len()
-    ));
-    Plot::new("progress")
-        .height(120.0)
-        .allow_drag(false)
-        .allow_zoom(false)
-        .allow_scroll(false)
-        .include_y(0.0)
-        .include_y(100.0)
-        .include_x(0.5)
-        .include_x((pts.len().max(1)) as f64 + 0.5)
-        .show(ui, |plot| {
-            plot.line(Line::new("score", PlotPoints::from(pts.clone())).color(panels::P_COLOR));
-            plot.points(Points::new("sessions", PlotPoints::from(pts)).radius(3.0));
-        });
+    ui.horizontal(|ui| {
+        ui.label(format!(
+            "Progress of {name}: {} sessions,",
+            hist.progress.len()
+        ));
+        let label = ui.label("showing");
+        egui::ComboBox::from_id_salt("progress-metric")
+            .selected_text(st.chart_metric.label())
+            .show_ui(ui, |ui| {
+                for m in CHART_METRICS {
+                    ui.selectable_value(&mut st.chart_metric, m, m.label());
+                }
+            })
+            .response
+            .labelled_by(label.id);
+    });
+    training_metrics::progress_plot(ui, &hist.progress, st.chart_metric, marks_for(tr.hand()));
 }

@@ -8,12 +8,14 @@
 //! lessons with synthetic operators.
 
 pub mod lessons;
+pub mod metrics;
 pub mod outcome;
 pub mod runner;
 pub mod score;
 pub mod text;
 
 pub use lessons::{Lesson, Prompt};
+pub use metrics::{AttemptMetrics, LessonMetrics, Mark, Metric, PassMarks};
 pub use outcome::{ObjectOutcome, OutcomeVerdict};
 pub use runner::{AttemptConfig, LessonRun, overall_score};
 pub use score::{AttemptScore, ScoreConfig, mean_score, score_attempt, score_attempt_with};

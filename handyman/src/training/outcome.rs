@@ -18,6 +18,9 @@ pub struct ObjectOutcome {
     pub displacement: [f32; 6],
     /// Whether it is dropped (it left a grasp that held it, or lies out of reach).
     pub dropped: bool,
+    /// The hand's total normal force on it (N), where the slave side measures it.
+    #[serde(default)]
+    pub grip_force_n: Option<f32>,
 }
 
 impl ObjectOutcome {

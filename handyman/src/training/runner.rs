@@ -348,6 +348,7 @@ mod tests {
             held: true,
             displacement,
             dropped: false,
+            grip_force_n: None,
         }
     }
 
@@ -422,6 +423,7 @@ mod tests {
             held: false,
             displacement: [0.0; 6],
             dropped: true,
+            grip_force_n: None,
         };
         let s = run.observe_with(&report(1.64, None, grasp), Some(&lost));
         assert!(s.is_some_and(|s| s.outcome.is_some_and(|v| v.dropped && !v.achieved)));

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::recognizer::CycleReport;
 use crate::recognizer::table;
+use crate::training::metrics::{self, AttemptMetrics};
 use crate::training::outcome::{self, ObjectOutcome, OutcomeVerdict};
 use crate::training::text::{self, SENSOR_NAMES};
 use tasklib::gesture::{Dof, Gesture};
@@ -101,6 +102,10 @@ pub struct AttemptScore {
     /// recognition alone).
     #[serde(default)]
     pub outcome: Option<OutcomeVerdict>,
+    /// The operator metrics of the attempt (completion time, economy of motion, force, drops,
+    /// range, smoothness).
+    #[serde(default)]
+    pub metrics: AttemptMetrics,
 }
 
 /// Which sensors a–j belong to the target's pattern (moving them is intended).
@@ -391,6 +396,7 @@ pub fn score_attempt_with(
         score,
         feedback: Vec::new(),
         outcome: verdict,
+        metrics: metrics::measure(target, cycles, outcomes, start_t, first_hit),
     };
     let missing = expected.iter().copied().find(|g| {
         !cycles

@@ -218,6 +218,7 @@ fn held_at(xt: f32) -> Option<ObjectOutcome> {
         held: true,
         displacement,
         dropped: false,
+        grip_force_n: None,
     })
 }
 
@@ -226,6 +227,7 @@ fn loose() -> Option<ObjectOutcome> {
         held: false,
         displacement: [0.0; 6],
         dropped: false,
+        grip_force_n: None,
     })
 }
 
