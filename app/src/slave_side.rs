@@ -116,6 +116,14 @@ impl SlaveSide {
         report
     }
 
+    /// Switches what the slave executes at run time: the link then takes the frames of
+    /// `control` only, and the workcell ramps the hand from one path to the other
+    /// ([`Workcell::set_control`]).
+    pub fn set_control(&mut self, control: Control) {
+        self.link.set_joint(control == Control::Joint);
+        self.cell.set_control(control);
+    }
+
     /// The slave link.
     pub const fn link(&self) -> &SlaveLink {
         &self.link

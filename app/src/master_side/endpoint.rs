@@ -1,6 +1,6 @@
 //! Where the master's commands go: a slave in this process or behind a network link.
 
-use tasklib::link::{AckDatagram, MasterLinkStats};
+use tasklib::link::{AckDatagram, JOINT_ANGLES, MasterLinkStats};
 use tasklib::master::Master;
 use tasklib::wire::TaskCommand;
 
@@ -9,6 +9,10 @@ pub trait SlaveEndpoint {
     /// Sends this cycle's command at `now`; returns the payload bytes sent (0 when sending
     /// failed — nobody listening yet, no route — which the endpoint counts).
     fn send(&mut self, command: TaskCommand, now: f64) -> usize;
+
+    /// Sends this cycle's joint frame at `now` (joint space): the calibrated glove `angles`
+    /// (rad, CyberGlove order); returns the payload bytes sent.
+    fn send_joint(&mut self, angles: &[f32; JOINT_ANGLES], now: f64) -> usize;
 
     /// Appends the fresh acknowledgements that arrived by `now` (stale, duplicate and
     /// corrupt ones are dropped and counted in [`Self::stats`]).

@@ -95,10 +95,12 @@ impl InProcess {
     }
 }
 
-impl SlaveEndpoint for InProcess {
-    fn send(&mut self, command: TaskCommand, now: f64) -> usize {
-        let out = self.link.command(command, now);
+impl InProcess {
+    /// Hands this cycle's datagrams to the slave side and its replies back to the link;
+    /// returns the payload bytes.
+    fn deliver(&mut self, out: &tasklib::link::Outgoing, now: f64) -> usize {
         let t = self.tick(now);
+
         let mut bytes = 0;
         for d in out.iter() {
             bytes += d.len();
@@ -117,6 +119,18 @@ impl SlaveEndpoint for InProcess {
         }
         self.bytes_sent += bytes as u64;
         bytes
+    }
+}
+
+impl SlaveEndpoint for InProcess {
+    fn send(&mut self, command: TaskCommand, now: f64) -> usize {
+        let out = self.link.command(command, now);
+        self.deliver(&out, now)
+    }
+
+    fn send_joint(&mut self, angles: &[f32; tasklib::link::JOINT_ANGLES], now: f64) -> usize {
+        let out = self.link.joint(angles, now);
+        self.deliver(&out, now)
     }
 
     fn acks(&mut self, _now: f64, out: &mut Vec<AckDatagram>) {

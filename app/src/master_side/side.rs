@@ -35,6 +35,10 @@ pub struct MasterSide {
     last_dx: f32,
     commands: u64,
     recorder: Option<Recorder>,
+    /// What the master sends: task commands, or the glove's angles in joint frames.
+    control: workcell::Control,
+    /// The last glove sample's angles (repeated when resending in joint space).
+    last_angles: Option<[f32; tasklib::link::JOINT_ANGLES]>,
 }
 
 impl MasterSide {
@@ -48,6 +52,8 @@ impl MasterSide {
             last_dx: 0.0,
             commands: 0,
             recorder: None,
+            control: workcell::Control::Task,
+            last_angles: None,
         })
     }
 
@@ -60,6 +66,43 @@ impl MasterSide {
     /// The recorder, if recording.
     pub const fn recorder(&self) -> Option<&Recorder> {
         self.recorder.as_ref()
+    }
+
+    /// Switches what the master sends: in [`workcell::Control::Joint`] each batch of samples
+    /// sends the newest one's angles in a joint frame and nothing is recognized (the master
+    /// keeps its state); in task space, HandyMan's commands as before.
+    pub fn set_control(&mut self, control: workcell::Control) {
+        self.control = control;
+    }
+
+    /// What the master sends.
+    pub const fn control(&self) -> workcell::Control {
+        self.control
+    }
+
+    /// Joint space: the newest of `samples` goes out as a joint frame to `to` (and `mirror`).
+    fn push_joint(
+        &mut self,
+        samples: &[GloveSample],
+        now: f64,
+        to: &mut dyn SlaveEndpoint,
+        mirror: Option<&mut dyn SlaveEndpoint>,
+    ) -> Result<&[MasterCycle]> {
+        self.cycles.clear();
+        if let Some(r) = &self.recorder {
+            samples.iter().for_each(|s| r.glove(s, now, None));
+        }
+        if let Some(s) = samples.last() {
+            self.last_angles = Some(s.values);
+            to.send_joint(&s.values, now);
+            if let Some(m) = mirror {
+                m.send_joint(&s.values, now);
+                let mut ignored = Vec::new();
+                m.acks(now, &mut ignored);
+            }
+        }
+        self.take_acks(now, to);
+        Ok(&self.cycles)
     }
 
     /// Feeds one glove sample at `now` (the master's clock, s) — see [`Self::push_batch`].
@@ -88,6 +131,9 @@ impl MasterSide {
         to: &mut dyn SlaveEndpoint,
         mirror: Option<&mut dyn SlaveEndpoint>,
     ) -> Result<&[MasterCycle]> {
+        if self.control == workcell::Control::Joint {
+            return self.push_joint(samples, now, to, mirror);
+        }
         self.cycles.clear();
         self.reports.clear();
         let mut fed = Ok(());
@@ -138,6 +184,19 @@ impl MasterSide {
         to: &mut dyn SlaveEndpoint,
         mirror: Option<&mut dyn SlaveEndpoint>,
     ) -> usize {
+        if self.control == workcell::Control::Joint {
+            let Some(a) = self.last_angles else {
+                return 0;
+            };
+            let bytes = to.send_joint(&a, now);
+            if let Some(m) = mirror {
+                m.send_joint(&a, now);
+                let mut ignored = Vec::new();
+                m.acks(now, &mut ignored);
+            }
+            self.take_acks(now, to);
+            return bytes;
+        }
         let command = self.pipeline.master_mut().command(self.last_dx);
         self.commands += 1;
         let bytes = to.send(command, now);

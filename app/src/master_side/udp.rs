@@ -119,20 +119,15 @@ impl UdpSlave {
     }
 }
 
-impl UdpSlave {
-    /// Sends this cycle's joint frame (`taskman master --control joint`): the calibrated
-    /// glove `angles` (rad, CyberGlove order), and a hello when one is due; returns the bytes
-    /// sent.
-    pub fn send_joint(&mut self, angles: &[f32; tasklib::link::JOINT_ANGLES], now: f64) -> usize {
+impl SlaveEndpoint for UdpSlave {
+    fn send_joint(&mut self, angles: &[f32; tasklib::link::JOINT_ANGLES], now: f64) -> usize {
         let out = self.link.joint(angles, now);
         if let Some(r) = &self.recorder {
             out.iter().for_each(|d| r.wire(now, d));
         }
         out.iter().map(|d| self.transmit(d)).sum()
     }
-}
 
-impl SlaveEndpoint for UdpSlave {
     fn send(&mut self, command: TaskCommand, now: f64) -> usize {
         let out = self.link.command(command, now);
         if let Some(r) = &self.recorder {

@@ -22,6 +22,7 @@ use super::training::Training;
 use crate::error::{Error, Result};
 use crate::master_side::{MasterSide, UdpSlave};
 
+mod control;
 mod recording;
 mod view;
 

@@ -21,6 +21,8 @@ pub enum UiCommand {
     ConnectRemote(String),
     /// Back to the local simulated hand only.
     LocalOnly,
+    /// Execute task space (TaskMan) or joint space (the glove's angles mapped directly).
+    SetControl(workcell::Control),
     /// The synthetic operator on request (gesture picker), seeded.
     UseSynthetic(u64),
     /// Replay a trace file (any supported format) or a session recording (`.mcap`: its glove
@@ -240,6 +242,7 @@ pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Resu
                 tr.set_remote(Some(a))?;
             }
             UiCommand::LocalOnly => tr.set_remote(None)?,
+            UiCommand::SetControl(c) => tr.set_control(*c),
             UiCommand::UseSynthetic(_)
             | UiCommand::OpenReplay(_)
             | UiCommand::OpenGlove(_)

@@ -1,6 +1,9 @@
 //! The Output panel: where the slave's commands go — the local simulated hand only, or also
 //! a remote slave over UDP (`taskman slave` beside a real hand), the local hand then being its
-//! mirror — switchable at run time, with the link's health.
+//! mirror — switchable at run time, with the link's health; and what the slave executes:
+//! task space or joint space (the paper's baseline), switchable at run time (the hand ramps).
+
+use workcell::Control;
 
 use crate::trainer::Trainer;
 
@@ -27,6 +30,34 @@ impl Default for OutputUi {
 /// Draws the panel; switches are queued as [`UiCommand::ConnectRemote`] /
 /// [`UiCommand::LocalOnly`].
 pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut OutputUi, out: &mut Vec<UiCommand>) {
+    let control = tr.control();
+    ui.horizontal(|ui| {
+        ui.label("Control");
+        for (c, label, hover) in [
+            (
+                Control::Task,
+                "Task space",
+                "TaskMan: the recognized tasks, executed by the adapter",
+            ),
+            (
+                Control::Joint,
+                "Joint space",
+                "The paper's baseline: the glove's joint angles mapped directly onto the hand",
+            ),
+        ] {
+            if ui
+                .selectable_label(control == c, label)
+                .on_hover_text(hover)
+                .clicked()
+                && control != c
+            {
+                out.push(UiCommand::SetControl(c));
+            }
+        }
+        if tr.output_ramping() {
+            ui.label("ramping");
+        }
+    });
     match tr.remote() {
         None => {
             ui.label("Output: local simulated hand");

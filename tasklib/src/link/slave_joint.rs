@@ -49,7 +49,15 @@ impl SlaveLink {
         SlaveEvent::JointApplied { seq }
     }
 
-    /// Whether the slave executes joint space ([`SlaveLinkConfig::joint`]).
+    /// Switches what the slave takes: joint frames (`true`) or task commands. The session,
+    /// sequence and hold carry on; a frame waiting for the rate limit is dropped.
+    pub fn set_joint(&mut self, joint: bool) {
+        self.joint = joint;
+        self.deferred = None;
+        self.deferred_joint = None;
+    }
+
+    /// Whether the slave executes joint space ([`super::SlaveLinkConfig::joint`]).
     pub const fn joint(&self) -> bool {
         self.joint
     }
