@@ -2,7 +2,7 @@
 //! synthetic operators, in task space and joint space. The CLI is `cli::experiment`; this is
 //! the logic, one file per part:
 //!
-//! - [`classify`]: Table III's classes (success, no movement, false movement, drop), shared
+//! - [`classify`](mod@classify): Table III's classes (success, no movement, false movement, drop), shared
 //!   with the end-to-end test;
 //! - [`task`] and [`joint`]: one attempt in task space (the whole chain) and in joint space
 //!   (the paper's direct mapping of glove joints to robot joints);
