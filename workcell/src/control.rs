@@ -51,6 +51,18 @@ impl std::fmt::Display for Control {
     }
 }
 
+/// Glove channels of the index finger's MCP and PIP flexion (CyberGlove order).
+pub(crate) const INDEX_FLEXION: [usize; 2] = [4, 5];
+/// Mean index flexion (rad) from which the operator is taken to grasp in joint space (the
+/// open hand holds ~0.1, a precision grasp ~0.7, a formation keeps the index straight).
+pub const GRIP_FLEXION: f32 = 0.4;
+/// How far (rad) the index may open from its tightest flexion in a grasp before the grasp
+/// ends: an operator opening the glove releases the object, which is then no drop.
+pub const RELEASE_OPENING: f32 = 0.15;
+/// Cycles at least two hand links must touch the object, the glove closed, before the tray
+/// drops away from it (0.2 s: the fingers settle on it first).
+pub const SETTLE_CYCLES: u32 = 20;
+
 /// A ramp moves a joint through its whole range in no fewer control cycles than this (0.5 s).
 pub const RAMP_CYCLES: f32 = 50.0;
 /// The largest step per cycle (rad or m) of a joint whose range is not finite.

@@ -6,21 +6,9 @@ use tasklib::adapter::{CycleReport, GLOVE_ANGLES, TaskInput};
 use tasklib::state::SlaveState;
 
 use super::{Hand, PLACE_CYCLES, Workcell};
-use crate::control::Control;
+use crate::control::{Control, GRIP_FLEXION, INDEX_FLEXION, RELEASE_OPENING, SETTLE_CYCLES};
 use crate::error::{Error, Result};
 use crate::recovery::Recovery;
-
-/// Glove channels of the index finger's MCP and PIP flexion (CyberGlove order).
-const INDEX_FLEXION: [usize; 2] = [4, 5];
-/// Mean index flexion (rad) from which the operator is taken to grasp in joint space (the
-/// open hand holds ~0.1, a precision grasp ~0.7, a formation keeps the index straight).
-pub const GRIP_FLEXION: f32 = 0.4;
-/// How far (rad) the index may open from its tightest flexion in a grasp before the grasp
-/// ends: an operator opening the glove releases the object, which is then no drop.
-pub const RELEASE_OPENING: f32 = 0.15;
-/// Cycles at least two hand links must touch the object, the glove closed, before the tray
-/// drops away from it (0.2 s: the fingers settle on it first).
-pub const SETTLE_CYCLES: u32 = 20;
 
 impl Workcell {
     /// What the slave executes now.
@@ -65,13 +53,13 @@ impl Workcell {
 
     /// One joint-space control cycle: `angles`, the calibrated glove's joint angles (rad,
     /// `handyman::glove::sample::Sensor` order), drive the hand through the adapter's direct
-    /// map. The operator grasps while the glove's index is flexed past [`GRIP_FLEXION`]: the
+    /// map. The operator grasps while the glove's index is flexed past [`crate::control::GRIP_FLEXION`]: the
     /// object is re-placed at its grasp site if lost when such a grasp begins, the tray drops
-    /// away once the fingers have touched it for [`SETTLE_CYCLES`] (and comes back up under it at a
+    /// away once the fingers have touched it for [`crate::control::SETTLE_CYCLES`] (and comes back up under it at a
     /// release), and the tracker measures
     /// holds and drops as for a task-space grasp. Refused with [`Error::WrongControl`] unless
     /// the control is [`Control::Joint`]. The grasp ends when the glove opens by
-    /// [`RELEASE_OPENING`] from its tightest: an object that falls then is released, one that
+    /// [`crate::control::RELEASE_OPENING`] from its tightest: an object that falls then is released, one that
     /// falls while the glove stays closed is dropped.
     pub fn joint_cycle(&mut self, angles: &[f32; GLOVE_ANGLES]) -> Result<CycleReport> {
         self.expect_control(Control::Joint)?;
