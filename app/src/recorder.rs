@@ -17,8 +17,8 @@ use recording::messages::{
     Color, KeyValue, Pose as FoxPose, Primitive, Quaternion, SceneEntity, Time, Vector3,
 };
 use recording::{
-    Contact, CycleMsg, Direction, FrameTransform, GloveMsg, JointStateMsg, LinkStatsMsg, ObjectMsg,
-    PhaseMsg, SceneUpdate, StateMsg, Topic, TrainingMsg, WireFrame, Writer,
+    Contact, CycleMsg, Direction, FrameTransform, GloveMsg, LinkStatsMsg, ObjectMsg, PhaseMsg,
+    SceneUpdate, StateMsg, Topic, TrainingMsg, WireFrame, Writer,
 };
 use tasklib::link::MasterLinkStats;
 
@@ -28,6 +28,10 @@ pub mod replay;
 
 /// Link statistics are written once per this many seconds of the session's clock.
 const STATS_PERIOD_S: f64 = 1.0;
+
+/// The hand's contacts are read again after this many seconds (the engine's contact query
+/// walks every contact pair: at 100 Hz it was most of the recording's cost).
+const CONTACTS_PERIOD_S: f64 = 0.1;
 
 /// Nominal size of the recorded object's shape in Foxglove's scene (m): the built-in hand's
 /// 5 cm cube or sphere (the pose is measured; the size is only for the picture).
@@ -52,6 +56,10 @@ struct Inner {
     /// The object's shape as last written (held, dropped) and when it is due again.
     scene: Option<(bool, bool)>,
     next_scene: f64,
+    /// The joints' names (read once per hand), the links in contact and when they are due.
+    joint_names: Vec<String>,
+    contacts: Vec<Contact>,
+    next_contacts: f64,
     messages: u64,
     bytes: u64,
 }
@@ -110,6 +118,9 @@ impl Recorder {
                 next_slave_stats: 0.0,
                 scene: None,
                 next_scene: 0.0,
+                joint_names: Vec::new(),
+                contacts: Vec::new(),
+                next_contacts: 0.0,
                 messages: 0,
                 bytes: 0,
             })),
@@ -246,41 +257,57 @@ impl Recorder {
         let cell = side.cell();
         if let Some(sim) = cell.sim() {
             let joints = sim.dof_info();
-            let name: Vec<String> = joints.iter().map(|j| j.name.clone()).collect();
+            if g.joint_names.len() != joints.len()
+                || g.joint_names.iter().zip(joints).any(|(n, j)| *n != j.name)
+            {
+                g.joint_names = joints.iter().map(|j| j.name.clone()).collect();
+            }
             let (mut pos, mut stiff) = (Vec::new(), Vec::new());
             for i in 0..joints.len() {
                 let c = sim.impedance(i);
                 pos.push(c.map_or(0.0, |c| c.target));
                 stiff.push(c.map_or(0.0, |c| c.stiffness));
             }
-            let targets = JointStateMsg {
+            // Out of the lock's state while the messages borrow them.
+            let names = std::mem::take(&mut g.joint_names);
+            let targets = JointStateRef {
                 t,
-                name: name.clone(),
-                position: pos,
-                velocity: Vec::new(),
-                effort: stiff,
+                name: &names,
+                position: &pos,
+                velocity: &[],
+                effort: &stiff,
             };
             g.write(Topic::JointTargets, t, &targets);
             let states = sim.joint_states();
-            let m = JointStateMsg {
+            let (p, v, e): (Vec<f32>, Vec<f32>, Vec<f32>) = (
+                states.iter().map(|s| s.position).collect(),
+                states.iter().map(|s| s.velocity).collect(),
+                states.iter().map(|s| s.effort).collect(),
+            );
+            let m = JointStateRef {
                 t,
-                name,
-                position: states.iter().map(|s| s.position).collect(),
-                velocity: states.iter().map(|s| s.velocity).collect(),
-                effort: states.iter().map(|s| s.effort).collect(),
+                name: &names,
+                position: &p,
+                velocity: &v,
+                effort: &e,
             };
             g.write(Topic::JointStates, t, &m);
+            g.joint_names = names;
             if let (Some(o), Some(pose)) = (cell.object(), cell.object_pose()) {
-                let contacts = sim
-                    .link_contacts()
-                    .into_iter()
-                    .filter(|c| c.in_contact)
-                    .map(|c| Contact {
-                        link: c.link,
-                        in_contact: c.in_contact,
-                        normal_force: c.normal_force,
-                    })
-                    .collect();
+                if t >= g.next_contacts {
+                    g.next_contacts = t + CONTACTS_PERIOD_S;
+                    g.contacts = sim
+                        .link_contacts()
+                        .into_iter()
+                        .filter(|c| c.in_contact)
+                        .map(|c| Contact {
+                            link: c.link,
+                            in_contact: c.in_contact,
+                            normal_force: c.normal_force,
+                        })
+                        .collect();
+                }
+                let contacts = g.contacts.clone();
                 let m = ObjectMsg {
                     t,
                     position_mm: o.position_mm,
@@ -360,6 +387,16 @@ impl Recorder {
             None => Ok(()),
         }
     }
+}
+
+/// [`recording::JointStateMsg`] borrowing its fields (the names are the same every cycle).
+#[derive(serde::Serialize)]
+struct JointStateRef<'a> {
+    t: f64,
+    name: &'a [String],
+    position: &'a [f32],
+    velocity: &'a [f32],
+    effort: &'a [f32],
 }
 
 /// A datagram's direction (header bit 0) and sequence number: a command's own, an ack's last

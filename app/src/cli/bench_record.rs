@@ -1,7 +1,8 @@
 //! `taskman bench record`: what recording costs. The synthetic operator's session runs in
-//! process twice in one run — without a recorder and with one writing to a temporary MCAP file
-//! — and each glove sample's cycle (the master side's push, the slave's control cycles due by
-//! then) is timed; the medians are compared, and the file's size per minute of session given.
+//! process twice at once, in lockstep — without a recorder and with one writing to a
+//! temporary MCAP file — and each glove sample's cycle (the master side's push, the slave's
+//! control cycles due by then) is timed; the medians are compared, and the file's size per
+//! minute of session given.
 
 use std::time::Instant;
 
@@ -54,22 +55,34 @@ pub struct RecordBench {
     pub bytes_per_minute: f64,
 }
 
-/// Each sample's cycle time (s) over the session, recording into `recorder` if given.
-fn run(args: &Args, recorder: Option<Recorder>) -> anyhow::Result<(Vec<f64>, f64)> {
-    let trace = session_trace(&args.script, args.seed, 100.0)?;
-    let mut side = InProcess::new(Workcell::new(args.hand.workcell())?);
-    let mut master = MasterSide::new(HandymanConfig::default())?;
-    side.set_recorder(recorder.clone());
-    master.set_recorder(recorder);
-    let mut times = Vec::with_capacity(trace.samples.len());
-    for s in &trace.samples {
-        let started = Instant::now();
-        master.push(s, s.t, &mut side, None)?;
-        side.advance_to(s.t, usize::MAX);
-        times.push(started.elapsed().as_secs_f64());
+/// One session's master and slave sides, recording into `recorder` if given.
+struct Run {
+    side: InProcess,
+    master: MasterSide,
+    times: Vec<f64>,
+}
+
+impl Run {
+    fn new(args: &Args, recorder: Option<&Recorder>) -> anyhow::Result<Self> {
+        let mut side = InProcess::new(Workcell::new(args.hand.workcell())?);
+        let mut master = MasterSide::new(HandymanConfig::default())?;
+        side.set_recorder(recorder.cloned());
+        master.set_recorder(recorder.cloned());
+        Ok(Self {
+            side,
+            master,
+            times: Vec::new(),
+        })
     }
-    let span = trace.samples.last().map_or(0.0, |s| s.t);
-    Ok((times, span))
+
+    /// One glove sample's cycle: the master side's push, the control cycles due by then.
+    fn cycle(&mut self, s: &handyman::GloveSample) -> anyhow::Result<()> {
+        let started = Instant::now();
+        self.master.push(s, s.t, &mut self.side, None)?;
+        self.side.advance_to(s.t, usize::MAX);
+        self.times.push(started.elapsed().as_secs_f64());
+        Ok(())
+    }
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -77,21 +90,33 @@ fn median(v: &mut [f64]) -> f64 {
     v.get(v.len() / 2).copied().unwrap_or(0.0)
 }
 
-/// Runs the benchmark.
+/// Runs the benchmark: the two sessions advance in lockstep, sample by sample (which of the
+/// two goes first alternates), so a busy machine slows both alike.
 pub fn bench(args: &Args) -> anyhow::Result<RecordBench> {
     let dir = tempfile_dir()?;
     let path = dir.join("bench.mcap");
-    let (mut plain, _) = run(args, None)?;
+    let trace = session_trace(&args.script, args.seed, 100.0)?;
     let recorder = Recorder::create(&path, 0, &[("command", "bench record".into())])?;
-    let (mut rec, span) = run(args, Some(recorder.clone()))?;
+    let mut plain = Run::new(args, None)?;
+    let mut rec = Run::new(args, Some(&recorder))?;
+    for (i, s) in trace.samples.iter().enumerate() {
+        if i % 2 == 0 {
+            plain.cycle(s)?;
+            rec.cycle(s)?;
+        } else {
+            rec.cycle(s)?;
+            plain.cycle(s)?;
+        }
+    }
     recorder.finish()?;
+    let span = trace.samples.last().map_or(0.0, |s| s.t);
     let (messages, _) = recorder.written();
     let file_bytes = std::fs::metadata(&path)?.len();
     let _ = std::fs::remove_dir_all(&dir);
-    let (p, r) = (median(&mut plain) * 1e6, median(&mut rec) * 1e6);
+    let (p, r) = (median(&mut plain.times) * 1e6, median(&mut rec.times) * 1e6);
     Ok(RecordBench {
         hand: args.hand.hand.clone(),
-        cycles: plain.len(),
+        cycles: plain.times.len(),
         median_us_plain: p,
         median_us_recording: r,
         overhead_us: r - p,

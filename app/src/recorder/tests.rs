@@ -1,6 +1,6 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use recording::{Reader, Topic, WireFrame};
+use recording::{JointStateMsg, Reader, Topic, WireFrame};
 use workcell::{Workcell, WorkcellConfig};
 
 use super::replay::Replay;
