@@ -16,6 +16,11 @@ fn datagram_headers_give_direction_and_sequence() {
     // An ack: direction bit set, state byte, last seq 9.
     let ack = [0xAB, 4, 9, 0, 0, 0];
     assert_eq!(frame_header(&ack), (Direction::SlaveToMaster, 9));
+    // A joint-space frame (class 0xC) carries its sequence where a command does.
+    assert_eq!(
+        frame_header(&[0xCA, 5, 1, 0, 0, 9]),
+        (Direction::MasterToSlave, 261)
+    );
     // A hello: handshake class, no sequence.
     assert_eq!(
         frame_header(&[0xBA, 1, 2, 3, 4, 5]),
