@@ -216,7 +216,8 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut InputUi, cmds: &mut Vec<Ui
                     cmds.push(UiCommand::ReplaySpeed(speed));
                 }
             });
-            let mut pos = r.position();
+            // The slider runs from the first sample (a recording's times need not start at 0).
+            let mut pos = r.position() - r.span().0;
             if ui
                 .add(egui::Slider::new(&mut pos, 0.0..=r.duration().max(0.01)).text("s"))
                 .changed()
