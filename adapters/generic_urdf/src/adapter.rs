@@ -339,8 +339,9 @@ fn refuse_unplaced(support: &mut [TaskSupport], analysis: &HandAnalysis, mode: F
         .collect();
     let reason = format!(
         "the grasp search found no pose where the {} fingers {} press at each other across an \
-         object (at least {:.0} % of a finger's length wide) as they close, with the palm and \
-         every other phalanx clear of it",
+         object (at least {:.0} % of a finger's length wide) as they close, each of them \
+         reaching it before the end of its range, with the palm and every other phalanx clear \
+         of it",
         mode.fingers(),
         names.join(", "),
         site::MIN_GAP_SHARE * 100.0

@@ -540,3 +540,39 @@ fn ability_hand_closes_every_finger_into_its_range_and_grasps_in_every_mode_in_o
         assert_eq!(replaced, [0, 0, 1, 0, 1, 0, 1, 0], "{rel}");
     }
 }
+
+/// The Schunk SVH left hand's 5-finger grasp search used to place the box where the tips met
+/// it on average only: the little finger closed past the box's edge, so the approach never
+/// ended ("approach, 0 of 5 fingers touching"). Each assigned finger must reach the object
+/// it is placed for: on both hands every finger touches the box and the first grasp holds.
+#[test]
+fn svh_five_finger_approach_ends_with_every_finger_on_the_box_on_both_hands() {
+    let Some(dir) = corpus_dir() else {
+        return skip();
+    };
+    for rel in [
+        "schunk_svh_hand/schunk_svh_hand_right.urdf",
+        "schunk_svh_hand/schunk_svh_hand_left.urdf",
+    ] {
+        let (model, _) = load(&dir, rel);
+        let cell = workcell::Workcell::with_model(
+            model,
+            workcell::WorkcellConfig {
+                hand: dir.join(rel).to_string_lossy().into_owned(),
+                mode: FingerMode::Five,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let steps = [taskman::scenario::TaskStep {
+            task: tasklib::Gesture::Grasp(tasklib::gesture::GraspKind::Five),
+            amount: 0.0,
+        }];
+        let results =
+            taskman::scenario::run_steps(&mut taskman::scenario::DirectSlave::new(cell), &steps);
+        let note = results[0].note.clone().unwrap_or_default();
+        println!("{rel}: GRASP5 success {} note {note:?}", results[0].success);
+        assert!(!note.contains("approach"), "{rel}: {note}");
+        assert!(results[0].success && !results[0].dropped, "{rel}: {note}");
+    }
+}

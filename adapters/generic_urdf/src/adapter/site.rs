@@ -12,7 +12,9 @@
 //! grasp starts is safe. The object must also stay clear of every other link — the palm, the
 //! fingers' inner phalanges, the fingers left at rest — both where the tips meet it and on the
 //! way there ([`Clearance`]): an object wedged against a palm or a proximal phalanx is held
-//! there, and the fingertips cannot move it.
+//! there, and the fingertips cannot move it. Every assigned finger must also reach the object
+//! as it closes on ([`reached`]): the tips meet it on average, and a finger off to the side
+//! of the others can close past its edge.
 
 use engine::clearance::HandShapes;
 use engine::kinematics::{expand_dofs, forward_kinematics};
@@ -44,6 +46,9 @@ pub(super) const DS: f32 = 0.02;
 const CLEARANCE: f32 = 0.002;
 /// Points checked along the approach, from open to where the tips meet the object.
 const APPROACH_STEPS: usize = 4;
+/// Points checked from where the tips meet the object to the fingers' closed pose, for
+/// every finger reaching it ([`reached`]).
+const REACH_STEPS: usize = 8;
 
 /// At most this many candidates (best pressing first) are tested for clearance before the
 /// search gives up on a kind of grasp.
@@ -82,29 +87,53 @@ impl Clearance<'_> {
         assigned: &[usize],
         touch: Touch,
     ) -> Vec<usize> {
-        let poses = forward_kinematics(self.model, &expand_dofs(self.model, q), Pose::IDENTITY);
-        let allowed = match touch {
-            Touch::Fingertips => self.tips,
-            Touch::Fingers => self.links,
-        };
         let skip: Vec<usize> = assigned
             .iter()
-            .filter_map(|&f| allowed.get(f))
+            .filter_map(|&f| self.allowed(touch).get(f))
             .flatten()
             .copied()
             .collect();
+        self.overlapping(q, site, &skip)
+    }
+
+    /// Per finger, the links `touch` lets touch the object.
+    fn allowed(&self, touch: Touch) -> &[Vec<usize>] {
+        match touch {
+            Touch::Fingertips => self.tips,
+            Touch::Fingers => self.links,
+        }
+    }
+
+    /// The links other than `skip` that overlap the object of `site` at the model DoF values
+    /// `q` (within [`CLEARANCE`]).
+    fn overlapping(&self, q: &[f32], site: &GraspSite, skip: &[usize]) -> Vec<usize> {
+        let poses = forward_kinematics(self.model, &expand_dofs(self.model, q), Pose::IDENTITY);
         if site.round {
             return self.shapes.overlapping_ball(
                 &poses,
                 Vec3::from_array(site.centre),
                 site.width / 2.0,
                 CLEARANCE,
-                &skip,
+                skip,
             );
         }
         let half = Vec3::splat(site.width / 2.0);
         self.shapes
-            .overlapping(&poses, site.pose(), half, CLEARANCE, &skip)
+            .overlapping(&poses, site.pose(), half, CLEARANCE, skip)
+    }
+
+    /// Which of the `assigned` fingers touch the object of `site` at `q` with a link `touch`
+    /// allows.
+    fn reaching(&self, q: &[f32], site: &GraspSite, assigned: &[usize], touch: Touch) -> Vec<bool> {
+        let near = self.overlapping(q, site, &[]);
+        assigned
+            .iter()
+            .map(|&f| {
+                self.allowed(touch)
+                    .get(f)
+                    .is_some_and(|links| links.iter().any(|l| near.contains(l)))
+            })
+            .collect()
     }
 }
 
@@ -306,7 +335,8 @@ pub(super) fn pick(
 }
 
 /// Whether no link but those `touch` allows comes near `found`'s object while the fingers
-/// close from open (at the preshape) to where the tips meet it (closure `s`).
+/// close from open (at the preshape) to where the tips meet it (closure `s`), and every
+/// assigned finger reaches it with such a link by the end of its closing range ([`reached`]).
 pub(super) fn approach_is_clear(
     q: &mut [f32],
     ctl: &[&FingerCtl],
@@ -322,7 +352,37 @@ pub(super) fn approach_is_clear(
         clearance
             .touching(q, &found.site, assigned, touch)
             .is_empty()
-    })
+    }) && reached(q, ctl, found, s, assigned, clearance, touch)
+}
+
+/// Whether each of the `assigned` fingers, closing on from where the tips meet `found`'s
+/// object (closure `s`) to the end of its range, touches the object with a link `touch`
+/// allows. The tips meet it on average; a finger far to the side of the others (the little
+/// finger of a wide hand) can close past the object's edge and never touch it, and the
+/// grasp then never holds.
+pub(super) fn reached(
+    q: &mut [f32],
+    ctl: &[&FingerCtl],
+    found: &Found,
+    s: [f32; 2],
+    assigned: &[usize],
+    clearance: &Clearance<'_>,
+    touch: Touch,
+) -> bool {
+    let mut reached = vec![false; assigned.len()];
+    for u in 0..=REACH_STEPS {
+        let share = u as f32 / REACH_STEPS as f32;
+        let at = s.map(|s| s + share * (1.0 - s));
+        pose(q, ctl, &found.preshape, at[0], at[1]);
+        let now = clearance.reaching(q, &found.site, assigned, touch);
+        for (r, n) in reached.iter_mut().zip(now) {
+            *r |= n;
+        }
+        if reached.iter().all(|r| *r) {
+            return true;
+        }
+    }
+    false
 }
 
 /// Whether the open fingertips stay out of the object while the thumb's free DoF move from
