@@ -13,6 +13,7 @@ use std::sync::{Arc, Mutex, MutexGuard};
 
 use handyman::GloveSample;
 use handyman::recognizer::CycleReport;
+use handyman::training::AttemptMetrics;
 use recording::messages::{
     Color, KeyValue, Pose as FoxPose, Primitive, Quaternion, SceneEntity, Time, Vector3,
 };
@@ -225,15 +226,23 @@ impl Recorder {
         g.write(Topic::LinkStats, t, &m);
     }
 
-    /// A training prompt (`score` None) or an attempt's score.
-    pub fn training(&self, t: f64, lesson: &str, gesture: &str, score: Option<f32>, text: &str) {
+    /// A training prompt (`score` None) or an attempt's score with its operator `metrics`.
+    pub fn training(
+        &self,
+        t: f64,
+        lesson: &str,
+        gesture: &str,
+        score: Option<(f32, &AttemptMetrics)>,
+        text: &str,
+    ) {
         let m = TrainingMsg {
             t,
             kind: if score.is_some() { "score" } else { "prompt" }.into(),
             lesson: lesson.into(),
             gesture: gesture.into(),
-            score,
+            score: score.map(|s| s.0),
             text: text.into(),
+            metrics: score.map(|s| *s.1),
         };
         self.lock().write(Topic::Training, t, &m);
     }

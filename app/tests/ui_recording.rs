@@ -76,3 +76,54 @@ fn the_record_button_records_the_session_and_the_file_replays_in_the_window() {
         "paused: no samples, no cycles"
     );
 }
+
+#[test]
+fn a_recorded_lesson_holds_each_prompt_and_each_score_with_its_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("lesson.mcap");
+    let app = TrainerApp::new(Trainer::new(TrainerConfig::default()).unwrap(), false)
+        .with_history(dir.path().join("history.sqlite"));
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 720.0))
+        .build_ui_state(|ui, app: &mut TrainerApp| app.show(ui), app);
+    h.state_mut().send(UiCommand::StartRecording(path.clone()));
+    h.state_mut().logic_step(0.05);
+    h.state_mut().send(UiCommand::StartLesson {
+        lesson: "standby".into(),
+        operator: "trainee".into(),
+        demonstrate: true,
+    });
+    for _ in 0..400 {
+        h.state_mut().logic_step(0.05);
+        if h.state()
+            .trainer()
+            .training()
+            .is_some_and(|t| t.is_finished())
+        {
+            break;
+        }
+    }
+    h.state_mut().logic_step(0.05);
+    h.state_mut().send(UiCommand::StopRecording);
+    h.state_mut().logic_step(0.05);
+    let r = Reader::open(&path).unwrap();
+    let msgs: Vec<(u64, recording::TrainingMsg)> = r.decode(Topic::Training).unwrap();
+    assert!(
+        msgs.iter()
+            .any(|(_, m)| m.kind == "prompt" && m.gesture == "STANDBY")
+    );
+    let scores: Vec<_> = msgs.iter().filter(|(_, m)| m.kind == "score").collect();
+    assert_eq!(scores.len(), 1, "the lesson's one attempt");
+    let m = &scores[0].1;
+    let metrics = m.metrics.expect("a score carries its metrics");
+    assert!(m.score.is_some_and(|s| s > 50.0), "{m:?}");
+    assert!(
+        metrics.completion_s.is_some() && metrics.glove_path > 0.0,
+        "{metrics:?}"
+    );
+    assert_eq!(metrics.drops, Some(0), "the simulation measured the object");
+    assert!(
+        dir.path().join("history.sqlite").exists(),
+        "the lesson's history is the test's own"
+    );
+}

@@ -335,4 +335,7 @@ pub struct TrainingMsg {
     pub score: Option<f32>,
     /// The text shown.
     pub text: String,
+    /// The attempt's operator metrics, for a score.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub metrics: Option<handyman::training::AttemptMetrics>,
 }

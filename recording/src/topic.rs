@@ -178,6 +178,19 @@ impl Topic {
                 ("gesture", string()),
                 ("score", num()),
                 ("text", string()),
+                (
+                    "metrics",
+                    object(&[
+                        ("completion_s", maybe_num()),
+                        ("glove_path", num()),
+                        ("object_path_mm_deg", maybe_num()),
+                        ("range", maybe_num()),
+                        ("drops", json!({"type": ["integer", "null"]})),
+                        ("peak_force_n", maybe_num()),
+                        ("excessive_force_s", maybe_num()),
+                        ("smoothness", maybe_num()),
+                    ]),
+                ),
             ]),
         }
     }
@@ -193,6 +206,11 @@ fn object(props: &[(&str, Value)]) -> Value {
 
 fn num() -> Value {
     json!({"type": "number"})
+}
+
+/// A number, or null where it was not measured.
+fn maybe_num() -> Value {
+    json!({"type": ["number", "null"]})
 }
 
 fn int() -> Value {

@@ -164,7 +164,8 @@ impl HistoryState {
             let lesson = t.run().lesson().id;
             for (_, a) in &scored {
                 let target = a.target.to_string();
-                r.training(now, lesson, &target, Some(a.score), &a.feedback.join(" "));
+                let scored = Some((a.score, &a.metrics));
+                r.training(now, lesson, &target, scored, &a.feedback.join(" "));
             }
         }
         let Some(session) = self.session else {
