@@ -210,12 +210,8 @@ fn a_switch_task_joint_task_ramps_the_joint_targets() {
          (travelled {:.3}); ramp bound {bound:.4} rad/cycle",
         largest[0], travelled[0], largest[1], travelled[1]
     );
-    for k in 0..2 {
-        assert!(
-            largest[k] <= bound,
-            "switch {k}: a step of {} rad",
-            largest[k]
-        );
+    for (k, step) in largest.iter().enumerate() {
+        assert!(*step <= bound, "switch {k}: a step of {step} rad");
     }
     assert!(
         travelled[0] > 5.0 * bound,
