@@ -181,6 +181,7 @@ impl Builder<'_> {
         }
         let root = self.find_root(&links, &joints)?;
         self.check_mimic_chains(&joints)?;
+        self.warnings.extend(super::mimic::range_warnings(&joints));
         Ok(HandModel {
             name: robot.name.clone(),
             source: self.source.to_path_buf(),

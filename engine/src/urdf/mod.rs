@@ -9,6 +9,7 @@
 
 pub mod load;
 pub mod mesh;
+mod mimic;
 pub mod obj;
 pub mod resolve;
 mod xml;
