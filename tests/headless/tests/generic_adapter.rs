@@ -555,6 +555,19 @@ fn svh_five_finger_approach_ends_with_every_finger_on_the_box_on_both_hands() {
         "schunk_svh_hand/schunk_svh_hand_left.urdf",
     ] {
         let (model, _) = load(&dir, rel);
+        // The left model's palm joint follows the thumb's opposition with the right hand's sign.
+        let mimic: Vec<&String> = model
+            .warnings
+            .iter()
+            .filter(|w| w.contains("mimic"))
+            .collect();
+        let left = rel.contains("left");
+        assert_eq!(mimic.len(), usize::from(left), "{rel}: {mimic:?}");
+        assert!(
+            mimic.iter().all(|w| w.contains("\"left_hand_j5\"")
+                && w.contains("a multiplier of -1 would keep it inside them")),
+            "{rel}: {mimic:?}"
+        );
         let cell = workcell::Workcell::with_model(
             model,
             workcell::WorkcellConfig {
