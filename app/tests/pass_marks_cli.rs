@@ -11,17 +11,20 @@ use taskman::trainer::panel::PanelMarks;
 fn a_panel_writes_marks_the_trainer_reads() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("marks.json");
-    let o = common::taskman(&[
-        "pass-marks",
-        "--lesson",
-        "formations",
-        "--operators",
-        "2",
-        "--seed",
-        "5",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let panel = |out: &std::path::Path| {
+        common::taskman(&[
+            "pass-marks",
+            "--lesson",
+            "formations",
+            "--operators",
+            "2",
+            "--seed",
+            "5",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let o = panel(&out);
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
         o.status.success(),
@@ -42,17 +45,7 @@ fn a_panel_writes_marks_the_trainer_reads() {
     );
     // Deterministic for its seeds.
     let again = dir.path().join("again.json");
-    let o = common::taskman(&[
-        "pass-marks",
-        "--lesson",
-        "formations",
-        "--operators",
-        "2",
-        "--seed",
-        "5",
-        "--out",
-        again.to_str().unwrap(),
-    ]);
+    let o = panel(&again);
     assert!(o.status.success());
     assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&again).unwrap());
 }
