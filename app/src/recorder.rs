@@ -156,12 +156,13 @@ impl Recorder {
     }
 
     /// One glove sample as HandyMan received it at `at` (the loop's clock; the message keeps
-    /// the sample's own time), calibrated, and `raw` where the source had it.
-    pub fn glove(&self, sample: &GloveSample, at: f64, raw: Option<&[f32]>) {
+    /// the sample's own time), calibrated, and the `raw` bytes it was calibrated from where
+    /// the source had them.
+    pub fn glove(&self, sample: &GloveSample, at: f64, raw: Option<&[u8]>) {
         let m = GloveMsg {
             t: sample.t,
             calibrated: sample.values.to_vec(),
-            raw: raw.map(<[f32]>::to_vec),
+            raw: raw.map(|b| b.iter().map(|&v| f32::from(v)).collect()),
         };
         self.lock().write(Topic::Glove, at, &m);
     }

@@ -18,7 +18,8 @@ pub struct GloveMsg {
     pub t: f64,
     /// The 22 calibrated sensors (rad).
     pub calibrated: Vec<f32>,
-    /// The 22 raw readings, if the source had them.
+    /// The raw readings the sample was calibrated from, if the source had them: a CyberGlove's
+    /// record bytes (0–255) as it sent them, 22 in glove order or 18 without the DIP sensors.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub raw: Option<Vec<f32>>,
 }

@@ -202,6 +202,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let secs = |i: Instant| i.duration_since(start).as_secs_f64();
     let mut next = 0usize;
     let mut live = Vec::new();
+    // The raw reading of each of `live`, where the source has them (a CyberGlove's bytes).
+    let mut live_raw = Vec::new();
     let mut next_tick = start;
     let mut next_status = start + Duration::from_secs(1);
     let mut last_send = start;
@@ -290,7 +292,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 }
                 Input::Live(src) => loop {
                     match src.poll() {
-                        Ok(SourcePoll::Sample(s)) => live.push(s),
+                        Ok(SourcePoll::Sample(s)) => {
+                            live.push(s);
+                            live_raw.push(src.last_raw().map(<[u8]>::to_vec));
+                        }
                         Ok(SourcePoll::Pending) => break,
                         Ok(SourcePoll::Finished) => {
                             if !input_done {
@@ -313,6 +318,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     last_joint = Some(s.values);
                 }
                 live.clear();
+                live_raw.clear();
                 if let Some(a) = &last_joint {
                     sent |= remote.send_joint(a, t) > 0;
                 }
@@ -320,10 +326,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             if !live.is_empty() {
                 // A bad sample (time going back after a reconnect) ends the batch; the rest of
                 // this tick's samples are skipped.
-                if let Ok(c) = side.push_batch(&live, secs(Instant::now()), &mut remote, None) {
+                let at = secs(Instant::now());
+                if let Ok(c) = side.push_batch_raw(&live, &live_raw, at, &mut remote, None) {
                     sent |= !c.is_empty();
                 }
                 live.clear();
+                live_raw.clear();
             }
             if sent {
                 last_send = Instant::now();

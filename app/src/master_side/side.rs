@@ -89,9 +89,6 @@ impl MasterSide {
         mirror: Option<&mut dyn SlaveEndpoint>,
     ) -> Result<&[MasterCycle]> {
         self.cycles.clear();
-        if let Some(r) = &self.recorder {
-            samples.iter().for_each(|s| r.glove(s, now, None));
-        }
         if let Some(s) = samples.last() {
             self.last_angles = Some(s.values);
             to.send_joint(&s.values, now);
@@ -131,19 +128,41 @@ impl MasterSide {
         to: &mut dyn SlaveEndpoint,
         mirror: Option<&mut dyn SlaveEndpoint>,
     ) -> Result<&[MasterCycle]> {
+        self.push_batch_raw(samples, &[], now, to, mirror)
+    }
+
+    /// [`Self::push_batch`] with the raw readings the samples were calibrated from
+    /// ([`handyman::glove::source::GloveSource::last_raw`]): `raw[i]` goes with `samples[i]`
+    /// into the recording; a sample without one (`None`, or past the end of `raw`) is recorded
+    /// without.
+    pub fn push_batch_raw(
+        &mut self,
+        samples: &[GloveSample],
+        raw: &[Option<Vec<u8>>],
+        now: f64,
+        to: &mut dyn SlaveEndpoint,
+        mirror: Option<&mut dyn SlaveEndpoint>,
+    ) -> Result<&[MasterCycle]> {
+        let raw_of = |i: usize| raw.get(i).and_then(Option::as_deref);
         if self.control == workcell::Control::Joint {
+            if let Some(r) = &self.recorder {
+                samples
+                    .iter()
+                    .enumerate()
+                    .for_each(|(i, s)| r.glove(s, now, raw_of(i)));
+            }
             return self.push_joint(samples, now, to, mirror);
         }
         self.cycles.clear();
         self.reports.clear();
         let mut fed = Ok(());
-        for sample in samples {
+        for (i, sample) in samples.iter().enumerate() {
             fed = self.pipeline.push(sample, &mut self.reports);
             if fed.is_err() {
                 break;
             }
             if let Some(r) = &self.recorder {
-                r.glove(sample, now, None);
+                r.glove(sample, now, raw_of(i));
             }
         }
         if let Some(r) = &self.recorder {

@@ -150,3 +150,32 @@ fn acceptance_session_replays_from_its_recording() {
         assert_eq!(b.success, a.success, "{}", b.task);
     }
 }
+
+/// The master side records each sample's raw reading beside it, in task and in joint space;
+/// samples without one (past the end of the readings, or `None`) are recorded without.
+#[test]
+fn the_master_side_records_raw_readings_with_their_samples() {
+    use crate::master_side::MasterSide;
+    use handyman::recognizer::HandymanConfig;
+    let dir = tempfile::tempdir().unwrap();
+    let trace = session_trace("FORM3,GRASP3", 1, 100.0).unwrap();
+    let batch = &trace.samples[..3];
+    let raw = [Some(vec![1u8; 22]), None];
+    for control in [workcell::Control::Task, workcell::Control::Joint] {
+        let path = dir.path().join(format!("{control:?}.mcap"));
+        let recorder = Recorder::create(&path, 0, &[]).unwrap();
+        let mut side = MasterSide::new(HandymanConfig::default()).unwrap();
+        side.set_control(control);
+        side.set_recorder(Some(recorder.clone()));
+        let mut slave = InProcess::new(Workcell::new(WorkcellConfig::default()).unwrap());
+        side.push_batch_raw(batch, &raw, 0.0, &mut slave, None)
+            .unwrap();
+        side.push_batch(&trace.samples[3..4], 0.0, &mut slave, None)
+            .unwrap();
+        recorder.finish().unwrap();
+        let glove: Vec<(u64, recording::GloveMsg)> =
+            Reader::open(&path).unwrap().decode(Topic::Glove).unwrap();
+        let raws: Vec<_> = glove.into_iter().map(|(_, g)| g.raw).collect();
+        assert_eq!(raws, [Some(vec![1.0; 22]), None, None, None], "{control:?}");
+    }
+}

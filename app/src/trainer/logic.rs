@@ -150,8 +150,9 @@ impl Trainer {
         loop {
             match self.source.next(self.time) {
                 Next::Sample(s, at) => {
+                    let raw = self.source.last_raw().map(<[u8]>::to_vec);
                     spent += self.advance_hand(at, budget.saturating_sub(spent));
-                    if let Err(e) = self.feed(&s, at) {
+                    if let Err(e) = self.feed(&s, std::slice::from_ref(&raw), at) {
                         self.lose(&format!("bad sample: {e}"));
                     }
                 }
@@ -246,12 +247,14 @@ impl Trainer {
         self.master.input_lost();
     }
 
-    /// One glove sample at trainer time `at` through the master side.
-    fn feed(&mut self, s: &GloveSample, at: f64) -> Result<()> {
+    /// One glove sample at trainer time `at` (with its raw reading, for the recording) through
+    /// the master side.
+    fn feed(&mut self, s: &GloveSample, raw: &[Option<Vec<u8>>], at: f64) -> Result<()> {
         let started = Instant::now();
         let remote = self.output.remote().is_some();
         let (to, mirror) = self.output.endpoints();
-        let cycles = self.master.push(s, at, to, mirror)?.to_vec();
+        let s = std::slice::from_ref(s);
+        let cycles = self.master.push_batch_raw(s, raw, at, to, mirror)?.to_vec();
         if !cycles.is_empty() {
             self.last_sent = at;
         }

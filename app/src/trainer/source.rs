@@ -124,6 +124,15 @@ impl GuardedSource {
         }
     }
 
+    /// The raw reading behind the sample [`Self::next`] last returned, where the source has
+    /// one ([`handyman::glove::source::GloveSource::last_raw`]: a CyberGlove's bytes).
+    pub fn last_raw(&self) -> Option<&[u8]> {
+        match &self.feed {
+            Feed::Demo(_) => None,
+            Feed::Live(l) => l.source().last_raw(),
+        }
+    }
+
     /// Lets `dt` seconds pass on the source's clock (paced sources release samples by it).
     pub fn advance(&mut self, dt: f64) -> Result<()> {
         self.taken = 0;

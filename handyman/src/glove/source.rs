@@ -80,6 +80,14 @@ pub trait GloveSource: Send {
     fn advance(&mut self, dt: f64) {
         let _ = dt;
     }
+
+    /// The raw sensor reading behind the sample [`Self::poll`] last returned, where the source
+    /// has one: a CyberGlove's record bytes (0–255) as the glove sent them, 22 in glove order
+    /// or 18 in [`crate::glove::sample::Sensor::eighteen`] order. Sources that hand out
+    /// calibrated values only (files, synthetic operators, gamepads) have none (the default).
+    fn last_raw(&self) -> Option<&[u8]> {
+        None
+    }
 }
 
 /// A source replaying an in-memory trace (a loaded file, a synthetic trace).

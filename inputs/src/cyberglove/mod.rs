@@ -113,7 +113,9 @@ impl GloveStatus {
 pub struct CyberGlove {
     cfg: CyberGloveConfig,
     shared: SharedRef,
-    rx: Receiver<GloveSample>,
+    rx: Receiver<worker::Reading>,
+    /// The record bytes of the sample `poll` last returned.
+    last_raw: Option<Vec<u8>>,
     thread: Option<JoinHandle<()>>,
 }
 
@@ -144,6 +146,7 @@ impl CyberGlove {
             cfg,
             shared,
             rx,
+            last_raw: None,
             thread: Some(thread),
         })
     }
@@ -191,7 +194,7 @@ impl CyberGlove {
 
     /// Waits up to `timeout` for the next sample.
     pub fn recv_timeout(&self, timeout: Duration) -> Option<GloveSample> {
-        self.rx.recv_timeout(timeout).ok()
+        self.rx.recv_timeout(timeout).ok().map(|(s, _)| s)
     }
 
     /// Discards every sample queued so far; returns how many.
@@ -227,9 +230,17 @@ impl GloveSource for CyberGlove {
     /// [`GloveSource::health`]). A live glove never finishes.
     fn poll(&mut self) -> handyman::Result<SourcePoll> {
         match self.rx.try_recv() {
-            Ok(s) => Ok(SourcePoll::Sample(s)),
+            Ok((s, raw)) => {
+                self.last_raw = Some(raw);
+                Ok(SourcePoll::Sample(s))
+            }
             Err(TryRecvError::Empty | TryRecvError::Disconnected) => Ok(SourcePoll::Pending),
         }
+    }
+
+    /// The bytes of the record the last polled sample was calibrated from.
+    fn last_raw(&self) -> Option<&[u8]> {
+        self.last_raw.as_deref()
     }
 
     fn health(&self) -> SourceHealth {

@@ -54,12 +54,15 @@ fn wait_stop(shared: &SharedRef, d: Duration) -> bool {
     true
 }
 
+/// A calibrated sample with the record bytes it came from, as the driver thread hands it over.
+pub(crate) type Reading = (GloveSample, Vec<u8>);
+
 /// Runs until a stop request: opens the port, runs a session, and after a loss waits with
 /// exponential backoff before re-opening.
 pub(crate) fn run(
     cfg: &CyberGloveConfig,
     shared: &SharedRef,
-    tx: &SyncSender<GloveSample>,
+    tx: &SyncSender<Reading>,
     start: Instant,
 ) {
     let mut backoff = cfg.backoff_min;
@@ -132,7 +135,7 @@ struct Session<'a> {
     port: Box<dyn SerialPort>,
     decoder: Decoder,
     shared: &'a SharedRef,
-    tx: &'a SyncSender<GloveSample>,
+    tx: &'a SyncSender<Reading>,
     start: Instant,
     last_t: &'a mut f64,
     frames: Vec<Frame>,
@@ -306,7 +309,7 @@ impl Session<'_> {
                             if matches!(s.link, GloveLink::Disconnected(_)) {
                                 s.link = running.clone();
                             }
-                            match self.tx.try_send(sample) {
+                            match self.tx.try_send((sample, r.raw.clone())) {
                                 Ok(()) => {}
                                 Err(TrySendError::Full(_)) => s.dropped += 1,
                                 Err(TrySendError::Disconnected(_)) => {}
