@@ -50,6 +50,7 @@ fn joint_frames_drive_a_joint_space_slave_and_a_task_slave_refuses_them() {
     let path = dir.path().join("squeeze.csv");
     write_csv(&path, &trace(), None).unwrap();
     let input = path.to_str().unwrap();
+    let recorded = dir.path().join("joint.mcap");
     let (slave, addr) = common::slave(&[
         "--control",
         "joint",
@@ -67,6 +68,8 @@ fn joint_frames_drive_a_joint_space_slave_and_a_task_slave_refuses_them() {
         "--control",
         "joint",
         "--json-status",
+        "--record",
+        recorded.to_str().unwrap(),
     ]);
     let done = master.until(|v| v["event"] == "done");
     master.wait_ok();
@@ -90,6 +93,19 @@ fn joint_frames_drive_a_joint_space_slave_and_a_task_slave_refuses_them() {
     assert_eq!(
         exit["object"]["held"], false,
         "the opened glove let go: {exit}"
+    );
+    // The master's recording keeps the glove it sent in joint frames, sample for sample.
+    let r = recording::Reader::open(&recorded).unwrap();
+    let glove: Vec<(u64, recording::GloveMsg)> = r.decode(recording::Topic::Glove).unwrap();
+    let sent = trace();
+    assert_eq!(glove.len(), sent.len(), "every sample of the trace");
+    for ((_, m), s) in glove.iter().zip(&sent) {
+        assert!((m.t - s.t).abs() < 1e-9);
+        assert_eq!(m.calibrated, s.values.to_vec());
+    }
+    assert!(
+        r.count(recording::Topic::Wire) > 100,
+        "and the joint frames"
     );
 
     // A task-space slave drops joint frames, counted; the master gets no ack.

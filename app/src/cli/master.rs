@@ -273,6 +273,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 // last one again once the trace ended (the slave holds without frames).
                 Input::Trace(trace) if joint => {
                     let due = trace.samples[next..].partition_point(|s| s.t <= t);
+                    if let Some(r) = &recorder {
+                        let at = secs(Instant::now());
+                        trace.samples[next..next + due]
+                            .iter()
+                            .for_each(|s| r.glove(s, at, None));
+                    }
                     next += due;
                     if let Some(s) = trace.samples[..next].last() {
                         sent |= remote.send_joint(&s.values, t) > 0;
@@ -314,6 +320,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 },
             }
             if joint {
+                // Nothing is recognized in joint space; the recording keeps the glove.
+                if let Some(r) = &recorder {
+                    let at = secs(Instant::now());
+                    for (s, raw) in live.iter().zip(&live_raw) {
+                        r.glove(s, at, raw.as_deref());
+                    }
+                }
                 if let Some(s) = live.last() {
                     last_joint = Some(s.values);
                 }
