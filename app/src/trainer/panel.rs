@@ -90,12 +90,8 @@ pub fn run_lesson(
     tr.set_input(Some(LiveInput::Synthetic(Box::new(live))))?;
     tr.start_training(lesson.clone(), true)?;
     let attempt = handyman::training::AttemptConfig::default();
-    let budget = 2.0
-        * lesson
-            .prompts
-            .iter()
-            .map(|_| attempt.timeout_s + 4.0 * attempt.prerequisite_s + attempt.outcome_wait_s)
-            .sum::<f64>();
+    let per_prompt = attempt.timeout_s + 4.0 * attempt.prerequisite_s + attempt.outcome_wait_s;
+    let budget = 2.0 * per_prompt * lesson.prompts.len() as f64;
     while !tr.training().is_some_and(|t| t.is_finished()) {
         if tr.time() > budget {
             return Err(Error::Invalid(format!(
