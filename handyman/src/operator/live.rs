@@ -147,17 +147,21 @@ impl LiveOperator {
         Ok(())
     }
 
-    /// Renders `script` and queues it after what is queued. The tremor is added here, on the
-    /// absolute time with phases fixed per operator, so it runs on smoothly across pieces
+    /// Renders `script` and queues it after what is queued. The tremor and the glove's drift
+    /// are added here, on the absolute time with phases fixed per operator, so they run on
+    /// smoothly across pieces
     /// (each render would draw new phases: a jump that reads as motion).
     fn queue_rendered(&mut self, script: &Script) -> Result<()> {
         let (amp, freq) = self.op.profile.tremor;
         let quantize = self.op.profile.quantize_8bit;
+        let drift = self.op.profile.glove_drift.0;
         self.op.profile.tremor.0 = 0.0;
         self.op.profile.quantize_8bit = false;
+        self.op.profile.glove_drift.0 = 0.0;
         let rendered = self.op.render(script, self.rate_hz);
         self.op.profile.tremor.0 = amp;
         self.op.profile.quantize_8bit = quantize;
+        self.op.profile.glove_drift.0 = drift;
         let trace = rendered?;
         let start = self.end.max(self.clock - 1.0 / self.rate_hz) + 1.0 / self.rate_hz;
         let labels = trace.labels.unwrap_or_default();
@@ -167,7 +171,8 @@ impl LiveOperator {
             s.t += start;
             let tf = s.t as f32;
             for (k, v) in s.values.iter_mut().enumerate() {
-                *v += amp * (std::f32::consts::TAU * freq * tf + self.phase[k]).sin();
+                *v += amp * (std::f32::consts::TAU * freq * tf + self.phase[k]).sin()
+                    + self.op.glove_drift(k, s.t);
                 if quantize {
                     *v = lo + ((*v - lo) / step).round().clamp(0.0, 253.0) * step;
                 }

@@ -1,13 +1,17 @@
 //! The synthetic operator: seeded, realistic 22-channel glove traces of every gesture and of
 //! whole sessions, with operator variability (hand size, sensor gains, stroke speed and
-//! amplitude, tremor, noise, 8-bit quantization, cross-finger leakage, spikes, timing jitter).
+//! amplitude, tremor, noise, 8-bit quantization, cross-finger leakage, spikes, timing jitter,
+//! the glove drifting on the hand, lost samples).
 //!
-//! Used by tests, benchmarks, the trainer's demo input and experiments.
+//! Used by tests, benchmarks, the trainer's demo input and experiments. [`population`] defines
+//! the widened population that recognition is tested and tuned on.
 
 pub mod live;
+pub mod population;
 pub mod profile;
 pub mod script;
 
+pub use population::Population;
 pub use profile::OperatorProfile;
 pub use script::{Builder, Script, Truth};
 
@@ -30,6 +34,9 @@ pub struct SyntheticOperator {
     /// The operator's traits.
     pub profile: OperatorProfile,
     rng: ChaCha8Rng,
+    /// Per sensor: phase (rad) and period factor of the glove's drift on the hand, fixed per
+    /// operator so that pieces rendered one after another drift on smoothly.
+    drift: [(f32, f32); SENSORS],
 }
 
 impl SyntheticOperator {
@@ -40,9 +47,30 @@ impl SyntheticOperator {
 
     /// An operator with the given traits; `seed` drives per-stroke variation and noise.
     pub fn with_profile(profile: OperatorProfile, seed: u64) -> Self {
+        // A stream of its own, so that adding the drift changed no other operator's traces.
+        let mut d = ChaCha8Rng::seed_from_u64(seed ^ 0x0d71_f7ed);
         Self {
             profile,
             rng: ChaCha8Rng::seed_from_u64(seed),
+            drift: std::array::from_fn(|_| {
+                (
+                    d.random_range(0.0..std::f32::consts::TAU),
+                    d.random_range(0.7..1.3),
+                )
+            }),
+        }
+    }
+
+    /// The glove's drift on the hand (rad) on sensor `i` at time `t` (s):
+    /// [`OperatorProfile::glove_drift`]'s amplitude, its period varied ±30 % per sensor.
+    pub fn glove_drift(&self, i: usize, t: f64) -> f32 {
+        let (amp, period) = self.profile.glove_drift;
+        match self.drift.get(i) {
+            Some((phase, k)) if amp != 0.0 && period > 0.0 => {
+                let w = std::f64::consts::TAU / f64::from(period * k);
+                amp * ((w * t) as f32 + phase).sin()
+            }
+            _ => 0.0,
         }
     }
 
@@ -182,7 +210,18 @@ impl SyntheticOperator {
         let mut labels = Vec::with_capacity(n);
         let (lo, hi) = QUANT_RANGE;
         let step = (hi - lo) / 253.0;
+        let (drop_p, drop_burst) = p.dropout;
+        // Samples still to lose in the current gap.
+        let mut gap = 0u32;
         for k in 0..n {
+            if gap > 0 {
+                gap -= 1;
+                continue;
+            }
+            if drop_p > 0.0 && self.rng.random::<f32>() < drop_p {
+                gap = self.rng.random_range(1..=drop_burst.max(1)) - 1;
+                continue;
+            }
             let jitter = if p.jitter > 0.0 {
                 f64::from(self.rng.random_range(-0.5..0.5f32) * p.jitter)
             } else {
@@ -195,7 +234,11 @@ impl SyntheticOperator {
             for i in 0..SENSORS {
                 let tremor =
                     p.tremor.0 * (std::f32::consts::TAU * p.tremor.1 * tf + phase[i]).sin();
-                v[i] = p.gain[i] * pose[i] + p.offset[i] + tremor + p.noise * self.gaussian();
+                v[i] = p.gain[i] * pose[i]
+                    + p.offset[i]
+                    + self.glove_drift(i, t)
+                    + tremor
+                    + p.noise * self.gaussian();
             }
             if p.spike_probability > 0.0 && self.rng.random::<f32>() < p.spike_probability {
                 let i = self.rng.random_range(0..SENSORS);
@@ -276,6 +319,68 @@ mod tests {
         for g in Gesture::ALL {
             assert!(labels.iter().any(|l| *l == g.code()), "{g} missing");
         }
+    }
+
+    /// An ideal operator holding the open hand for `secs`, with `edit` applied to its profile.
+    fn held(secs: f64, rate: f64, edit: impl FnOnce(&mut OperatorProfile)) -> Trace {
+        let mut p = OperatorProfile::ideal();
+        edit(&mut p);
+        let mut op = SyntheticOperator::with_profile(p, 3);
+        let mut script = Script::new(crate::poses::open_hand());
+        script.hold(secs, Truth::Still);
+        op.render(&script, rate).unwrap()
+    }
+
+    #[test]
+    fn lost_samples_never_arrive() {
+        let all = held(10.0, 100.0, |_| {});
+        let lossy = held(10.0, 100.0, |p| p.dropout = (0.05, 3));
+        assert_eq!(all.samples.len(), 1001);
+        let lost = all.samples.len() - lossy.samples.len();
+        // 5 % of samples start a gap of 1–3: about 10 % lost.
+        assert!((50..=160).contains(&lost), "{lost} lost");
+        let gaps: Vec<f64> = lossy.samples.windows(2).map(|w| w[1].t - w[0].t).collect();
+        assert!(gaps.iter().any(|g| *g > 0.035), "a gap of 3 samples occurs");
+        // Gaps are whole sample periods; one loses at most 3 (two may follow each other).
+        assert!(gaps.iter().all(|g| ((g * 100.0) - (g * 100.0).round()).abs() < 1e-6));
+        let long = gaps.iter().filter(|g| **g > 0.045).count();
+        assert!(long * 20 < gaps.len() / 10, "{long} merged gaps");
+        // What arrives is what would have arrived: lost samples are dropped, not shifted.
+        for s in &lossy.samples {
+            assert!(all.samples.iter().any(|a| a.t == s.t));
+        }
+        assert_eq!(lossy.labels.unwrap().len(), lossy.samples.len());
+    }
+
+    #[test]
+    fn the_glove_drifts_slowly_on_the_hand() {
+        let still = held(60.0, 50.0, |_| {});
+        let drift = held(60.0, 50.0, |p| p.glove_drift = (0.05, 20.0));
+        let i = crate::Sensor::WristYaw.index();
+        let moved: Vec<f32> = drift
+            .samples
+            .iter()
+            .zip(&still.samples)
+            .map(|(d, s)| d.values[i] - s.values[i])
+            .collect();
+        let (lo, hi) = moved
+            .iter()
+            .fold((f32::MAX, f32::MIN), |(a, b), x| (a.min(*x), b.max(*x)));
+        // Over 60 s (two to four periods) it wanders the whole ±50 mrad, and never faster
+        // than a 50 mrad sinusoid of 14 s (the shortest period) moves.
+        assert!(
+            lo < -0.045 && hi > 0.045 && lo >= -0.05 && hi <= 0.05,
+            "{lo}..{hi}"
+        );
+        let fastest = moved
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs() * 50.0)
+            .fold(0.0f32, f32::max);
+        assert!(
+            fastest < 0.05 * std::f32::consts::TAU / 14.0 * 1.05,
+            "{fastest}"
+        );
+        assert!(fastest > 0.0);
     }
 
     #[test]

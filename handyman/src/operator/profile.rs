@@ -41,6 +41,14 @@ pub struct OperatorProfile {
     pub thumb_lead: f32,
     /// Timing jitter of samples as a fraction of the sample period.
     pub jitter: f32,
+    /// The glove slowly shifting on the hand: amplitude (rad) and period (s) of a wandering
+    /// offset on every sensor (a sinusoid per sensor, its phase and period drawn per render).
+    #[serde(default)]
+    pub glove_drift: (f32, f32),
+    /// Lost samples: probability per sample that a gap starts there, and the most samples a
+    /// gap loses in a row (each gap loses 1..=that many). Lost samples are never delivered.
+    #[serde(default)]
+    pub dropout: (f32, u32),
 }
 
 impl OperatorProfile {
@@ -61,6 +69,8 @@ impl OperatorProfile {
             spike_probability: 0.0,
             thumb_lead: 0.0,
             jitter: 0.0,
+            glove_drift: (0.0, 30.0),
+            dropout: (0.0, 1),
         }
     }
 
@@ -91,6 +101,8 @@ impl OperatorProfile {
             spike_probability: 0.002,
             thumb_lead: r.random_range(0.15..0.35),
             jitter: 0.3,
+            glove_drift: (0.0, 30.0),
+            dropout: (0.0, 1),
         }
     }
 

@@ -343,6 +343,31 @@ mod tests {
     }
 
     #[test]
+    fn leakage_shows_on_the_neighbouring_fingers() {
+        let mut d = [0.0f32; SENSORS];
+        d[Sensor::MiddlePip.index()] = 1.0;
+        d[Sensor::WristPitch.index()] = 1.0;
+        let out = leak(&d, 0.4);
+        assert_eq!(out[Sensor::MiddlePip.index()], 1.0);
+        assert!((out[Sensor::IndexPip.index()] - 0.4).abs() < 1e-6);
+        assert!((out[Sensor::RingPip.index()] - 0.4).abs() < 1e-6);
+        assert_eq!(out[Sensor::PinkiePip.index()], 0.0, "only the neighbours");
+        assert_eq!(out[Sensor::MiddleMcp.index()], 0.0, "the same joint only");
+        assert!((out[Sensor::WristYaw.index()] - 0.2).abs() < 1e-6);
+        // Through a stroke: a leaky operator's ZRN (middle PIP alone) moves the index PIP.
+        let mut profile = OperatorProfile::ideal();
+        profile.leakage = 0.4;
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let mut b = Builder::new(&profile, &mut rng, MasterState::Grasp(FingerMode::Three));
+        let start = b.script.current();
+        b.manipulate(FingerMode::Three, "ZRN".parse().unwrap(), 1.0);
+        let end = b.script.current();
+        let moved = |s: Sensor| end[s.index()] - start[s.index()];
+        let ratio = moved(Sensor::IndexPip) / moved(Sensor::MiddlePip);
+        assert!((ratio - 0.4).abs() < 1e-3, "{ratio}");
+    }
+
+    #[test]
     fn labels_round_trip() {
         for t in [
             Truth::DontCare,

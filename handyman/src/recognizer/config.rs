@@ -64,6 +64,14 @@ pub struct HandymanConfig {
     pub instant_margin: f32,
     /// Robust mode: factor (< 1) applied to thresholds while a manipulation continues.
     pub hysteresis: f32,
+    /// Robust mode: an unambiguous new manipulation is emitted at once only when its
+    /// projected rate is at least this many times `rate_threshold`; weaker evidence waits for
+    /// confirmation (sensor noise and 8-bit quantization steps make brief, weak, one-sensor
+    /// rate pulses that match a one-sensor pattern perfectly).
+    pub instant_rate: f32,
+    /// Robust mode: a continuing manipulation ends once its projected rate falls below this
+    /// fraction of the stroke's peak (the rate window lags the end of a fast stroke).
+    pub release_fraction: f32,
     /// `k_gain` per DoF (XR, XT, YR, YT, ZR, ZT): mm or degrees per rad of sensor motion.
     pub gains: [f32; 6],
     /// Commanded range per DoF (±, mm or degrees); displacement saturates there.
@@ -95,6 +103,8 @@ impl Default for HandymanConfig {
             confirm_cycles: 2,
             instant_margin: 0.45,
             hysteresis: 0.7,
+            instant_rate: 1.5,
+            release_fraction: 0.3,
             gains: [60.0, 60.0, 45.0, 75.0, 90.0, 75.0],
             range: [30.0, 30.0, 25.0, 35.0, 40.0, 35.0],
             pose_tolerance: 0.55,
@@ -181,6 +191,18 @@ impl HandymanConfig {
             return Err(format!(
                 "`hysteresis` must be in 0..=1, got {}",
                 self.hysteresis
+            ));
+        }
+        if !(self.instant_rate.is_finite() && self.instant_rate >= 1.0) {
+            return Err(format!(
+                "`instant_rate` must be at least 1, got {}",
+                self.instant_rate
+            ));
+        }
+        if !(0.0..1.0).contains(&self.release_fraction) {
+            return Err(format!(
+                "`release_fraction` must be in 0..1, got {}",
+                self.release_fraction
             ));
         }
         if !(0.0..2.0).contains(&self.margin) {

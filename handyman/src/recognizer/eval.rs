@@ -3,12 +3,16 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
+use std::ops::Range;
 
 use serde::Serialize;
 
-use crate::operator::Truth;
-use crate::recognizer::CycleReport;
-use tasklib::gesture::Gesture;
+use crate::error::Result;
+use crate::glove::Trace;
+use crate::operator::{Population, Truth};
+use crate::recognizer::{CycleReport, HandymanConfig, Pipeline};
+use tasklib::gesture::{FingerMode, Gesture};
+use tasklib::state::MasterState;
 
 /// Ground truth of each report's cycle, looked up in a labelled trace (the label of the last
 /// sample at or before the cycle time).
@@ -24,11 +28,36 @@ pub fn truths_at(reports: &[CycleReport], times: &[f64], labels: &[String]) -> V
         .collect()
 }
 
+/// Scores `cfg` on members `members` of `pop`, each performing every manipulation `mode`
+/// allows `cycles` times out and back (see [`Population::gesture_trace`]): one evaluation per
+/// member, in order.
+pub fn population_mode(
+    pop: &Population,
+    members: Range<u64>,
+    mode: FingerMode,
+    cycles: u32,
+    cfg: &HandymanConfig,
+) -> Result<Vec<Evaluation>> {
+    members
+        .map(|i| {
+            let mut e = Evaluation::default();
+            for manip in Population::manipulations(mode) {
+                let (trace, start) =
+                    pop.gesture_trace(i, Gesture::Manipulate { mode, manip }, cycles)?;
+                e.add_trace(cfg, &trace, start)?;
+            }
+            Ok(e)
+        })
+        .collect()
+}
+
 /// Recognition scores of one or more traces.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Evaluation {
     /// Motion gestures: (correct, total) active cycles, by gesture code.
     pub active: BTreeMap<String, (u32, u32)>,
+    /// Active cycles of a motion gesture in which another gesture was recognized.
+    pub active_wrong: u32,
     /// Event gestures (static poses, trigger): (recognized, performed) occurrences, by code.
     pub events: BTreeMap<String, (u32, u32)>,
     /// Cycles with the hand still.
@@ -85,6 +114,7 @@ impl Evaluation {
                         let e = self.active.entry(code.clone()).or_default();
                         e.0 += u32::from(got == Some(*g));
                         e.1 += 1;
+                        self.active_wrong += u32::from(got.is_some_and(|x| x != *g));
                     } else {
                         let hit = got == Some(*g);
                         run = Some(match run {
@@ -116,6 +146,64 @@ impl Evaluation {
             e.0 += u32::from(hit);
             e.1 += 1;
         }
+    }
+
+    /// Runs `cfg`'s recognizer and master from `start` over a labelled trace and adds it.
+    pub fn add_trace(
+        &mut self,
+        cfg: &HandymanConfig,
+        trace: &Trace,
+        start: MasterState,
+    ) -> Result<()> {
+        let mut p = Pipeline::new(cfg.clone(), start)?;
+        let reports = p.run(&trace.samples)?;
+        let times: Vec<f64> = trace.samples.iter().map(|s| s.t).collect();
+        let labels = trace.labels.as_deref().unwrap_or_default();
+        self.add(&reports, &truths_at(&reports, &times, labels));
+        Ok(())
+    }
+
+    /// Folds another evaluation into this one.
+    pub fn merge(&mut self, other: &Evaluation) {
+        for (k, (c, n)) in &other.active {
+            let e = self.active.entry(k.clone()).or_default();
+            e.0 += c;
+            e.1 += n;
+        }
+        for (k, (h, n)) in &other.events {
+            let e = self.events.entry(k.clone()).or_default();
+            e.0 += h;
+            e.1 += n;
+        }
+        self.active_wrong += other.active_wrong;
+        self.still_cycles += other.still_cycles;
+        self.still_false += other.still_false;
+        for (truth, row) in &other.confusion {
+            let mine = self.confusion.entry(truth.clone()).or_default();
+            for (got, n) in row {
+                *mine.entry(got.clone()).or_default() += n;
+            }
+        }
+    }
+
+    /// Fraction of all active cycles of motion gestures recognized correctly (1.0 when none).
+    pub fn accuracy(&self) -> f64 {
+        let (c, n) = self.active.values().fold((0u64, 0u64), |(c, n), (x, y)| {
+            (c + u64::from(*x), n + u64::from(*y))
+        });
+        if n == 0 { 1.0 } else { c as f64 / n as f64 }
+    }
+
+    /// Fraction of all active cycles of motion gestures in which another gesture was
+    /// recognized (the rest of the misses recognized nothing).
+    pub fn wrong_fraction(&self) -> f64 {
+        let n: u64 = self.active.values().map(|(_, n)| u64::from(*n)).sum();
+        f64::from(self.active_wrong) / n.max(1) as f64
+    }
+
+    /// Fraction of still cycles in which a manipulation was recognized (a false move).
+    pub fn false_move_fraction(&self) -> f64 {
+        1.0 - self.still_quiet()
     }
 
     /// Worst per-gesture accuracy over active cycles (1.0 when none).

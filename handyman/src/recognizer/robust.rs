@@ -17,7 +17,14 @@
 //!    isolated bursts never reach the output;
 //! 5. **hysteresis** keeps a confirmed manipulation through dips: while it stays the best
 //!    match it only needs `hysteresis` × the thresholds;
-//! 6. only the recognized DoF integrates (see the recognizer).
+//! 6. **noise is not evidence**: unambiguous evidence skips confirmation only at
+//!    `instant_rate` × the rate threshold (8-bit quantization steps, tremor and sensor noise
+//!    make brief one-sensor rate pulses just over the threshold that match Y/Z-translate and
+//!    Z-rotate perfectly);
+//! 7. **release on the decay**: a manipulation ends once its rate falls below
+//!    `release_fraction` × its stroke's peak, and that decaying tail does not restart it
+//!    (the rate window lags a fast stroke's end into the still hand that follows);
+//! 8. only the recognized DoF integrates (see the recognizer).
 
 use crate::recognizer::config::HandymanConfig;
 use crate::recognizer::table::TABLE_I;
@@ -65,6 +72,11 @@ pub fn matches(rates: &[f32; 10], band: f32) -> Match {
 pub struct Robust {
     active: Option<Manipulation>,
     pending: Option<(Manipulation, u32)>,
+    /// Highest projected rate of the active manipulation's stroke so far.
+    peak: f32,
+    /// A manipulation ended on its stroke's decay, and the rate it would have to regain to
+    /// start again (so the decaying tail does not restart it).
+    released: Option<(Manipulation, f32)>,
 }
 
 /// Decision of one cycle.
@@ -88,6 +100,7 @@ impl Robust {
     pub fn reset(&mut self) {
         self.active = None;
         self.pending = None;
+        self.released = None;
     }
 
     /// The manipulation currently being commanded.
@@ -122,22 +135,37 @@ impl Robust {
             let shape = c > cfg.min_cosine * h && c - second >= margin;
             let proj = m.projection[w.index()];
             let strong = proj > cfg.rate_threshold * h;
-            // Unambiguous evidence needs no confirmation: a wide margin over every other type.
-            let clear = c - second >= cfg.instant_margin;
+            // Unambiguous evidence needs no confirmation: a wide margin over every other type
+            // and a rate well clear of the noise.
+            let clear =
+                c - second >= cfg.instant_margin && proj > cfg.rate_threshold * cfg.instant_rate;
             (shape && proj > 0.5 * cfg.rate_threshold * h).then_some((w, strong, clear))
         });
         let Some((w, strong, clear)) = candidate else {
             self.active = None;
             self.pending = None;
+            self.released = None;
             return Decision::None;
         };
+        let proj = m.projection[w.index()];
         if self.active == Some(w) && strong {
-            return Decision::Emit {
-                manip: w,
-                newly: false,
-            };
+            if proj >= cfg.release_fraction * self.peak {
+                self.peak = self.peak.max(proj);
+                return Decision::Emit {
+                    manip: w,
+                    newly: false,
+                };
+            }
+            self.released = Some((w, cfg.release_fraction * self.peak));
         }
         self.active = None;
+        match self.released {
+            Some((r, level)) if r == w && proj < level => {
+                self.pending = None;
+                return Decision::None;
+            }
+            _ => self.released = None,
+        }
         let count = match self.pending {
             Some((p, n)) if p == w => n + 1,
             _ => 1,
@@ -145,6 +173,7 @@ impl Robust {
         if strong && (clear || count >= cfg.confirm_cycles.max(1)) {
             self.pending = None;
             self.active = Some(w);
+            self.peak = proj;
             Decision::Emit {
                 manip: w,
                 newly: true,
@@ -218,6 +247,52 @@ mod tests {
                 newly: true
             }
         );
+    }
+
+    #[test]
+    fn weak_one_sensor_pulses_wait_for_confirmation() {
+        // A quantization step on the wrist: a perfect YTP shape, at a rate just over the
+        // threshold — not clear enough to be emitted at once.
+        let cfg = HandymanConfig::default();
+        let mut r = [0.0; 10];
+        r[9] = -1.2 * cfg.rate_threshold;
+        let weak = matches(&r, 0.0);
+        let mut c = Robust::default();
+        assert_eq!(
+            c.step(&weak, &Manipulation::ALL, &cfg),
+            Decision::Pending(m("YTP"))
+        );
+        assert_eq!(
+            c.step(&matches(&[0.0; 10], 0.0), &Manipulation::ALL, &cfg),
+            Decision::None
+        );
+        // The same shape at a stroke's rate is emitted at once.
+        r[9] = -2.0 * cfg.instant_rate * cfg.rate_threshold;
+        assert!(matches!(
+            c.step(&matches(&r, 0.0), &Manipulation::ALL, &cfg),
+            Decision::Emit { newly: true, .. }
+        ));
+    }
+
+    #[test]
+    fn a_stroke_ends_when_its_rate_falls_well_below_its_peak() {
+        let cfg = HandymanConfig::default();
+        let at = |k: f32| matches(&TABLE_I[m("ZTP").index()].map(|p| f32::from(p) * k), 0.0);
+        let mut c = Robust::default();
+        let all = &Manipulation::ALL;
+        assert!(matches!(c.step(&at(2.0), all, &cfg), Decision::Emit { .. }));
+        assert!(matches!(c.step(&at(4.0), all, &cfg), Decision::Emit { .. }));
+        // Above the (lowered) threshold, but under release_fraction × the peak: over.
+        let tail = 0.9 * cfg.release_fraction * 4.0;
+        assert!(tail > cfg.rate_threshold * cfg.hysteresis);
+        assert_eq!(c.active(), Some(m("ZTP")));
+        assert_eq!(c.step(&at(tail), all, &cfg), Decision::None);
+        assert_eq!(c.step(&at(0.9 * tail), all, &cfg), Decision::None);
+        // A new stroke of the same manipulation starts it again.
+        assert!(matches!(
+            c.step(&at(4.0), all, &cfg),
+            Decision::Emit { newly: true, .. }
+        ));
     }
 
     #[test]

@@ -1,13 +1,15 @@
 //! HandyMan recognition accuracy over seeded synthetic operators (issue 2 acceptance):
 //! every gesture, 20 operators, 60/90/100 Hz with jitter, 8-bit quantization, spikes and
-//! ~20 % cross-finger leakage, in 2-, 3- and 5-finger modes.
+//! ~20 % cross-finger leakage, in 2-, 3- and 5-finger modes; and (issue 14 §3) every
+//! manipulation on the widened population of `handyman::operator::population` — operators
+//! unlike ours, with the default configuration and no calibration of their own.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
 
-use handyman::operator::SyntheticOperator;
-use handyman::recognizer::eval::{Evaluation, truths_at};
+use handyman::operator::{Population, SyntheticOperator};
+use handyman::recognizer::eval::{Evaluation, population_mode, truths_at};
 use handyman::recognizer::{HandymanConfig, Pipeline, RecognizerKind};
-use tasklib::Gesture;
+use tasklib::{FingerMode, Gesture};
 
 const SEEDS: u64 = 20;
 
@@ -66,4 +68,60 @@ fn robust_recognizer_meets_the_accuracy_targets() {
     );
     // Every one of the 43 gestures was performed and scored.
     assert_eq!(eval.active.len() + eval.events.len(), 43);
+}
+
+/// Operators of the widened population run per finger mode (each performs every manipulation
+/// of the mode three times out and back).
+const WIDE_OPERATORS: u64 = 12;
+
+/// One mode's run on the widened population, all its operators merged.
+fn wide_run(kind: RecognizerKind, mode: FingerMode, operators: u64) -> Evaluation {
+    let cfg = HandymanConfig {
+        recognizer: kind,
+        ..HandymanConfig::default()
+    };
+    let mut all = Evaluation::default();
+    for e in population_mode(&Population::new(1), 0..operators, mode, 3, &cfg).expect("run") {
+        all.merge(&e);
+    }
+    all
+}
+
+#[test]
+fn robust_recognizer_holds_on_operators_unlike_ours() {
+    for mode in [FingerMode::Two, FingerMode::Three, FingerMode::Five] {
+        let eval = wide_run(RecognizerKind::Robust, mode, WIDE_OPERATORS);
+        let (worst, worst_acc) = eval.worst_active();
+        println!(
+            "{}-finger mode: accuracy {:.3}, worst {worst} {:.3}, wrong {:.2} %, false moves {:.2} %",
+            mode.fingers(),
+            eval.accuracy(),
+            worst_acc,
+            100.0 * eval.wrong_fraction(),
+            100.0 * eval.false_move_fraction()
+        );
+        let n = Population::manipulations(mode).count();
+        assert_eq!(
+            eval.active.len(),
+            n,
+            "every manipulation of the mode scored"
+        );
+        assert!(
+            eval.accuracy() >= 0.95,
+            "{}\n{}",
+            eval.accuracy(),
+            eval.table()
+        );
+        assert!(worst_acc >= 0.85, "{worst} {worst_acc}\n{}", eval.table());
+        assert!(eval.wrong_fraction() <= 0.02, "{}", eval.table());
+        assert!(eval.false_move_fraction() <= 0.05, "{}", eval.table());
+    }
+    // The bar is one the paper's Eq. 1 does not clear on the same operators (it moves the
+    // object on a still hand in about a third of the cycles).
+    let paper = wide_run(RecognizerKind::Paper, FingerMode::Three, 3);
+    assert!(
+        paper.false_move_fraction() > 0.05 && paper.accuracy() < 0.95,
+        "{}",
+        paper.table()
+    );
 }
