@@ -19,9 +19,12 @@ use recording::messages::{
 };
 use recording::{
     Contact, CycleMsg, Direction, FrameTransform, GloveMsg, LinkStatsMsg, ObjectMsg, PhaseMsg,
-    SceneUpdate, StateMsg, Topic, TrainingMsg, WireFrame, Writer,
+    SceneUpdate, StateMsg, TaskInputMsg, Topic, TrainingMsg, WireFrame, Writer,
 };
+use tasklib::adapter::TaskInput;
 use tasklib::link::MasterLinkStats;
+use tasklib::slave::Slave;
+use workcell::Workcell;
 
 use crate::slave_side::SlaveSide;
 
@@ -51,6 +54,7 @@ struct Inner {
     error: Option<recording::Error>,
     master_state: Option<String>,
     slave_state: Option<(String, bool)>,
+    task_input: Option<TaskInput>,
     phase: Option<(String, u8, u8, bool)>,
     next_master_stats: f64,
     next_slave_stats: f64,
@@ -76,6 +80,133 @@ impl Inner {
         }
     }
 
+    /// The slave's state at `t`, written when it changed.
+    fn slave_state(&mut self, t: f64, label: String, hold: bool) {
+        let state = (label, hold);
+        if self.slave_state.as_ref() != Some(&state) {
+            let m = StateMsg {
+                t,
+                state: state.0.clone(),
+                hold: state.1,
+            };
+            self.slave_state = Some(state);
+            self.write(Topic::SlaveState, t, &m);
+        }
+    }
+
+    /// The task input the workcell executes at `t`, written when it changed.
+    fn task_input(&mut self, t: f64, input: &TaskInput) {
+        if self.task_input.as_ref() == Some(input) {
+            return;
+        }
+        self.task_input = Some(*input);
+        let m = TaskInputMsg {
+            t,
+            state: input.state.label(),
+            targets: input.targets,
+        };
+        self.write(Topic::TaskInput, t, &m);
+    }
+
+    fn cell_cycle(&mut self, t: f64, cell: &Workcell) {
+        let joints = cell.joint_info();
+        if self.joint_names.len() != joints.len()
+            || self
+                .joint_names
+                .iter()
+                .zip(joints)
+                .any(|(n, j)| *n != j.name)
+        {
+            self.joint_names = joints.iter().map(|j| j.name.clone()).collect();
+        }
+        // Out of the lock's state while the messages borrow them.
+        let names = std::mem::take(&mut self.joint_names);
+        let commands = cell.joint_commands();
+        if !commands.is_empty() {
+            let pos: Vec<f32> = commands.iter().map(|c| c.position).collect();
+            let stiff: Vec<f32> = commands.iter().map(|c| c.stiffness).collect();
+            let targets = JointStateRef {
+                t,
+                name: &names,
+                position: &pos,
+                velocity: &[],
+                effort: &stiff,
+            };
+            self.write(Topic::JointTargets, t, &targets);
+        }
+        if let Ok(states) = cell.measured_joints() {
+            let (p, v, e): (Vec<f32>, Vec<f32>, Vec<f32>) = (
+                states.iter().map(|s| s.position).collect(),
+                states.iter().map(|s| s.velocity).collect(),
+                states.iter().map(|s| s.effort).collect(),
+            );
+            let m = JointStateRef {
+                t,
+                name: &names,
+                position: &p,
+                velocity: &v,
+                effort: &e,
+            };
+            self.write(Topic::JointStates, t, &m);
+        }
+        self.joint_names = names;
+        if let (Some(sim), Some(o), Some(pose)) = (cell.sim(), cell.object(), cell.object_pose()) {
+            if t >= self.next_contacts {
+                self.next_contacts = t + CONTACTS_PERIOD_S;
+                self.contacts = sim
+                    .link_contacts()
+                    .into_iter()
+                    .filter(|c| c.in_contact)
+                    .map(|c| Contact {
+                        link: c.link,
+                        in_contact: c.in_contact,
+                        normal_force: c.normal_force,
+                    })
+                    .collect();
+            }
+            let contacts = self.contacts.clone();
+            let m = ObjectMsg {
+                t,
+                position_mm: o.position_mm,
+                displacement: o.displacement,
+                held: o.held,
+                dropped: o.dropped,
+                in_reach: o.in_reach,
+                contacts,
+            };
+            self.write(Topic::Object, t, &m);
+            let (tf, scene) = object_messages(t, &pose, &m, cell.object_kind());
+            self.write(Topic::ObjectPose, t, &tf);
+            // The shape follows the pose's frame: written when its colour changes and once a
+            // second (for a player that seeks).
+            let key = (m.held, m.dropped);
+            if self.scene != Some(key) || t >= self.next_scene {
+                self.scene = Some(key);
+                self.next_scene = t + STATS_PERIOD_S;
+                self.write(Topic::ObjectScene, t, &scene);
+            }
+        }
+        if let Some(r) = cell.report() {
+            let phase = (
+                r.phase.to_string(),
+                r.assigned,
+                r.in_contact,
+                r.at_workspace_limit,
+            );
+            if self.phase.as_ref() != Some(&phase) {
+                let m = PhaseMsg {
+                    t,
+                    phase: phase.0.clone(),
+                    assigned: phase.1,
+                    in_contact: phase.2,
+                    at_workspace_limit: phase.3,
+                };
+                self.phase = Some(phase);
+                self.write(Topic::Phase, t, &m);
+            }
+        }
+    }
+
     fn close(&mut self) {
         if let Some(w) = self.writer.take() {
             self.messages = w.messages();
@@ -87,6 +218,17 @@ impl Inner {
             }
         }
     }
+}
+
+/// What a recording of `cell` says in its metadata about who measured what: `joint_states`
+/// (the simulation, or a real hand's driver) and `object` (simulated, or none for a real hand:
+/// no object pose is recorded, never a made-up one).
+pub fn cell_metadata(cell: &Workcell) -> [(&'static str, String); 2] {
+    let m = cell.measurement();
+    [
+        ("joint_states", m.joints().to_string()),
+        ("object", m.object().to_string()),
+    ]
 }
 
 /// The Unix time now, in nanoseconds: the epoch of a live session's recording.
@@ -114,6 +256,7 @@ impl Recorder {
                 error: None,
                 master_state: None,
                 slave_state: None,
+                task_input: None,
                 phase: None,
                 next_master_stats: 0.0,
                 next_slave_stats: 0.0,
@@ -248,117 +391,17 @@ impl Recorder {
         self.lock().write(Topic::Training, t, &m);
     }
 
-    /// What the slave side did in its control cycle at `t`: its state (when it changed), the
-    /// joint targets and states, the object, the adapter's phase (when it changed) and, once a
-    /// second, the link's statistics.
+    /// What the slave side did in its control cycle at `t`: its state (when it changed), its
+    /// task input (task space, when it changed), the hand and the object
+    /// ([`Self::cell_cycle`]) and, once a second, the link's statistics.
     pub fn slave_cycle(&self, t: f64, side: &SlaveSide) {
-        let mut g = self.lock();
         let link = side.link();
-        let state = (link.state().label(), link.hold());
-        if g.slave_state.as_ref() != Some(&state) {
-            let m = StateMsg {
-                t,
-                state: state.0.clone(),
-                hold: state.1,
-            };
-            g.slave_state = Some(state);
-            g.write(Topic::SlaveState, t, &m);
+        let mut g = self.lock();
+        g.slave_state(t, link.state().label(), link.hold());
+        if !link.joint() {
+            g.task_input(t, &TaskInput::from_slave(link.slave()));
         }
-        let cell = side.cell();
-        if let Some(sim) = cell.sim() {
-            let joints = sim.dof_info();
-            if g.joint_names.len() != joints.len()
-                || g.joint_names.iter().zip(joints).any(|(n, j)| *n != j.name)
-            {
-                g.joint_names = joints.iter().map(|j| j.name.clone()).collect();
-            }
-            let (mut pos, mut stiff) = (Vec::new(), Vec::new());
-            for i in 0..joints.len() {
-                let c = sim.impedance(i);
-                pos.push(c.map_or(0.0, |c| c.target));
-                stiff.push(c.map_or(0.0, |c| c.stiffness));
-            }
-            // Out of the lock's state while the messages borrow them.
-            let names = std::mem::take(&mut g.joint_names);
-            let targets = JointStateRef {
-                t,
-                name: &names,
-                position: &pos,
-                velocity: &[],
-                effort: &stiff,
-            };
-            g.write(Topic::JointTargets, t, &targets);
-            let states = sim.joint_states();
-            let (p, v, e): (Vec<f32>, Vec<f32>, Vec<f32>) = (
-                states.iter().map(|s| s.position).collect(),
-                states.iter().map(|s| s.velocity).collect(),
-                states.iter().map(|s| s.effort).collect(),
-            );
-            let m = JointStateRef {
-                t,
-                name: &names,
-                position: &p,
-                velocity: &v,
-                effort: &e,
-            };
-            g.write(Topic::JointStates, t, &m);
-            g.joint_names = names;
-            if let (Some(o), Some(pose)) = (cell.object(), cell.object_pose()) {
-                if t >= g.next_contacts {
-                    g.next_contacts = t + CONTACTS_PERIOD_S;
-                    g.contacts = sim
-                        .link_contacts()
-                        .into_iter()
-                        .filter(|c| c.in_contact)
-                        .map(|c| Contact {
-                            link: c.link,
-                            in_contact: c.in_contact,
-                            normal_force: c.normal_force,
-                        })
-                        .collect();
-                }
-                let contacts = g.contacts.clone();
-                let m = ObjectMsg {
-                    t,
-                    position_mm: o.position_mm,
-                    displacement: o.displacement,
-                    held: o.held,
-                    dropped: o.dropped,
-                    in_reach: o.in_reach,
-                    contacts,
-                };
-                g.write(Topic::Object, t, &m);
-                let (tf, scene) = object_messages(t, &pose, &m, cell.object_kind());
-                g.write(Topic::ObjectPose, t, &tf);
-                // The shape follows the pose's frame: written when its colour changes and
-                // once a second (for a player that seeks).
-                let key = (m.held, m.dropped);
-                if g.scene != Some(key) || t >= g.next_scene {
-                    g.scene = Some(key);
-                    g.next_scene = t + STATS_PERIOD_S;
-                    g.write(Topic::ObjectScene, t, &scene);
-                }
-            }
-        }
-        if let Some(r) = cell.report() {
-            let phase = (
-                r.phase.to_string(),
-                r.assigned,
-                r.in_contact,
-                r.at_workspace_limit,
-            );
-            if g.phase.as_ref() != Some(&phase) {
-                let m = PhaseMsg {
-                    t,
-                    phase: phase.0.clone(),
-                    assigned: phase.1,
-                    in_contact: phase.2,
-                    at_workspace_limit: phase.3,
-                };
-                g.phase = Some(phase);
-                g.write(Topic::Phase, t, &m);
-            }
-        }
+        g.cell_cycle(t, side.cell());
         if t >= g.next_slave_stats {
             g.next_slave_stats = t + STATS_PERIOD_S;
             let c = link.counters();
@@ -374,6 +417,25 @@ impl Recorder {
             };
             g.write(Topic::LinkStats, t, &m);
         }
+    }
+
+    /// A control cycle at `t` of a slave driven with no link (`scenario --tasks`): the slave's
+    /// state (when it changed), the task `input` it gave the workcell (when it changed), the
+    /// hand and the object ([`Self::cell_cycle`]). There is no link: no wire, no link stats.
+    pub fn direct_cycle(&self, t: f64, slave: &Slave, cell: &Workcell) {
+        let mut g = self.lock();
+        g.slave_state(t, slave.state().label(), false);
+        g.task_input(t, &TaskInput::from_slave(slave));
+        g.cell_cycle(t, cell);
+    }
+
+    /// What a workcell did in its control cycle at `t`, for any hand: the joint targets it
+    /// commanded, the joint states the hand measured (none for a cycle the hand reported no
+    /// fresh state in, see [`Workcell::measured_joints`]), the object where it is measured
+    /// (the simulation; a real hand's object is not, and nothing is written for it) and the
+    /// adapter's phase (when it changed).
+    pub fn cell_cycle(&self, t: f64, cell: &Workcell) {
+        self.lock().cell_cycle(t, cell);
     }
 
     /// Flushes when due (a loop that may stop writing calls this each iteration).

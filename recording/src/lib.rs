@@ -27,7 +27,7 @@ pub mod writer;
 pub use error::{Error, Result};
 pub use messages::{
     Contact, CycleMsg, Direction, FrameTransform, GloveMsg, JointStateMsg, LinkStatsMsg, ObjectMsg,
-    PhaseMsg, SceneUpdate, StateMsg, TrainingMsg, WireFrame,
+    PhaseMsg, SceneUpdate, StateMsg, TaskInputMsg, TrainingMsg, WireFrame,
 };
 pub use reader::{MAX_MESSAGES, MAX_RECORDING_BYTES, Reader, StoredMessage};
 pub use topic::Topic;

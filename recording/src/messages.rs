@@ -297,6 +297,19 @@ pub struct PhaseMsg {
     pub at_workspace_limit: bool,
 }
 
+/// What the slave side gave its adapter (the task in force and its targets), written when it
+/// changes: the input a direct task list drives, and what a slave's link made of its commands.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TaskInputMsg {
+    /// Time (s).
+    pub t: f64,
+    /// The slave state's label (the task in force).
+    pub state: String,
+    /// Commanded object displacement per DoF since the grasp, in the paper's table order XR,
+    /// XT, YR, YT, ZR, ZT (mm or degrees).
+    pub targets: [f32; 6],
+}
+
 /// One side's link health, once a second.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LinkStatsMsg {

@@ -33,6 +33,7 @@ pub struct Reader {
     path: PathBuf,
     messages: Vec<StoredMessage>,
     metadata: BTreeMap<String, String>,
+    channels: std::collections::BTreeSet<String>,
     damage: Option<Error>,
 }
 
@@ -100,9 +101,21 @@ impl Reader {
                 detail: "it has no summary or end marker: the recorder did not finish".into(),
             });
         }
+        // A finished file lists its channels in the summary; a cut one has those whose
+        // messages were read.
+        let channels = match mcap::Summary::read(bytes) {
+            Ok(Some(summary)) if finished => {
+                summary.channels.values().map(|c| c.topic.clone()).collect()
+            }
+            _ => messages
+                .iter()
+                .filter_map(|m| m.topic.map(|t| t.name().to_string()))
+                .collect(),
+        };
         Ok(Self {
             path: path.to_path_buf(),
             messages,
+            channels,
             metadata: session_metadata(bytes),
             damage: damage_found,
         })
@@ -128,6 +141,12 @@ impl Reader {
     /// past the damage).
     pub fn metadata(&self) -> &BTreeMap<String, String> {
         &self.metadata
+    }
+
+    /// The topics of the file's channels (a session's recording has a channel only for what
+    /// it recorded).
+    pub fn channels(&self) -> &std::collections::BTreeSet<String> {
+        &self.channels
     }
 
     /// How many messages `topic` has.

@@ -178,8 +178,8 @@ fn corrupt_bytes_inside_a_finished_file_are_named_and_the_start_is_read() {
     assert!(e.contains("c.mcap") && e.contains("after"), "{e}");
     assert_eq!(
         r.count(Topic::Glove),
-        20,
-        "the two chunks before the damage"
+        30,
+        "the chunks up to the damaged length (the third's own records are whole)"
     );
 }
 
@@ -190,4 +190,32 @@ fn every_topic_has_a_named_schema_and_a_json_schema_object() {
         assert_eq!(t.schema()["type"], "object", "{}", t.name());
     }
     assert_eq!(Topic::ObjectPose.schema_name(), "foxglove.FrameTransform");
+}
+
+#[test]
+fn a_channel_without_messages_is_absent_from_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.mcap");
+    write_session(&path, 5);
+    let r = Reader::open(&path).unwrap();
+    let topics: Vec<&str> = r.channels().iter().map(String::as_str).collect();
+    assert_eq!(topics, ["/glove", "/link/wire"]);
+    assert_eq!(r.count(Topic::JointStates), 0);
+    // Two topics with one schema share it.
+    let mut w = Writer::create(&path, 0, &[]).unwrap();
+    let state = |t| StateMsg {
+        t,
+        state: "STANDBY".into(),
+        hold: false,
+    };
+    w.write(Topic::SlaveState, 0.0, &state(0.0)).unwrap();
+    w.write(Topic::MasterState, 0.1, &state(0.1)).unwrap();
+    w.finish().unwrap();
+    let r = Reader::open(&path).unwrap();
+    assert_eq!(r.channels().len(), 2);
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    assert_eq!(summary.schemas.len(), 1, "one taskman.State schema");
+    let s: Vec<(u64, StateMsg)> = r.decode(Topic::MasterState).unwrap();
+    assert_eq!(s[0].1, state(0.1));
 }

@@ -23,6 +23,8 @@ pub enum Topic {
     JointStates,
     /// `/slave/adapter_phase`: [`crate::PhaseMsg`].
     Phase,
+    /// `/slave/task_input`: [`crate::TaskInputMsg`].
+    TaskInput,
     /// `/object`: [`crate::ObjectMsg`] (state and contacts).
     Object,
     /// `/tf`: [`crate::FrameTransform`] (the object's pose).
@@ -35,7 +37,7 @@ pub enum Topic {
 
 impl Topic {
     /// Every topic, in channel-id order.
-    pub const ALL: [Topic; 13] = [
+    pub const ALL: [Topic; 14] = [
         Topic::Glove,
         Topic::Cycle,
         Topic::MasterState,
@@ -45,6 +47,7 @@ impl Topic {
         Topic::JointTargets,
         Topic::JointStates,
         Topic::Phase,
+        Topic::TaskInput,
         Topic::Object,
         Topic::ObjectPose,
         Topic::ObjectScene,
@@ -63,6 +66,7 @@ impl Topic {
             Topic::JointTargets => "/slave/joint_targets",
             Topic::JointStates => "/slave/joint_states",
             Topic::Phase => "/slave/adapter_phase",
+            Topic::TaskInput => "/slave/task_input",
             Topic::Object => "/object",
             Topic::ObjectPose => "/tf",
             Topic::ObjectScene => "/object/scene",
@@ -86,6 +90,7 @@ impl Topic {
             Topic::LinkStats => "taskman.LinkStats",
             Topic::JointTargets | Topic::JointStates => "taskman.JointState",
             Topic::Phase => "taskman.AdapterPhase",
+            Topic::TaskInput => "taskman.TaskInput",
             Topic::Object => "taskman.ObjectState",
             Topic::ObjectPose => "foxglove.FrameTransform",
             Topic::ObjectScene => "foxglove.SceneUpdate",
@@ -140,6 +145,9 @@ impl Topic {
                 ("velocity", array(num())),
                 ("effort", array(num())),
             ]),
+            Topic::TaskInput => {
+                object(&[("t", num()), ("state", string()), ("targets", array(num()))])
+            }
             Topic::Phase => object(&[
                 ("t", num()),
                 ("phase", string()),

@@ -21,9 +21,9 @@ pub const FLUSH_INTERVAL: Duration = Duration::from_millis(250);
 /// Largest chunk kept in memory before it is written (bytes).
 const CHUNK_SIZE: u64 = 1 << 20;
 
-/// A recording being written: every [`Topic`]'s schema and channel are registered when it is
-/// created; [`Writer::finish`] (or dropping it) writes the summary that makes the file
-/// seekable.
+/// A recording being written: a [`Topic`]'s schema and channel are registered with its first
+/// message, so a channel the session had nothing for is absent from the file (not empty);
+/// [`Writer::finish`] (or dropping it) writes the summary that makes the file seekable.
 pub struct Writer {
     path: PathBuf,
     inner: Option<mcap::Writer<BufWriter<File>>>,
@@ -71,25 +71,6 @@ impl Writer {
             .chunk_size(Some(CHUNK_SIZE))
             .disable_seeking(true);
         let mut inner = options.create(BufWriter::new(file)).map_err(write_err)?;
-        let mut channels = BTreeMap::new();
-        let mut schemas: BTreeMap<&str, u16> = BTreeMap::new();
-        for topic in Topic::ALL {
-            let schema_id = match schemas.get(topic.schema_name()) {
-                Some(&id) => id,
-                None => {
-                    let schema = topic.schema().to_string();
-                    let id = inner
-                        .add_schema(topic.schema_name(), "jsonschema", schema.as_bytes())
-                        .map_err(write_err)?;
-                    schemas.insert(topic.schema_name(), id);
-                    id
-                }
-            };
-            let id = inner
-                .add_channel(schema_id, topic.name(), "json", &BTreeMap::new())
-                .map_err(write_err)?;
-            channels.insert(topic, id);
-        }
         let metadata = Metadata {
             name: "session".into(),
             metadata: metadata
@@ -102,7 +83,7 @@ impl Writer {
         Ok(Self {
             path: path.to_path_buf(),
             inner: Some(inner),
-            channels,
+            channels: BTreeMap::new(),
             sequence: 0,
             epoch_ns,
             last_flush: Instant::now(),
@@ -124,9 +105,29 @@ impl Writer {
         let Some(inner) = self.inner.as_mut() else {
             return Ok(());
         };
+        let channel_id = match self.channels.get(&topic) {
+            Some(&id) => id,
+            None => {
+                let write_err = |source| Error::Write {
+                    path: self.path.clone(),
+                    source,
+                };
+                // `add_schema` returns the id of a schema already added (two topics share
+                // `taskman.State` and `taskman.JointState`).
+                let schema = topic.schema().to_string();
+                let schema_id = inner
+                    .add_schema(topic.schema_name(), "jsonschema", schema.as_bytes())
+                    .map_err(write_err)?;
+                let id = inner
+                    .add_channel(schema_id, topic.name(), "json", &BTreeMap::new())
+                    .map_err(write_err)?;
+                self.channels.insert(topic, id);
+                id
+            }
+        };
         let log_time = self.epoch_ns.saturating_add(crate::secs_to_ns(t));
         let header = MessageHeader {
-            channel_id: self.channels.get(&topic).copied().unwrap_or_default(),
+            channel_id,
             sequence: self.sequence,
             log_time,
             publish_time: log_time,

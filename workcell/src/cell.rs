@@ -587,5 +587,8 @@ fn steps_per_cycle(dt: f32) -> Result<usize> {
     Ok(n as usize)
 }
 
+mod effector_state;
 mod joint;
 mod placing;
+
+pub use effector_state::{Measurement, Unmeasured};

@@ -77,6 +77,8 @@ pub struct Ramp {
     active: bool,
     /// Cycles ramped since the last switch.
     cycles: u64,
+    /// The last commands the hand took (after the ramp), per effector joint.
+    sent: Vec<JointCommand>,
 }
 
 impl Ramp {
@@ -99,6 +101,12 @@ impl Ramp {
     /// The joint targets last sent to the hand (effector order), after the ramp.
     pub fn targets(&self) -> &[f32] {
         &self.last
+    }
+
+    /// The last commands the hand took (effector order, after the ramp; empty before the
+    /// first, and a command the hand refused is not one).
+    pub fn sent(&self) -> &[JointCommand] {
+        &self.sent
     }
 
     /// `effector` with this ramp in front of it, for one cycle's commands.
@@ -162,7 +170,9 @@ impl EndEffector for Ramped<'_> {
             self.ramp
                 .apply(self.inner.joints(), &measured, &mut self.out);
         }
-        self.inner.command(&self.out)
+        self.inner.command(&self.out)?;
+        self.ramp.sent.clone_from(&self.out);
+        Ok(())
     }
 
     fn read_state(&self, out: &mut [JointState]) -> tasklib::Result<()> {

@@ -32,7 +32,7 @@ pub mod scene;
 pub mod support;
 pub mod tracker;
 
-pub use cell::{CONTROL_PERIOD, Gravity, Workcell, WorkcellConfig};
+pub use cell::{CONTROL_PERIOD, Gravity, Measurement, Unmeasured, Workcell, WorkcellConfig};
 pub use control::Control;
 pub use error::{Error, Result};
 pub use object::ObjectKind;

@@ -74,8 +74,10 @@ pub struct Args {
     /// without correcting for where the simulated object really is (by default they do).
     #[arg(long)]
     pub open_loop: bool,
-    /// The MCAP recording (with `--glove` or `--synthetic`; `--glove F --record R.mcap`
-    /// records the samples read from F, so `--glove R.mcap` replays the same session).
+    /// The MCAP recording: the whole chain with `--glove` or `--synthetic` (`--glove F
+    /// --record R.mcap` records the samples read from F, so `--glove R.mcap` replays the same
+    /// session); with `--tasks`, the slave's task inputs, states, joints and object (no glove,
+    /// master or link); with `--control joint`, the glove angles executed, joints and object.
     #[command(flatten)]
     pub record: RecordArgs,
 }
@@ -101,6 +103,24 @@ fn first_mode(codes: &str) -> Option<FingerMode> {
 }
 
 impl Args {
+    /// Starts the `--record` recording, if asked for, on the simulated clock: the command,
+    /// the hand, what the slave executes, who measures the joints and the object, and `extra`.
+    fn start_recording(
+        &self,
+        cell: &Workcell,
+        extra: &[(&str, String)],
+    ) -> anyhow::Result<Option<crate::recorder::Recorder>> {
+        let mut meta = vec![
+            ("command", "scenario".to_string()),
+            ("hand", self.hand.hand.clone()),
+            ("clock", "simulated".into()),
+            ("control", self.control.to_string()),
+        ];
+        meta.extend(crate::recorder::cell_metadata(cell));
+        meta.extend(extra.iter().cloned());
+        self.record.start(0, &meta)
+    }
+
     fn workcell(&self, mode: FingerMode) -> anyhow::Result<Workcell> {
         Workcell::new(WorkcellConfig {
             object: self.object.object,
@@ -121,16 +141,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         return run_joint_space(args);
     }
     let results = if let Some(list) = &args.tasks {
-        if args.record.record.is_some() {
-            bail!("--record records a glove session: use it with --glove FILE or --synthetic SEED");
-        }
         let steps = parse_tasks(list)?;
         let mode = args
             .mode
             .or_else(|| first_mode(list))
             .unwrap_or(FingerMode::Three);
         let mut direct = DirectSlave::new(args.workcell(mode)?);
-        run_steps(&mut direct, &steps)
+        let recorder = args.start_recording(direct.cell(), &[("tasks", list.clone())])?;
+        direct.set_recorder(recorder.clone());
+        let results = run_steps(&mut direct, &steps);
+        finish_recording(recorder.as_ref())?;
+        results
     } else {
         let (trace, codes) = if let Some(path) = &args.glove {
             let t = super::recognize::load_trace_arg(path, args.format)
@@ -147,14 +168,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .or_else(|| first_mode(&codes))
             .unwrap_or(FingerMode::Three);
         let mut side = InProcess::new(args.workcell(mode)?);
-        let recorder = args.record.start(
-            0,
-            &[
-                ("command", "scenario".into()),
-                ("hand", args.hand.hand.clone()),
-                ("clock", "simulated".into()),
-            ],
-        )?;
+        let recorder = args.start_recording(side.slave().cell(), &[])?;
         side.set_recorder(recorder.clone());
         let mut progress = Progress::new("glove samples", trace.samples.len() as f64, Unit::Count);
         let results = run_trace_with_progress(&mut side, &trace, &mut |done, _| {
@@ -175,11 +189,6 @@ fn run_joint_space(args: &Args) -> anyhow::Result<()> {
              --synthetic SEED, not --tasks"
         );
     }
-    if args.record.record.is_some() {
-        bail!(
-            "--record does not record a joint-space scenario yet: leave it out with --control joint"
-        );
-    }
     let (trace, codes) = if let Some(path) = &args.glove {
         let t = super::recognize::load_trace_arg(path, args.format)
             .with_context(|| format!("--glove {}", path.display()))?;
@@ -197,11 +206,15 @@ fn run_joint_space(args: &Args) -> anyhow::Result<()> {
         .or_else(|| first_mode(&codes))
         .unwrap_or(FingerMode::Three);
     let mut cell = args.workcell(mode)?;
+    let recorder = args.start_recording(&cell, &[])?;
     let mut progress = Progress::new("glove samples", trace.samples.len() as f64, Unit::Count);
-    let grasps = crate::scenario::run_joint(&mut cell, &trace, &mut |done, _| {
-        progress.update(done as f64, "");
-    })?;
+    let grasps =
+        crate::scenario::run_joint(&mut cell, &trace, recorder.as_ref(), &mut |done, _| {
+            progress.update(done as f64, "");
+        });
     progress.finish();
+    finish_recording(recorder.as_ref())?;
+    let grasps = grasps?;
     let drops = cell.object().map_or(0, |o| o.drops);
     if args.json {
         for g in &grasps {

@@ -205,15 +205,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }))?;
     let mut side = SlaveSide::new(cell, SlaveLinkConfig { key, ..link_config });
     let start = Instant::now();
-    let recorder = args.record.start(
-        crate::recorder::unix_now_ns(),
-        &[
-            ("command", "slave".into()),
-            ("hand", args.hand.hand.clone()),
-            ("output", args.output.clone()),
-            ("clock", "unix time".into()),
-        ],
-    )?;
+    let mut meta = vec![
+        ("command", "slave".to_string()),
+        ("hand", args.hand.hand.clone()),
+        ("output", args.output.clone()),
+        ("clock", "unix time".into()),
+    ];
+    meta.extend(crate::recorder::cell_metadata(side.cell()));
+    let recorder = args.record.start(crate::recorder::unix_now_ns(), &meta)?;
     side.set_recorder(recorder.clone());
     let secs = |i: Instant| i.duration_since(start).as_secs_f64();
     let period = Duration::from_secs_f64(CONTROL_PERIOD);

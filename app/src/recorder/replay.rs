@@ -44,7 +44,8 @@ impl Replay {
         if glove.is_empty() {
             bail!(
                 "{}: the recording has no glove samples (/glove): it was recorded where no \
-                 glove was (a slave's recording holds the link and the hand only){}",
+                 glove was (a slave's recording holds the link and the hand only, a `scenario \
+                 --tasks` recording the task list's inputs and the hand){}",
                 path.display(),
                 damage.map_or_else(String::new, |d| format!("; also, {d}"))
             );

@@ -7,12 +7,14 @@ use tasklib::wire::TaskCommand;
 use workcell::Workcell;
 
 use crate::error::{Error, Result};
+use crate::recorder::Recorder;
 
 /// Slave + workcell, one control cycle at a time.
 #[derive(Debug)]
 pub struct DirectSlave {
     slave: Slave,
     cell: Workcell,
+    recorder: Option<Recorder>,
 }
 
 impl DirectSlave {
@@ -21,7 +23,15 @@ impl DirectSlave {
         Self {
             slave: Slave::new(),
             cell,
+            recorder: None,
         }
+    }
+
+    /// Records each control cycle from now on into `recorder` (`None`: stop): the slave's
+    /// states, the task inputs, the joints, the object and the adapter's phase
+    /// ([`Recorder::direct_cycle`]); there is no glove, master or link to record.
+    pub fn set_recorder(&mut self, recorder: Option<Recorder>) {
+        self.recorder = recorder;
     }
 
     /// One control cycle: the slave takes `cmd` (a refused transition is an error and changes
@@ -35,7 +45,12 @@ impl DirectSlave {
 
     /// One control cycle with the slave as it is.
     pub fn run_cycle(&mut self) -> Result<CycleReport> {
-        Ok(self.cell.cycle(&TaskInput::from_slave(&self.slave))?)
+        let report = self.cell.cycle(&TaskInput::from_slave(&self.slave));
+        if let Some(r) = &self.recorder {
+            r.direct_cycle(self.cell.time(), &self.slave, &self.cell);
+            r.tick();
+        }
+        Ok(report?)
     }
 
     /// The slave state machine.

@@ -10,6 +10,7 @@ use serde::Serialize;
 use workcell::{CONTROL_PERIOD, Workcell};
 
 use crate::error::Result;
+use crate::recorder::Recorder;
 
 /// One joint-space grasp of a scenario.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -30,10 +31,13 @@ pub struct JointGrasp {
 }
 
 /// Runs `trace` in joint space on `cell` (which must be in [`workcell::Control::Joint`]);
-/// calls `progress(done, total)` with the samples run so far.
+/// calls `progress(done, total)` with the samples run so far. With a `recorder`, each glove
+/// sample the hand executes goes on `/glove` and each control cycle's joints, object and
+/// phase are recorded ([`Recorder::cell_cycle`]); there are no tasks, master or link.
 pub fn run_joint(
     cell: &mut Workcell,
     trace: &Trace,
+    recorder: Option<&Recorder>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Vec<JointGrasp>> {
     let mut grasps: Vec<JointGrasp> = Vec::new();
@@ -43,12 +47,20 @@ pub fn run_joint(
     cell.skip_to(t0);
     for (i, s) in trace.samples.iter().enumerate() {
         progress(i, total);
+        if let Some(r) = recorder {
+            r.glove(s, s.t, None);
+        }
         let until = trace
             .samples
             .get(i + 1)
             .map_or(s.t + CONTROL_PERIOD, |n| n.t);
         while cell.time() + CONTROL_PERIOD * 0.5 <= until {
-            cell.joint_cycle(&s.values)?;
+            let cycle = cell.joint_cycle(&s.values);
+            if let Some(r) = recorder {
+                r.cell_cycle(cell.time(), cell);
+                r.tick();
+            }
+            cycle?;
             let t = cell.time();
             let grasping = cell.is_grasping();
             let status = cell.object().cloned();
