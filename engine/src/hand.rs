@@ -6,8 +6,13 @@
 //!   "mount" body that sits on the palm (fixed, or kinematic so an arm can move the hand).
 //!   Chains coupled by a mimic joint share one multibody, since a DoF coupling only exists
 //!   within a multibody.
-//! - Mimic joints are Rapier multibody DoF couplings (`q_f = m·q_l + o`, exact, followers are
-//!   not limited). Hinges are 1-DoF joints, so a 2-DoF base is two hinges.
+//! - Mimic joints are Rapier multibody DoF couplings (`q_f = m·q_l + o`, exact). A follower
+//!   that its coupling drives past its own limits somewhere in its leader's range
+//!   ([`Coupling::stops_inside_leader_range`]) also gets its limits in Rapier, and where its
+//!   leader is beyond [`Coupling::leader_range`] its coupling becomes `q_f = limit` (its
+//!   coefficient 0): it rests on its stop while the leader goes on (switched before each
+//!   step; see [`crate::kinematics`] on why the leader is not stopped). Hinges are 1-DoF
+//!   joints, so a 2-DoF base is two hinges.
 //! - Collision: primitives stay primitives, meshes become convex hulls; the hand never
 //!   collides with itself.
 
@@ -18,6 +23,7 @@ use rapier3d::prelude::*;
 
 use crate::control::Impedance;
 use crate::error::{Error, Result};
+use crate::kinematics::Coupling;
 use crate::model::{Geometry, HandModel, Link, Shape};
 use crate::world::{TAG_HAND, World, hand_groups};
 
@@ -90,8 +96,8 @@ pub(crate) struct HandJoint {
     pub handle: MultibodyJointHandle,
     /// Spatial axis of the generalized coordinate: 0 (prismatic) or 3 (revolute).
     pub axis: usize,
-    /// `(leader index in SimHand::joints, multiplier, offset)` for mimic followers.
-    pub coupling: Option<(usize, f32, f32)>,
+    /// `(leader index in SimHand::joints, law)` for mimic followers.
+    pub coupling: Option<(usize, Coupling)>,
 }
 
 /// The hand inside a simulation.
@@ -237,8 +243,8 @@ pub(crate) fn build_hand(
         }
     }
     for j in 0..model.joints.len() {
-        if let Some((l, m, o)) = model.resolved_mimic(j) {
-            q0[j] = m * q0[l] + o;
+        if let Some(c) = Coupling::of(model, j) {
+            q0[j] = c.position(q0[c.leader]);
         }
     }
     // A joint is a real multibody joint when it moves and (for followers) its leader moves.
@@ -436,8 +442,10 @@ pub(crate) fn build_hand(
             .local_frame2(align)
             .contacts_enabled(false)
             .build();
-        let follower = model.resolved_mimic(j).is_some();
-        if !follower && joint.lower.is_finite() && joint.upper.is_finite() {
+        // A follower that its coupling keeps inside its limits needs none (and a redundant
+        // limit next to the exact coupling would only load the solver).
+        let limited = Coupling::of(model, j).is_none_or(|c| c.stops_inside_leader_range());
+        if limited && joint.lower.is_finite() && joint.upper.is_finite() {
             data.set_limits(jaxis, [joint.lower, joint.upper]);
         }
         let handle = world
@@ -453,13 +461,13 @@ pub(crate) fn build_hand(
         });
     }
     for hj in &mut joints {
-        if let Some((l, m, o)) = model.resolved_mimic(hj.model_joint) {
-            hj.coupling = Some((joint_slot[l], m, o));
+        if let Some(c) = Coupling::of(model, hj.model_joint) {
+            hj.coupling = Some((joint_slot[c.leader], c));
         }
     }
     // Couplings, initial coordinates, damping and armature.
     for hj in &joints {
-        let Some((li, m, o)) = hj.coupling else {
+        let Some((li, c)) = hj.coupling else {
             continue;
         };
         let leader = &joints[li];
@@ -469,6 +477,7 @@ pub(crate) fn build_hand(
         let Some((mb, fid)) = world.multibody_joints.get_mut(hj.handle) else {
             continue;
         };
+        let (coeff, offset) = rapier_law(&c, q0[c.leader]);
         mb.add_dof_coupling(MultibodyDofCoupling {
             link1: lid,
             dof1: 0,
@@ -476,8 +485,8 @@ pub(crate) fn build_hand(
             link2: fid,
             dof2: 0,
             axis2: hj.axis,
-            coeff: m,
-            offset: o,
+            coeff,
+            offset,
         });
     }
     let mut touched = Vec::new();
@@ -532,6 +541,61 @@ pub(crate) fn build_hand(
         link_in_body: in_body,
         sensing_links,
     })
+}
+
+/// The Rapier coupling `(coeff, offset)` of follower law `c` with its leader at `q_leader`:
+/// the coupling itself while the follower moves, `q_f = limit` where it rests on a stop.
+fn rapier_law(c: &Coupling, q_leader: f32) -> (f32, f32) {
+    if c.rests(q_leader) {
+        (0.0, c.position(q_leader))
+    } else {
+        (c.multiplier, c.offset)
+    }
+}
+
+/// Switches each follower that can reach a stop between following its leader and resting on
+/// its limit, for where its leader will be after a step of `dt` at its velocity now (called
+/// before each step, so a follower does not overshoot its stop by the step's motion).
+/// Followers that their coupling keeps inside their limits are left alone.
+pub(crate) fn update_stops(world: &mut World, hand: &SimHand, dt: f32) {
+    for hj in &hand.joints {
+        let Some((li, c)) = hj.coupling else {
+            continue;
+        };
+        if !c.stops_inside_leader_range() {
+            continue;
+        }
+        let Some(leader) = hand.joints.get(li) else {
+            continue;
+        };
+        let Some((mb, lid)) = world.multibody_joints.get(leader.handle) else {
+            continue;
+        };
+        let Some(q) = mb.link(lid).map(|l| {
+            let v = mb.joint_velocity(l).get(0).copied().unwrap_or(0.0);
+            l.joint.coords()[leader.axis] + v * dt
+        }) else {
+            continue;
+        };
+        let Some(fid) = world.multibody_joints.get(hj.handle).map(|(_, id)| id) else {
+            continue;
+        };
+        let Some((mb, _)) = world.multibody_joints.get_mut_internal(hj.handle) else {
+            continue;
+        };
+        let (coeff, offset) = rapier_law(&c, q);
+        let Some(now) = mb.couplings().iter().find(|k| k.link2 == fid).copied() else {
+            continue;
+        };
+        if (now.coeff, now.offset) != (coeff, offset) {
+            mb.retain_dof_couplings(|k| k.link2 != fid);
+            mb.add_dof_coupling(MultibodyDofCoupling {
+                coeff,
+                offset,
+                ..now
+            });
+        }
+    }
 }
 
 #[cfg(test)]

@@ -168,6 +168,7 @@ impl Sim {
             self.fixed_dt
         };
         self.apply_control();
+        crate::hand::update_stops(&mut self.world, &self.hand, dt);
         crate::support::move_supports(&mut self.world, dt);
         self.params.dt = dt;
         self.pipeline.step(
@@ -427,14 +428,15 @@ impl Sim {
             .collect()
     }
 
-    /// Largest mimic coupling error `|q_f − (m·q_l + o)|` now (rad or m).
+    /// Largest mimic coupling error now (rad or m): `|q_f − (m·q_l + o)|`, with the follower
+    /// stopped at its limits ([`crate::kinematics::Coupling::position`]).
     pub fn max_coupling_error(&self) -> f32 {
         let mut e = 0.0f32;
         for (s, hj) in self.hand.joints.iter().enumerate() {
-            if let Some((l, m, o)) = hj.coupling {
+            if let Some((l, c)) = hj.coupling {
                 let (qf, _) = self.joint_qv(s);
                 let (ql, _) = self.joint_qv(l);
-                e = e.max((qf - (m * ql + o)).abs());
+                e = e.max((qf - c.position(ql)).abs());
             }
         }
         e

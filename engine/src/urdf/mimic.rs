@@ -9,7 +9,8 @@ const SLACK: f32 = 0.1;
 /// A warning per mimic follower that its coupling drives out of its own limits over its
 /// leader's range (by more than [`SLACK`] of the coupled span): a left hand mirrored from a
 /// right one with a multiplier's sign left as it was moves the follower the other way than
-/// its limits say. Such a follower is simulated as the coupling says.
+/// its limits say. Such a follower stops at its limits, its leader goes on
+/// ([`crate::kinematics::Coupling`]).
 pub(super) fn range_warnings(joints: &[Joint]) -> Vec<String> {
     joints
         .iter()
@@ -37,9 +38,9 @@ pub(super) fn range_warnings(joints: &[Joint]) -> Vec<String> {
             };
             Some(format!(
                 "joint \"{}\" mimic: {} × \"{}\" over its range [{lo}, {hi}] gives [{from}, {to}], \
-                 {excess:.3} beyond the joint's own limits [{}, {}]{hint}; simulated as the \
-                 coupling says",
-                j.name, m.multiplier, leader.name, j.lower, j.upper
+                 {excess:.3} beyond the joint's own limits [{}, {}]{hint}; it stops at its limits \
+                 there while \"{}\" goes on",
+                j.name, m.multiplier, leader.name, j.lower, j.upper, leader.name
             ))
         })
         .collect()
