@@ -3,12 +3,13 @@
 //!
 //! A chain is the list of joints from the hand's root to a fingertip link. Each joint's angle is
 //! an independent DoF (command order, as [`HandModel::dof_joints`]), a mimic follower of one
-//! (`q = m·q_leader + o`, so its motion enters the leader's Jacobian column with gain `m`), or a
-//! constant (fixed or locked). Positions are in the root (palm) frame, metres.
+//! (`q = m·q_leader + o`, so its motion enters the leader's Jacobian column with gain `m`; a
+//! follower resting on its limit, [`Coupling`], with gain 0), or a constant (fixed or locked). Positions are in the root (palm) frame, metres.
 
 use rapier3d::math::{Pose, Vec3};
 
 use crate::error::{Error, Result};
+use crate::kinematics::Coupling;
 use crate::model::{HandModel, Joint, JointKind};
 
 /// Most independent DoF one finger chain may have.
@@ -19,12 +20,8 @@ pub const MAX_CHAIN_JOINTS: usize = 24;
 /// How one chain joint's position is obtained.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Source {
-    /// `gain · q[dof] + offset`, `local` = index of `dof` among the chain's own DoF.
-    Dof {
-        local: usize,
-        gain: f32,
-        offset: f32,
-    },
+    /// `q[dof]`, or a follower's law of it; `local` = index of `dof` among the chain's own DoF.
+    Dof { local: usize, law: Option<Coupling> },
     /// A constant (fixed joint: 0; locked joint: its value).
     Const(f32),
 }
@@ -106,10 +103,8 @@ impl Chain {
         let mut joints = Vec::with_capacity(path.len());
         for &j in &path {
             let joint = &model.joints[j];
-            let (leader, gain, offset) = match model.resolved_mimic(j) {
-                Some(m) => m,
-                None => (j, 1.0, 0.0),
-            };
+            let law = Coupling::of(model, j);
+            let leader = law.map_or(j, |c| c.leader);
             let source = match dof_joints.iter().position(|&d| d == leader) {
                 Some(k) if joint.is_movable() => {
                     let local = match dofs.iter().position(|&d| d == k) {
@@ -119,11 +114,7 @@ impl Chain {
                             dofs.len() - 1
                         }
                     };
-                    Source::Dof {
-                        local,
-                        gain,
-                        offset,
-                    }
+                    Source::Dof { local, law }
                 }
                 _ => Source::Const(if joint.locked { joint.lower } else { 0.0 }),
             };
@@ -178,22 +169,19 @@ impl Chain {
         (&self.lower, &self.upper)
     }
 
-    fn joint_q(&self, c: &ChainJoint, q: &[f32]) -> f32 {
+    /// Position of chain joint `c` and its gain `∂q_c/∂q_dof` for DoF values `q`.
+    fn joint_q(&self, c: &ChainJoint, q: &[f32]) -> (f32, f32) {
         match c.source {
-            Source::Dof {
-                local,
-                gain,
-                offset,
-            } => {
+            Source::Dof { local, law } => {
                 let v = self
                     .dofs
                     .get(local)
                     .and_then(|&k| q.get(k))
                     .copied()
                     .unwrap_or(0.0);
-                gain * v + offset
+                law.map_or((v, 1.0), |l| (l.position(v), l.gain(v)))
             }
-            Source::Const(v) => v,
+            Source::Const(v) => (v, 0.0),
         }
     }
 
@@ -204,8 +192,8 @@ impl Chain {
         let mut nf = 0;
         let mut pose = Pose::IDENTITY;
         for c in &self.joints {
-            let qj = self.joint_q(c, q);
-            if let (Source::Dof { local, gain, .. }, true) = (c.source, nf < frames.len()) {
+            let (qj, gain) = self.joint_q(c, q);
+            if let (Source::Dof { local, .. }, true) = (c.source, nf < frames.len()) {
                 let frame = pose * c.joint.origin;
                 let axis = frame.rotation * c.joint.axis;
                 let prismatic = c.joint.kind == JointKind::Prismatic;
@@ -236,7 +224,7 @@ impl Chain {
     pub fn tip_pose(&self, q: &[f32]) -> Pose {
         let mut pose = Pose::IDENTITY;
         for c in &self.joints {
-            pose *= c.joint.child_pose(self.joint_q(c, q));
+            pose *= c.joint.child_pose(self.joint_q(c, q).0);
         }
         pose
     }
@@ -248,7 +236,7 @@ impl Chain {
             if i == self.base_joint {
                 return (pose * c.joint.origin).translation;
             }
-            pose *= c.joint.child_pose(self.joint_q(c, q));
+            pose *= c.joint.child_pose(self.joint_q(c, q).0);
         }
         pose.translation
     }
