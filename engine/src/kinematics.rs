@@ -3,19 +3,20 @@
 //! ([`Coupling`]).
 //!
 //! **A mimic follower stops at its own limits; its leader does not.** A URDF `<mimic>` is read
-//! as a coupled drive (one motor moving several joints, as Gazebo's mimic-joint plugin drives
-//! a follower toward `m·q_leader + o` clamped into the follower's limits): where the coupling
-//! would drive the follower past a limit, the follower rests on that limit while the leader
-//! goes on through its own range, and the follower follows again once the coupling comes
-//! back inside. Stopping the leader instead (a rigid linkage) would take a DoF's commanded
-//! range from a limit written on another joint: the Schunk SVH left model's `left_hand_j5`
-//! follows the thumb opposition with the right hand's sign, so its limits `[−0.988, 0]` would
-//! hold the opposition at 0 for good, where as a drive the opposition moves and `j5` stays at 0.
-//! Forward kinematics, the Jacobians, the task-space chains, the clearance queries built on
-//! them and the simulation ([`crate::Sim`]) all follow this law. A follower whose coupling
-//! leaves its limits by less than [`Coupling::ROUNDING`] of the leader's range (a file's
-//! rounding: the SVH right model's `j5` stops 4·10⁻⁵ rad before its leader does) follows
-//! exactly.
+//! as a coupled drive (one motor moving several joints; Gazebo's mimic-joint plugins drive the
+//! follower toward `m·q_leader + o` and nothing pulls back on the leader, so the follower's
+//! own limits stop it alone): where the coupling would drive the follower past a limit, the
+//! follower rests on that limit while the leader goes on through its own range, and the
+//! follower follows again once the coupling comes back inside. Stopping the leader instead (a
+//! rigid linkage) would take a DoF's commanded range from a limit written on another joint:
+//! the Schunk SVH left model's `left_hand_j5` follows the thumb opposition with the right
+//! hand's sign, so its limits `[−0.988, 0]` would hold the opposition at 0 for good, where as a
+//! drive the opposition moves and `j5` stays at 0. A hand whose linkage does stop its leader
+//! says so with the leader's own limits. Forward kinematics, the Jacobians, the task-space
+//! chains, the clearance queries placed by them and the simulation ([`crate::Sim`]) all follow
+//! this law. A follower whose coupling leaves its limits by less than [`Coupling::ROUNDING`]
+//! of the leader's range (a file's rounding: the SVH right model's `j5` stops 4·10⁻⁵ rad before
+//! its leader does) follows exactly.
 
 use rapier3d::math::{Pose, Vec3};
 

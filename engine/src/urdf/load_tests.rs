@@ -41,7 +41,18 @@ fn a_mimic_follower_driven_out_of_its_own_limits_is_warned_of() {
     assert!(
         w[0].contains("joint \"follow\" mimic: 1 × \"lead\" over its range [0, 1] gives [0, 1]")
             && w[0].contains("beyond the joint's own limits [-1, 0]")
-            && w[0].contains("a multiplier of -1 would keep it inside them"),
+            && w[0].contains("a multiplier of -1 would keep it inside them")
+            && w[0].ends_with("it stops at its limits: it rests at 0 while \"lead\" moves"),
+        "{w:?}"
+    );
+    // Half a turn the right way: it follows over the first half, then stops.
+    let w = mimic_warnings("-2");
+    assert!(
+        w.len() == 1
+            && w[0].ends_with(
+                "it follows while \"lead\" is in [0.000, 0.500] and stops at its limits beyond, \
+                 while \"lead\" goes on"
+            ),
         "{w:?}"
     );
     assert_eq!(mimic_warnings("-1"), Vec::<String>::new());

@@ -36,11 +36,32 @@ pub(super) fn range_warnings(joints: &[Joint]) -> Vec<String> {
             } else {
                 String::new()
             };
+            // The leader positions over which the follower stays inside its limits.
+            let (a, b) = (
+                (j.lower - m.offset) / m.multiplier,
+                (j.upper - m.offset) / m.multiplier,
+            );
+            // (+ 0.0: no "-0.000" in the message.)
+            let (a, b) = (a.min(b).max(lo) + 0.0, a.max(b).min(hi) + 0.0);
+            let stops = if b - a > 1e-3 * (hi - lo) {
+                format!(
+                    "it follows while \"{}\" is in [{a:.3}, {b:.3}] and stops at its limits \
+                     beyond, while \"{}\" goes on",
+                    leader.name, leader.name
+                )
+            } else {
+                let rest = (m.multiplier * (lo + hi) * 0.5 + m.offset)
+                    .max(j.lower)
+                    .min(j.upper);
+                format!(
+                    "it stops at its limits: it rests at {rest} while \"{}\" moves",
+                    leader.name
+                )
+            };
             Some(format!(
                 "joint \"{}\" mimic: {} × \"{}\" over its range [{lo}, {hi}] gives [{from}, {to}], \
-                 {excess:.3} beyond the joint's own limits [{}, {}]{hint}; it stops at its limits \
-                 there while \"{}\" goes on",
-                j.name, m.multiplier, leader.name, j.lower, j.upper, leader.name
+                 {excess:.3} beyond the joint's own limits [{}, {}]{hint}; {stops}",
+                j.name, m.multiplier, leader.name, j.lower, j.upper
             ))
         })
         .collect()
