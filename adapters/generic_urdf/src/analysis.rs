@@ -207,6 +207,7 @@ pub fn analyse_hand(model: &HandModel, overrides: Option<&Overrides>) -> Result<
     if fingers.is_empty() {
         problems.push("no finger chain found (no leaf link below a movable joint)".into());
     }
+    problems.extend(linkage::pinned_followers(model));
     let thumb = pick_thumb(&fingers, &geometry, overrides)?;
     if let Some(t) = thumb {
         fingers[t].is_thumb = true;

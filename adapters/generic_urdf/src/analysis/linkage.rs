@@ -5,7 +5,7 @@
 //! meets, not a finger of its own.
 
 use engine::clearance::HandShapes;
-use engine::kinematics::{expand_dofs, forward_kinematics};
+use engine::kinematics::{Coupling, expand_dofs, forward_kinematics};
 use engine::model::HandModel;
 use engine::{Pose, Vec3};
 
@@ -22,6 +22,40 @@ const LINKAGE_GAP_SHARE: f32 = 0.25;
 /// The joint a movable joint follows (itself when it is no mimic follower).
 fn leader(model: &HandModel, j: usize) -> usize {
     model.resolved_mimic(j).map_or(j, |(l, _, _)| l)
+}
+
+/// A problem per mimic follower that never moves: its coupling drives it out of its own
+/// limits over its leader's whole range, so it rests on a limit
+/// ([`engine::kinematics::Coupling`]; the Schunk SVH left model's `left_hand_j5`, whose
+/// multiplier has the right hand's sign, keeps that hand's ring and little fingers' palm part
+/// flat).
+pub(crate) fn pinned_followers(model: &HandModel) -> Vec<String> {
+    (0..model.joints.len())
+        .filter_map(|j| {
+            let c = Coupling::of(model, j)?;
+            let (joint, lead) = (&model.joints[j], &model.joints[c.leader]);
+            let (from, to) = c.leader_range;
+            let span = lead.upper - lead.lower;
+            let moving = to.min(lead.upper) - from.max(lead.lower);
+            let moves = joint.is_movable() && lead.is_movable() && span.is_finite();
+            if !moves || moving > Coupling::ROUNDING * span {
+                return None;
+            }
+            Some(format!(
+                "joint `{}` never moves: its mimic coupling ({} × `{}`) would drive it out of its \
+                 limits [{}, {}] over the whole range [{}, {}] of `{}`, so it rests at {}",
+                joint.name,
+                c.multiplier,
+                lead.name,
+                joint.lower,
+                joint.upper,
+                lead.lower,
+                lead.upper,
+                lead.name,
+                c.position(0.5 * (lead.lower + lead.upper))
+            ))
+        })
+        .collect()
 }
 
 /// A branch's moving links (below its first movable joint).

@@ -155,3 +155,40 @@ fn a_parallel_gripper_touches_with_its_jaws_inner_faces_and_waits_open() {
     assert!(site.axis[1].abs() > 0.99, "across the jaws: {site:?}");
     assert!((site.centre[2] - 0.035).abs() < 1e-3, "{site:?}");
 }
+
+/// A follower whose mimic coupling keeps it on a limit over its leader's whole range (a left
+/// hand's palm joint with the right hand's sign) is named among the problems; one that leaves
+/// its limits only over part of the range (it still moves) is not.
+#[test]
+fn a_mimic_follower_that_never_moves_is_a_problem() {
+    let hand = |lower: &str, upper: &str| {
+        format!(
+            "<robot name=\"p\"><link name=\"palm\"/><link name=\"a\"/><link name=\"b\"/>\
+             <joint name=\"opp\" type=\"revolute\"><parent link=\"palm\"/><child link=\"a\"/>\
+             <axis xyz=\"0 0 1\"/><limit lower=\"0\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\
+             <joint name=\"j5\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\
+             <origin xyz=\"0.05 0 0\"/><axis xyz=\"0 0 1\"/>\
+             <limit lower=\"{lower}\" upper=\"{upper}\" effort=\"1\" velocity=\"1\"/>\
+             <mimic joint=\"opp\"/></joint></robot>"
+        )
+    };
+    let problems = |lower: &str, upper: &str| {
+        let model = engine::urdf::load_str(
+            &hand(lower, upper),
+            Path::new("p.urdf"),
+            Path::new("."),
+            &Default::default(),
+        )
+        .unwrap();
+        linkage::pinned_followers(&model)
+    };
+    let pinned = problems("-1", "0");
+    assert_eq!(pinned.len(), 1, "{pinned:?}");
+    assert!(
+        pinned[0].starts_with("joint `j5` never moves: its mimic coupling (1 × `opp`)")
+            && pinned[0].ends_with("so it rests at 0"),
+        "{pinned:?}"
+    );
+    assert_eq!(problems("-1", "0.5"), Vec::<String>::new());
+    assert_eq!(problems("0", "1"), Vec::<String>::new());
+}
