@@ -2,8 +2,10 @@
 //! finger mode: accuracy over active cycles (all operators, and the worst operator), the
 //! worst gesture, wrong gestures and false moves on a still hand.
 //!
-//! `cargo run --release -p handyman --example population -- [OPERATORS] [SEED] [paper]`
-//! (defaults: 12 operators per mode, population 1, the robust recognizer).
+//! `cargo run --release -p handyman --example population -- [OPERATORS] [SEED] [RECOGNIZER]`
+//! (defaults: 12 operators per mode, population 1, `robust`; `paper` is Eq. 1, and
+//! `robust-before` the robust recognizer as it was before issue #14: no `instant_rate`, no
+//! `release_fraction`). `POPULATION_VERBOSE=1` adds the tables and every operator's figures.
 
 #![allow(clippy::print_stdout)]
 
@@ -17,14 +19,19 @@ fn main() -> Result<(), handyman::Error> {
     let operators: u64 = args.first().and_then(|a| a.parse().ok()).unwrap_or(12);
     let seed: u64 = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(1);
     let mut cfg = HandymanConfig::default();
-    if args.get(2).is_some_and(|a| a == "paper") {
-        cfg.recognizer = RecognizerKind::Paper;
+    match args.get(2).map(String::as_str) {
+        Some("paper") => cfg.recognizer = RecognizerKind::Paper,
+        Some("robust-before") => {
+            cfg.instant_rate = 1.0;
+            cfg.release_fraction = 0.0;
+        }
+        _ => {}
     }
     let verbose = std::env::var_os("POPULATION_VERBOSE").is_some();
     let pop = Population::new(seed);
     println!(
-        "population {seed}, {operators} operators per mode, {:?} recognizer",
-        cfg.recognizer
+        "population {seed}, {operators} operators per mode, {} recognizer",
+        args.get(2).map_or("robust", String::as_str)
     );
     println!("mode  accuracy  worst-operator  worst-gesture        wrong   false-moves");
     for mode in [FingerMode::Two, FingerMode::Three, FingerMode::Five] {

@@ -342,7 +342,10 @@ mod tests {
         let gaps: Vec<f64> = lossy.samples.windows(2).map(|w| w[1].t - w[0].t).collect();
         assert!(gaps.iter().any(|g| *g > 0.035), "a gap of 3 samples occurs");
         // Gaps are whole sample periods; one loses at most 3 (two may follow each other).
-        assert!(gaps.iter().all(|g| ((g * 100.0) - (g * 100.0).round()).abs() < 1e-6));
+        assert!(
+            gaps.iter()
+                .all(|g| ((g * 100.0) - (g * 100.0).round()).abs() < 1e-6)
+        );
         let long = gaps.iter().filter(|g| **g > 0.045).count();
         assert!(long * 20 < gaps.len() / 10, "{long} merged gaps");
         // What arrives is what would have arrived: lost samples are dropped, not shifted.
