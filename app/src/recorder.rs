@@ -471,8 +471,8 @@ struct JointStateRef<'a> {
     effort: &'a [f32],
 }
 
-/// A datagram's direction (header bit 0) and sequence number: a command's (or joint
-/// frame's) own, an ack's last accepted one, 0 for the handshake (see `tasklib::link::datagram`).
+/// A datagram's direction (header bit 0) and sequence number: a command's (joint frame's,
+/// control request's) own, an ack's (control ack's) last accepted one, 0 for the handshake (see `tasklib::link::datagram`).
 fn frame_header(bytes: &[u8]) -> (Direction, u64) {
     let Some(&h) = bytes.first() else {
         return (Direction::MasterToSlave, 0);
@@ -486,7 +486,9 @@ fn frame_header(bytes: &[u8]) -> (Direction, u64) {
     let at = if up { 2 } else { 1 };
     let seq = match (h >> 4, bytes.get(at..at + 4)) {
         (
-            tasklib::link::datagram::MAGIC | tasklib::link::datagram::MAGIC_JOINT,
+            tasklib::link::datagram::MAGIC
+            | tasklib::link::datagram::MAGIC_JOINT
+            | tasklib::link::datagram::MAGIC_CONTROL,
             Some(&[a, b, c, d]),
         ) => u32::from_le_bytes([a, b, c, d]),
         _ => 0,

@@ -56,6 +56,7 @@ impl SlaveSide {
     pub fn receive(&mut self, bytes: &[u8], now: f64) -> Receipt {
         let receipt = self.link.receive(bytes, now);
         self.note_state();
+        self.follow_link_control();
         if let Some(r) = &self.recorder {
             r.wire(now, bytes);
             if let Some(reply) = &receipt.reply {
@@ -86,7 +87,21 @@ impl SlaveSide {
     pub fn poll(&mut self, now: f64) -> bool {
         let hold = self.link.poll(now);
         self.note_state();
+        self.follow_link_control();
         hold
+    }
+
+    /// A control request the link took (a master's switch, [`SlaveLink::joint`]) switches the
+    /// workcell too, behind its ramp.
+    fn follow_link_control(&mut self) {
+        let want = if self.link.joint() {
+            Control::Joint
+        } else {
+            Control::Task
+        };
+        if self.cell.control() != want {
+            self.cell.set_control(want);
+        }
     }
 
     /// One control cycle at `now` (the link's clock): the fail-safe hold engages if nothing
@@ -118,7 +133,7 @@ impl SlaveSide {
 
     /// Switches what the slave executes at run time: the link then takes the frames of
     /// `control` only, and the workcell ramps the hand from one path to the other
-    /// ([`Workcell::set_control`]).
+    /// ([`Workcell::set_control`]). A master's control request over the link does the same.
     pub fn set_control(&mut self, control: Control) {
         self.link.set_joint(control == Control::Joint);
         self.cell.set_control(control);

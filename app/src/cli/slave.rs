@@ -64,10 +64,10 @@ pub struct Args {
     /// without correcting for where the simulated object really is (by default they do).
     #[arg(long)]
     pub open_loop: bool,
-    /// What the slave executes: `task` (TaskMan's task commands) or `joint` (the glove's
-    /// joint angles from `taskman master --control joint`, mapped directly onto the hand — the
-    /// paper's baseline). Frames of the other control are dropped and counted as
-    /// `wrong_control`.
+    /// What the slave executes at first: `task` (TaskMan's task commands) or `joint` (the
+    /// glove's joint angles from `taskman master --control joint`, mapped directly onto the
+    /// hand — the paper's baseline). Frames of the other control are dropped and counted as
+    /// `wrong_control`; a master's control request (the window's Output panel) switches it.
     #[arg(long, value_enum, default_value_t = workcell::Control::Task)]
     pub control: workcell::Control,
     /// The MCAP recording of this side: every wire frame in and out, slave states, joint
@@ -97,6 +97,8 @@ struct Status<'a> {
     keyed: bool,
     /// What the slave executes: `task` or `joint` (`--control`).
     control: String,
+    /// Control requests from the master that switched `control`.
+    control_switches: u64,
     /// Whether a session with a master runs.
     in_session: bool,
     /// Sessions begun (handshakes a command proved).
@@ -252,6 +254,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             hold_latency_max_ms: (c.holds > 0).then(|| r3(c.hold_latency_max_us as f64 * 1e-3)),
             keyed,
             control: cell.control().to_string(),
+            control_switches: c.switches,
             in_session: link.in_session(),
             sessions: c.sessions,
             deferred: c.deferred,

@@ -14,6 +14,14 @@ pub trait SlaveEndpoint {
     /// (rad, CyberGlove order); returns the payload bytes sent.
     fn send_joint(&mut self, angles: &[f32; JOINT_ANGLES], now: f64) -> usize;
 
+    /// Sends this cycle a control request at `now` in the command's place: asks the slave to
+    /// execute `control`; returns the payload bytes sent. The slave's control ack is taken in
+    /// by [`Self::acks`] and shown by [`Self::slave_control`].
+    fn send_control(&mut self, control: workcell::Control, now: f64) -> usize;
+
+    /// The control the slave last reported in a control ack, if it reported one.
+    fn slave_control(&self) -> Option<workcell::Control>;
+
     /// Appends the fresh acknowledgements that arrived by `now` (stale, duplicate and
     /// corrupt ones are dropped and counted in [`Self::stats`]).
     fn acks(&mut self, now: f64, out: &mut Vec<AckDatagram>);

@@ -114,7 +114,7 @@ impl InProcess {
                 Ok(MasterEvent::Session { state, hold }) => {
                     self.acks.push(super::udp::session_ack(state, hold));
                 }
-                Err(_) => {}
+                Ok(MasterEvent::Control { .. }) | Err(_) => {}
             }
         }
         self.bytes_sent += bytes as u64;
@@ -131,6 +131,15 @@ impl SlaveEndpoint for InProcess {
     fn send_joint(&mut self, angles: &[f32; tasklib::link::JOINT_ANGLES], now: f64) -> usize {
         let out = self.link.joint(angles, now);
         self.deliver(&out, now)
+    }
+
+    fn send_control(&mut self, control: workcell::Control, now: f64) -> usize {
+        let out = self.link.control(control == workcell::Control::Joint, now);
+        self.deliver(&out, now)
+    }
+
+    fn slave_control(&self) -> Option<workcell::Control> {
+        super::control::from_joint(self.link.slave_control())
     }
 
     fn acks(&mut self, _now: f64, out: &mut Vec<AckDatagram>) {

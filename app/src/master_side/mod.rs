@@ -7,13 +7,17 @@
 //! - [`endpoint`]: the [`SlaveEndpoint`] trait — where commands go;
 //! - [`in_process`]: [`InProcess`], a slave in this process (link datagrams really encoded
 //!   and decoded, the workcell beside it, simulated time);
-//! - [`udp`]: [`UdpSlave`], a slave process over UDP (`taskman slave`).
+//! - [`udp`]: [`UdpSlave`], a slave process over UDP (`taskman slave`);
+//! - [`control`]: switching what the slave behind an endpoint executes
+//!   ([`MasterSide::request_control`], [`SlaveControl`]).
 
+pub mod control;
 pub mod endpoint;
 pub mod in_process;
 pub mod side;
 pub mod udp;
 
+pub use control::SlaveControl;
 pub use endpoint::SlaveEndpoint;
 pub use in_process::InProcess;
 pub use side::{MasterCycle, MasterSide};

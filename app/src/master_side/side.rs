@@ -39,6 +39,9 @@ pub struct MasterSide {
     control: workcell::Control,
     /// The last glove sample's angles (repeated when resending in joint space).
     last_angles: Option<[f32; tasklib::link::JOINT_ANGLES]>,
+    /// The control asked of the slave behind the endpoint, until its control ack reports it
+    /// ([`Self::request_control`]).
+    pub(super) switching: Option<workcell::Control>,
 }
 
 impl MasterSide {
@@ -54,6 +57,7 @@ impl MasterSide {
             recorder: None,
             control: workcell::Control::Task,
             last_angles: None,
+            switching: None,
         })
     }
 
@@ -144,6 +148,15 @@ impl MasterSide {
         mirror: Option<&mut dyn SlaveEndpoint>,
     ) -> Result<&[MasterCycle]> {
         let raw_of = |i: usize| raw.get(i).and_then(Option::as_deref);
+        let pending = self.switch_pending(to);
+        let mut requesting;
+        let to: &mut dyn SlaveEndpoint = match pending {
+            Some(control) => {
+                requesting = super::control::Requesting { inner: to, control };
+                &mut requesting
+            }
+            None => to,
+        };
         if self.control == workcell::Control::Joint {
             if let Some(r) = &self.recorder {
                 samples
@@ -203,6 +216,15 @@ impl MasterSide {
         to: &mut dyn SlaveEndpoint,
         mirror: Option<&mut dyn SlaveEndpoint>,
     ) -> usize {
+        let pending = self.switch_pending(to);
+        let mut requesting;
+        let to: &mut dyn SlaveEndpoint = match pending {
+            Some(control) => {
+                requesting = super::control::Requesting { inner: to, control };
+                &mut requesting
+            }
+            None => to,
+        };
         if self.control == workcell::Control::Joint {
             let Some(a) = self.last_angles else {
                 return 0;

@@ -128,6 +128,18 @@ impl SlaveEndpoint for UdpSlave {
         out.iter().map(|d| self.transmit(d)).sum()
     }
 
+    fn send_control(&mut self, control: workcell::Control, now: f64) -> usize {
+        let out = self.link.control(control == workcell::Control::Joint, now);
+        if let Some(r) = &self.recorder {
+            out.iter().for_each(|d| r.wire(now, d));
+        }
+        out.iter().map(|d| self.transmit(d)).sum()
+    }
+
+    fn slave_control(&self) -> Option<workcell::Control> {
+        super::control::from_joint(self.link.slave_control())
+    }
+
     fn send(&mut self, command: TaskCommand, now: f64) -> usize {
         let out = self.link.command(command, now);
         if let Some(r) = &self.recorder {
@@ -152,7 +164,8 @@ impl SlaveEndpoint for UdpSlave {
                 Ok(MasterEvent::Ack(ack)) => out.push(ack),
                 // A session began: the slave's state reaches the master as an ack's would.
                 Ok(MasterEvent::Session { state, hold }) => out.push(session_ack(state, hold)),
-                Err(_) => {}
+                // The slave's control: kept by the link (`slave_control`).
+                Ok(MasterEvent::Control { .. }) | Err(_) => {}
             }
         }
     }

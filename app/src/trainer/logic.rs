@@ -384,9 +384,15 @@ impl Trainer {
 
     /// Sends every command also to the remote slave at `addr` (`taskman slave --listen …`,
     /// beside a real hand): the master's sync then follows that slave's acknowledgements and
-    /// the local hand mirrors the same commands. `None` switches back to the local hand only.
+    /// the local hand mirrors the same commands. The remote slave is asked to execute the
+    /// window's control ([`Self::set_control`]). `None` switches back to the local hand only.
     pub fn set_remote(&mut self, addr: Option<SocketAddr>) -> Result<()> {
-        self.output.set_remote(addr)
+        self.output.set_remote(addr)?;
+        if addr.is_some() {
+            // The remote slave executes what the window does: asked over the link.
+            self.master.request_control(self.master.control());
+        }
+        Ok(())
     }
 
     /// The pairing key for remote slaves connected from now on (`None`: `--insecure`);

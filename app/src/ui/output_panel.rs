@@ -58,6 +58,11 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut OutputUi, out: &mut Vec<Ui
             ui.label("ramping");
         }
     });
+    // A remote slave's control as its control ack reported it (a switch is asked over the
+    // link and shown as switching until the slave acknowledges it).
+    if let Some(remote) = tr.remote_control() {
+        ui.label(format!("Remote slave: {remote}"));
+    }
     match tr.remote() {
         None => {
             ui.label("Output: local simulated hand");

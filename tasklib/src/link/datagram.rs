@@ -7,9 +7,11 @@
 //!  class      1010 (0xA_) task traffic: command, ack
 //!             1011 (0xB_) handshake: hello, challenge
 //!             1100 (0xC_) joint traffic: joint frame (master → slave only)
+//!             1101 (0xD_) control traffic: control request, control ack
 //!  version    1 (0, the CRC-16 layout without sessions, is rejected)
-//!  flag       command, joint frame: RESUME (the master saw the slave's hold and resumes it)
-//!             ack:     HOLD (the slave is in its fail-safe hold)
+//!  flag       command, joint frame, control request: RESUME (the master saw the slave's
+//!             hold and resumes it)
+//!             ack, control ack: HOLD (the slave is in its fail-safe hold)
 //!             hello: 0;  challenge: HOLD
 //!  keyed      1: tagged with a pairing key's session keys
 //!             0: `--insecure`, tagged with the public key's (corruption check only)
@@ -20,7 +22,14 @@
 //! hello     (25 bytes)  hdr | master nonce (16) | tag (8)
 //! challenge (42 bytes)  hdr | master nonce (16) | slave nonce (16) | state byte | tag (8)
 //! joint     (57 bytes)  hdr | seq u32 LE | 22 glove angles i16 LE (1e-4 rad) | tag (8)
+//! control   (14 bytes)  hdr | seq u32 LE | control byte | tag (8)
+//! ctl ack   (22 bytes)  hdr | control byte | last seq u32 LE | slave time µs u64 LE | tag (8)
 //! ```
+//!
+//! A control request asks the slave to switch what it executes (control byte 0: task space,
+//! 1: joint space) in the command's sequence space, tagged with the command key; the slave
+//! answers it with a control ack reporting the control it executes now, tagged with the ack
+//! key ([`super::control_frame`]).
 //!
 //! A joint frame carries the calibrated glove's 22 joint angles for a slave in joint space
 //! (the paper's baseline), in the command's sequence space and tagged with its key; an angle
@@ -48,6 +57,8 @@ pub const MAGIC: u8 = 0xA;
 pub const MAGIC_HANDSHAKE: u8 = 0xB;
 /// The class nibble of joint traffic (joint frames).
 pub const MAGIC_JOINT: u8 = 0xC;
+/// The class nibble of control traffic (control requests and their acks).
+pub const MAGIC_CONTROL: u8 = 0xD;
 /// The link layout version (header bit 3).
 pub const LINK_VERSION: u8 = 1;
 
@@ -70,6 +81,10 @@ pub const JOINT_ANGLES: usize = crate::adapter::GLOVE_ANGLES;
 pub const JOINT_QUANTUM: f32 = 1e-4;
 /// A joint frame: header, 32-bit sequence, 22 angles of 2 bytes, tag.
 pub const JOINT_LEN: usize = 1 + 4 + 2 * JOINT_ANGLES + TAG_LEN;
+/// A control request: header, 32-bit sequence, control byte, tag.
+pub const CONTROL_LEN: usize = 1 + 4 + 1 + TAG_LEN;
+/// A control ack: header, control byte, last sequence, slave time, tag.
+pub const CONTROL_ACK_LEN: usize = 1 + 1 + 4 + 8 + TAG_LEN;
 /// The longest datagram of the link; a receive buffer should be larger, so that oversize
 /// datagrams are seen as such.
 pub const MAX_DATAGRAM: usize = JOINT_LEN;
@@ -111,11 +126,13 @@ pub enum DropReason {
     /// A frame of the control the slave does not execute: a joint frame at a task-space
     /// slave, or a task command at a joint-space one.
     WrongControl,
+    /// A control request's or control ack's control byte names no control.
+    BadControl,
 }
 
 impl DropReason {
     /// Number of reasons.
-    pub const COUNT: usize = 16;
+    pub const COUNT: usize = 17;
     /// All reasons, in declaration order ([`DropReason::index`]).
     pub const ALL: [DropReason; Self::COUNT] = [
         DropReason::Truncated,
@@ -134,6 +151,7 @@ impl DropReason {
         DropReason::UnknownNonce,
         DropReason::BadAngle,
         DropReason::WrongControl,
+        DropReason::BadControl,
     ];
 
     /// Position in [`DropReason::ALL`].
@@ -160,6 +178,7 @@ impl DropReason {
             DropReason::UnknownNonce => "unknown_nonce",
             DropReason::BadAngle => "bad_angle",
             DropReason::WrongControl => "wrong_control",
+            DropReason::BadControl => "bad_control",
         }
     }
 
@@ -184,6 +203,7 @@ impl DropReason {
             DropReason::WrongControl => {
                 "of the other control (joint angles in task space or a task in joint space)"
             }
+            DropReason::BadControl => "not a control (task or joint space)",
         }
     }
 }
@@ -204,14 +224,14 @@ pub struct Datagram {
 }
 
 impl Datagram {
-    fn new() -> Self {
+    pub(super) fn new() -> Self {
         Self {
             buf: [0; MAX_DATAGRAM],
             len: 0,
         }
     }
 
-    fn push(&mut self, bytes: &[u8]) {
+    pub(super) fn push(&mut self, bytes: &[u8]) {
         let end = (self.len + bytes.len()).min(MAX_DATAGRAM);
         let n = end - self.len;
         self.buf[self.len..end].copy_from_slice(&bytes[..n]);
@@ -307,6 +327,10 @@ pub enum Kind {
     Challenge,
     /// Master → slave joint frame.
     Joint,
+    /// Master → slave control request.
+    Control,
+    /// Slave → master control ack.
+    ControlAck,
 }
 
 impl Kind {
@@ -317,20 +341,23 @@ impl Kind {
             Kind::Hello => HELLO_LEN,
             Kind::Challenge => CHALLENGE_LEN,
             Kind::Joint => JOINT_LEN,
+            Kind::Control => CONTROL_LEN,
+            Kind::ControlAck => CONTROL_ACK_LEN,
         }
     }
 
     /// Whether the slave sends it.
     pub const fn from_slave(self) -> bool {
-        matches!(self, Kind::Ack | Kind::Challenge)
+        matches!(self, Kind::Ack | Kind::Challenge | Kind::ControlAck)
     }
 }
 
-const fn header(kind: Kind, keyed: bool, flag: bool) -> u8 {
+pub(super) const fn header(kind: Kind, keyed: bool, flag: bool) -> u8 {
     let class = match kind {
         Kind::Command | Kind::Ack => MAGIC,
         Kind::Hello | Kind::Challenge => MAGIC_HANDSHAKE,
         Kind::Joint => MAGIC_JOINT,
+        Kind::Control | Kind::ControlAck => MAGIC_CONTROL,
     };
     let mut h = (class << 4) | (LINK_VERSION << 3);
     if flag {
@@ -351,7 +378,7 @@ const fn header(kind: Kind, keyed: bool, flag: bool) -> u8 {
 pub fn classify(bytes: &[u8], from_slave: bool, keyed: bool) -> Result<Kind, DropReason> {
     let &h = bytes.first().ok_or(DropReason::Truncated)?;
     let class = h >> 4;
-    if !matches!(class, MAGIC | MAGIC_HANDSHAKE | MAGIC_JOINT) {
+    if !matches!(class, MAGIC | MAGIC_HANDSHAKE | MAGIC_JOINT | MAGIC_CONTROL) {
         return Err(DropReason::BadMagic);
     }
     if (h & BIT_VERSION) >> 3 != LINK_VERSION {
@@ -370,6 +397,8 @@ pub fn classify(bytes: &[u8], from_slave: bool, keyed: bool) -> Result<Kind, Dro
         (MAGIC_JOINT, false) => Kind::Joint,
         // No slave sends joint traffic.
         (MAGIC_JOINT, true) => return Err(DropReason::WrongDirection),
+        (MAGIC_CONTROL, false) => Kind::Control,
+        (MAGIC_CONTROL, true) => Kind::ControlAck,
         (MAGIC, false) => Kind::Command,
         (MAGIC, true) => Kind::Ack,
         (_, false) => Kind::Hello,
@@ -385,7 +414,7 @@ pub fn classify(bytes: &[u8], from_slave: bool, keyed: bool) -> Result<Kind, Dro
     }
 }
 
-fn seal(mut d: Datagram, key: &LinkKey) -> Datagram {
+pub(super) fn seal(mut d: Datagram, key: &LinkKey) -> Datagram {
     let tag = key.tag(d.as_bytes());
     d.push(&tag);
     d
@@ -393,7 +422,11 @@ fn seal(mut d: Datagram, key: &LinkKey) -> Datagram {
 
 /// Checks header, length and tag for a datagram of `kind`; returns the body (between header
 /// and tag) and the header's flag bit.
-fn open<'a>(bytes: &'a [u8], kind: Kind, key: &LinkKey) -> Result<(&'a [u8], bool), DropReason> {
+pub(super) fn open<'a>(
+    bytes: &'a [u8],
+    kind: Kind,
+    key: &LinkKey,
+) -> Result<(&'a [u8], bool), DropReason> {
     if classify(bytes, kind.from_slave(), !key.is_insecure())? != kind {
         return Err(DropReason::WrongDirection);
     }

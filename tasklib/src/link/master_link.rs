@@ -82,6 +82,14 @@ pub struct MasterLinkStats {
 pub enum MasterEvent {
     /// A fresh ack: its state goes to the caller's [`Master::on_ack`].
     Ack(AckDatagram),
+    /// A fresh control ack: the slave executes joint space (`joint`) or task space — also
+    /// [`MasterLink::slave_control`].
+    Control {
+        /// Whether the slave executes joint space.
+        joint: bool,
+        /// Whether the slave holds.
+        hold: bool,
+    },
     /// A challenge answered the hello: a session began. Its state goes to the caller's
     /// [`Master::on_ack`] like an ack's, so that the first command of the session is built
     /// knowing what the hand holds (a restarted master never releases by accident).
@@ -168,6 +176,8 @@ pub struct MasterLink {
     offsets: VecDeque<(f64, f64)>,
     dropped: DropCounts,
     last_command: Option<(u32, TaskCommand)>,
+    /// The control the slave last reported in a control ack (`true`: joint space).
+    slave_joint: Option<bool>,
 }
 
 impl MasterLink {
@@ -195,6 +205,7 @@ impl MasterLink {
             offsets: VecDeque::with_capacity(OFFSET_WINDOW),
             dropped: DropCounts::new(),
             last_command: None,
+            slave_joint: None,
         }
     }
 
@@ -335,7 +346,10 @@ impl MasterLink {
         let res = match datagram::classify(bytes, true, !self.pairing.is_insecure()) {
             Ok(Kind::Challenge) => self.challenge(bytes, now),
             Ok(Kind::Ack) => self.ack(bytes, now).map(MasterEvent::Ack),
-            Ok(Kind::Command | Kind::Hello | Kind::Joint) => Err(DropReason::WrongDirection),
+            Ok(Kind::ControlAck) => self.control_ack(bytes, now),
+            Ok(Kind::Command | Kind::Hello | Kind::Joint | Kind::Control) => {
+                Err(DropReason::WrongDirection)
+            }
             Err(reason) => Err(reason),
         };
         if let Err(reason) = res {
@@ -355,6 +369,7 @@ impl MasterLink {
         }
         let keys = session::derive(&self.pairing, &m, &s).map_err(|_| DropReason::BadTag)?;
         self.session = Some(keys);
+        self.slave_joint = None;
         self.hello = None;
         self.last_handshake = Some((m, s));
         self.next_seq = 1;
@@ -373,7 +388,14 @@ impl MasterLink {
     fn ack(&mut self, bytes: &[u8], now: f64) -> Result<AckDatagram, DropReason> {
         let keys = self.session.as_ref().ok_or(DropReason::NoSession)?;
         let ack = datagram::decode_ack(bytes, &keys.ack)?;
-        self.freshness(&ack)?;
+        self.take_fresh(&ack, now)?;
+        Ok(ack)
+    }
+
+    /// Takes in a fresh acknowledgement at `now` (an ack, or a control ack's fields as one):
+    /// hold, RTT, the clock offset; `Err` if it is not fresh.
+    fn take_fresh(&mut self, ack: &AckDatagram, now: f64) -> Result<(), DropReason> {
+        self.freshness(ack)?;
         self.best = Some((ack.last_seq, ack.slave_time_us));
         self.acks = self.acks.saturating_add(1);
         self.last_fresh = now;
@@ -395,7 +417,7 @@ impl MasterLink {
                 self.offsets.push_back((rtt, offset));
             }
         }
-        Ok(ack)
+        Ok(())
     }
 
     /// RTT samples (seconds).
@@ -428,6 +450,9 @@ impl MasterLink {
         }
     }
 }
+
+#[path = "master_control.rs"]
+mod control;
 
 #[cfg(test)]
 #[path = "master_link_tests.rs"]

@@ -39,9 +39,14 @@ impl End {
     fn receive(&mut self, bytes: &[u8], now: f64) -> Result<MasterEvent, DropReason> {
         let e = self.link.receive(bytes, now)?;
         match e {
-            MasterEvent::Ack(a) => self.master.on_ack(a.state),
-            MasterEvent::Session { state, .. } => self.master.on_ack(state),
-        };
+            MasterEvent::Ack(a) => {
+                self.master.on_ack(a.state);
+            }
+            MasterEvent::Session { state, .. } => {
+                self.master.on_ack(state);
+            }
+            MasterEvent::Control { .. } => {}
+        }
         Ok(e)
     }
 

@@ -8,8 +8,10 @@
 //! trip, loss and clock offset. A master in joint space sends a **joint frame** (the glove's
 //! 22 angles, [`JointDatagram`]) instead of a command, under the same session, sequence,
 //! freshness, rate and hold rules; a slave takes only the frames of the control it executes
-//! and drops the others as [`DropReason::WrongControl`]. Layouts: [`datagram`] and
-//! `docs/protocol.md`.
+//! and drops the others as [`DropReason::WrongControl`]. A master switches what the slave
+//! executes with a **control request** ([`control_frame`]), which the slave takes under the
+//! same rules and answers with a **control ack** reporting the control in force. Layouts:
+//! [`datagram`] and `docs/protocol.md`.
 //!
 //! Nothing here touches a socket or a clock: [`MasterLink`] turns a cycle into bytes and
 //! consumes ack bytes, [`SlaveLink`] consumes command bytes and produces ack bytes, and the
@@ -25,6 +27,7 @@
 //!   hold**: it keeps its state and targets and reports `hold`; only a fresh command the
 //!   master flagged RESUME (after seeing the hold) resumes it; nothing releases by itself.
 
+pub mod control_frame;
 pub mod datagram;
 pub mod key;
 mod master_link;
@@ -32,11 +35,12 @@ pub mod session;
 mod slave_link;
 mod stats;
 
+pub use control_frame::{ControlAckDatagram, ControlDatagram};
 pub use datagram::{
-    ACK_LEN, AckDatagram, CHALLENGE_LEN, COMMAND_LEN, Challenge, CommandDatagram, Datagram,
-    DropReason, HELLO_LEN, JOINT_ANGLES, JOINT_LEN, JointDatagram, Kind, MAX_DATAGRAM, classify,
-    decode_ack, decode_challenge, decode_command, decode_hello, decode_joint, encode_ack,
-    encode_challenge, encode_command, encode_hello, encode_joint,
+    ACK_LEN, AckDatagram, CHALLENGE_LEN, COMMAND_LEN, CONTROL_ACK_LEN, CONTROL_LEN, Challenge,
+    CommandDatagram, Datagram, DropReason, HELLO_LEN, JOINT_ANGLES, JOINT_LEN, JointDatagram, Kind,
+    MAX_DATAGRAM, classify, decode_ack, decode_challenge, decode_command, decode_hello,
+    decode_joint, encode_ack, encode_challenge, encode_command, encode_hello, encode_joint,
 };
 pub use key::{KeyWarning, LinkKey, MAX_KEY_FILE, TAG_LEN};
 pub use master_link::{

@@ -50,11 +50,13 @@ impl SlaveLink {
     }
 
     /// Switches what the slave takes: joint frames (`true`) or task commands. The session,
-    /// sequence and hold carry on; a frame waiting for the rate limit is dropped.
+    /// sequence and hold carry on; a frame or control request waiting for the rate limit is
+    /// dropped.
     pub fn set_joint(&mut self, joint: bool) {
         self.joint = joint;
         self.deferred = None;
         self.deferred_joint = None;
+        self.deferred_control = None;
     }
 
     /// Whether the slave executes joint space ([`super::SlaveLinkConfig::joint`]).

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::control_frame::ControlDatagram;
 use super::datagram::{
     self, AckDatagram, Challenge, CommandDatagram, Datagram, DropReason, JOINT_ANGLES,
     JointDatagram, Kind,
@@ -105,6 +106,16 @@ pub enum SlaveEvent {
         /// The sequence number in its session.
         seq: u32,
     },
+    /// A fresh control request, applied: the slave executes `joint` space (or task space)
+    /// from now on — [`SlaveLink::joint`].
+    Control {
+        /// The sequence number in its session.
+        seq: u32,
+        /// The control asked for and now in force: joint space (`true`) or task space.
+        joint: bool,
+        /// Whether it changed the control (else it was in force already).
+        switched: bool,
+    },
     /// Fresh, but the state machine refused the transition (counted there).
     Refused {
         /// The sequence number in its session.
@@ -152,6 +163,7 @@ impl Receipt {
             self.event,
             SlaveEvent::Applied { .. }
                 | SlaveEvent::JointApplied { .. }
+                | SlaveEvent::Control { .. }
                 | SlaveEvent::Refused { .. }
                 | SlaveEvent::Held { .. }
                 | SlaveEvent::Deferred { .. }
@@ -180,6 +192,9 @@ pub struct SlaveCounters {
     pub holds: u64,
     /// Times a RESUME command released the hold.
     pub resumes: u64,
+    /// Control requests that switched what the slave executes.
+    #[serde(default)]
+    pub switches: u64,
     /// Hellos answered with a challenge.
     pub hellos: u64,
     /// Hellos not answered: the operating system gave no random nonce.
@@ -235,6 +250,8 @@ pub struct SlaveLink {
     angles: Option<[f32; JOINT_ANGLES]>,
     /// A fresh joint frame waiting for the rate limit.
     deferred_joint: Option<JointDatagram>,
+    /// A fresh control request waiting for the rate limit.
+    deferred_control: Option<ControlDatagram>,
 }
 
 impl SlaveLink {
@@ -262,6 +279,7 @@ impl SlaveLink {
             joint: config.joint,
             angles: None,
             deferred_joint: None,
+            deferred_control: None,
         }
     }
 
@@ -317,9 +335,10 @@ impl SlaveLink {
             (false, Some(t)) => Some(t + self.hold_after - HOLD_EARLY),
             _ => None,
         };
-        let deferred = self
-            .deferred
-            .map(|_| self.last_applied.map_or(0.0, |t| t + self.min_interval));
+        let waiting = self.deferred.is_some()
+            || self.deferred_joint.is_some()
+            || self.deferred_control.is_some();
+        let deferred = waiting.then(|| self.last_applied.map_or(0.0, |t| t + self.min_interval));
         match (hold, deferred) {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),
@@ -356,6 +375,12 @@ impl SlaveLink {
         {
             self.apply_joint(&d, now);
         }
+        if self.deferred_control.is_some()
+            && self.due(now)
+            && let Some(d) = self.deferred_control.take()
+        {
+            self.apply_control(&d, now);
+        }
         self.hold
     }
 
@@ -382,7 +407,10 @@ impl SlaveLink {
             Ok(Kind::Hello) => self.hello(bytes),
             Ok(Kind::Command) => self.command(bytes, now),
             Ok(Kind::Joint) => self.joint_frame(bytes, now),
-            Ok(Kind::Ack | Kind::Challenge) => self.drop(DropReason::WrongDirection),
+            Ok(Kind::Control) => self.control_request(bytes, now),
+            Ok(Kind::Ack | Kind::Challenge | Kind::ControlAck) => {
+                self.drop(DropReason::WrongDirection)
+            }
             Err(reason) => self.drop(reason),
         }
     }
@@ -465,6 +493,7 @@ impl SlaveLink {
             self.last_seq = 0;
             self.deferred = None;
             self.deferred_joint = None;
+            self.deferred_control = None;
             self.counters.sessions = self.counters.sessions.saturating_add(1);
         }
         if seq == self.last_seq {
@@ -555,6 +584,9 @@ pub(crate) fn time_us(t: f64) -> u64 {
 
 #[path = "slave_joint.rs"]
 mod joint;
+
+#[path = "slave_control.rs"]
+mod control;
 
 #[cfg(test)]
 #[path = "slave_link_tests.rs"]

@@ -301,7 +301,9 @@ proptest::proptest! {
             let before = (s.state(), s.targets());
             let r = s.receive(&d, t);
             match r.event {
-                SlaveEvent::Applied { seq, .. } | SlaveEvent::JointApplied { seq } => {
+                SlaveEvent::Applied { seq, .. }
+                | SlaveEvent::JointApplied { seq }
+                | SlaveEvent::Control { seq, .. } => {
                     proptest::prop_assert!(seq > last);
                     last = seq;
                 }
@@ -396,3 +398,6 @@ fn no_mutant_of_a_million_is_accepted_in_any_mode() {
 
 #[path = "slave_link_joint_tests.rs"]
 mod joint;
+
+#[path = "slave_link_control_tests.rs"]
+mod control;

@@ -86,9 +86,15 @@ impl MasterEnd {
     ) -> Result<tasklib::link::MasterEvent, tasklib::link::DropReason> {
         let e = self.link.receive(bytes, now)?;
         match e {
-            tasklib::link::MasterEvent::Ack(a) => self.master.on_ack(a.state),
-            tasklib::link::MasterEvent::Session { state, .. } => self.master.on_ack(state),
-        };
+            tasklib::link::MasterEvent::Ack(a) => {
+                self.master.on_ack(a.state);
+            }
+            tasklib::link::MasterEvent::Session { state, .. } => {
+                self.master.on_ack(state);
+            }
+            // This master asks for no switch of control.
+            tasklib::link::MasterEvent::Control { .. } => {}
+        }
         Ok(e)
     }
 

@@ -210,7 +210,8 @@ impl Sim {
             }
             SlaveEvent::Dropped(_)
             | SlaveEvent::Handshake { .. }
-            | SlaveEvent::JointApplied { .. } => unchanged(&self.s),
+            | SlaveEvent::JointApplied { .. }
+            | SlaveEvent::Control { .. } => unchanged(&self.s),
         }
         r.reply
     }

@@ -1,18 +1,31 @@
 //! Task space or joint space in the window (the Output panel's switch): the master side
-//! sends task commands or the glove's angles, the local slave side (and a remote slave, which
-//! must run the same `--control`) executes them; the switch ramps the hand (no jump).
+//! sends task commands or the glove's angles, the local slave side and a remote slave execute
+//! them; the switch ramps the hand (no jump). A remote slave is switched over the link (a
+//! control request it acknowledges) and the window shows the control it reported.
 
 use workcell::Control;
 
 use super::Trainer;
+use crate::master_side::SlaveControl;
 
 impl Trainer {
     /// Switches what the master sends and the local slave executes, at any time (the
-    /// workcell ramps the joint targets across the switch). A remote slave is not switched:
-    /// it executes the `--control` it was started with and drops frames of the other kind.
+    /// workcell ramps the joint targets across the switch). A remote slave is asked over the
+    /// link ([`crate::master_side::MasterSide::request_control`]): until its control ack
+    /// reports the switch, [`Self::remote_control`] says it is switching.
     pub fn set_control(&mut self, control: Control) {
-        self.master.set_control(control);
+        if self.output.remote().is_some() {
+            self.master.request_control(control);
+        } else {
+            self.master.set_control(control);
+        }
         self.output.local_mut().slave_mut().set_control(control);
+    }
+
+    /// What the window knows of the remote slave's control (`None` without a remote slave):
+    /// what its control ack reported, or that a switch waits for it.
+    pub fn remote_control(&self) -> Option<SlaveControl> {
+        self.output.remote().map(|r| self.master.slave_control(r))
     }
 
     /// Whether the local hand is still ramping across a switch of control.
