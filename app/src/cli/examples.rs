@@ -94,9 +94,9 @@ Examples:
 /// `taskman scenario`.
 pub const SCENARIO: &str = "\
 Examples:
-  taskman scenario --tasks \"GRASP3,3:XTP:10mm,3:ZRN:15deg,STANDBY\" --json
+  taskman scenario --tasks \"GRASP3,3:XTP:10mm,3:ZRN:15deg,STANDBY\" --record tasks.mcap --json
   taskman scenario --glove session.csv --record session.mcap --json
-  taskman scenario --synthetic 3 --script \"FORM3,GRASP5,FORM3,STANDBY\" --control joint";
+  taskman scenario --synthetic 3 --script \"FORM3,GRASP5,FORM3,STANDBY\" --control joint --record joint.mcap";
 
 /// `taskman experiment`.
 pub const EXPERIMENT: &str = "\
