@@ -140,6 +140,32 @@ mod tests {
         assert!(max(&drift) > 0.04);
         let drop = |m: &Member| f64::from(m.profile.dropout.0);
         assert!(max(&drop) > 0.045);
+        let gain = |m: &Member| f64::from(m.profile.gain.iter().copied().fold(0.0, f32::max));
+        assert!(max(&gain) > 1.28 && max(&gain) < 1.3);
+        let gain = |m: &Member| f64::from(m.profile.gain.iter().copied().fold(9.0, f32::min));
+        assert!(min(&gain) < 0.72 && min(&gain) >= 0.7);
+        let offset =
+            |m: &Member| f64::from(m.profile.offset.iter().map(|o| o.abs()).fold(0.0, f32::max));
+        assert!(max(&offset) > 0.14 && max(&offset) < 0.15);
+        let tremor = |m: &Member| f64::from(m.profile.tremor.0);
+        assert!(max(&tremor) > 0.0045 && min(&tremor) < 0.001);
+    }
+
+    #[test]
+    fn a_members_strokes_run_at_its_speed() {
+        // The stroke rate (amplitude over time) is the realistic operator's × the speed.
+        let pop = Population::new(2);
+        for i in 0..20 {
+            let m = pop.member(i);
+            let base = OperatorProfile::random(m.seed);
+            let rate = |p: &OperatorProfile| p.stroke_amplitude / p.stroke_time;
+            let ratio = rate(&m.profile) / rate(&base);
+            assert!(
+                (ratio - m.speed).abs() < 1e-4 * m.speed,
+                "{ratio} vs {}",
+                m.speed
+            );
+        }
     }
 
     #[test]

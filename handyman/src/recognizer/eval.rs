@@ -261,3 +261,58 @@ impl Evaluation {
         s
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::recognizer::CycleOutput;
+
+    fn report(gesture: Option<&str>) -> CycleReport {
+        CycleReport {
+            output: CycleOutput {
+                t: 0.0,
+                gesture: gesture.map(|g| g.parse().unwrap()),
+                scores: [0.0; 12],
+                threshold: 0.3,
+                rates: [0.0; 10],
+                dx: [0.0; 6],
+                active: None,
+                still: false,
+            },
+            state: MasterState::Standby,
+            rejection: None,
+            released: false,
+        }
+    }
+
+    #[test]
+    fn accuracy_wrong_gestures_and_false_moves_are_fractions_of_their_cycles() {
+        let xtp = Truth::Gesture("3:XTP".parse().unwrap());
+        let got = [
+            Some("3:XTP"),
+            Some("3:XTP"),
+            None,
+            Some("3:YRN"),
+            Some("3:ZTP"),
+            None,
+        ];
+        let truths = [xtp, xtp, xtp, xtp, Truth::Still, Truth::Still];
+        let reports: Vec<CycleReport> = got.iter().map(|g| report(*g)).collect();
+        let mut e = Evaluation::default();
+        e.add(&reports, &truths);
+        assert_eq!(e.accuracy(), 0.5);
+        assert_eq!(e.wrong_fraction(), 0.25);
+        assert_eq!(e.false_move_fraction(), 0.5);
+        // Merging two runs adds their cycles.
+        let mut twice = e.clone();
+        twice.merge(&e);
+        assert_eq!(twice.active["3:XTP"], (4, 8));
+        assert_eq!(
+            (twice.active_wrong, twice.still_cycles, twice.still_false),
+            (2, 4, 2)
+        );
+        assert_eq!(twice.accuracy(), 0.5);
+        assert_eq!(twice.confusion["still"]["3:ZTP"], 2);
+    }
+}
