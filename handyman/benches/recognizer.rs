@@ -1,4 +1,5 @@
-//! One HandyMan recognition cycle (issue 2: ≤ 5 µs median on the reference machine).
+//! One HandyMan recognition cycle (issue 2: ≤ 5 µs median on the reference machine; issue 14:
+//! the robust one ≤ 1 µs).
 
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // bench code; criterion macros make undocumented fns
 
