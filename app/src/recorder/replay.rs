@@ -8,7 +8,11 @@ use anyhow::bail;
 use handyman::GloveSample;
 use handyman::glove::sample::SENSORS;
 use handyman::glove::{MAX_TRACE_SAMPLES, MIN_SAMPLE_STEP_S, Trace};
-use recording::{CycleMsg, GloveMsg, ObjectMsg, Reader, Topic};
+use recording::{
+    CycleMsg, FrameTransform, GloveMsg, JointStateMsg, ObjectMsg, Reader, SceneUpdate, Topic,
+};
+
+use crate::render::ghost::GhostPose;
 
 /// Whether `path` names an MCAP recording (by its extension, case-insensitive).
 pub fn is_recording(path: &Path) -> bool {
@@ -30,6 +34,12 @@ pub struct Replay {
     pub cycles: Vec<(u64, CycleMsg)>,
     /// The object as the slave side measured it, with its log times.
     pub objects: Vec<(u64, ObjectMsg)>,
+    /// The hand's measured joint states, with their log times (the ghost's pose).
+    pub joints: Vec<(u64, JointStateMsg)>,
+    /// The object's recorded pose (`/tf`), with its log times.
+    pub object_poses: Vec<(u64, FrameTransform)>,
+    /// Whether the recorded object is a sphere (its scene shape), else a box.
+    pub object_sphere: bool,
     /// What is wrong with a file cut short or damaged (the rest was read).
     pub damage: Option<String>,
 }
@@ -81,6 +91,13 @@ impl Replay {
         }
         let cycles = reader.decode::<CycleMsg>(Topic::Cycle)?;
         let objects = reader.decode::<ObjectMsg>(Topic::Object)?;
+        let joints = reader.decode::<JointStateMsg>(Topic::JointStates)?;
+        let object_poses = reader.decode::<FrameTransform>(Topic::ObjectPose)?;
+        let object_sphere = reader
+            .decode::<SceneUpdate>(Topic::ObjectScene)?
+            .first()
+            .and_then(|(_, s)| s.entities.first())
+            .is_some_and(|e| !e.spheres.is_empty());
         let glove_log = glove.iter().map(|(log, _)| *log).collect();
         Ok(Self {
             trace: Trace {
@@ -90,6 +107,9 @@ impl Replay {
             glove_log,
             cycles,
             objects,
+            joints,
+            object_poses,
+            object_sphere,
             damage,
         })
     }
@@ -108,6 +128,40 @@ impl Replay {
             c.and_then(|c| self.cycles.get(c)).map(|(_, m)| m),
             o.and_then(|o| self.objects.get(o)).map(|(_, m)| m),
         )
+    }
+
+    /// The recorded hand and object at (or last before) sample time `t`, for the ghost the
+    /// window draws over the live scene; `None` when the recording has no joint states by then
+    /// (a master's recording, or a real hand before its first report).
+    pub fn ghost_at(&self, t: f64) -> Option<GhostPose<'_>> {
+        let i = self.trace.samples.partition_point(|s| s.t <= t);
+        let &log = self.glove_log.get(i.checked_sub(1)?)?;
+        let j = self
+            .joints
+            .partition_point(|(l, _)| *l <= log)
+            .checked_sub(1)?;
+        let (_, joints) = self.joints.get(j)?;
+        let object = self
+            .object_poses
+            .partition_point(|(l, _)| *l <= log)
+            .checked_sub(1)
+            .and_then(|k| self.object_poses.get(k))
+            .map(|(_, tf)| {
+                let (p, q) = (tf.translation, tf.rotation);
+                let pose = engine::Pose::from_parts(
+                    engine::Vec3::new(p.x as f32, p.y as f32, p.z as f32),
+                    rapier3d::math::glamx::Quat::from_xyzw(
+                        q.x as f32, q.y as f32, q.z as f32, q.w as f32,
+                    )
+                    .normalize(),
+                );
+                (pose, self.object_sphere)
+            });
+        Some(GhostPose {
+            names: &joints.name,
+            positions: &joints.position,
+            object,
+        })
     }
 
     /// [`Self::recorded_at`] in words, for the Input panel.

@@ -110,6 +110,8 @@ impl RenderTarget {
 /// one instance buffer rewritten per frame.
 pub struct SceneRenderer {
     pipeline: wgpu::RenderPipeline,
+    /// The same shading, alpha-blended without depth writes (translucent instances).
+    translucent: wgpu::RenderPipeline,
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     prims: [Option<GpuMesh>; 3],
@@ -180,52 +182,62 @@ impl SceneRenderer {
             2 => Float32x4, 3 => Float32x4, 4 => Float32x4,
             5 => Float32x4, 6 => Float32x4, 7 => Float32x4
         ];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("taskman scene pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                buffers: &[
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: std::mem::size_of::<Vertex>() as u64,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &vertex_attrs,
-                    }),
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: std::mem::size_of::<Instance>() as u64,
-                        step_mode: wgpu::VertexStepMode::Instance,
-                        attributes: &instance_attrs,
-                    }),
-                ],
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: wgpu::StencilState::default(),
-                bias: wgpu::DepthBiasState::default(),
-            }),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOR_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let make = |label, blend, depth_write| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    buffers: &[
+                        Some(wgpu::VertexBufferLayout {
+                            array_stride: std::mem::size_of::<Vertex>() as u64,
+                            step_mode: wgpu::VertexStepMode::Vertex,
+                            attributes: &vertex_attrs,
+                        }),
+                        Some(wgpu::VertexBufferLayout {
+                            array_stride: std::mem::size_of::<Instance>() as u64,
+                            step_mode: wgpu::VertexStepMode::Instance,
+                            attributes: &instance_attrs,
+                        }),
+                    ],
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(depth_write),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
+                }),
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_main"),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: COLOR_FORMAT,
+                        blend,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let pipeline = make("taskman scene pipeline", None, true);
+        // Translucent instances (a replay's ghost): blended over what is drawn, tested against
+        // the depth of the opaque scene but not writing it.
+        let translucent = make(
+            "taskman translucent pipeline",
+            Some(wgpu::BlendState::ALPHA_BLENDING),
+            false,
+        );
         let prims = [
             GpuMesh::new(device, &geometry::unit_box()),
             GpuMesh::new(device, &geometry::unit_cylinder()),
@@ -234,6 +246,7 @@ impl SceneRenderer {
         let instance_capacity = 256;
         Self {
             pipeline,
+            translucent,
             uniforms,
             bind_group,
             prims,
@@ -292,16 +305,17 @@ impl SceneRenderer {
         camera: &Camera,
     ) {
         self.upload_meshes(device, frame);
-        // Group instances by mesh: one draw call per mesh.
-        let mut order: Vec<(Key, usize)> = frame
+        // Group instances by mesh: one draw call per mesh, the opaque ones first, then the
+        // translucent ones (alpha below 1) blended over them.
+        let mut order: Vec<((bool, Key), usize)> = frame
             .items
             .iter()
             .enumerate()
-            .map(|(i, it)| (key(&it.mesh), i))
+            .map(|(i, it)| ((it.instance.color[3] < 1.0, key(&it.mesh)), i))
             .collect();
         order.sort_unstable();
         self.scratch.clear();
-        let mut runs: Vec<(Key, Range<u32>)> = Vec::new();
+        let mut runs: Vec<((bool, Key), Range<u32>)> = Vec::new();
         for &(k, i) in &order {
             let n = self.scratch.len() as u32;
             self.scratch.push(frame.items[i].instance);
@@ -360,7 +374,12 @@ impl SceneRenderer {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_vertex_buffer(1, self.instances.slice(..));
-        for (k, range) in runs {
+        let mut blending = false;
+        for ((translucent, k), range) in runs {
+            if translucent && !blending {
+                pass.set_pipeline(&self.translucent);
+                blending = true;
+            }
             let Some(m) = self.mesh(k) else { continue };
             pass.set_vertex_buffer(0, m.vertices.slice(..));
             pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);

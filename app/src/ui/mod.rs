@@ -293,9 +293,16 @@ impl TrainerApp {
                 egui::ScrollArea::vertical().show(ui, |ui| self.right_panel(ui));
             });
         egui::CentralPanel::default().show(ui, |ui| {
-            let frame = self.trainer.sim().map_or_else(Frame::default, |sim| {
+            let mut frame = self.trainer.sim().map_or_else(Frame::default, |sim| {
                 Frame::from_sim(sim, self.trainer.task_frame())
             });
+            // Replaying a recording: its hand and object, translucent, over the live scene.
+            if let (Some(sim), Some(crate::trainer::LiveInput::Recording(rec))) =
+                (self.trainer.sim(), self.trainer.input())
+                && let Some(ghost) = rec.1.ghost_at(rec.0.position())
+            {
+                frame.ghost_over(sim, &ghost);
+            }
             viewport::show(ui, &mut self.camera, self.home, frame, self.has_gpu);
         });
     }
