@@ -41,6 +41,19 @@ struct FingerCtl {
     links: Vec<String>,
 }
 
+impl FingerCtl {
+    /// This finger closing with its first (proximal) closing joint moving `bend` of its
+    /// closing range while the others move theirs (1: unchanged; 0: it curls at its distal
+    /// joints alone; negative: the proximal joint opens outwards, a claw).
+    fn bent(&self, bend: f32) -> FingerCtl {
+        let mut bent = self.clone();
+        if let Some(j) = self.closing.iter().position(|&c| c != 0.0) {
+            bent.close[j] = self.rest[j] + bend * (self.close[j] - self.rest[j]);
+        }
+        bent
+    }
+}
+
 /// Where an object fits a hand's grasp ([`GenericUrdf::grasp_site`]), in the root frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GraspSite {
@@ -394,7 +407,10 @@ fn plan(
     let preshape = found.map_or(&[][..], |f| f.preshape.as_slice());
     let (mut open, mut close): (Vec<[f32; N]>, Vec<[f32; N]>) = set
         .iter()
-        .map(|&f| (fingers[f].rest, fingers[f].close))
+        .map(|&f| {
+            let ctl = fingers[f].bent(found.map_or(1.0, |f| f.bend));
+            (ctl.rest, ctl.close)
+        })
         .unzip();
     for (i, &f) in set.iter().enumerate() {
         let ctl = &fingers[f];

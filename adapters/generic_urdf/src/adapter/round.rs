@@ -7,9 +7,17 @@
 //! tries heights along that line and keeps the poses where each tip's closing motion points
 //! at the centre (the worst cosine is the score). The ball must stay clear of every link but
 //! the fingertips where they meet it and on the way there.
+//!
+//! Fingers that close as their joints' ranges say may meet the ball nearly straight, at the
+//! end of their reach, where they hold it but cannot move it along their length. The search
+//! therefore also tries curling them at their distal joints ([`BENDS`]) and keeps the
+//! closure whose grasp the fingertips can follow the most small strokes from under inverse
+//! kinematics ([`strokes_followed`]), the most natural closure first among equals. Every
+//! pose must press the ball about as hard from each side ([`MAX_BALANCE`]), or the squeeze
+//! itself pushes it out.
 
-use engine::Vec3;
-use engine::taskspace::HandChains;
+use engine::taskspace::{HandChains, IkParams};
+use engine::{Rotation, Vec3};
 
 use super::site::{self, CLOSURE_STEPS, Candidate, Clearance, DS, Found, PRESHAPE_STEPS, Touch};
 use super::{FingerCtl, GraspSite};
@@ -27,6 +35,27 @@ const PREFERRED_BALL_SHARE: f32 = 0.25;
 /// The worst pressing cosine a round grasp needs (0.6, about 53°): a tip pressing more obliquely
 /// slides off the ball.
 const MIN_SCORE: f32 = 0.6;
+
+/// Closure profiles tried, as the share of its closing range each finger's first (proximal)
+/// closing joint moves while its other closing joints move theirs: 1 closes the finger as its
+/// ranges say, 0 curls it at its distal joints alone, less opens the proximal joint outwards
+/// (a claw). The D'Claw's fingers meet the ball nearly straight at 1 and follow 2 of the 12
+/// strokes there; its claw (-0.25) follows 8.
+const BENDS: [f32; 4] = [1.0, 0.5, 0.0, -0.25];
+/// The strokes a grasp's fingertips must follow kinematically ([`strokes_followed`]): this
+/// far along and about each of three axes through the ball's centre (m, rad) — more than the
+/// verification's 5 mm / 5°, so a grasp at the edge of its reach does not count.
+const STROKE_M: f32 = 0.008;
+const STROKE_RAD: f32 = 0.14;
+/// A fingertip further than this from its stroke's target (m) does not follow it.
+const FOLLOW_TOLERANCE: f32 = 0.0005;
+
+/// The most the tips' pressing directions (each towards the ball's centre) may leave
+/// unbalanced, as the length of their mean: the squeeze pushes the ball along their sum, and
+/// friction at the tips must hold that share of it. Tips all above (or all below) the ball's
+/// equator squeeze it out: on the D'Claw a claw with the tips 25 mm over the centre of a
+/// 66 mm ball (0.63) dropped it in every stroke; 0.25–0.4 verify 7–8 of its 12 strokes.
+const MAX_BALANCE: f32 = 0.3;
 
 /// The centre of the circle through `a`, `b`, `c`, and the unit normal of their plane.
 fn circumcentre(a: Vec3, b: Vec3, c: Vec3) -> Option<(Vec3, Vec3)> {
@@ -50,6 +79,77 @@ pub(super) fn search(
     open: &[f32],
     clearance: &Clearance<'_>,
 ) -> Option<Found> {
+    let mut best: Option<(usize, Found)> = None;
+    for bend in BENDS {
+        let bent: Vec<FingerCtl> = fingers.iter().map(|f| f.bent(bend)).collect();
+        let Some((found, s)) = search_bent(chains, &bent, radii, assigned, open, clearance, bend)
+        else {
+            continue;
+        };
+        let ctl: Vec<&FingerCtl> = assigned.iter().filter_map(|&f| bent.get(f)).collect();
+        let mut q = open.to_vec();
+        site::pose(&mut q, &ctl, &found.preshape, s, s);
+        let followed = strokes_followed(chains, assigned, &q, &found.site);
+        if best.as_ref().is_none_or(|(n, _)| followed > *n) {
+            best = Some((followed, found));
+        }
+        if followed == 12 {
+            break;
+        }
+    }
+    best.map(|(_, found)| found)
+}
+
+/// How many of the 12 strokes (±[`STROKE_M`] along, ±[`STROKE_RAD`] about the site's grasp
+/// axis, its spread and their normal, through the ball's centre) the `assigned` fingertips
+/// follow from the DoF values `q` under inverse kinematics, each as if glued to the ball,
+/// within [`FOLLOW_TOLERANCE`] and their joints' limits.
+fn strokes_followed(chains: &HandChains, assigned: &[usize], q: &[f32], site: &GraspSite) -> usize {
+    let centre = Vec3::from_array(site.centre);
+    let axis = Vec3::from_array(site.axis);
+    let spread = Vec3::from_array(site.spread);
+    let axes = [axis, spread, axis.cross(spread).normalize_or_zero()];
+    let tips: Vec<(usize, Vec3)> = assigned
+        .iter()
+        .filter_map(|&f| Some((f, chains.tip(f, q)?)))
+        .collect();
+    let params = IkParams::default();
+    let mut trial = q.to_vec();
+    let strokes = axes.into_iter().flat_map(|a| {
+        [1.0f32, -1.0].into_iter().flat_map(move |sign| {
+            [
+                (a * sign * STROKE_M, Rotation::IDENTITY),
+                (Vec3::ZERO, Rotation::from_axis_angle(a, sign * STROKE_RAD)),
+            ]
+        })
+    });
+    strokes
+        .filter(|(shift, turn)| {
+            trial.copy_from_slice(q);
+            tips.iter().all(|&(f, p)| {
+                let target = centre + *shift + *turn * (p - centre);
+                chains.fingers().get(f).is_some_and(|finger| {
+                    finger
+                        .chain
+                        .solve(target, &mut trial, &params)
+                        .is_ok_and(|s| s.error <= FOLLOW_TOLERANCE)
+                })
+            })
+        })
+        .count()
+}
+
+/// The round grasp of the three `assigned` fingers closing as `fingers` say (each already
+/// [`FingerCtl::bent`] by `bend`), and the closure where their tips meet the ball.
+fn search_bent(
+    chains: &HandChains,
+    fingers: &[FingerCtl],
+    radii: &[f32],
+    assigned: &[usize],
+    open: &[f32],
+    clearance: &Clearance<'_>,
+    bend: f32,
+) -> Option<(Found, f32)> {
     let &[first, second, third] = assigned else {
         return None;
     };
@@ -92,7 +192,16 @@ pub(super) fn search(
                 let reach = (tips[0] - centre).length();
                 let r_tip = assigned.iter().map(|&f| radius(f)).sum::<f32>() / 3.0;
                 let diameter = 2.0 * (reach - r_tip);
-                if score < MIN_SCORE || diameter < min_d || !diameter.is_finite() {
+                let balance = (tips
+                    .iter()
+                    .fold(Vec3::ZERO, |a, p| a + (centre - *p).normalize_or_zero())
+                    / 3.0)
+                    .length();
+                if score < MIN_SCORE
+                    || balance > MAX_BALANCE
+                    || diameter < min_d
+                    || !diameter.is_finite()
+                {
                     continue;
                 }
                 let axis = (centre - tips[0]).normalize_or_zero();
@@ -108,6 +217,7 @@ pub(super) fn search(
                     },
                     preshape: pre.clone(),
                     touch: Touch::Fingertips,
+                    bend,
                 };
                 candidates.push((score, diameter, found, [s, s]));
             }
@@ -127,7 +237,7 @@ pub(super) fn search(
                 Touch::Fingertips,
             )
     };
-    site::pick(&candidates, preferred, clear).map(|c| c.2.clone())
+    site::pick(&candidates, preferred, clear).map(|c| (c.2.clone(), c.3[0]))
 }
 
 #[cfg(test)]

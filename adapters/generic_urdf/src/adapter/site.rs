@@ -147,6 +147,8 @@ pub(super) struct Found {
     pub preshape: Vec<(usize, f32)>,
     /// Which links of the fingers touch the object.
     pub touch: Touch,
+    /// How the fingers close ([`FingerCtl::bent`]): 1 as their joints' ranges say.
+    pub bend: f32,
 }
 
 /// The fingers' pose at closure `s_thumb` / `s_others` with the thumb preshape `pre`.
@@ -244,6 +246,7 @@ pub(super) fn search(
                         },
                         preshape: pre.clone(),
                         touch: Touch::Fingertips,
+                        bend: 1.0,
                     };
                     candidates.push((score, gap, found, [s_t, s_o]));
                 }
