@@ -47,6 +47,10 @@ fn until_reported(tr: &mut Trainer, control: Control) {
         tr.step(0.04).unwrap();
         std::thread::yield_now();
     }
+    println!(
+        "{control} reported after {:.1} ms",
+        start.elapsed().as_secs_f64() * 1e3
+    );
 }
 
 #[test]
