@@ -90,13 +90,16 @@ fn the_slave_drives_emulated_dynamixel_servos_within_limits() {
     let (pty, bus, stop, thread) = pty_bus(&ids);
 
     let output = format!("dynamixel:{}", pty.display());
-    let (slave, addr) = common::slave(&[
+    let recording = dir.path().join("servos.mcap");
+    let (mut slave, addr) = common::slave(&[
         "--output",
         &output,
         "--dynamixel-map",
         map_path.to_str().unwrap(),
         "--duration",
         "120",
+        "--record",
+        recording.to_str().unwrap(),
     ]);
     let mut master = Proc::spawn(&[
         "master",
@@ -166,5 +169,52 @@ fn the_slave_drives_emulated_dynamixel_servos_within_limits() {
     assert!(
         lost["output_health"]["losses"].as_u64().unwrap() >= 1,
         "{lost}"
+    );
+    // The recording holds the servos' read-back as joint states while the bus answered, none
+    // after it was lost (targets only), and no object: nothing measures one beside servos.
+    let t_lost = lost["t"].as_f64().unwrap();
+    slave.until(|v| v["event"] == "status" && v["t"].as_f64().unwrap() >= t_lost + 1.0);
+    slave.child.kill().unwrap();
+    slave.child.wait().unwrap();
+    let r = recording::Reader::open(&recording).unwrap();
+    assert!(
+        r.metadata()["object"].starts_with("none"),
+        "{:?}",
+        r.metadata()
+    );
+    assert!(!r.channels().contains("/object") && !r.channels().contains("/tf"));
+    let states: Vec<(u64, recording::JointStateMsg)> =
+        r.decode(recording::Topic::JointStates).unwrap();
+    let targets: Vec<(u64, recording::JointStateMsg)> =
+        r.decode(recording::Topic::JointTargets).unwrap();
+    assert!(states.len() > 200, "{} joint states", states.len());
+    for (_, s) in &states {
+        for (p, j) in s.position.iter().zip(&joints) {
+            assert!(
+                (j.lower - 1e-3..=j.upper + 1e-3).contains(p),
+                "{} at {p}",
+                j.name
+            );
+        }
+    }
+    let spread = (0..joints.len())
+        .map(|k| {
+            let (lo, hi) = states
+                .iter()
+                .fold((f32::MAX, f32::MIN), |(lo, hi), (_, s)| {
+                    (lo.min(s.position[k]), hi.max(s.position[k]))
+                });
+            hi - lo
+        })
+        .fold(0.0f32, f32::max);
+    assert!(
+        spread > 0.1,
+        "the read-back follows the grasp: {spread} rad"
+    );
+    let last_state = states.last().unwrap().0;
+    let after = targets.iter().filter(|(t, _)| *t > last_state).count();
+    assert!(
+        after >= 20,
+        "{after} cycles after the loss record no joint state"
     );
 }
