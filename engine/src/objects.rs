@@ -78,8 +78,9 @@ impl ObjectSpec {
 
 /// A pistol-grip tool: a grip with a barrel and a spring-loaded trigger sliding into the grip.
 ///
-/// Tool frame: grip along z (centred at the origin), barrel along +x on top, trigger in front of
-/// the grip on the +x side; squeezing pushes the trigger along −x.
+/// Tool frame: grip along z (centred at the origin), the barrel (a drill's motor housing) on
+/// top along x, over the grip and reaching back behind it, trigger in front of the grip on the
+/// +x side; squeezing pushes the trigger along −x. The parts' sizes are [`PISTOL_PARTS`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct PistolSpec {
     /// Name.
@@ -98,7 +99,39 @@ pub struct PistolSpec {
     pub preload: f32,
 }
 
+impl PistolSpec {
+    /// The force it takes to hold the trigger at full travel (N): preload plus spring.
+    pub fn full_travel_force(&self) -> f32 {
+        self.preload.max(0.0) + self.spring.max(0.0) * self.travel.max(0.0)
+    }
+}
+
+/// The pistol's parts in its tool frame, `(centre, half extents)` (m): grip, the grip's
+/// fuller front below the trigger (where the fingers wrap), barrel, and the trigger at zero
+/// travel (near the grip's upper edge, tool −y).
+pub const PISTOL_PARTS: [(Vec3, Vec3); 4] = [
+    (Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.015, 0.015, 0.05)),
+    (
+        Vec3::new(0.021, 0.0, -0.021),
+        Vec3::new(0.006, 0.015, 0.029),
+    ),
+    (
+        Vec3::new(-0.02, 0.0, 0.0675),
+        Vec3::new(0.06, 0.015, 0.0175),
+    ),
+    (
+        Vec3::new(0.035, -0.01, 0.025),
+        Vec3::new(0.005, 0.007, 0.012),
+    ),
+];
+
+/// Friction of the trigger's smooth plastic (the tool's own friction where that is lower): a
+/// finger resting on it does not hold it in against its spring.
+pub const TRIGGER_FRICTION: f32 = 0.3;
+
 impl Default for PistolSpec {
+    /// A light power tool with a power tool's trigger switch: 0.3 kg, 3 N preload and
+    /// 400 N/m over 8 mm (6.2 N at full travel).
     fn default() -> Self {
         Self {
             name: "pistol".into(),
@@ -106,8 +139,8 @@ impl Default for PistolSpec {
             mass: 0.3,
             friction: 1.0,
             travel: 0.008,
-            spring: 500.0,
-            preload: 1.0,
+            spring: 400.0,
+            preload: 3.0,
         }
     }
 }
@@ -204,35 +237,25 @@ pub(crate) fn add_pistol(world: &mut World, spec: &PistolSpec, index: usize) -> 
         .bodies
         .insert(RigidBodyBuilder::dynamic().pose(spec.pose).can_sleep(false));
     let m = spec.mass.max(1e-3);
-    let grip = object_collider(
-        ColliderBuilder::cuboid(0.015, 0.0175, 0.05),
-        spec.friction,
-        index,
-    )
-    .mass(m * 0.6);
-    let barrel = object_collider(
-        ColliderBuilder::cuboid(0.075, 0.015, 0.0175),
-        spec.friction,
-        index,
-    )
-    .translation(Vec3::new(0.05, 0.0, 0.0675))
-    .mass(m * 0.4);
-    world
-        .colliders
-        .insert_with_parent(grip, body, &mut world.bodies);
-    world
-        .colliders
-        .insert_with_parent(barrel, body, &mut world.bodies);
-    // Trigger: slides along −x into the grip, starting 12 mm in front of it.
-    let start = Vec3::new(0.015 + 0.012, 0.0, 0.025);
+    let [grip, front, barrel, (trigger_at, trigger_half)] = PISTOL_PARTS;
+    for ((at, h), share) in [(grip, 0.5), (front, 0.1), (barrel, 0.4)] {
+        let c = object_collider(ColliderBuilder::cuboid(h.x, h.y, h.z), spec.friction, index)
+            .translation(at)
+            .mass(m * share);
+        world
+            .colliders
+            .insert_with_parent(c, body, &mut world.bodies);
+    }
+    // Trigger: slides along −x into the grip, starting 15 mm in front of it.
+    let start = trigger_at;
     let trigger = world.bodies.insert(
         RigidBodyBuilder::dynamic()
             .pose(spec.pose * Pose::from_translation(start))
             .can_sleep(false),
     );
     let tc = object_collider(
-        ColliderBuilder::cuboid(0.005, 0.008, 0.012),
-        spec.friction,
+        ColliderBuilder::cuboid(trigger_half.x, trigger_half.y, trigger_half.z),
+        TRIGGER_FRICTION.min(spec.friction),
         index,
     )
     .mass(0.005);

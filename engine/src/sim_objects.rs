@@ -342,7 +342,7 @@ mod tests {
             pose,
             ..PistolSpec::default()
         })?;
-        let (handle, trigger) = match sim.objects[id.0].kind {
+        let trigger = match sim.objects[id.0].kind {
             ObjectKind::Pistol { trigger } => {
                 let (mb, lid) = sim
                     .world
@@ -350,24 +350,25 @@ mod tests {
                     .get(trigger)
                     .ok_or(Error::Invalid("mb".into()))?;
                 let link = mb.link(lid).ok_or(Error::Invalid("link".into()))?;
-                (sim.objects[id.0].body, link.rigid_body_handle())
+                link.rigid_body_handle()
             }
             _ => return Err(Error::Invalid("not a pistol".into())),
         };
-        // Squeeze with 3 N (the grip takes the reaction): (3 − 1 N preload) / 500 N/m = 4 mm.
+        // Squeeze with 5 N along the trigger's slide while the grip is held in place:
+        // (5 − 3 N preload) / 400 N/m = 5 mm.
         for _ in 0..1500 {
-            for (h, f) in [(trigger, -3.0f32), (handle, 3.0)] {
-                if let Some(b) = sim.world.bodies.get_mut(h) {
-                    b.reset_forces(false);
-                    b.add_force(Vec3::X * f, true);
-                }
+            if let Some(b) = sim.world.bodies.get_mut(trigger) {
+                b.reset_forces(false);
+                let axis = b.rotation() * Vec3::X;
+                b.add_force(axis * -5.0, true);
             }
             sim.step(0.001);
+            sim.set_object_pose(id, pose)?;
         }
         let t = sim
             .trigger_travel(id)
             .ok_or(Error::Invalid("travel".into()))?;
-        assert!((t - 0.004).abs() < 1e-3, "travel {t}");
+        assert!((t - 0.005).abs() < 1e-3, "travel {t}");
         Ok(())
     }
 }

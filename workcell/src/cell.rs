@@ -32,8 +32,8 @@ pub const PLACE_CYCLES: u32 = 40;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Gravity {
-    /// Objects weigh and rest on the tray between grasps (the pistol-grip tool is held
-    /// without gravity either way).
+    /// Objects weigh and rest on the tray between grasps (the pistol-grip tool in its
+    /// cradle).
     #[default]
     On,
     /// The same as `on` (kept for scripts: objects used to weigh from the first hold on).

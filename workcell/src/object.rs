@@ -72,10 +72,10 @@ impl ObjectKind {
         )
     }
 
-    /// Whether it rests on a support under the grasp site (the puck hangs on its springs,
-    /// the pistol floats: it is held without gravity).
+    /// Whether it rests on a support under the grasp site: a tray, or the pistol's cradle
+    /// (the puck hangs on its springs).
     pub const fn rests_on_support(self) -> bool {
-        self.is_plain()
+        self.is_plain() || matches!(self, ObjectKind::Pistol)
     }
 
     /// How far `to` is turned from `from` (rad), counting orientations in which the object
@@ -187,18 +187,14 @@ pub fn puck_spec(pose: Pose, width: f32) -> PuckSpec {
     }
 }
 
-/// The pistol-grip tool at `pose`: a light trigger (0.3 N preload, 60 N/m: under 0.8 N at full
-/// travel) that an index finger pulls through. It is held without gravity (the grip holds it
-/// against the trigger, not its weight).
+/// The pistol-grip tool at `pose`: 0.3 kg, with a power tool's trigger switch (3 N preload,
+/// 400 N/m over 8 mm: 6.2 N at full travel, [`PistolSpec::default`]); it weighs like any
+/// object and rests in its cradle between grips.
 pub fn pistol_spec(pose: Pose) -> PistolSpec {
     PistolSpec {
         name: ObjectKind::Pistol.name().into(),
         pose,
-        mass: 0.3,
-        friction: 1.0,
-        travel: 0.008,
-        spring: 60.0,
-        preload: 0.3,
+        ..PistolSpec::default()
     }
 }
 

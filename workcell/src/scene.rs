@@ -1,5 +1,5 @@
 //! The simulated scene of a workcell: the simulation with gravity (the hand's own weight
-//! compensated), the object at the adapter's site on its tray, a floor where something can
+//! compensated), the object at the adapter's site on its tray (the pistol in its cradle), a floor where something can
 //! fall — and the tracker's measurement of the object every cycle.
 
 use engine::taskspace::{TaskFrame, from_frame_pose};
@@ -139,18 +139,12 @@ pub(crate) fn build(
             (from_frame_pose(&s.pose), s.width)
         }
     };
-    // A floor only where something can fall: the pistol is held weightless, and without
-    // gravity nothing falls.
-    if g.length() > 0.0 && kind != ObjectKind::Pistol {
+    // A floor only where something can fall: without gravity nothing falls.
+    if g.length() > 0.0 {
         add_floor(&mut sim, site);
     }
     let id = match kind {
-        ObjectKind::Pistol => {
-            let id = sim.add_pistol(&object::pistol_spec(site))?;
-            // Known limitation: the grip holds the tool against the trigger, not its weight.
-            sim.set_object_gravity_scale(id, 0.0)?;
-            id
-        }
+        ObjectKind::Pistol => sim.add_pistol(&object::pistol_spec(site))?,
         ObjectKind::Spacemouse => sim.add_puck(&object::puck_spec(site, width))?,
         kind => {
             let spec = object::plain_spec(kind, site, width).ok_or(Error::Setting {

@@ -109,6 +109,7 @@ pub fn tray(kind: ObjectKind, site: Pose, width: f32, down: Vec3) -> Option<Tray
     let round_top = (r * r - (EDGE_SHARE * r).powi(2)).sqrt();
     let (rotation, socket) = match kind {
         ObjectKind::Box => flat(g, width / 2.0, r),
+        ObjectKind::Pistol => pistol(g),
         ObjectKind::Cylinder => {
             // The cylinder runs along the object's z axis.
             let along = g.dot(Vec3::Z);
@@ -176,6 +177,40 @@ fn flat(g: Vec3, half: f32, _r: f32) -> (Rotation, Socket) {
     let socket = fitted(&rot, g, [half, half], -half);
     (rot, socket)
 }
+
+/// The pistol's cradle: a socket under the tool's face that looks most downwards, fitted
+/// around all of its parts ([`engine::objects::PISTOL_PARTS`]) with walls a centimetre high;
+/// its floor touches the tool's lowest face, so the tool rests where the hand grips it.
+fn pistol(g: Vec3) -> (Rotation, Socket) {
+    let n = FACES
+        .into_iter()
+        .max_by(|a, b| a.dot(g).total_cmp(&b.dot(g)))
+        .unwrap_or(Vec3::NEG_Z);
+    let hint = if n.x.abs() > 0.5 { Vec3::Y } else { Vec3::X };
+    let rot = frame(-n, hint);
+    let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+    for (centre, h) in engine::objects::PISTOL_PARTS {
+        for corner in [-1.0f32, 1.0] {
+            for side in [-1.0f32, 1.0] {
+                for end in [-1.0f32, 1.0] {
+                    let p = rot.inverse() * (centre + h * Vec3::new(corner, side, end));
+                    lo = lo.min(p);
+                    hi = hi.max(p);
+                }
+            }
+        }
+    }
+    let half = (hi - lo) * 0.5;
+    let mid = (hi + lo) * 0.5;
+    let mut socket = fitted(&rot, g, [half.x, half.y], lo.z);
+    socket.offset = [mid.x, mid.y];
+    socket.top = socket.floor + PISTOL_WALL;
+    socket.backstop = socket.backstop.min(socket.floor + 2.0 * PISTOL_WALL);
+    (rot, socket)
+}
+
+/// How high the pistol cradle's walls rise above its floor (m).
+const PISTOL_WALL: f32 = 0.01;
 
 /// A socket for a flat face of half extents `half` with its floor at `floor`: walls
 /// [`CLEARANCE`] from the face all round, the downhill one (where the floor is tilted) a
@@ -295,7 +330,7 @@ mod tests {
     }
 
     #[test]
-    fn round_objects_rest_on_edges_and_the_pistol_has_no_tray() {
+    fn round_objects_rest_on_edges_and_the_pistol_in_its_cradle() {
         let s = tray(ObjectKind::Sphere, Pose::IDENTITY, 0.04, Vec3::NEG_Z).unwrap();
         let wall = &s.spec.parts[1];
         let top = wall.pose.translation.z + wall.half_extents.z;
@@ -304,7 +339,15 @@ mod tests {
         assert!(((inner * inner + top * top).sqrt() - 0.02).abs() < 1e-5);
         let c = tray(ObjectKind::Cylinder, Pose::IDENTITY, 0.04, Vec3::NEG_Y).unwrap();
         assert_eq!(c.spec.parts.len(), 5);
-        assert!(tray(ObjectKind::Pistol, Pose::IDENTITY, 0.05, Vec3::NEG_Z).is_none());
+        // The pistol lies in a cradle under its lowest face, fitted around all its parts.
+        let p = tray(ObjectKind::Pistol, Pose::IDENTITY, 0.05, Vec3::NEG_Z).unwrap();
+        let floor = &p.spec.parts[0];
+        let lowest = engine::objects::PISTOL_PARTS
+            .iter()
+            .map(|(c, h)| c.z - h.z)
+            .fold(f32::MAX, f32::min);
+        let top = floor.pose.translation.z + floor.half_extents.z;
+        assert!((top - lowest).abs() < 1e-6, "{top} {lowest}");
         assert!(tray(ObjectKind::Spacemouse, Pose::IDENTITY, 0.05, Vec3::NEG_Z).is_none());
     }
 }

@@ -36,7 +36,7 @@ pub struct Args {
     /// The object.
     #[command(flatten)]
     pub object: ObjectArgs,
-    /// Whether objects weigh (the pistol-grip tool is held without gravity either way).
+    /// Whether objects weigh (the pistol-grip tool too: it rests in its cradle between grips).
     #[arg(long, value_enum, default_value_t = Gravity::On)]
     pub gravity: Gravity,
     /// Task list, e.g. `GRASP3,3:XTP:10mm,3:ZRN:15deg,STANDBY` (the slave is driven directly).
