@@ -113,21 +113,21 @@ impl GenericUrdf {
         Self::from_analysis(model, analysis, Self::default_config())
     }
 
-    /// The gains [`GenericUrdf::new`] uses: [`GraspConfig::default`] with 4 × its hold
-    /// stiffness (40 N·m/rad), twice its squeeze under a doubled grip torque cap (0.6 N·m, so
-    /// the squeeze beyond contact is the cap's 0.015 rad) and 2.5 × its joint damping (0.05 N·m·s/rad). Corpus hands
+    /// The gains [`GenericUrdf::new`] uses: [`GraspConfig::default`] with twice its hold
+    /// stiffness (20 N·m/rad) and its squeeze (0.06 rad, capped by a doubled grip torque of
+    /// 0.6 N·m to 0.03 rad), and 2.5 × its joint damping (0.05 N·m·s/rad). Corpus hands
     /// standing as their URDF has them (fingers up) carry the box by friction alone: the
     /// Schunk SVH's short, mimic-coupled fingers need the doubled grip to keep it, and the
     /// Allegro's heavier fingers need the damping (a +Y rotation leaked ~0.7° into the other
-    /// axes below 0.04). The stiffer hold makes the fingertips track their task-space targets
-    /// under the grip's load at the same grip force: with 10 N·m/rad the object lagged the
-    /// command or turned aside (`check-urdf --verify`, strokes verified: Allegro right 13,
-    /// left 14, D'Claw 4), with 40 the right verifies 16, the left 17, the D'Claw 5, and every
-    /// corpus hand keeps its grasps (30–60 verified as many; 80 loses the D'Claw's strokes
-    /// and 5-finger grasps, and damping 0.1 loses most grasps).
+    /// axes below 0.04; 0.1 loses most grasps). The stiffer hold makes the fingertips track
+    /// their task-space targets under the grip's load at the same grip torque: at 10 N·m/rad
+    /// the object lagged the command or turned aside (`check-urdf --verify`, strokes
+    /// verified: the right Allegro 13, at 20 16; the left 14 both). A stiffer hold squeezes
+    /// fewer radians under the same cap: at 40 (0.015 rad) the DLR/HIT Hand II model's
+    /// fingers, touching by lag, ended short of its box and let it fall.
     pub fn default_config() -> GraspConfig {
         GraspConfig {
-            hold_stiffness: 40.0,
+            hold_stiffness: 20.0,
             hold_squeeze: 0.06,
             max_grip_torque: 0.6,
             damping: 0.05,
