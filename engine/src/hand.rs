@@ -477,7 +477,7 @@ pub(crate) fn build_hand(
         let Some((mb, fid)) = world.multibody_joints.get_mut(hj.handle) else {
             continue;
         };
-        let (coeff, offset) = rapier_law(&c, q0[c.leader]);
+        let (coeff, offset) = crate::mimic_stops::rapier_law(&c, q0[c.leader]);
         mb.add_dof_coupling(MultibodyDofCoupling {
             link1: lid,
             dof1: 0,
@@ -541,61 +541,6 @@ pub(crate) fn build_hand(
         link_in_body: in_body,
         sensing_links,
     })
-}
-
-/// The Rapier coupling `(coeff, offset)` of follower law `c` with its leader at `q_leader`:
-/// the coupling itself while the follower moves, `q_f = limit` where it rests on a stop.
-fn rapier_law(c: &Coupling, q_leader: f32) -> (f32, f32) {
-    if c.rests(q_leader) {
-        (0.0, c.position(q_leader))
-    } else {
-        (c.multiplier, c.offset)
-    }
-}
-
-/// Switches each follower that can reach a stop between following its leader and resting on
-/// its limit, for where its leader will be after a step of `dt` at its velocity now (called
-/// before each step, so a follower does not overshoot its stop by the step's motion).
-/// Followers that their coupling keeps inside their limits are left alone.
-pub(crate) fn update_stops(world: &mut World, hand: &SimHand, dt: f32) {
-    for hj in &hand.joints {
-        let Some((li, c)) = hj.coupling else {
-            continue;
-        };
-        if !c.stops_inside_leader_range() {
-            continue;
-        }
-        let Some(leader) = hand.joints.get(li) else {
-            continue;
-        };
-        let Some((mb, lid)) = world.multibody_joints.get(leader.handle) else {
-            continue;
-        };
-        let Some(q) = mb.link(lid).map(|l| {
-            let v = mb.joint_velocity(l).get(0).copied().unwrap_or(0.0);
-            l.joint.coords()[leader.axis] + v * dt
-        }) else {
-            continue;
-        };
-        let Some(fid) = world.multibody_joints.get(hj.handle).map(|(_, id)| id) else {
-            continue;
-        };
-        let Some((mb, _)) = world.multibody_joints.get_mut_internal(hj.handle) else {
-            continue;
-        };
-        let (coeff, offset) = rapier_law(&c, q);
-        let Some(now) = mb.couplings().iter().find(|k| k.link2 == fid).copied() else {
-            continue;
-        };
-        if (now.coeff, now.offset) != (coeff, offset) {
-            mb.retain_dof_couplings(|k| k.link2 != fid);
-            mb.add_dof_coupling(MultibodyDofCoupling {
-                coeff,
-                offset,
-                ..now
-            });
-        }
-    }
 }
 
 #[cfg(test)]

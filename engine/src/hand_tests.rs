@@ -93,6 +93,21 @@ fn mimic_follower_stops_at_its_limits_while_its_leader_goes_on() -> crate::Resul
         );
     }
     assert!((reached[1].1 - 0.05).abs() < 2e-3, "{reached:?}");
+    // Resting on its lower stop with the leader at 1: the coupling asks −0.4 there.
+    let stops = sim.followers_at_stops();
+    assert_eq!(stops.len(), 1, "{stops:?}");
+    let (s, l) = (&stops[0], reached[4].0);
+    assert_eq!(
+        (s.joint.as_str(), s.leader.as_str(), s.limit),
+        ("follower", "leader", 0.0)
+    );
+    assert!((s.asked - (-0.5 * l + 0.1)).abs() < 1e-4, "{s:?}");
+    assert!(
+        s.to_string().starts_with(
+            "joint `follower` rests on its limit 0 where its mimic coupling (-0.5 × `leader`) asks -0.4"
+        ),
+        "{s}"
+    );
     assert!(worst < 1e-3, "coupling error {worst}");
     Ok(())
 }
@@ -109,6 +124,7 @@ fn mimic_follower_inside_its_limits_follows_exactly() -> crate::Result<()> {
     );
     let mut sim = Sim::new(&m, &SimConfig::default())?;
     let (reached, worst) = drive(&mut sim, &[1.0, -1.0])?;
+    assert_eq!(sim.followers_at_stops(), Vec::new());
     for &(l, f) in &reached {
         assert!(
             (f - (-0.5 * l + 0.1)).abs() < 1e-4,

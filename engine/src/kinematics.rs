@@ -126,6 +126,34 @@ impl Coupling {
     }
 }
 
+/// A mimic follower resting on its limit where its coupling asks beyond
+/// ([`crate::Sim::followers_at_stops`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FollowerAtStop {
+    /// The follower joint's name.
+    pub joint: String,
+    /// Its independent leader's name.
+    pub leader: String,
+    /// The coupling's multiplier (to the independent leader).
+    pub multiplier: f32,
+    /// The limit it rests on (rad or m).
+    pub limit: f32,
+    /// Where the follower is (its limit, within the solver's error; rad or m).
+    pub position: f32,
+    /// Where the coupling asks it to be (rad or m).
+    pub asked: f32,
+}
+
+impl std::fmt::Display for FollowerAtStop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "joint `{}` rests on its limit {} where its mimic coupling ({} × `{}`) asks {:.3}",
+            self.joint, self.limit, self.multiplier, self.leader, self.asked
+        )
+    }
+}
+
 /// The leader positions for which `m·q + o` lies in `[lower, upper]`.
 fn preimage(lower: f32, upper: f32, m: f32, o: f32) -> (f32, f32) {
     if m == 0.0 {

@@ -36,6 +36,7 @@ pub mod error;
 pub mod file;
 pub mod hand;
 pub mod kinematics;
+mod mimic_stops;
 pub mod model;
 pub mod objects;
 pub mod report;

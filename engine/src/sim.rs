@@ -7,6 +7,7 @@ use tasklib::effector::{JointInfo, JointState};
 use crate::control::Impedance;
 use crate::error::{Error, Result};
 use crate::hand::{HandOptions, SimHand, build_hand};
+use crate::kinematics::FollowerAtStop;
 use crate::model::HandModel;
 use crate::objects::{SimObject, TableSpec, add_table};
 use crate::world::World;
@@ -168,7 +169,7 @@ impl Sim {
             self.fixed_dt
         };
         self.apply_control();
-        crate::hand::update_stops(&mut self.world, &self.hand, dt);
+        crate::mimic_stops::update_stops(&mut self.world, &self.hand, dt);
         crate::support::move_supports(&mut self.world, dt);
         self.params.dt = dt;
         self.pipeline.step(
@@ -424,6 +425,42 @@ impl Sim {
                     .name
                     .clone();
                 (name, self.joint_qv(s).0)
+            })
+            .collect()
+    }
+
+    /// The mimic followers resting on a limit now where their coupling asks beyond it (by
+    /// more than 1 mrad or 1 µm), measured: the Schunk SVH left model's `left_hand_j5` at 0
+    /// while the thumb's opposition asks it up to 0.988. Empty for hands whose couplings keep
+    /// inside their limits.
+    pub fn followers_at_stops(&self) -> Vec<FollowerAtStop> {
+        let model = &self.hand.model;
+        self.hand
+            .joints
+            .iter()
+            .enumerate()
+            .filter_map(|(s, hj)| {
+                let (l, c) = hj.coupling?;
+                if !c.stops_inside_leader_range() {
+                    return None;
+                }
+                let (q, _) = self.joint_qv(s);
+                let (ql, _) = self.joint_qv(l);
+                let asked = c.multiplier * ql + c.offset;
+                let slack = if model.joints[hj.model_joint].is_prismatic() {
+                    1e-6
+                } else {
+                    1e-3
+                };
+                let limit = c.position(ql);
+                (c.rests(ql) && (asked - limit).abs() > slack).then(|| FollowerAtStop {
+                    joint: model.joints[hj.model_joint].name.clone(),
+                    leader: model.joints[c.leader].name.clone(),
+                    multiplier: c.multiplier,
+                    limit,
+                    position: q,
+                    asked,
+                })
             })
             .collect()
     }
