@@ -46,6 +46,17 @@ fn in_words(r: Option<CycleReport>) -> String {
     }
 }
 
+/// The mimic followers resting on their limits where their couplings ask beyond, measured
+/// in the cell's simulation (`engine::Sim::followers_at_stops`), as a clause to add to a
+/// failure's note; empty when there are none.
+fn followers_at_stops(cell: &Workcell) -> String {
+    let stops = cell
+        .sim()
+        .map(|s| s.followers_at_stops())
+        .unwrap_or_default();
+    stops.iter().map(|f| format!("; {f}")).collect()
+}
+
 /// Whether a grasp holds: measured on the object when there is one, else every assigned
 /// finger touching.
 fn holds(cell: &Workcell, last: Option<CycleReport>) -> bool {
@@ -119,8 +130,9 @@ fn run_static(d: &mut DirectSlave, step: &TaskStep, r: &mut TaskResult) -> Resul
             r.success = holds(d.cell(), last) && d.cell().task_frame().is_some();
             if !r.success {
                 r.note = Some(format!(
-                    "not held after {GRASP_TIMEOUT} s: {}",
-                    in_words(last)
+                    "not held after {GRASP_TIMEOUT} s: {}{}",
+                    in_words(last),
+                    followers_at_stops(d.cell())
                 ));
             }
         }
