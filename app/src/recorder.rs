@@ -14,12 +14,9 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use handyman::GloveSample;
 use handyman::recognizer::CycleReport;
 use handyman::training::AttemptMetrics;
-use recording::messages::{
-    Color, KeyValue, Pose as FoxPose, Primitive, Quaternion, SceneEntity, Time, Vector3,
-};
 use recording::{
-    Contact, CycleMsg, Direction, FrameTransform, GloveMsg, LinkStatsMsg, ObjectMsg, PhaseMsg,
-    SceneUpdate, StateMsg, TaskInputMsg, Topic, TrainingMsg, WireFrame, Writer,
+    Contact, CycleMsg, Direction, GloveMsg, LinkStatsMsg, ObjectMsg, PhaseMsg, StateMsg,
+    TaskInputMsg, Topic, TrainingMsg, WireFrame, Writer,
 };
 use tasklib::adapter::TaskInput;
 use tasklib::link::MasterLinkStats;
@@ -28,7 +25,10 @@ use workcell::Workcell;
 
 use crate::slave_side::SlaveSide;
 
+mod foxglove;
 pub mod replay;
+
+use foxglove::object_messages;
 
 /// Link statistics are written once per this many seconds of the session's clock.
 const STATS_PERIOD_S: f64 = 1.0;
@@ -494,103 +494,6 @@ fn frame_header(bytes: &[u8]) -> (Direction, u64) {
         _ => 0,
     };
     (direction, u64::from(seq))
-}
-
-/// The object's pose as Foxglove's transform and its shape as a scene entity.
-fn object_messages(
-    t: f64,
-    pose: &engine::Pose,
-    o: &ObjectMsg,
-    kind: workcell::ObjectKind,
-) -> (FrameTransform, SceneUpdate) {
-    let p = pose.translation;
-    let q = pose.rotation;
-    let translation = Vector3 {
-        x: f64::from(p.x),
-        y: f64::from(p.y),
-        z: f64::from(p.z),
-    };
-    let rotation = Quaternion {
-        x: f64::from(q.x),
-        y: f64::from(q.y),
-        z: f64::from(q.z),
-        w: f64::from(q.w),
-    };
-    let timestamp = Time::from_secs(t);
-    let tf = FrameTransform {
-        timestamp,
-        parent_frame_id: "hand".into(),
-        child_frame_id: "object".into(),
-        translation,
-        rotation,
-    };
-    let (r, gr, b) = if o.dropped {
-        (0.9, 0.2, 0.2)
-    } else if o.held {
-        (0.2, 0.8, 0.3)
-    } else {
-        (0.8, 0.7, 0.3)
-    };
-    let shape = Primitive {
-        pose: FoxPose {
-            position: Vector3 {
-                x: 0.0,
-                y: 0.0,
-                z: 0.0,
-            },
-            orientation: Quaternion {
-                x: 0.0,
-                y: 0.0,
-                z: 0.0,
-                w: 1.0,
-            },
-        },
-        size: Vector3 {
-            x: OBJECT_SIZE_M,
-            y: OBJECT_SIZE_M,
-            z: OBJECT_SIZE_M,
-        },
-        color: Color {
-            r,
-            g: gr,
-            b,
-            a: 1.0,
-        },
-    };
-    let sphere = kind == workcell::ObjectKind::Sphere;
-    let flag = |b: bool| if b { "yes" } else { "no" }.to_string();
-    let entity = SceneEntity {
-        timestamp,
-        frame_id: "object".into(),
-        id: "object".into(),
-        lifetime: Time { sec: 0, nsec: 0 },
-        frame_locked: true,
-        metadata: vec![
-            KeyValue {
-                key: "held".into(),
-                value: flag(o.held),
-            },
-            KeyValue {
-                key: "dropped".into(),
-                value: flag(o.dropped),
-            },
-        ],
-        cubes: if sphere { Vec::new() } else { vec![shape] },
-        spheres: if sphere { vec![shape] } else { Vec::new() },
-        arrows: Vec::new(),
-        cylinders: Vec::new(),
-        lines: Vec::new(),
-        triangles: Vec::new(),
-        texts: Vec::new(),
-        models: Vec::new(),
-    };
-    (
-        tf,
-        SceneUpdate {
-            deletions: Vec::new(),
-            entities: vec![entity],
-        },
-    )
 }
 
 #[cfg(test)]
