@@ -99,6 +99,8 @@ pub struct Trainer {
     sim_skipped: f64,
     /// Trainer time of the last command sent.
     last_sent: f64,
+    /// The object the trainer put back after a lesson that needed the pistol-grip tool.
+    before_tool: Option<ObjectKind>,
 }
 
 impl std::fmt::Debug for Trainer {
@@ -130,6 +132,7 @@ impl Trainer {
             hand: spec.to_string(),
             sim_skipped: 0.0,
             last_sent: 0.0,
+            before_tool: None,
             time: 0.0,
             cfg,
         })
@@ -468,8 +471,27 @@ impl Trainer {
         lesson: handyman::training::Lesson,
         demonstrate: bool,
     ) -> Result<()> {
+        self.tool_for(&lesson)?;
         let cfg = handyman::training::AttemptConfig::default();
         self.training = Some(Training::new(lesson, cfg, demonstrate)?);
+        Ok(())
+    }
+
+    /// A lesson that pulls the pistol's trigger gets the pistol-grip tool in front of the
+    /// hand (where the hand's adapter has a place for it), and the next lesson without the
+    /// trigger gets back the object it replaced.
+    fn tool_for(&mut self, lesson: &handyman::training::Lesson) -> Result<()> {
+        let triggers = lesson
+            .prompts
+            .iter()
+            .any(|p| matches!(p.target, tasklib::Gesture::Trigger(_)));
+        let placed = self.workcell().adapter().tool_site().is_some();
+        if triggers && placed && self.cfg.object != ObjectKind::Pistol {
+            self.before_tool = Some(self.cfg.object);
+            self.set_object(ObjectKind::Pistol)?;
+        } else if !triggers && let Some(kind) = self.before_tool.take() {
+            self.set_object(kind)?;
+        }
         Ok(())
     }
 

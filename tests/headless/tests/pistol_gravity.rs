@@ -154,3 +154,31 @@ fn builtin_hand_holds_the_pistol_under_gravity_through_30_s_of_trigger_cycles() 
         assert!(back < 0.008, "session {session}: {back} m from its place");
     }
 }
+
+/// The trainer's pistol lesson, as the window runs it: the lesson puts the tool in front of
+/// the hand, and good synthetic operators grip it under gravity through the whole chain (glove
+/// → HandyMan → master → link → workcell), squeeze and release its trigger without dropping
+/// it; the next lesson gets its object back.
+#[test]
+fn the_trainers_pistol_lesson_grips_the_tool_under_gravity() {
+    use handyman::training::lessons;
+    use handyman::training::metrics::LessonMetrics;
+    use taskman::trainer::{Trainer, TrainerConfig, panel};
+    let lesson = lessons::by_id("pistol").unwrap();
+    for seed in [1, 2] {
+        let op = handyman::operator::SyntheticOperator::new(seed);
+        let attempts = panel::run_lesson(engine::builtin::DEFAULT_HAND, None, &lesson, op).unwrap();
+        let m = LessonMetrics::of_attempts(&attempts);
+        println!("operator {seed}: {m:?}");
+        assert!(m.score.is_some_and(|s| s >= 90.0), "{m:?}");
+        assert_eq!(m.drops, Some(0), "{m:?}");
+        assert!(m.peak_force_n.is_some_and(|f| f >= 10.0), "{m:?}");
+    }
+    let mut tr = Trainer::new(TrainerConfig::default()).unwrap();
+    let before = tr.workcell().object_kind();
+    tr.start_training(lesson, true).unwrap();
+    assert_eq!(tr.workcell().object_kind(), ObjectKind::Pistol);
+    tr.start_training(lessons::by_id("grasps").unwrap(), true)
+        .unwrap();
+    assert_eq!(tr.workcell().object_kind(), before);
+}
