@@ -216,6 +216,12 @@ fn ability_q2_rest_on_their_limit_while_q1_close_on() {
                 (q2 - 2.6586).abs() < TOLERANCE,
                 "{rel}: {finger}_q2 {q2} not on its stop"
             );
+            // Nothing to hold: the failure names each follower on its stop, measured.
+            let named = format!(
+                "joint `{finger}_q2` rests on its limit 2.6586 where its mimic coupling \
+                 (1.0585133 × `{finger}_q1`) asks 2.9"
+            );
+            assert!(note.contains(&named), "{rel}: {note}");
         }
         // What verified before still verifies: a grasp in every mode.
         let v = verdicts(&hand, &model);
