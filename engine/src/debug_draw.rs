@@ -171,7 +171,7 @@ mod tests {
         let mut d = Count::default();
         sim.debug_draw(&mut d);
         assert!(d.shapes > 20 && d.lines == 3 * m.links.len());
-        assert_eq!(d.objects, 4, "cube + grip + barrel + trigger");
+        assert_eq!(d.objects, 5, "cube + grip + its front + barrel + trigger");
         Ok(())
     }
 }
