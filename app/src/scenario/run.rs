@@ -223,17 +223,23 @@ struct Episode {
     state: SlaveState,
     start_cycle: u64,
     object: Option<Pose>,
+    /// The manipulated DoF's target before the episode's first command.
     target: f32,
+    /// Its target when the manipulation ended (the hold after it keeps it; a release after
+    /// the hold resets it before the episode is measured).
+    end_target: Option<f32>,
     /// The object's displacement since the grasp in the manipulated DoF, at the start.
     at: Option<f32>,
     watch: Watch,
 }
 
 impl Episode {
-    fn begin(side: &InProcess, state: SlaveState) -> Self {
+    /// An episode of `state`, which the command just applied began; `before` are the
+    /// slave's targets before that command.
+    fn begin(side: &InProcess, state: SlaveState, before: [f32; 6]) -> Self {
         let (target, at) = match state {
             SlaveState::Manipulate { manip, .. } => (
-                side.slave().link().slave().target(manip.dof),
+                before[manip.dof.index()],
                 side.cell()
                     .object()
                     .map(|o| o.displacement[manip.dof.index()]),
@@ -245,6 +251,7 @@ impl Episode {
             start_cycle: side.cell().cycles(),
             object: side.cell().object_pose(),
             target,
+            end_target: None,
             at,
             watch: Watch::start(side.cell()),
         }
@@ -261,7 +268,10 @@ impl Episode {
         }
         match self.state {
             SlaveState::Manipulate { mode, manip } => {
-                let stroke = side.slave().link().slave().target(manip.dof) - self.target;
+                let end = self
+                    .end_target
+                    .unwrap_or_else(|| side.slave().link().slave().target(manip.dof));
+                let stroke = end - self.target;
                 let asked = measure::Asked::new(self.target, stroke, self.at);
                 let commanded = asked.commanded;
                 match (cell.task_frame(), self.object, cell.object_pose()) {
@@ -312,17 +322,21 @@ pub fn run_trace_with_progress(
     // A recording of this session (`scenario --record`) holds the master side too.
     master.set_recorder(side.slave().recorder().cloned());
     let mut results = Vec::new();
-    let mut episode = Episode::begin(side, SlaveState::Standby);
+    let mut episode = Episode::begin(side, SlaveState::Standby, [0.0; 6]);
     // A manipulation whose hold follows: its motion goes on while the hand holds the targets
     // (the grasp moves the object at a bounded speed), so it is measured when the hold ends.
     let mut stroke: Option<Episode> = None;
     let total = trace.samples.len();
     for (i, s) in trace.samples.iter().enumerate() {
         progress(i, total);
+        let before = side.slave().link().slave().targets();
         master.push(s, s.t, side, None)?;
         let now = side.slave().state();
         if now != episode.state {
-            let ended = std::mem::replace(&mut episode, Episode::begin(side, now));
+            let mut ended = std::mem::replace(&mut episode, Episode::begin(side, now, before));
+            if let SlaveState::Manipulate { manip, .. } = ended.state {
+                ended.end_target = Some(before[manip.dof.index()]);
+            }
             if let Some(m) = stroke.take() {
                 results.push(m.close(side));
             }
@@ -331,7 +345,7 @@ pub fn run_trace_with_progress(
                 // settles commands nothing, and the settling is no motion of its.
                 SlaveState::Manipulate { mode, manip }
                     if now == SlaveState::Grasp(mode)
-                        && (side.slave().link().slave().target(manip.dof) - ended.target).abs()
+                        && (before[manip.dof.index()] - ended.target).abs()
                             >= measure::NOISE_FLOOR =>
                 {
                     stroke = Some(ended);
@@ -348,4 +362,34 @@ pub fn run_trace_with_progress(
     results.push(episode.close(side));
     results.retain(|r| r.task != Gesture::Standby.code() || r.seconds > 0.0);
     Ok(results)
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use workcell::{Workcell, WorkcellConfig};
+
+    use super::*;
+    use crate::cli::session::session_trace;
+
+    /// A session's last stroke is measured once the hold after it ends, here in a release:
+    /// what it commanded is the stroke the master sent (from the target before its first
+    /// command to its last), not a target the release has reset to 0. Three seeds, each a
+    /// grasp, one stroke each way, the hold and the release.
+    #[test]
+    fn the_last_stroke_before_a_release_is_measured_against_what_it_commanded() {
+        for seed in [1, 2, 4] {
+            let trace = session_trace("FORM3,GRASP3,3:ZRP,FORM3,STANDBY", seed, 100.0).unwrap();
+            let mut side = InProcess::new(Workcell::new(WorkcellConfig::default()).unwrap());
+            let results = run_trace(&mut side, &trace).unwrap();
+            let stroke = results.iter().find(|r| r.task == "3:ZRP").unwrap();
+            assert!(
+                stroke.success && stroke.commanded > 10.0,
+                "seed {seed}: {stroke:?}"
+            );
+            let reached = stroke.achieved / stroke.commanded;
+            assert!((0.8..1.5).contains(&reached), "seed {seed}: {stroke:?}");
+        }
+    }
 }
