@@ -8,7 +8,6 @@
 
 mod common;
 
-use std::path::Path;
 use std::time::Instant;
 
 use tasklib::link::LinkKey;
@@ -16,23 +15,6 @@ use tasklib::link::control_frame::{ControlDatagram, encode_control};
 use taskman::master_side::SlaveControl;
 use taskman::trainer::{Trainer, TrainerConfig};
 use workcell::Control;
-
-/// The hands to run on: the built-in one and, with the corpus, a URDF hand (Allegro).
-fn hands() -> Vec<String> {
-    let mut hands = vec!["builtin:dlr_hit_hand".to_string()];
-    match std::env::var_os("TASKMAN_HAND_CORPUS") {
-        Some(dir) => hands.push(
-            Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("..")
-                .join(dir)
-                .join("allegro_hand/allegro_hand_right.urdf")
-                .to_string_lossy()
-                .into_owned(),
-        ),
-        None => println!("skipped the corpus hand: TASKMAN_HAND_CORPUS is not set"),
-    }
-    hands
-}
 
 /// Steps the trainer until the remote slave reports `control` (acks arrive in real time; the
 /// guard only fails the test).
@@ -55,7 +37,7 @@ fn until_reported(tr: &mut Trainer, control: Control) {
 
 #[test]
 fn the_window_switches_a_remote_slave_twice_and_a_forged_request_does_nothing() {
-    for hand in hands() {
+    for hand in common::hands() {
         let (slave, addr) =
             common::slave(&["--hand", &hand, "--output", "sim", "--duration", "300"]);
         let mut tr = Trainer::new(TrainerConfig::default()).unwrap();

@@ -113,30 +113,13 @@ fn a_killed_slave_recording_keeps_everything_but_the_last_second() {
     assert!(up > 0, "the master recorded the acks it received");
 }
 
-/// The hands to run on: the built-in one and, with the corpus, a URDF hand (Allegro).
-fn hands() -> Vec<String> {
-    let mut hands = vec!["builtin:dlr_hit_hand".to_string()];
-    match std::env::var_os("TASKMAN_HAND_CORPUS") {
-        Some(dir) => hands.push(
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("..")
-                .join(dir)
-                .join("allegro_hand/allegro_hand_right.urdf")
-                .to_string_lossy()
-                .into_owned(),
-        ),
-        None => println!("skipped the corpus hand: TASKMAN_HAND_CORPUS is not set"),
-    }
-    hands
-}
-
 #[test]
 fn a_scenario_recording_replays_into_the_same_tasks_and_cycles() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("f.mcap");
     let r = dir.path().join("r.mcap");
     let (f_s, r_s) = (f.to_str().unwrap(), r.to_str().unwrap());
-    for hand in hands() {
+    for hand in common::hands() {
         // F: the synthetic operator's session, recorded; R: F replayed and recorded again.
         let first = stdout(&taskman(&[
             "scenario",

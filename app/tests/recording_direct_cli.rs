@@ -9,27 +9,9 @@
 mod common;
 
 use std::collections::BTreeSet;
-use std::path::Path;
 
 use common::taskman;
 use recording::{JointStateMsg, Reader, StateMsg, TaskInputMsg, Topic};
-
-/// The hands to run on: the built-in one and, with the corpus, a URDF hand (Allegro).
-fn hands() -> Vec<String> {
-    let mut hands = vec!["builtin:dlr_hit_hand".to_string()];
-    match std::env::var_os("TASKMAN_HAND_CORPUS") {
-        Some(dir) => hands.push(
-            Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("..")
-                .join(dir)
-                .join("allegro_hand/allegro_hand_right.urdf")
-                .to_string_lossy()
-                .into_owned(),
-        ),
-        None => println!("skipped the corpus hand: TASKMAN_HAND_CORPUS is not set"),
-    }
-    hands
-}
 
 fn ok(out: &std::process::Output) -> String {
     assert!(
@@ -50,7 +32,7 @@ fn a_task_list_recording_holds_the_slave_side_and_no_glove() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("tasks.mcap");
     let p = path.to_str().unwrap();
-    for hand in hands() {
+    for hand in common::hands() {
         // Twice in a row into the same file: each run replaces it with its own session.
         for round in 0..2 {
             let list = if round == 0 {
@@ -130,7 +112,7 @@ fn a_joint_space_recording_holds_the_glove_it_executed_and_replays_into_the_same
     let f = dir.path().join("f.mcap");
     let r = dir.path().join("r.mcap");
     let (f_s, r_s) = (f.to_str().unwrap(), r.to_str().unwrap());
-    for hand in hands() {
+    for hand in common::hands() {
         let first = ok(&taskman(&[
             "scenario",
             "--hand",

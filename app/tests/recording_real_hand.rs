@@ -9,27 +9,9 @@
 mod common;
 
 use std::net::UdpSocket;
-use std::path::Path;
 
 use hand_io::udp_joints::wire::{self, Frame, Kind};
 use recording::{JointStateMsg, Reader, Topic};
-
-/// The hands to run on: the built-in one and, with the corpus, a URDF hand (Allegro).
-fn hands() -> Vec<String> {
-    let mut hands = vec!["builtin:dlr_hit_hand".to_string()];
-    match std::env::var_os("TASKMAN_HAND_CORPUS") {
-        Some(dir) => hands.push(
-            Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("..")
-                .join(dir)
-                .join("allegro_hand/allegro_hand_right.urdf")
-                .to_string_lossy()
-                .into_owned(),
-        ),
-        None => println!("skipped the corpus hand: TASKMAN_HAND_CORPUS is not set"),
-    }
-    hands
-}
 
 /// The contact-sensing links the slave's udp-joints output expects in a state report.
 fn contact_links(hand: &str) -> usize {
@@ -81,7 +63,7 @@ fn serve(sock: &UdpSocket, n: usize, answer: bool, answers: &mut u32, contacts: 
 #[test]
 fn a_real_hand_recording_holds_the_states_it_reported_and_no_object() {
     let dir = tempfile::tempdir().unwrap();
-    for hand in hands() {
+    for hand in common::hands() {
         let contacts = contact_links(&hand);
         let peer = UdpSocket::bind("127.0.0.1:0").unwrap();
         peer.set_read_timeout(Some(common::GUARD)).unwrap();

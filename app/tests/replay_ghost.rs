@@ -8,28 +8,9 @@
 
 mod common;
 
-use std::path::Path;
-
 use taskman::recorder::replay::Replay;
 use taskman::render::{Camera, Frame, Offscreen, RgbaImage};
 use workcell::{Workcell, WorkcellConfig};
-
-/// The hands to run on: the built-in one and, with the corpus, a URDF hand (Allegro).
-fn hands() -> Vec<String> {
-    let mut hands = vec!["builtin:dlr_hit_hand".to_string()];
-    match std::env::var_os("TASKMAN_HAND_CORPUS") {
-        Some(dir) => hands.push(
-            Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("..")
-                .join(dir)
-                .join("allegro_hand/allegro_hand_right.urdf")
-                .to_string_lossy()
-                .into_owned(),
-        ),
-        None => println!("skipped the corpus hand: TASKMAN_HAND_CORPUS is not set"),
-    }
-    hands
-}
 
 fn offscreen() -> Option<Offscreen> {
     match Offscreen::new() {
@@ -68,7 +49,7 @@ fn a_replayed_recording_draws_its_hand_as_a_translucent_ghost() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("r.mcap");
     let mut gpu = offscreen();
-    for hand in hands() {
+    for hand in common::hands() {
         let out = common::taskman(&[
             "scenario",
             "--hand",

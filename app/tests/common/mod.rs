@@ -186,3 +186,21 @@ impl Drop for Proc {
         let _ = self.child.wait();
     }
 }
+
+/// The hands a session test runs on: the built-in one and, with the corpus
+/// (`TASKMAN_HAND_CORPUS`), a URDF hand through the generic adapter (the right Allegro).
+pub fn hands() -> Vec<String> {
+    let mut hands = vec!["builtin:dlr_hit_hand".to_string()];
+    match std::env::var_os("TASKMAN_HAND_CORPUS") {
+        Some(dir) => hands.push(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("..")
+                .join(dir)
+                .join("allegro_hand/allegro_hand_right.urdf")
+                .to_string_lossy()
+                .into_owned(),
+        ),
+        None => println!("skipped the corpus hand: TASKMAN_HAND_CORPUS is not set"),
+    }
+    hands
+}
