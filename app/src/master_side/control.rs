@@ -71,6 +71,19 @@ impl MasterSide {
         }
         Some(want)
     }
+
+    /// Where this cycle's frames go: `to`, or — while a switch waits for the slave's ack —
+    /// `to` behind a [`Requesting`] kept in `slot`.
+    pub(super) fn endpoint<'a>(
+        &mut self,
+        to: &'a mut dyn SlaveEndpoint,
+        slot: &'a mut Option<Requesting<'a>>,
+    ) -> &'a mut dyn SlaveEndpoint {
+        match self.switch_pending(to) {
+            Some(control) => slot.insert(Requesting { inner: to, control }),
+            None => to,
+        }
+    }
 }
 
 /// An endpoint whose commands and joint frames go out as control requests for `control`

@@ -148,15 +148,8 @@ impl MasterSide {
         mirror: Option<&mut dyn SlaveEndpoint>,
     ) -> Result<&[MasterCycle]> {
         let raw_of = |i: usize| raw.get(i).and_then(Option::as_deref);
-        let pending = self.switch_pending(to);
-        let mut requesting;
-        let to: &mut dyn SlaveEndpoint = match pending {
-            Some(control) => {
-                requesting = super::control::Requesting { inner: to, control };
-                &mut requesting
-            }
-            None => to,
-        };
+        let mut requesting = None;
+        let to = self.endpoint(to, &mut requesting);
         if self.control == workcell::Control::Joint {
             if let Some(r) = &self.recorder {
                 samples
@@ -216,15 +209,8 @@ impl MasterSide {
         to: &mut dyn SlaveEndpoint,
         mirror: Option<&mut dyn SlaveEndpoint>,
     ) -> usize {
-        let pending = self.switch_pending(to);
-        let mut requesting;
-        let to: &mut dyn SlaveEndpoint = match pending {
-            Some(control) => {
-                requesting = super::control::Requesting { inner: to, control };
-                &mut requesting
-            }
-            None => to,
-        };
+        let mut requesting = None;
+        let to = self.endpoint(to, &mut requesting);
         if self.control == workcell::Control::Joint {
             let Some(a) = self.last_angles else {
                 return 0;
