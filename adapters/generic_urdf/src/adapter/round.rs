@@ -47,6 +47,8 @@ const BENDS: [f32; 4] = [1.0, 0.5, 0.0, -0.25];
 /// verification's 5 mm / 5°, so a grasp at the edge of its reach does not count.
 const STROKE_M: f32 = 0.008;
 const STROKE_RAD: f32 = 0.14;
+/// The strokes [`strokes_followed`] tries: along and about each of three axes, both ways.
+const STROKES: usize = 3 * 2 * 2;
 /// A fingertip further than this from its stroke's target (m) does not follow it.
 const FOLLOW_TOLERANCE: f32 = 0.0005;
 
@@ -93,14 +95,14 @@ pub(super) fn search(
         if best.as_ref().is_none_or(|(n, _)| followed > *n) {
             best = Some((followed, found));
         }
-        if followed == 12 {
+        if followed == STROKES {
             break;
         }
     }
     best.map(|(_, found)| found)
 }
 
-/// How many of the 12 strokes (±[`STROKE_M`] along, ±[`STROKE_RAD`] about the site's grasp
+/// How many of the [`STROKES`] strokes (±[`STROKE_M`] along, ±[`STROKE_RAD`] about the site's grasp
 /// axis, its spread and their normal, through the ball's centre) the `assigned` fingertips
 /// follow from the DoF values `q` under inverse kinematics, each as if glued to the ball,
 /// within [`FOLLOW_TOLERANCE`] and their joints' limits.
