@@ -57,9 +57,58 @@ pub enum Error {
         /// The largest accepted size, in words.
         limit: String,
     },
-    /// An argument is out of range or does not match the hand.
-    #[error("{0}")]
-    Invalid(String),
+    /// More joints or contact links than a datagram carries, or none.
+    #[error("{driver}: {got} {what} ({min}..={max} fit a datagram)")]
+    TooMany {
+        /// The driver, e.g. `udp-joints`.
+        driver: &'static str,
+        /// What was counted: `joints`, `contact links`.
+        what: &'static str,
+        /// How many were given.
+        got: usize,
+        /// The least that fit.
+        min: usize,
+        /// The most that fit.
+        max: usize,
+    },
+    /// A list's length does not match the hand's joints.
+    #[error("{driver}: {got} {what} for {joints} joints")]
+    CountMismatch {
+        /// The driver.
+        driver: &'static str,
+        /// What was given: `commands`, `state slots`.
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// The hand's joint count.
+        joints: usize,
+    },
+    /// A joint command was refused before anything was sent.
+    #[error("{driver}: joint `{joint}` {reason}: nothing sent")]
+    TargetRefused {
+        /// The driver.
+        driver: &'static str,
+        /// The joint.
+        joint: String,
+        /// What is wrong with the command, with its values and the joint's limits.
+        reason: String,
+    },
+    /// The hand's state says it is in fault.
+    #[error("{driver}: the hand reports a fault")]
+    HandFault {
+        /// The driver.
+        driver: &'static str,
+    },
+    /// Fewer servos answered a bus read than were asked.
+    #[error("{port}: {answered} of {asked} servos answered")]
+    ServosMissing {
+        /// The serial port.
+        port: String,
+        /// Servos that answered.
+        answered: usize,
+        /// Servos asked.
+        asked: usize,
+    },
 }
 
 impl From<Error> for tasklib::Error {

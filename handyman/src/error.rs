@@ -97,9 +97,103 @@ pub enum Error {
         /// What is wrong (names the field).
         message: String,
     },
-    /// An argument is outside what the operation accepts.
-    #[error("invalid argument: {0}")]
-    Invalid(String),
+    /// A gesture code is not one of the paper's 43 gestures.
+    #[error("{gesture} is not one of the 43 gestures")]
+    NotAGesture {
+        /// The gesture as it was given.
+        gesture: String,
+    },
+    /// A number is outside the range an operation accepts.
+    #[error("{what} {value} is outside {min}..={max}")]
+    OutOfRange {
+        /// What the number is, e.g. `sample rate (Hz)`.
+        what: &'static str,
+        /// The number given.
+        value: f64,
+        /// The least accepted.
+        min: f64,
+        /// The most accepted.
+        max: f64,
+    },
+    /// A glove sample's time is not a finite number.
+    #[error("glove sample time {t} is not finite")]
+    NonFiniteTime {
+        /// The time given.
+        t: f64,
+    },
+    /// A glove sample's sensor value is not a finite number.
+    #[error("glove sample at t = {t:.3} s: sensor {sensor} is {value}")]
+    NonFiniteSensor {
+        /// The sample's time (s).
+        t: f64,
+        /// The sensor's name.
+        sensor: &'static str,
+        /// Its value.
+        value: f32,
+    },
+    /// A sample in a list of samples (a trace to write or replay) holds a non-finite value.
+    #[error("{source_name}: sample {number} (t = {t} s) holds a non-finite value")]
+    NonFiniteSample {
+        /// Where the samples go or come from (a file, `replay`).
+        source_name: String,
+        /// The sample's 1-based number.
+        number: usize,
+        /// Its time (s).
+        t: f64,
+    },
+    /// Sample times go backwards.
+    #[error("{source_name}: glove sample time goes backwards ({t} s after {previous} s)")]
+    TimeGoesBack {
+        /// Where the samples go or come from (a file, `replay`, `glove input`).
+        source_name: String,
+        /// The later sample's time (s).
+        t: f64,
+        /// The time before it (s).
+        previous: f64,
+    },
+    /// A trace to write has a label count unlike its sample count.
+    #[error("{path}: {labels} label(s) for {samples} sample(s)")]
+    LabelCount {
+        /// The file to be written.
+        path: PathBuf,
+        /// Labels given.
+        labels: usize,
+        /// Samples given.
+        samples: usize,
+    },
+    /// A path to write names no file (it ends in `..` or is a root).
+    #[error("{path}: not a file path (no file name)")]
+    NotAFilePath {
+        /// The path.
+        path: PathBuf,
+    },
+    /// No temporary file could be made beside the file to write.
+    #[error("{dir}: cannot create a temporary file")]
+    NoTemporaryFile {
+        /// The folder.
+        dir: PathBuf,
+    },
+    /// A trace file's name does not tell its format.
+    #[error(
+        "{path}: cannot tell the trace format from {found} (known: .csv → csv, .txt/.vh → virtualhand)"
+    )]
+    UnknownTraceFormat {
+        /// The file.
+        path: PathBuf,
+        /// What its name ends in, e.g. ``extension `.dat` ``.
+        found: String,
+    },
+    /// A CyberGlove record has neither 18 nor 22 sensor bytes.
+    #[error("a glove record has 18 or {expected} sensor bytes, got {got}")]
+    RecordLength {
+        /// The full record's sensor count.
+        expected: usize,
+        /// The bytes given.
+        got: usize,
+    },
+    /// A trace to replay holds no samples.
+    #[error("replay: the trace has no samples")]
+    EmptyReplay,
     /// The TaskMan state machines refused something (a start state, a gesture).
     #[error(transparent)]
     TaskMan(#[from] tasklib::Error),

@@ -52,9 +52,24 @@ pub enum Error {
     /// An end effector rejected a command or lost its connection.
     #[error("end effector: {0}")]
     Effector(String),
-    /// An argument is outside what the operation accepts.
-    #[error("invalid argument: {0}")]
-    Invalid(String),
+    /// A list's length does not match the effector's joints.
+    #[error("{got} {what} for {joints} joints")]
+    CountMismatch {
+        /// What was given: `joint commands`, `positions`, `state slots`.
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// The joint count.
+        joints: usize,
+    },
+    /// A master cannot start in a state the task rules do not allow.
+    #[error("{state}: {reason}")]
+    StartState {
+        /// The state, as the task grammar writes it.
+        state: String,
+        /// Why it is not allowed.
+        reason: crate::reject::RejectReason,
+    },
     /// A joint command held NaN or an infinity; nothing was sent to the hand.
     #[error("joint `{joint}`: {field} is not finite")]
     NonFinite {

@@ -178,10 +178,10 @@ impl Master {
         if let MasterState::Manipulate { mode, manip } = state
             && !mode.allows(manip.dof)
         {
-            return Err(Error::Invalid(format!(
-                "{mode}:{manip}: {}",
-                RejectReason::DofNotAllowed
-            )));
+            return Err(Error::StartState {
+                state: format!("{mode}:{manip}"),
+                reason: RejectReason::DofNotAllowed,
+            });
         }
         let mut m = Self::new();
         m.state = state;

@@ -209,12 +209,11 @@ impl DynamixelHand {
                 source: std::io::Error::other(e.to_string()),
             })?;
         if rs.len() != ids.len() {
-            return Err(Error::Invalid(format!(
-                "{}: {} of {} servos answered",
-                self.port,
-                rs.len(),
-                ids.len()
-            )));
+            return Err(Error::ServosMissing {
+                port: self.port.clone(),
+                answered: rs.len(),
+                asked: ids.len(),
+            });
         }
         for ((r, j), s) in rs.iter().zip(&self.config.joints).zip(&mut self.state) {
             let d = &r.data;
@@ -239,10 +238,11 @@ impl DynamixelHand {
         let mut ticks = Vec::with_capacity(commands.len());
         for (c, j) in commands.iter().zip(&self.config.joints) {
             if !c.position.is_finite() || !(j.lower..=j.upper).contains(&c.position) {
-                return Err(Error::Invalid(format!(
-                    "dynamixel: joint `{}` target {} outside {}..{}: nothing sent",
-                    j.name, c.position, j.lower, j.upper
-                )));
+                return Err(Error::TargetRefused {
+                    driver: "dynamixel",
+                    joint: j.name.clone(),
+                    reason: format!("target {} outside {}..{}", c.position, j.lower, j.upper),
+                });
             }
             let (lo, hi) = j.tick_range();
             ticks.push(j.ticks(c.position).clamp(lo, hi) as i32);
@@ -264,11 +264,12 @@ impl EndEffector for DynamixelHand {
 
     fn command(&mut self, commands: &[JointCommand]) -> tasklib::Result<()> {
         if commands.len() != self.joints.len() {
-            return Err(Error::Invalid(format!(
-                "dynamixel: {} commands for {} joints",
-                commands.len(),
-                self.joints.len()
-            ))
+            return Err(Error::CountMismatch {
+                driver: "dynamixel",
+                what: "commands",
+                got: commands.len(),
+                joints: self.joints.len(),
+            }
             .into());
         }
         match self.cycle(commands) {
@@ -277,7 +278,7 @@ impl EndEffector for DynamixelHand {
                 self.last_ok = Instant::now();
                 Ok(())
             }
-            Err(e @ Error::Invalid(_)) => Err(e.into()),
+            Err(e @ Error::TargetRefused { .. }) => Err(e.into()),
             Err(e) => {
                 if !self.lost {
                     self.health.losses += 1;
@@ -296,11 +297,12 @@ impl EndEffector for DynamixelHand {
 
     fn read_state(&self, out: &mut [JointState]) -> tasklib::Result<()> {
         if out.len() != self.state.len() {
-            return Err(Error::Invalid(format!(
-                "dynamixel: state buffer of {} for {} joints",
-                out.len(),
-                self.state.len()
-            ))
+            return Err(Error::CountMismatch {
+                driver: "dynamixel",
+                what: "state slots",
+                got: out.len(),
+                joints: self.state.len(),
+            }
             .into());
         }
         out.copy_from_slice(&self.state);

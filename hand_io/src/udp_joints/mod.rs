@@ -69,11 +69,13 @@ impl UdpJoints {
     /// commanded joints in command order (the hand must report the same count).
     pub fn connect(config: UdpJointsConfig, joints: Vec<JointInfo>) -> Result<Self> {
         if joints.is_empty() || joints.len() > wire::MAX_JOINTS {
-            return Err(Error::Invalid(format!(
-                "udp-joints: {} joints (1..={} fit a datagram)",
-                joints.len(),
-                wire::MAX_JOINTS
-            )));
+            return Err(Error::TooMany {
+                driver: "udp-joints",
+                what: "joints",
+                got: joints.len(),
+                min: 1,
+                max: wire::MAX_JOINTS,
+            });
         }
         let local: SocketAddr = if config.remote.is_ipv4() {
             ([0, 0, 0, 0], 0).into()
@@ -244,10 +246,14 @@ impl UdpJoints {
     fn check(&self, i: usize, c: &JointCommand) -> Result<()> {
         let j = &self.joints[i];
         let bad = |what: &str| {
-            Err(Error::Invalid(format!(
-                "udp-joints: joint `{}` {what} (position {}, stiffness {}, damping {}; limits {}..{})",
-                j.name, c.position, c.stiffness, c.damping, j.lower, j.upper
-            )))
+            Err(Error::TargetRefused {
+                driver: "udp-joints",
+                joint: j.name.clone(),
+                reason: format!(
+                    "{what} (position {}, stiffness {}, damping {}; limits {}..{})",
+                    c.position, c.stiffness, c.damping, j.lower, j.upper
+                ),
+            })
         };
         if !(c.position.is_finite() && c.stiffness.is_finite() && c.damping.is_finite()) {
             return bad("has a non-finite value");
@@ -270,11 +276,12 @@ impl EndEffector for UdpJoints {
 
     fn command(&mut self, commands: &[JointCommand]) -> tasklib::Result<()> {
         if commands.len() != self.joints.len() {
-            return Err(Error::Invalid(format!(
-                "udp-joints: {} commands for {} joints",
-                commands.len(),
-                self.joints.len()
-            ))
+            return Err(Error::CountMismatch {
+                driver: "udp-joints",
+                what: "commands",
+                got: commands.len(),
+                joints: self.joints.len(),
+            }
             .into());
         }
         for (i, c) in commands.iter().enumerate() {
@@ -305,18 +312,22 @@ impl EndEffector for UdpJoints {
             0,
         )?;
         if self.fault {
-            return Err(Error::Invalid("udp-joints: the hand reports a fault".into()).into());
+            return Err(Error::HandFault {
+                driver: "udp-joints",
+            }
+            .into());
         }
         Ok(())
     }
 
     fn read_state(&self, out: &mut [JointState]) -> tasklib::Result<()> {
         if out.len() != self.state.len() {
-            return Err(Error::Invalid(format!(
-                "udp-joints: state buffer of {} for {} joints",
-                out.len(),
-                self.state.len()
-            ))
+            return Err(Error::CountMismatch {
+                driver: "udp-joints",
+                what: "state slots",
+                got: out.len(),
+                joints: self.state.len(),
+            }
             .into());
         }
         out.copy_from_slice(&self.state);

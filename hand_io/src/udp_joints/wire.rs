@@ -111,15 +111,23 @@ pub fn crc32(data: &[u8]) -> u32 {
 pub fn encode(frame: &Frame, out: &mut Vec<u8>) -> Result<()> {
     let n = frame.joints.len();
     if n == 0 || n > MAX_JOINTS {
-        return Err(Error::Invalid(format!(
-            "udp-joints: {n} joints (1..={MAX_JOINTS} fit a datagram)"
-        )));
+        return Err(Error::TooMany {
+            driver: "udp-joints",
+            what: "joints",
+            got: n,
+            min: 1,
+            max: MAX_JOINTS,
+        });
     }
     let c = frame.contacts.len();
     if c > MAX_CONTACTS {
-        return Err(Error::Invalid(format!(
-            "udp-joints: {c} contact links (at most {MAX_CONTACTS})"
-        )));
+        return Err(Error::TooMany {
+            driver: "udp-joints",
+            what: "contact links",
+            got: c,
+            min: 0,
+            max: MAX_CONTACTS,
+        });
     }
     out.clear();
     out.extend_from_slice(&MAGIC);

@@ -278,13 +278,13 @@ impl Calibration {
     /// [`Sensor::eighteen`] order; the DIPs are then estimated as in
     /// [`GloveSample::from_eighteen`]). A 0 byte is invalid (a glove never sends it) and gives
     /// an [`Error::Format`] for `<glove record>` with line 1 and the 1-based byte position as
-    /// column; other lengths give [`Error::Invalid`].
+    /// column; other lengths give [`Error::RecordLength`].
     pub fn apply_bytes(&self, t: f64, raw: &[u8]) -> Result<GloveSample> {
         if raw.len() != SENSORS && raw.len() != 18 {
-            return Err(Error::Invalid(format!(
-                "a glove record has 18 or {SENSORS} sensor bytes, got {}",
-                raw.len()
-            )));
+            return Err(Error::RecordLength {
+                expected: SENSORS,
+                got: raw.len(),
+            });
         }
         let full = raw.len() == SENSORS;
         if let Some(pos) = raw.iter().position(|&b| b == 0) {
@@ -500,7 +500,7 @@ mod tests {
         assert!((s.get(Sensor::IndexDip) - 2.0 / 3.0).abs() < 1e-5);
         assert!(matches!(
             cal.apply_bytes(0.0, &[1; 5]),
-            Err(Error::Invalid(_))
+            Err(Error::RecordLength { .. })
         ));
         for b in 1..=254u8 {
             let v = cal.apply_bytes(0.0, &[b; SENSORS]).unwrap().values;

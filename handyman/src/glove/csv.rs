@@ -220,28 +220,26 @@ pub fn write_csv(path: &Path, samples: &[GloveSample], labels: Option<&[String]>
     if let Some(labels) = labels
         && labels.len() != samples.len()
     {
-        return Err(Error::Invalid(format!(
-            "{}: {} label(s) for {} sample(s)",
-            path.display(),
-            labels.len(),
-            samples.len()
-        )));
+        return Err(Error::LabelCount {
+            path: path.to_path_buf(),
+            labels: labels.len(),
+            samples: samples.len(),
+        });
     }
     for (i, s) in samples.iter().enumerate() {
         if !s.is_finite() {
-            return Err(Error::Invalid(format!(
-                "{}: sample {i} (t = {}) has a non-finite value",
-                path.display(),
-                s.t
-            )));
+            return Err(Error::NonFiniteSample {
+                source_name: path.display().to_string(),
+                number: i + 1,
+                t: s.t,
+            });
         }
         if i > 0 && s.t < samples[i - 1].t {
-            return Err(Error::Invalid(format!(
-                "{}: sample {i} has t = {} < previous t = {}",
-                path.display(),
-                s.t,
-                samples[i - 1].t
-            )));
+            return Err(Error::TimeGoesBack {
+                source_name: format!("{}: sample {}", path.display(), i + 1),
+                t: s.t,
+                previous: samples[i - 1].t,
+            });
         }
     }
     write_atomic(path, to_csv_string(samples, labels).as_bytes())
@@ -257,11 +255,8 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let name = path.file_name().ok_or_else(|| {
-        Error::Invalid(format!(
-            "{}: not a file path (no file name)",
-            path.display()
-        ))
+    let name = path.file_name().ok_or_else(|| Error::NotAFilePath {
+        path: path.to_path_buf(),
     })?;
     let (tmp, mut file) = create_temp(&dir, &name.to_string_lossy())?;
     let result = file
@@ -303,10 +298,9 @@ fn create_temp(dir: &Path, name: &str) -> Result<(PathBuf, fs::File)> {
     }
     match last_err {
         Some((path, source)) => Err(Error::Io { path, source }),
-        None => Err(Error::Invalid(format!(
-            "{}: cannot create a temporary file",
-            dir.display()
-        ))),
+        None => Err(Error::NoTemporaryFile {
+            dir: dir.to_path_buf(),
+        }),
     }
 }
 

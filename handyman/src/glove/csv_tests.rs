@@ -84,9 +84,15 @@ fn writer_rejects_bad_input_without_touching_file() {
     let p = dir.path().join("x.csv");
     let mut s = samples();
     s[3].values[2] = f32::NAN;
-    assert!(matches!(write_csv(&p, &s, None), Err(Error::Invalid(_))));
+    assert!(matches!(
+        write_csv(&p, &s, None),
+        Err(Error::NonFiniteSample { number: 4, .. })
+    ));
     let s = samples();
-    assert!(write_csv(&p, &s, Some(&["a".to_string()])).is_err());
+    assert!(matches!(
+        write_csv(&p, &s, Some(&["a".to_string()])),
+        Err(Error::LabelCount { labels: 1, .. })
+    ));
     let mut r = samples();
     r.swap(1, 2);
     assert!(write_csv(&p, &r, None).is_err());

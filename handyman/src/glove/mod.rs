@@ -128,11 +128,10 @@ impl TraceFormat {
                     Some(e) => format!("extension `.{e}`"),
                     None => "a file without extension".to_string(),
                 };
-                Err(Error::Invalid(format!(
-                    "{}: cannot tell the trace format from {what} (known: .csv → csv, \
-                     .txt/.vh → virtualhand)",
-                    path.display()
-                )))
+                Err(Error::UnknownTraceFormat {
+                    path: path.to_path_buf(),
+                    found: what,
+                })
             }
         }
     }

@@ -43,23 +43,22 @@ impl ReplaySource {
     /// first sample at speed 1. Bad input names the sample.
     pub fn new(name: impl Into<String>, samples: Vec<GloveSample>) -> Result<Self> {
         let Some(first) = samples.first() else {
-            return Err(Error::Invalid("replay: the trace has no samples".into()));
+            return Err(Error::EmptyReplay);
         };
         for (i, s) in samples.iter().enumerate() {
             if !s.is_finite() {
-                return Err(Error::Invalid(format!(
-                    "replay: sample {} (t={}) holds a non-finite value",
-                    i + 1,
-                    s.t
-                )));
+                return Err(Error::NonFiniteSample {
+                    source_name: "replay".into(),
+                    number: i + 1,
+                    t: s.t,
+                });
             }
             if i > 0 && s.t < samples[i - 1].t {
-                return Err(Error::Invalid(format!(
-                    "replay: sample {} goes back in time ({} s after {} s)",
-                    i + 1,
-                    s.t,
-                    samples[i - 1].t
-                )));
+                return Err(Error::TimeGoesBack {
+                    source_name: format!("replay: sample {}", i + 1),
+                    t: s.t,
+                    previous: samples[i - 1].t,
+                });
             }
         }
         let start = first.t;
@@ -148,9 +147,12 @@ impl ReplaySource {
     pub fn set_speed(&mut self, speed: f64) -> Result<()> {
         let (lo, hi) = SPEED_RANGE;
         if !(speed.is_finite() && (lo..=hi).contains(&speed)) {
-            return Err(Error::Invalid(format!(
-                "replay speed {speed} is outside {lo}..={hi}"
-            )));
+            return Err(Error::OutOfRange {
+                what: "replay speed",
+                value: speed,
+                min: lo,
+                max: hi,
+            });
         }
         self.anchor = (self.clock, self.cursor);
         self.speed = speed;

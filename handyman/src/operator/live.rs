@@ -50,9 +50,12 @@ impl LiveOperator {
     /// A given operator sampled at `rate_hz` (1..=1000).
     pub fn with_operator(op: SyntheticOperator, rate_hz: f64) -> Result<Self> {
         if !(rate_hz.is_finite() && (1.0..=1000.0).contains(&rate_hz)) {
-            return Err(Error::Invalid(format!(
-                "live operator: sample rate {rate_hz} Hz is outside 1..=1000"
-            )));
+            return Err(Error::OutOfRange {
+                what: "live operator: sample rate (Hz)",
+                value: rate_hz,
+                min: 1.0,
+                max: 1000.0,
+            });
         }
         Ok(Self {
             op,
@@ -100,7 +103,9 @@ impl LiveOperator {
     /// gesture outside the 43 is an error.
     pub fn perform(&mut self, g: Gesture) -> Result<()> {
         if !g.is_valid() {
-            return Err(Error::Invalid(format!("{g} is not one of the 43 gestures")));
+            return Err(Error::NotAGesture {
+                gesture: g.to_string(),
+            });
         }
         let plan = plan(self.state, g);
         self.queue_script(|b| {

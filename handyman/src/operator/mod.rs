@@ -88,7 +88,9 @@ impl SyntheticOperator {
     /// release, a trigger squeeze and release …). Returns the script and the master state it starts in.
     pub fn gesture_script(&mut self, g: Gesture, cycles: u32) -> Result<(Script, MasterState)> {
         if !g.is_valid() {
-            return Err(Error::Invalid(format!("{g} is not one of the 43 gestures")));
+            return Err(Error::NotAGesture {
+                gesture: g.to_string(),
+            });
         }
         let start = Self::start_state(g);
         let profile = self.profile.clone();
@@ -198,9 +200,12 @@ impl SyntheticOperator {
     /// Samples a script at `rate_hz` through this operator's hand and glove.
     pub fn render(&mut self, script: &Script, rate_hz: f64) -> Result<Trace> {
         if !(rate_hz.is_finite() && (1.0..=10_000.0).contains(&rate_hz)) {
-            return Err(Error::Invalid(format!(
-                "sample rate {rate_hz} Hz is outside 1..10000"
-            )));
+            return Err(Error::OutOfRange {
+                what: "sample rate (Hz)",
+                value: rate_hz,
+                min: 1.0,
+                max: 10_000.0,
+            });
         }
         let p = self.profile.clone();
         let n = (script.duration() * rate_hz).floor() as usize + 1;

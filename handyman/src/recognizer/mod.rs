@@ -140,10 +140,7 @@ impl Recognizer {
     /// an error and changes nothing.
     pub fn push(&mut self, s: &GloveSample, out: &mut Vec<CycleInput>) -> Result<()> {
         if !s.t.is_finite() {
-            return Err(Error::Invalid(format!(
-                "glove sample time {} is not finite",
-                s.t
-            )));
+            return Err(Error::NonFiniteTime { t: s.t });
         }
         if s.t.abs() > MAX_ABS_TIME_S {
             return Err(Error::TimeOutOfRange {
@@ -152,18 +149,19 @@ impl Recognizer {
             });
         }
         if let Some((i, v)) = s.values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(Error::Invalid(format!(
-                "glove sample at t={:.3}s: sensor {} is {v}",
-                s.t,
-                Sensor::ALL[i].name()
-            )));
+            return Err(Error::NonFiniteSensor {
+                t: s.t,
+                sensor: Sensor::ALL[i].name(),
+                value: *v,
+            });
         }
         if let Some(last) = self.resampler.last_time() {
             if s.t < last {
-                return Err(Error::Invalid(format!(
-                    "glove sample time goes backwards ({:.4}s after {:.4}s)",
-                    s.t, last
-                )));
+                return Err(Error::TimeGoesBack {
+                    source_name: "glove input".into(),
+                    t: s.t,
+                    previous: last,
+                });
             }
             if s.t - last > self.cfg.input_timeout_s {
                 self.resampler.reset();

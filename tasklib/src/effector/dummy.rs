@@ -77,11 +77,11 @@ impl DummyEffector {
     /// Teleports the joints (clamped to their limits; velocities zeroed).
     pub fn set_positions(&mut self, q: &[f32]) -> Result<()> {
         if q.len() != self.joints.len() {
-            return Err(Error::Invalid(format!(
-                "{} positions for {} joints",
-                q.len(),
-                self.joints.len()
-            )));
+            return Err(Error::CountMismatch {
+                what: "positions",
+                got: q.len(),
+                joints: self.joints.len(),
+            });
         }
         for ((s, j), &v) in self.state.iter_mut().zip(&self.joints).zip(q) {
             *s = JointState {
@@ -166,11 +166,11 @@ impl EndEffector for DummyEffector {
 
     fn command(&mut self, commands: &[JointCommand]) -> Result<()> {
         if commands.len() != self.joints.len() {
-            return Err(Error::Invalid(format!(
-                "{} joint commands for {} joints",
-                commands.len(),
-                self.joints.len()
-            )));
+            return Err(Error::CountMismatch {
+                what: "joint commands",
+                got: commands.len(),
+                joints: self.joints.len(),
+            });
         }
         self.commands.copy_from_slice(commands);
         Ok(())
@@ -178,11 +178,11 @@ impl EndEffector for DummyEffector {
 
     fn read_state(&self, out: &mut [JointState]) -> Result<()> {
         if out.len() != self.state.len() {
-            return Err(Error::Invalid(format!(
-                "state buffer of {} for {} joints",
-                out.len(),
-                self.state.len()
-            )));
+            return Err(Error::CountMismatch {
+                what: "state slots",
+                got: out.len(),
+                joints: self.state.len(),
+            });
         }
         out.copy_from_slice(&self.state);
         Ok(())

@@ -87,11 +87,11 @@ impl<E: EndEffector> LimitedEffector<E> {
     fn limit(&mut self, commands: &[JointCommand], measured: bool) -> Result<()> {
         let joints = self.inner.joints();
         if commands.len() != joints.len() {
-            return Err(Error::Invalid(format!(
-                "{} joint commands for {} joints",
-                commands.len(),
-                joints.len()
-            )));
+            return Err(Error::CountMismatch {
+                what: "joint commands",
+                got: commands.len(),
+                joints: joints.len(),
+            });
         }
         for (c, j) in commands.iter().zip(joints) {
             for (v, field) in [
@@ -296,6 +296,6 @@ mod tests {
             );
         }
         let err = e.command(&[cmd(0.5, 1.0)]).unwrap_err();
-        assert!(matches!(err, Error::Invalid(_)), "{err}");
+        assert!(matches!(err, Error::CountMismatch { got: 1, .. }), "{err}");
     }
 }
