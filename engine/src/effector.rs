@@ -17,10 +17,11 @@ impl EndEffector for Sim {
     fn command(&mut self, commands: &[JointCommand]) -> tasklib::error::Result<()> {
         let n = self.dof_info().len();
         if commands.len() != n {
-            return Err(tasklib::error::Error::Invalid(format!(
-                "{} joint commands for {n} joints",
-                commands.len()
-            )));
+            return Err(tasklib::error::Error::CountMismatch {
+                what: "joint commands",
+                got: commands.len(),
+                joints: n,
+            });
         }
         for (i, c) in commands.iter().enumerate() {
             let max_effort = self.impedance(i).map(|c| c.max_effort).unwrap_or(f32::MAX);
@@ -39,10 +40,11 @@ impl EndEffector for Sim {
     fn read_state(&self, out: &mut [JointState]) -> tasklib::error::Result<()> {
         let n = self.dof_info().len();
         if out.len() != n {
-            return Err(tasklib::error::Error::Invalid(format!(
-                "state buffer of {} for {n} joints",
-                out.len()
-            )));
+            return Err(tasklib::error::Error::CountMismatch {
+                what: "state slots",
+                got: out.len(),
+                joints: n,
+            });
         }
         for (i, s) in out.iter_mut().enumerate() {
             *s = self.joint_state(i);

@@ -62,6 +62,15 @@ pub enum Error {
         /// The joint count.
         joints: usize,
     },
+    /// A joint an adapter drives is not among the end effector's joints.
+    #[error("the end effector has no joint `{name}`")]
+    NoSuchJoint {
+        /// The joint's name.
+        name: String,
+    },
+    /// A grasp cycle was asked for with no grasp begun.
+    #[error("no grasp in progress")]
+    NoGraspInProgress,
     /// A master cannot start in a state the task rules do not allow.
     #[error("{state}: {reason}")]
     StartState {

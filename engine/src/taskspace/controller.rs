@@ -342,7 +342,7 @@ impl GraspController {
             .map(|&f| self.reading(f, io, contacts))
             .collect();
         let Some(mut a) = self.active.take() else {
-            return Err(tasklib::Error::Invalid("no grasp in progress".into()));
+            return Err(tasklib::Error::NoGraspInProgress);
         };
         let width = |f: usize| self.layout[f].dofs.len().min(N);
         if a.phase == Phase::Preshape {

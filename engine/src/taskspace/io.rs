@@ -119,9 +119,10 @@ impl JointIo {
             let joints = effector.joints();
             let mut map = Vec::with_capacity(self.names.len());
             for name in &self.names {
-                let i = joints.iter().position(|j| j.name == *name).ok_or_else(|| {
-                    tasklib::Error::Invalid(format!("the end effector has no joint `{name}`"))
-                })?;
+                let i = joints
+                    .iter()
+                    .position(|j| j.name == *name)
+                    .ok_or_else(|| tasklib::Error::NoSuchJoint { name: name.clone() })?;
                 map.push(i);
             }
             self.map = map;
