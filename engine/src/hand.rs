@@ -98,6 +98,9 @@ pub(crate) struct HandJoint {
     pub axis: usize,
     /// `(leader index in SimHand::joints, law)` for mimic followers.
     pub coupling: Option<(usize, Coupling)>,
+    /// The joint's limits in Rapier, if it has any (switched on only while they act:
+    /// [`crate::joint_limits`]).
+    pub limits: Option<[f32; 2]>,
 }
 
 /// The hand inside a simulation.
@@ -444,8 +447,10 @@ pub(crate) fn build_hand(
             .build();
         // A follower that its coupling keeps inside its limits needs none (and a redundant
         // limit next to the exact coupling would only load the solver).
-        let limited = Coupling::of(model, j).is_none_or(|c| c.stops_inside_leader_range());
-        if limited && joint.lower.is_finite() && joint.upper.is_finite() {
+        let limited = Coupling::of(model, j).is_none_or(|c| c.stops_inside_leader_range())
+            && joint.lower.is_finite()
+            && joint.upper.is_finite();
+        if limited {
             data.set_limits(jaxis, [joint.lower, joint.upper]);
         }
         let handle = world
@@ -458,6 +463,7 @@ pub(crate) fn build_hand(
             handle,
             axis,
             coupling: None,
+            limits: limited.then_some([joint.lower, joint.upper]),
         });
     }
     for hj in &mut joints {

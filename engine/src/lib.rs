@@ -25,7 +25,11 @@
 //! per finger–box pair instead of 4 for boxes); Rapier's length unit set to hand scale (0.1 m:
 //! 2 mm of speculative contacts instead of 2 cm); fingers that are at rest and touch nothing
 //! may sleep (objects never do, so a holding finger is always simulated); no CCD; the joint
-//! controller lives in the multibody's implicit springs and dampers, not in constraint motors.
+//! controller lives in the multibody's implicit springs and dampers, not in constraint motors;
+//! joint limits reach Rapier only while a joint is on or past one (`joint_limits`: Rapier
+//! would otherwise build and solve an idle constraint per limited joint every step, ~6 % of a
+//! grasp's step). [`Sim::step_load`] counts what a step simulates; docs/performance.md has the
+//! profile and the MuJoCo comparison.
 
 pub mod builtin;
 pub mod clearance;
@@ -35,6 +39,7 @@ mod effector;
 pub mod error;
 pub mod file;
 pub mod hand;
+mod joint_limits;
 pub mod kinematics;
 mod mimic_stops;
 pub mod model;
@@ -45,6 +50,7 @@ mod sensing;
 pub mod sim;
 mod sim_objects;
 mod soft_contact;
+mod step_load;
 pub mod support;
 pub mod taskspace;
 pub mod urdf;
@@ -59,4 +65,5 @@ pub use rapier3d::math::{Matrix3, Pose, Rotation, Vec3};
 pub use sensing::ContactPoint;
 pub use sim::{RunControl, Sim, SimConfig, Snapshot};
 pub use sim_objects::ObjectContacts;
+pub use step_load::{HeldJoint, HoldState, StepLoad};
 pub use support::{SupportId, SupportPart, SupportSpec};

@@ -16,6 +16,7 @@ use crate::control::Impedance;
 use crate::error::{Error, Result};
 use crate::model::HandModel;
 use crate::sim::{Sim, SimConfig};
+use crate::step_load::{HoldState, StepLoad};
 use rapier3d::math::Vec3;
 
 /// Which scene to run.
@@ -109,6 +110,12 @@ pub struct SceneReport {
     pub dof: usize,
     /// Multibodies the hand was built from.
     pub multibodies: usize,
+    /// What the last step had to simulate (awake bodies, contacts): what a step costs follows.
+    pub load: StepLoad,
+    /// `grasp3`: the hold at its end (object pose in the palm frame, every DoF's position and
+    /// command), for rebuilding the same hold elsewhere (`bench/mujoco/grasp3.py`); `null`
+    /// for scenes without an object.
+    pub hold: Option<HoldState>,
 }
 
 /// Times physics steps: wall and thread CPU time, steps taken, largest mimic coupling error.
@@ -183,6 +190,8 @@ impl StepTimer {
             non_finite: sim.has_non_finite_state(),
             dof: sim.dof_info().len(),
             multibodies: sim.num_hand_multibodies(),
+            load: sim.step_load(),
+            hold: None,
         }
     }
 }

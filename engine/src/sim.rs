@@ -170,6 +170,7 @@ impl Sim {
         };
         self.apply_control();
         crate::mimic_stops::update_stops(&mut self.world, &self.hand, dt);
+        crate::joint_limits::update_limits(&mut self.world, &self.hand);
         crate::support::move_supports(&mut self.world, dt);
         self.params.dt = dt;
         self.pipeline.step(

@@ -91,13 +91,15 @@ pub fn grasp_hold(config: &WorkcellConfig, params: &SceneParams) -> Result<Scene
     };
     let dropped = cell.object().is_none_or(|o| o.drops > 0 || !o.held);
     let sim = cell.sim().ok_or(Error::NoSimulation("nothing to report"))?;
-    Ok(timer.report(
+    let mut report = timer.report(
         Scene::Grasp3,
         sim,
         params.dt,
         params.gravity,
         Some((slip, dropped)),
-    ))
+    );
+    report.hold = cell.object_id().and_then(|id| sim.hold_state(id));
+    Ok(report)
 }
 
 #[cfg(test)]
