@@ -28,8 +28,9 @@ pub struct Args {
     /// Window height (logical pixels).
     #[arg(long, default_value_t = 720.0)]
     pub height: f32,
-    /// Close after this many frames and print the frame time (mean, median, p95); runs
-    /// without vsync so the number is the renderer's, not the display's.
+    /// Close after this many frames and print the frame time (median, p95, mean), where a
+    /// frame goes (UI CPU, logic step, GPU submit/present) and the adapter (said when it is a
+    /// CPU device); runs without vsync so the number is the renderer's, not the display's.
     #[arg(long)]
     pub frames: Option<usize>,
     /// Save a screenshot of the window to this PNG after `--frames` frames (default 90),
@@ -169,6 +170,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             let mut app = TrainerApp::new(trainer, has_gpu)
                 .with_camera(camera)
                 .exit_after(frames);
+            if let Some(rs) = cc.wgpu_render_state.as_ref() {
+                app = app.with_adapter(crate::ui::Adapter::new(&rs.adapter.get_info()));
+            }
             if training {
                 app = app.with_mode(crate::ui::Mode::Training);
             }

@@ -25,7 +25,7 @@ use crate::render::{Camera, Frame};
 use crate::trainer::Trainer;
 
 pub use commands::{HistoryState, UiCommand};
-pub use frame_stats::FrameStats;
+pub use frame_stats::{Adapter, FrameSplit, FrameStats};
 pub use viewport::ViewportResources;
 
 /// What the left panel shows.
@@ -82,6 +82,13 @@ pub struct TrainerApp {
     output_ui: output_panel::OutputUi,
     training_ui: training_panel::TrainingUi,
     history: HistoryState,
+    /// The wgpu adapter the window draws with, for the frame-time report.
+    adapter: Option<Adapter>,
+    /// Whether the panels leave their background to the frame's clear colour (eframe clears
+    /// with the panel fill, see [`eframe::App::clear_color`]); off where nothing clears.
+    cleared_background: bool,
+    /// Window size in physical pixels, for the frame-time report.
+    size_px: [u32; 2],
 }
 
 impl TrainerApp {
@@ -112,7 +119,22 @@ impl TrainerApp {
             output_ui: output_panel::OutputUi::default(),
             training_ui: training_panel::TrainingUi::default(),
             history: HistoryState::new(HistoryState::default_path()),
+            adapter: None,
+            cleared_background: false,
+            size_px: [0, 0],
         }
+    }
+
+    /// Names the wgpu adapter in the frame-time report.
+    pub fn with_adapter(mut self, adapter: Adapter) -> Self {
+        self.adapter = Some(adapter);
+        self
+    }
+
+    /// The frame-time report of `taskman window --frames N`, or `None` before any frame
+    /// after the warm-up.
+    pub fn frame_report(&self) -> Option<String> {
+        self.stats.report(self.adapter.as_ref(), self.size_px)
     }
 
     /// Blocks until a task verification started in the Hand panel has finished (scripted
@@ -275,8 +297,23 @@ impl TrainerApp {
         if !typing && ui.input(|i| i.key_pressed(egui::Key::N)) {
             self.commands.push(UiCommand::SkipPrompt);
         }
-        egui::Panel::top("controls").show(ui, |ui| self.controls(ui));
+        // Where the frame is cleared with the panel fill, the panels paint no background of
+        // their own: a full-window fill of blended pixels less, which a software rasterizer
+        // feels. Same pixels either way.
+        let cleared = self.cleared_background;
+        let panel_frame = |f: egui::Frame| {
+            if cleared {
+                f.fill(egui::Color32::TRANSPARENT)
+            } else {
+                f
+            }
+        };
+        let side = panel_frame(egui::Frame::side_top_panel(ui.style()));
+        egui::Panel::top("controls")
+            .frame(side)
+            .show(ui, |ui| self.controls(ui));
         egui::Panel::left("input")
+            .frame(side)
             .default_size(400.0)
             .resizable(true)
             .show(ui, |ui| {
@@ -287,24 +324,27 @@ impl TrainerApp {
                     .show(ui, |ui| self.left_panel(ui));
             });
         egui::Panel::right("state")
+            .frame(side)
             .default_size(340.0)
             .resizable(true)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.right_panel(ui));
             });
-        egui::CentralPanel::default().show(ui, |ui| {
-            let mut frame = self.trainer.sim().map_or_else(Frame::default, |sim| {
-                Frame::from_sim(sim, self.trainer.task_frame())
+        egui::CentralPanel::default()
+            .frame(panel_frame(egui::Frame::central_panel(ui.style())))
+            .show(ui, |ui| {
+                let mut frame = self.trainer.sim().map_or_else(Frame::default, |sim| {
+                    Frame::from_sim(sim, self.trainer.task_frame())
+                });
+                // Replaying a recording: its hand and object, translucent, over the live scene.
+                if let (Some(sim), Some(crate::trainer::LiveInput::Recording(rec))) =
+                    (self.trainer.sim(), self.trainer.input())
+                    && let Some(ghost) = rec.1.ghost_at(rec.0.position())
+                {
+                    frame.ghost_over(sim, &ghost);
+                }
+                viewport::show(ui, &mut self.camera, self.home, frame, self.has_gpu);
             });
-            // Replaying a recording: its hand and object, translucent, over the live scene.
-            if let (Some(sim), Some(crate::trainer::LiveInput::Recording(rec))) =
-                (self.trainer.sim(), self.trainer.input())
-                && let Some(ghost) = rec.1.ghost_at(rec.0.position())
-            {
-                frame.ghost_over(sim, &ghost);
-            }
-            viewport::show(ui, &mut self.camera, self.home, frame, self.has_gpu);
-        });
     }
 
     fn controls(&mut self, ui: &mut egui::Ui) {
@@ -450,12 +490,13 @@ impl TrainerApp {
 
 impl eframe::App for TrainerApp {
     fn logic(&mut self, ctx: &egui::Context, frame: &mut eframe::Frame) {
-        self.stats.tick();
+        self.stats.tick(frame.info().cpu_usage);
+        let size = ctx.content_rect().size() * ctx.pixels_per_point();
+        self.size_px = [size.x.round() as u32, size.y.round() as u32];
         let dt = ctx.input(|i| f64::from(i.unstable_dt));
         let started = Instant::now();
         self.logic_step(dt);
-        self.stats
-            .record_cpu(frame.info().cpu_usage, started.elapsed().as_secs_f64());
+        self.stats.record_logic(started.elapsed().as_secs_f64());
         let frames = self.stats.frames();
         if let Some(shot) = &mut self.screenshot {
             if !shot.requested && frames >= shot.at_frame {
@@ -488,24 +529,19 @@ impl eframe::App for TrainerApp {
         }
     }
 
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        // The panels' background (they paint none of their own in the window, see `show`).
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.cleared_background = true;
         self.show(ui);
     }
 
     fn on_exit(&mut self) {
-        if let Some((mean, p50, p95)) = self.stats.summary() {
-            let (cpu, logic) = self.stats.cpu_summary();
-            eprintln!(
-                "taskman: {} frames; frame time mean {:.2} ms, median {:.2} ms, p95 {:.2} ms \
-                 (after {} warm-up frames); per frame: UI CPU {:.2} ms, logic step {:.2} ms",
-                self.stats.frames(),
-                mean * 1e3,
-                p50 * 1e3,
-                p95 * 1e3,
-                FrameStats::WARMUP,
-                cpu * 1e3,
-                logic * 1e3
-            );
+        if let Some(report) = self.frame_report() {
+            eprintln!("taskman: {report}");
         }
     }
 }
