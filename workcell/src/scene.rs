@@ -130,10 +130,12 @@ pub(crate) fn build(
         }
         asked => {
             let s = adapter.grasp_site(config.mode).ok_or_else(|| {
-                placement(
-                    format!("{}-finger grasp", config.mode),
-                    &format!("a {asked}"),
-                )
+                // `auto` picks the object the site asks for: there is no site to ask.
+                let object = match asked {
+                    ObjectKind::Auto => "an object".to_string(),
+                    kind => format!("a {kind}"),
+                };
+                placement(format!("{}-finger grasp", config.mode), &object)
             })?;
             kind = asked.for_site(s.round);
             (from_frame_pose(&s.pose), s.width)

@@ -91,6 +91,14 @@ pub struct TaskResult {
     /// Whether the scene lets the task be done at all: a pistol task needs the pistol-grip
     /// tool as the object. A task that is not applicable is no success and no failure.
     pub applicable: bool,
+    /// For a grasp: how many of its assigned fingers touched the object through the settle
+    /// after it latched (the median count, as the adapter read its contacts); `null` for
+    /// other tasks and where no adapter reported.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fingers_touching: Option<u8>,
+    /// For a grasp: how many fingers the adapter assigned to it; `null` otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fingers_assigned: Option<u8>,
     /// Simulated time the task took (s).
     pub seconds: f32,
     /// Why it failed or what was special, if anything.
@@ -117,6 +125,8 @@ impl TaskResult {
             held: None,
             replaced: 0,
             applicable: true,
+            fingers_touching: None,
+            fingers_assigned: None,
             seconds: 0.0,
             note: None,
         }

@@ -124,15 +124,33 @@ fn run_static(d: &mut DirectSlave, step: &TaskStep, r: &mut TaskResult) -> Resul
                     break;
                 }
             }
+            let mut touching = Vec::with_capacity(cycles(SETTLE));
             for _ in 0..cycles(SETTLE) {
-                last = Some(d.cycle(cmd)?);
+                let report = d.cycle(cmd)?;
+                touching.push(report.in_contact);
+                last = Some(report);
             }
-            r.success = holds(d.cell(), last) && d.cell().task_frame().is_some();
-            if !r.success {
+            touching.sort_unstable();
+            let touching = touching.get(touching.len() / 2).copied();
+            let assigned = last.map(|l| l.assigned).filter(|&n| n > 0);
+            r.fingers_touching = touching.filter(|_| assigned.is_some());
+            r.fingers_assigned = assigned;
+            let held = holds(d.cell(), last) && d.cell().task_frame().is_some();
+            // A grasp of N fingers is one they all take part in: held by fewer, it is another.
+            let all = match (touching, assigned) {
+                (Some(t), Some(n)) => t >= n,
+                _ => true,
+            };
+            r.success = held && all;
+            if !held {
                 r.note = Some(format!(
                     "not held after {GRASP_TIMEOUT} s: {}{}",
                     in_words(last),
                     followers_at_stops(d.cell())
+                ));
+            } else if let (false, Some(t), Some(n)) = (all, touching, assigned) {
+                r.note = Some(format!(
+                    "held, but by {t} of its {n} fingers: the others do not touch the object"
                 ));
             }
         }
