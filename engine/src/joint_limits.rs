@@ -52,20 +52,13 @@ pub(crate) fn update_limits(world: &mut World, hand: &SimHand) {
 
 #[cfg(test)]
 mod tests {
-    use crate::{Impedance, Result, Sim, SimConfig, Vec3};
+    use crate::{Impedance, Result};
 
     /// Rapier's limit constraints where they act, off elsewhere: a joint commanded past its
     /// upper limit stops there (its limit switched on), one commanded inside moves freely.
     #[test]
     fn a_joint_driven_past_its_limit_stops_there_and_inside_it_moves_freely() -> Result<()> {
-        let m = crate::builtin::dlr_hit_hand()?;
-        let mut sim = Sim::new(
-            &m,
-            &SimConfig {
-                gravity: Vec3::ZERO,
-                ..SimConfig::default()
-            },
-        )?;
+        let mut sim = crate::test_rig::weightless_builtin()?;
         let mcp = sim.dof_index("index_mcp")?;
         let pip = sim.dof_index("middle_pip")?;
         let upper = sim.dof_info()[mcp].upper;

@@ -53,6 +53,8 @@ mod soft_contact;
 mod step_load;
 pub mod support;
 pub mod taskspace;
+#[cfg(test)]
+mod test_rig;
 pub mod urdf;
 mod world;
 

@@ -329,14 +329,7 @@ mod tests {
 
     #[test]
     fn squeezed_trigger_travels_against_its_spring() -> Result<()> {
-        let m = crate::builtin::dlr_hit_hand()?;
-        let mut sim = Sim::new(
-            &m,
-            &SimConfig {
-                gravity: Vec3::ZERO,
-                ..SimConfig::default()
-            },
-        )?;
+        let mut sim = crate::test_rig::weightless_builtin()?;
         let pose = Pose::from_translation(Vec3::new(0.4, 0.0, 0.0));
         let id = sim.add_pistol(&PistolSpec {
             pose,

@@ -132,18 +132,11 @@ impl Sim {
 #[cfg(test)]
 mod tests {
     use crate::objects::ObjectSpec;
-    use crate::{Pose, Result, Sim, SimConfig, Vec3};
+    use crate::{Pose, Result, Vec3};
 
     #[test]
     fn an_idle_hand_falls_asleep_and_a_resting_object_is_one_contact_pair() -> Result<()> {
-        let m = crate::builtin::dlr_hit_hand()?;
-        let mut sim = Sim::new(
-            &m,
-            &SimConfig {
-                gravity: Vec3::ZERO,
-                ..SimConfig::default()
-            },
-        )?;
+        let mut sim = crate::test_rig::weightless_builtin()?;
         let load = sim.step_load();
         assert_eq!(load.hand_bodies, 20, "{load:?}"); // 5 fingers x 4 moving links
         assert_eq!(load.contact_pairs, 0);
