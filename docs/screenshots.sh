@@ -20,9 +20,9 @@ for _ in $(seq 100); do [[ -S /tmp/.X11-unix/X99 ]] && break; sleep 0.1; done
 
 shots=(docs/screenshot.png docs/training.png)
 rm -f "${shots[@]}"
-# On lavapipe a frame takes longer than the logic step's 0.1 s cap, so 120 frames are ~12 s
-# of the demo session: the synthetic operator holds the box in a 3-finger grasp.
-target/debug/taskman window --seed 3 --object box --frames 120 --screenshot docs/screenshot.png
+# Each frame advances the session by 0.1 s, however fast the renderer: frame 120 is 12 s into
+# the demo session, where the synthetic operator holds the box in a 3-finger grasp.
+target/debug/taskman window --seed 3 --object box --frames 120 --frame-step 0.1 --screenshot docs/screenshot.png
 target/debug/examples/training_screenshot docs/training.png
 for f in "${shots[@]}"; do
   if [[ ! -s $f ]]; then

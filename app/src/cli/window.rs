@@ -37,6 +37,11 @@ pub struct Args {
     /// then close.
     #[arg(long)]
     pub screenshot: Option<std::path::PathBuf>,
+    /// Advance the session by exactly this much time (s, 0.001–1) per frame instead of by the
+    /// frame's wall time: frame N then shows the same moment of the session on any renderer
+    /// (reproducible screenshots).
+    #[arg(long, value_name = "SECONDS")]
+    pub frame_step: Option<f64>,
     /// Leave the 3D view out (panels only; for very slow software renderers).
     #[arg(long)]
     pub no_3d: bool,
@@ -59,6 +64,7 @@ impl Default for Args {
             height: 720.0,
             frames: None,
             screenshot: None,
+            frame_step: None,
             no_3d: false,
             training: false,
             history: None,
@@ -107,6 +113,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if !display_available() {
         anyhow::bail!(NO_DISPLAY_HINT);
     }
+    if let Some(s) = args.frame_step
+        && !(s.is_finite() && (0.001..=1.0).contains(&s))
+    {
+        anyhow::bail!("--frame-step {s}: a frame may advance the session by 0.001 to 1 s");
+    }
     let object = args.object.object;
     if !(args.width.is_finite()
         && args.height.is_finite()
@@ -149,6 +160,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let frames = args.frames;
     let screenshot = args.screenshot.clone();
     let no_3d = args.no_3d;
+    let frame_step = args.frame_step;
     let training = args.training;
     let history = args.history.clone();
     // A file older than this was not written by this window (with slack for file systems
@@ -172,6 +184,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 .exit_after(frames);
             if let Some(rs) = cc.wgpu_render_state.as_ref() {
                 app = app.with_adapter(crate::ui::Adapter::new(&rs.adapter.get_info()));
+            }
+            if let Some(s) = frame_step {
+                app = app.with_frame_step(s);
             }
             if training {
                 app = app.with_mode(crate::ui::Mode::Training);

@@ -221,14 +221,16 @@ mod tests {
 
     #[test]
     fn a_frame_without_eframe_timing_counts_its_logic_step_only() {
-        let mut s = FrameStats::default();
-        s.samples = (0..FrameStats::WARMUP + 1)
-            .map(|_| Sample {
-                interval: 0.02,
-                cpu: None,
-                logic: 0.005,
-            })
-            .collect();
+        let s = FrameStats {
+            samples: (0..FrameStats::WARMUP + 1)
+                .map(|_| Sample {
+                    interval: 0.02,
+                    cpu: None,
+                    logic: 0.005,
+                })
+                .collect(),
+            ..FrameStats::default()
+        };
         let f = s
             .split()
             .unwrap_or_else(|| unreachable!("one frame after the warm-up"));
@@ -238,10 +240,12 @@ mod tests {
 
     #[test]
     fn the_report_names_a_cpu_device_and_gives_the_split() {
-        let mut s = FrameStats::default();
-        s.samples = (0..FrameStats::WARMUP + 10)
-            .map(|_| sample(0.020, 0.008, 0.002))
-            .collect();
+        let s = FrameStats {
+            samples: (0..FrameStats::WARMUP + 10)
+                .map(|_| sample(0.020, 0.008, 0.002))
+                .collect(),
+            ..FrameStats::default()
+        };
         let lavapipe = Adapter {
             name: "llvmpipe (LLVM 15.0.6, 256 bits)".into(),
             cpu: true,

@@ -89,6 +89,8 @@ pub struct TrainerApp {
     cleared_background: bool,
     /// Window size in physical pixels, for the frame-time report.
     size_px: [u32; 2],
+    /// Session time each frame advances by, instead of its wall time (s).
+    frame_step: Option<f64>,
 }
 
 impl TrainerApp {
@@ -122,7 +124,15 @@ impl TrainerApp {
             adapter: None,
             cleared_background: false,
             size_px: [0, 0],
+            frame_step: None,
         }
+    }
+
+    /// Advances the session by `seconds` per frame, whatever the frame's wall time (still
+    /// times the speed setting, at most the logic step's 0.1 s).
+    pub fn with_frame_step(mut self, seconds: f64) -> Self {
+        self.frame_step = Some(seconds);
+        self
     }
 
     /// Names the wgpu adapter in the frame-time report.
@@ -493,7 +503,9 @@ impl eframe::App for TrainerApp {
         self.stats.tick(frame.info().cpu_usage);
         let size = ctx.content_rect().size() * ctx.pixels_per_point();
         self.size_px = [size.x.round() as u32, size.y.round() as u32];
-        let dt = ctx.input(|i| f64::from(i.unstable_dt));
+        let dt = self
+            .frame_step
+            .unwrap_or_else(|| ctx.input(|i| f64::from(i.unstable_dt)));
         let started = Instant::now();
         self.logic_step(dt);
         self.stats.record_logic(started.elapsed().as_secs_f64());
