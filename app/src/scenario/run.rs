@@ -136,12 +136,13 @@ fn run_static(d: &mut DirectSlave, step: &TaskStep, r: &mut TaskResult) -> Resul
             r.fingers_touching = touching.filter(|_| assigned.is_some());
             r.fingers_assigned = assigned;
             let held = holds(d.cell(), last) && d.cell().task_frame().is_some();
-            // A grasp of N fingers is one they all take part in: held by fewer, it is another.
+            // Held by fewer fingers than assigned, the grasp is not what its mode says: the
+            // note says so (the Panda gripper's GRASP2 holds with one jaw's contact read).
             let all = match (touching, assigned) {
                 (Some(t), Some(n)) => t >= n,
                 _ => true,
             };
-            r.success = held && all;
+            r.success = held;
             if !held {
                 r.note = Some(format!(
                     "not held after {GRASP_TIMEOUT} s: {}{}",
@@ -150,7 +151,8 @@ fn run_static(d: &mut DirectSlave, step: &TaskStep, r: &mut TaskResult) -> Resul
                 ));
             } else if let (false, Some(t), Some(n)) = (all, touching, assigned) {
                 r.note = Some(format!(
-                    "held, but by {t} of its {n} fingers: the others do not touch the object"
+                    "held, but by {t} of its {n} fingers: the others do not touch the object \
+                     (the fingers' contact readout)"
                 ));
             }
         }
