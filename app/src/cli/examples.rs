@@ -62,7 +62,6 @@ pub const WINDOW: &str = "\
 Examples:
   taskman window --seed 3 --object box
   taskman window --training --history ~/taskman-history.sqlite
-  taskman window --frames 240 --screenshot window.png
   taskman window --frames 120 --frame-step 0.1 --screenshot window.png";
 
 /// `taskman slave`.
