@@ -37,7 +37,7 @@ pub struct Args {
     /// then close.
     #[arg(long)]
     pub screenshot: Option<std::path::PathBuf>,
-    /// Advance the session by exactly this much time (s, 0.001–1) per frame instead of by the
+    /// Advance the session by exactly this much time (s, 0.001–0.1: the logic step's cap) per frame instead of by the
     /// frame's wall time: frame N then shows the same moment of the session on any renderer
     /// (reproducible screenshots).
     #[arg(long, value_name = "SECONDS")]
@@ -114,9 +114,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         anyhow::bail!(NO_DISPLAY_HINT);
     }
     if let Some(s) = args.frame_step
-        && !(s.is_finite() && (0.001..=1.0).contains(&s))
+        && !(s.is_finite() && (0.001..=0.1).contains(&s))
     {
-        anyhow::bail!("--frame-step {s}: a frame may advance the session by 0.001 to 1 s");
+        anyhow::bail!(
+            "--frame-step {s}: a frame may advance the session by 0.001 to 0.1 s (the logic step's cap)"
+        );
     }
     let object = args.object.object;
     if !(args.width.is_finite()

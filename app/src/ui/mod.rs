@@ -128,8 +128,8 @@ impl TrainerApp {
         }
     }
 
-    /// Advances the session by `seconds` per frame, whatever the frame's wall time (still
-    /// times the speed setting, at most the logic step's 0.1 s).
+    /// Advances the session by `seconds` per frame, whatever the frame's wall time (times the
+    /// speed setting; the logic step caps it at 0.1 s, and `taskman window` refuses more).
     pub fn with_frame_step(mut self, seconds: f64) -> Self {
         self.frame_step = Some(seconds);
         self
