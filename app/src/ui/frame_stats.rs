@@ -61,8 +61,6 @@ pub struct FrameStats {
     logic: f64,
     /// Process CPU time (all threads) when the warm-up ended, s.
     cpu_at_warmup: Option<f64>,
-    /// Process CPU time per frame after the warm-up, all threads (s).
-    process_cpu: Option<f64>,
 }
 
 /// The process's CPU time so far, all threads (user + system), from `/proc/self/stat`.
@@ -85,12 +83,14 @@ fn cpu_s_of_stat(stat: &str) -> Option<f64> {
 impl FrameStats {
     /// Frames ignored at the start (window creation, shader compilation).
     pub const WARMUP: usize = 30;
+    /// Frames kept at most (hours of frames; a window left open records no more after it).
+    pub const MAX_SAMPLES: usize = 1 << 20;
 
     /// Records that a frame started now, with eframe's CPU time of the previous frame
     /// (`frame.info().cpu_usage`).
     pub fn tick(&mut self, prev_cpu_s: Option<f32>) {
         let now = Instant::now();
-        if let Some(prev) = self.last {
+        if let Some(prev) = self.last.filter(|_| self.samples.len() < Self::MAX_SAMPLES) {
             self.samples.push(Sample {
                 interval: (now - prev).as_secs_f64(),
                 cpu: prev_cpu_s.map(f64::from),
@@ -99,12 +99,6 @@ impl FrameStats {
         }
         if self.samples.len() == Self::WARMUP {
             self.cpu_at_warmup = process_cpu_s();
-        }
-        if let Some(start) = self.cpu_at_warmup
-            && self.samples.len() > Self::WARMUP
-        {
-            let n = (self.samples.len() - Self::WARMUP) as f64;
-            self.process_cpu = process_cpu_s().map(|now| (now - start) / n);
         }
         self.logic = 0.0;
         self.last = Some(now);
@@ -143,8 +137,15 @@ impl FrameStats {
 
     /// The process's CPU time per frame after the warm-up, all threads (the software
     /// rasterizer's included), s; `None` where `/proc` cannot tell.
+    /// Read from `/proc` when asked, not every frame.
     pub fn process_cpu_per_frame(&self) -> Option<f64> {
-        self.process_cpu
+        let start = self.cpu_at_warmup?;
+        let n = self
+            .samples
+            .len()
+            .checked_sub(Self::WARMUP)
+            .filter(|&n| n > 0)?;
+        process_cpu_s().map(|now| (now - start) / n as f64)
     }
 
     /// The report of `taskman window --frames N`: frame time, its split, the process's CPU
@@ -161,7 +162,7 @@ impl FrameStats {
             };
             format!(" on {}{kind}", a.name)
         });
-        let cpu = self.process_cpu.map_or_else(String::new, |c| {
+        let cpu = self.process_cpu_per_frame().map_or_else(String::new, |c| {
             format!("; CPU time {:.1} ms per frame, all threads", ms(c))
         });
         Some(format!(
