@@ -49,10 +49,13 @@ fn a_short_table3_writes_its_report_and_the_summarys_keys_and_is_the_same_per_se
         "table3.csv",
         "table3_attempts.csv",
         "confusion.csv",
+        "confusion_paper.csv",
         "table3_success.png",
         "table3_success.svg",
         "confusion.png",
         "confusion.svg",
+        "confusion_paper.png",
+        "confusion_paper.svg",
     ] {
         let len = std::fs::metadata(a.join(f)).map(|m| m.len()).unwrap_or(0);
         assert!(len > 100, "{f} is missing or empty ({len} bytes)");

@@ -1,11 +1,13 @@
 //! The experiments' CSVs: `table3.csv` (fractions per space and DoF, the paper's beside),
-//! `table3_attempts.csv` (every attempt), `confusion.csv`, `table4.csv` (the panel's
+//! `table3_attempts.csv` (every attempt), `confusion.csv` (the robust recognizer through the
+//! whole chain) and `confusion_paper.csv` (Eq. 1 on the same traces), `table4.csv` (the panel's
 //! maximum and mean range, the paper's beside), `table4_operators.csv`, `fig12.csv` (each
 //! run's drift) and `fig12_curves.csv` (the Δx commands over time).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use handyman::recognizer::RecognizerKind;
 use tasklib::Dof;
 use tasklib::gesture::Manipulation;
 
@@ -58,37 +60,44 @@ pub fn write(results: &Results, dir: &Path) -> Result<Vec<PathBuf>> {
         }
         put(dir, "table3.csv", &s, &mut files)?;
         let mut s = String::from(
-            "space,manipulation,operator,attempt,outcome,recognized,achieved,unit,note\n",
+            "space,manipulation,operator,attempt,outcome,recognized,recognized_paper,achieved,unit,\
+             note\n",
         );
         for a in &t3.attempts {
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{:.2},{},{}",
+                "{},{},{},{},{},{},{},{:.2},{},{}",
                 a.space.key(),
                 a.manip,
                 a.operator,
                 a.attempt,
                 a.outcome.key(),
                 a.recognized,
+                a.recognized_paper,
                 a.achieved,
                 a.unit,
                 field(&a.note)
             );
         }
         put(dir, "table3_attempts.csv", &s, &mut files)?;
-        let mut s = String::from("intended");
-        for m in Manipulation::ALL {
-            let _ = write!(s, ",{}", m.code());
-        }
-        s.push_str(",none\n");
-        for (m, row) in Manipulation::ALL.iter().zip(t3.confusion()) {
-            s.push_str(m.code());
-            for c in row {
-                let _ = write!(s, ",{c}");
+        for (kind, name) in [
+            (RecognizerKind::Robust, "confusion.csv"),
+            (RecognizerKind::Paper, "confusion_paper.csv"),
+        ] {
+            let mut s = String::from("intended");
+            for m in Manipulation::ALL {
+                let _ = write!(s, ",{}", m.code());
             }
-            s.push('\n');
+            s.push_str(",none\n");
+            for (m, row) in Manipulation::ALL.iter().zip(t3.confusion(kind)) {
+                s.push_str(m.code());
+                for c in row {
+                    let _ = write!(s, ",{c}");
+                }
+                s.push('\n');
+            }
+            put(dir, name, &s, &mut files)?;
         }
-        put(dir, "confusion.csv", &s, &mut files)?;
     }
     if let Some(t4) = &results.table4 {
         let mut s =

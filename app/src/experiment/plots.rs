@@ -7,6 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use handyman::recognizer::RecognizerKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use tasklib::Dof;
@@ -222,14 +223,12 @@ fn drift<DB: DrawingBackend>(
 /// cell shaded by its share of the row, with its count.
 fn confusion<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
+    title: &str,
     m: &[[u32; 13]; 12],
 ) -> std::result::Result<(), String> {
     root.fill(&WHITE).map_err(err)?;
     let mut chart = ChartBuilder::on(root)
-        .caption(
-            "Task space: recognized vs intended manipulation",
-            (FONT, 20),
-        )
+        .caption(title, (FONT, 20))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(56)
@@ -322,14 +321,27 @@ pub fn write(results: &Results, dir: &Path) -> Result<Vec<PathBuf>> {
             &|r| bars(r, title, "success (%)", &v, 140.0),
             &|r| bars(r, title, "success (%)", &v, 140.0),
         )?);
-        let m = t3.confusion();
-        files.extend(both(
-            dir,
-            "confusion",
-            (900, 760),
-            &|r| confusion(r, &m),
-            &|r| confusion(r, &m),
-        )?);
+        for (kind, name, title) in [
+            (
+                RecognizerKind::Robust,
+                "confusion",
+                "Task space, robust recognizer: recognized vs intended",
+            ),
+            (
+                RecognizerKind::Paper,
+                "confusion_paper",
+                "Same traces, the paper's Eq. 1: recognized vs intended",
+            ),
+        ] {
+            let m = t3.confusion(kind);
+            files.extend(both(
+                dir,
+                name,
+                (900, 760),
+                &|r| confusion(r, title, &m),
+                &|r| confusion(r, title, &m),
+            )?);
+        }
     }
     if let Some(t4) = &results.table4 {
         let v = range_values(t4);

@@ -4,6 +4,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use handyman::recognizer::RecognizerKind;
 use tasklib::Dof;
 
 use super::fig12::{self, Fig12};
@@ -81,14 +82,22 @@ fn blocks(r: &Results) -> Vec<Block> {
             file: "table3_success.png".into(),
             alt: "Success per DoF, task vs joint space, beside the paper's".into(),
         });
-        b.push(Block::Para(
+        b.push(Block::Para(format!(
             "Which manipulation HandyMan recognized (the one with the largest stroke) for each \
-             intended one, task space; `none`: no stroke commanded anything."
-                .into(),
-        ));
+             intended one, task space; `none`: no stroke commanded anything. The robust \
+             recognizer through the whole chain recognized the intended one in {}; the paper's \
+             Eq. 1 on the same glove traces (HandyMan and the master alone, the DoF whose \
+             command peaked highest) in {}.",
+            pct(t3.recognition_rate(RecognizerKind::Robust)),
+            pct(t3.recognition_rate(RecognizerKind::Paper)),
+        )));
         b.push(Block::Image {
             file: "confusion.png".into(),
-            alt: "Confusion matrix: recognized vs intended manipulation".into(),
+            alt: "Confusion matrix, robust recognizer: recognized vs intended manipulation".into(),
+        });
+        b.push(Block::Image {
+            file: "confusion_paper.png".into(),
+            alt: "Confusion matrix, the paper's Eq. 1 on the same traces".into(),
         });
     }
     if let Some(t4) = &r.table4 {

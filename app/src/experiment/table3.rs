@@ -1,11 +1,15 @@
 //! Table III: 20 attempts per DoF (alternately positive and negative, the panel's operators
 //! in turn), in task space and joint space, each classified as success, no movement, false
 //! movement or drop; and, in task space, which manipulation HandyMan recognized for which
-//! intended one (the confusion matrix).
+//! intended one (the confusion matrix), by the robust recognizer through the whole chain and by
+//! the paper's literal Eq. 1 recognizer on the same glove trace.
 
+use handyman::glove::Trace;
+use handyman::recognizer::{HandymanConfig, Pipeline, RecognizerKind};
 use serde::Serialize;
 use tasklib::Gesture;
 use tasklib::gesture::{Direction, Dof, Manipulation};
+use tasklib::state::MasterState;
 
 use super::classify::{Outcome, classify};
 use super::panel::{Panel, Space};
@@ -33,6 +37,9 @@ pub struct Attempt {
     /// The manipulation HandyMan recognized with the largest stroke (`XTP`), `none`; joint
     /// space recognizes nothing (empty).
     pub recognized: String,
+    /// The manipulation the paper's Eq. 1 recognizer commands most on the same glove trace
+    /// by itself (HandyMan and the master, no slave): `XTP`, `none`; empty in joint space.
+    pub recognized_paper: String,
     /// The object's motion in the intended DoF (mm or deg, signed).
     pub achieved: f32,
     /// `mm` or `deg`.
@@ -72,6 +79,42 @@ pub fn recognized(results: &[TaskResult]) -> String {
         .map_or_else(|| "none".into(), |(m, _)| m.code().to_string())
 }
 
+/// The manipulation that HandyMan with recognizer `kind` commands most on `trace` by itself
+/// (recognizer and master state machine, no slave): the DoF whose commanded |Δx| peaks
+/// highest, in the direction of that peak (its code, `XTP`), or `none` when no command
+/// reaches the noise floor.
+pub fn recognized_alone(kind: RecognizerKind, trace: &Trace) -> Result<String> {
+    let cfg = HandymanConfig {
+        recognizer: kind,
+        ..HandymanConfig::default()
+    };
+    let reports = Pipeline::new(cfg, MasterState::Standby)?.run(&trace.samples)?;
+    let mut peak = [0.0f32; 6];
+    for r in &reports {
+        for (p, &dx) in peak.iter_mut().zip(&r.output.dx) {
+            if dx.abs() > p.abs() {
+                *p = dx;
+            }
+        }
+    }
+    let best = Dof::ALL
+        .into_iter()
+        .map(|d| (d, peak[d.index()]))
+        .filter(|(_, v)| v.abs() >= NOISE_FLOOR)
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
+    Ok(best.map_or_else(
+        || "none".into(),
+        |(dof, v)| {
+            let dir = if v > 0.0 {
+                Direction::Positive
+            } else {
+                Direction::Negative
+            };
+            Manipulation { dof, dir }.code().to_string()
+        },
+    ))
+}
+
 fn note_of(results: &[TaskResult], intended: &str) -> String {
     let mut notes: Vec<String> = results
         .iter()
@@ -96,9 +139,13 @@ fn one(panel: &Panel, space: Space, dof: Dof, a: usize) -> Result<Attempt> {
         manip,
     }
     .code();
-    let results = match space {
-        Space::Task => task::attempt(&mut op, manip, seed)?,
-        Space::Joint => vec![joint::attempt(&mut op, manip, seed)?],
+    let (results, recognized_paper) = match space {
+        Space::Task => {
+            let trace = task::attempt_trace(&mut op, manip, seed)?;
+            let paper = recognized_alone(RecognizerKind::Paper, &trace)?;
+            (task::run_attempt(&trace)?, paper)
+        }
+        Space::Joint => (vec![joint::attempt(&mut op, manip, seed)?], String::new()),
     };
     let outcome = classify(&code, &results);
     let main = results.iter().find(|r| r.task == code);
@@ -112,6 +159,7 @@ fn one(panel: &Panel, space: Space, dof: Dof, a: usize) -> Result<Attempt> {
             Space::Task => recognized(&results),
             Space::Joint => String::new(),
         },
+        recognized_paper,
         achieved: main.map_or(0.0, |r| r.achieved),
         unit: dof.unit(),
         note: if outcome == Outcome::Success {
@@ -164,21 +212,39 @@ impl Table3 {
         counts.map(|c| if n == 0 { 0.0 } else { c as f64 / n as f64 })
     }
 
-    /// Task space's confusion matrix: `[intended][recognized]` counts, intended in
+    /// Task space's confusion matrix by recognizer `kind` (robust: through the whole chain;
+    /// paper: Eq. 1 on the same traces): `[intended][recognized]` counts, intended in
     /// [`Manipulation::ALL`] order, recognized the same plus a last column for none.
-    pub fn confusion(&self) -> [[u32; 13]; 12] {
+    pub fn confusion(&self, kind: RecognizerKind) -> [[u32; 13]; 12] {
         let mut m = [[0u32; 13]; 12];
         for a in self.attempts.iter().filter(|a| a.space == Space::Task) {
             let Some(i) = Manipulation::ALL.iter().position(|m| m.code() == a.manip) else {
                 continue;
             };
+            let recognized = match kind {
+                RecognizerKind::Robust => &a.recognized,
+                RecognizerKind::Paper => &a.recognized_paper,
+            };
             let j = Manipulation::ALL
                 .iter()
-                .position(|m| m.code() == a.recognized)
+                .position(|m| m.code() == recognized)
                 .unwrap_or(12);
             m[i][j] += 1;
         }
         m
+    }
+
+    /// The share of task-space attempts whose recognized manipulation (by `kind`, as in
+    /// [`Table3::confusion`]) is the intended one: the matrix's diagonal over its total.
+    pub fn recognition_rate(&self, kind: RecognizerKind) -> f64 {
+        let m = self.confusion(kind);
+        let total: u32 = m.iter().flatten().sum();
+        let diagonal: u32 = (0..12).map(|i| m[i][i]).sum();
+        if total == 0 {
+            0.0
+        } else {
+            f64::from(diagonal) / f64::from(total)
+        }
     }
 }
 
@@ -197,5 +263,36 @@ mod tests {
         assert_eq!(recognized(&[b.clone(), a]), "XTP");
         b.stroke = 0.1;
         assert_eq!(recognized(&[b]), "none");
+    }
+
+    #[test]
+    fn handyman_alone_names_the_stroke_it_commanded() {
+        // The robust recognizer alone on an attempt's trace: the intended manipulation, as the
+        // whole chain recognizes it; a trace with no stroke (form and grasp only): none.
+        for (dof, a) in [(Dof::XT, 0), (Dof::ZR, 1), (Dof::YT, 2)] {
+            let manip = manipulation(dof, a);
+            let mut op = handyman::operator::SyntheticOperator::new(11);
+            let trace = task::attempt_trace(&mut op, manip, 3).expect("a trace");
+            let got = recognized_alone(RecognizerKind::Robust, &trace).expect("recognition");
+            assert_eq!(
+                got,
+                manip.code(),
+                "robust recognizer on a {} trace",
+                manip.code()
+            );
+            let paper = recognized_alone(RecognizerKind::Paper, &trace).expect("recognition");
+            assert!(
+                paper == "none" || Manipulation::ALL.iter().any(|m| m.code() == paper),
+                "the paper's recognizer names a manipulation or none, not {paper:?}"
+            );
+        }
+        let still = Trace {
+            samples: Vec::new(),
+            labels: None,
+        };
+        assert_eq!(
+            recognized_alone(RecognizerKind::Robust, &still).expect("recognition"),
+            "none"
+        );
     }
 }

@@ -53,15 +53,28 @@ fn trace(
     Ok(op.render(&b.script, 100.0)?)
 }
 
-/// One Table III attempt: the operator forms, grasps, performs `manip` once ([`STROKE`]) and
-/// holds still; every task the slave went through, measured.
+/// The glove trace of one Table III attempt: the operator forms, grasps, performs `manip`
+/// once ([`STROKE`]) and holds still.
+pub fn attempt_trace(
+    op: &mut SyntheticOperator,
+    manip: Manipulation,
+    seed: u64,
+) -> Result<handyman::glove::Trace> {
+    trace(op, manip, STROKE, 1, seed)
+}
+
+/// One Table III attempt through the whole chain: every task the slave went through, measured.
 pub fn attempt(
     op: &mut SyntheticOperator,
     manip: Manipulation,
     seed: u64,
 ) -> Result<Vec<TaskResult>> {
-    let trace = trace(op, manip, STROKE, 1, seed)?;
-    run_trace(&mut InProcess::new(workcell()?), &trace)
+    run_attempt(&attempt_trace(op, manip, seed)?)
+}
+
+/// Runs an attempt's glove trace through the whole chain on a fresh workcell.
+pub fn run_attempt(trace: &handyman::glove::Trace) -> Result<Vec<TaskResult>> {
+    run_trace(&mut InProcess::new(workcell()?), trace)
 }
 
 /// One Table IV run: [`RANGE_STROKES`] full strokes of `manip`; the object's furthest
