@@ -248,6 +248,7 @@ impl GenericUrdf {
                 Some(_) => {}
             }
         }
+        note_locked(&mut support, &analysis, model);
         let plans = FingerMode::ALL
             .into_iter()
             .filter_map(|mode| {
@@ -367,6 +368,67 @@ fn refuse_unplaced(support: &mut [TaskSupport], analysis: &HandAnalysis, mode: F
         site::MIN_GAP_SHARE * 100.0
     );
     refuse(support, mode, true, &reason);
+}
+
+/// Adds to every refusal of a mode whose fingers' chains hold locked joints (`lower ==
+/// upper`, simulated as fixed) which joints those are: a finger whose flexion joints are
+/// locked closes on nothing and moves nothing, whatever the first reason found.
+fn note_locked(support: &mut [TaskSupport], analysis: &HandAnalysis, model: &HandModel) {
+    const SHOWN: usize = 6;
+    for mode in FingerMode::ALL {
+        let Some(set) = assigned(&analysis.fingers, mode) else {
+            continue;
+        };
+        let fingers: Vec<&crate::FingerAnalysis> = set
+            .iter()
+            .filter_map(|&i| analysis.fingers.get(i))
+            .collect();
+        let locked = locked_joints(model, &fingers);
+        if locked.is_empty() {
+            continue;
+        }
+        let mut list: Vec<String> = locked
+            .iter()
+            .take(SHOWN)
+            .map(|j| format!("`{j}`"))
+            .collect();
+        if locked.len() > SHOWN {
+            list.push(format!("{} more", locked.len() - SHOWN));
+        }
+        let note = format!(
+            "; {} of these fingers' joints are locked (lower = upper, held fixed): {}",
+            locked.len(),
+            list.join(", ")
+        );
+        for s in support.iter_mut() {
+            let of_mode = match s.task {
+                tasklib::Gesture::Grasp(k) => k.mode() == Some(mode),
+                tasklib::Gesture::Manipulate { mode: m, .. } => m == mode,
+                _ => false,
+            };
+            if let (true, Some(reason)) = (of_mode, s.refusal.as_mut()) {
+                reason.push_str(&note);
+            }
+        }
+    }
+}
+
+/// The locked joints (`lower == upper`) whose child link belongs to one of `fingers`, in the
+/// model's order.
+fn locked_joints<'a>(model: &'a HandModel, fingers: &[&crate::FingerAnalysis]) -> Vec<&'a str> {
+    model
+        .joints
+        .iter()
+        .filter(|j| j.locked)
+        .filter(|j| {
+            model.links.get(j.child).is_some_and(|child| {
+                fingers
+                    .iter()
+                    .any(|f| f.links.iter().any(|l| *l == child.name))
+            })
+        })
+        .map(|j| j.name.as_str())
+        .collect()
 }
 
 /// Refuses the `mode` manipulations where the grasp search found only grasps that hold the

@@ -113,3 +113,30 @@ fn the_builtin_hands_grasps_touch_the_box_with_the_fingertips_only() {
         );
     }
 }
+
+#[test]
+fn a_hand_whose_flexion_joints_are_locked_is_refused_its_grasps_naming_them() {
+    // The built-in hand with every MCP/PIP/DIP locked where it rests (as a URDF with
+    // lower == upper writes it): only the abduction joints move, so nothing can close.
+    let mut model = engine::builtin::dlr_hit_hand().unwrap();
+    for j in model.joints.iter_mut() {
+        if ["_mcp", "_pip", "_dip"].iter().any(|s| j.name.ends_with(s)) {
+            let at = 0.0f32.clamp(j.lower, j.upper);
+            (j.lower, j.upper, j.locked) = (at, at, true);
+        }
+    }
+    let a = GenericUrdf::new(&model, None).unwrap();
+    let support = a.supported_tasks();
+    for code in ["GRASP2", "GRASP3", "GRASP5"] {
+        let s = support.iter().find(|s| s.task.code() == code).unwrap();
+        let reason = s
+            .refusal
+            .as_deref()
+            .unwrap_or_else(|| panic!("{code} declared"));
+        assert!(
+            reason.contains("joints are locked (lower = upper, held fixed)")
+                && reason.contains("`thumb_mcp`"),
+            "{code}: {reason}"
+        );
+    }
+}
