@@ -22,7 +22,7 @@ shots=(docs/screenshot.png docs/training.png)
 rm -f "${shots[@]}"
 # Each frame advances the session by 0.1 s, however fast the renderer: frame 120 is 12 s into
 # the demo session, where the synthetic operator holds the box in a 3-finger grasp.
-target/debug/taskman window --seed 3 --object box --frames 120 --frame-step 0.1 --screenshot docs/screenshot.png
+target/debug/taskman window --seed 3 --object box --frames 120 --frame-step 0.1 --render-scale 1 --screenshot docs/screenshot.png
 target/debug/examples/training_screenshot docs/training.png
 for f in "${shots[@]}"; do
   if [[ ! -s $f ]]; then

@@ -65,7 +65,7 @@ fn main() -> anyhow::Result<()> {
         Box::new(move |cc| {
             let has_gpu = match cc.wgpu_render_state.as_ref() {
                 Some(rs) => {
-                    TrainerApp::install_gpu(rs);
+                    TrainerApp::install_gpu(rs, 1.0);
                     true
                 }
                 None => false,

@@ -45,6 +45,10 @@ pub struct Args {
     /// Leave the 3D view out (panels only; for very slow software renderers).
     #[arg(long)]
     pub no_3d: bool,
+    /// Render the 3D view at this fraction of its pixels' width and height (0.25–1, filtered
+    /// up to its size); default 0.5 on a CPU device (a software rasterizer), else 1.
+    #[arg(long, value_name = "SCALE", value_parser = parse_render_scale)]
+    pub render_scale: Option<f32>,
     /// Open in Training mode.
     #[arg(long)]
     pub training: bool,
@@ -66,9 +70,24 @@ impl Default for Args {
             screenshot: None,
             frame_step: None,
             no_3d: false,
+            render_scale: None,
             training: false,
             history: None,
         }
+    }
+}
+
+/// `--render-scale`: a number in [`crate::ui::viewport::RENDER_SCALES`].
+fn parse_render_scale(text: &str) -> Result<f32, String> {
+    let range = crate::ui::viewport::RENDER_SCALES;
+    match text.trim().parse::<f32>() {
+        Ok(v) if range.contains(&v) => Ok(v),
+        Ok(v) => Err(format!(
+            "{v} is outside {}–{} (a fraction of the 3D view's width and height)",
+            range.start(),
+            range.end()
+        )),
+        Err(_) => Err(format!("`{text}` is not a number")),
     }
 }
 
@@ -162,6 +181,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let frames = args.frames;
     let screenshot = args.screenshot.clone();
     let no_3d = args.no_3d;
+    let asked_scale = args.render_scale;
     let frame_step = args.frame_step;
     let training = args.training;
     let history = args.history.clone();
@@ -174,9 +194,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "taskman",
         options,
         Box::new(move |cc| {
+            let mut render_scale = None;
             let has_gpu = match cc.wgpu_render_state.as_ref() {
                 Some(rs) if !no_3d => {
-                    TrainerApp::install_gpu(rs);
+                    let cpu = rs.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+                    let scale = asked_scale
+                        .unwrap_or_else(|| crate::ui::viewport::default_render_scale(cpu));
+                    TrainerApp::install_gpu(rs, scale);
+                    render_scale = Some(scale);
                     true
                 }
                 _ => false,
@@ -189,6 +214,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
             if let Some(s) = frame_step {
                 app = app.with_frame_step(s);
+            }
+            if let Some(s) = render_scale {
+                app = app.with_render_scale(s);
             }
             if training {
                 app = app.with_mode(crate::ui::Mode::Training);
@@ -214,4 +242,24 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_render_scale_is_a_fraction_from_a_quarter_to_one() {
+        assert_eq!(parse_render_scale("0.5"), Ok(0.5));
+        assert_eq!(parse_render_scale(" 1 "), Ok(1.0));
+        assert_eq!(parse_render_scale("0.25"), Ok(0.25));
+        for bad in ["0.2", "1.5", "-1", "NaN", "inf"] {
+            let e = parse_render_scale(bad).expect_err(bad);
+            assert!(e.contains("outside 0.25–1"), "{bad}: {e}");
+        }
+        let e = parse_render_scale("half").expect_err("half");
+        assert_eq!(e, "`half` is not a number");
+        assert_eq!(crate::ui::viewport::default_render_scale(true), 0.5);
+        assert_eq!(crate::ui::viewport::default_render_scale(false), 1.0);
+    }
 }

@@ -91,6 +91,8 @@ pub struct TrainerApp {
     size_px: [u32; 2],
     /// Session time each frame advances by, instead of its wall time (s).
     frame_step: Option<f64>,
+    /// The 3D view's render scale, where it renders (for the frame report).
+    render_scale: Option<f32>,
 }
 
 impl TrainerApp {
@@ -125,6 +127,7 @@ impl TrainerApp {
             cleared_background: false,
             size_px: [0, 0],
             frame_step: None,
+            render_scale: None,
         }
     }
 
@@ -141,10 +144,25 @@ impl TrainerApp {
         self
     }
 
+    /// Says in the frame-time report at which scale the 3D view renders (what
+    /// [`TrainerApp::install_gpu`] was given).
+    pub fn with_render_scale(mut self, scale: f32) -> Self {
+        self.render_scale = Some(scale);
+        self
+    }
+
     /// The frame-time report of `taskman window --frames N`, or `None` before any frame
     /// after the warm-up.
     pub fn frame_report(&self) -> Option<String> {
-        self.stats.report(self.adapter.as_ref(), self.size_px)
+        let report = self.stats.report(self.adapter.as_ref(), self.size_px)?;
+        Some(match self.render_scale {
+            Some(s) if s < 1.0 => format!(
+                "{report}; the 3D view rendered at {:.0} % of its width and height \
+                 (--render-scale)",
+                s * 100.0
+            ),
+            _ => report,
+        })
     }
 
     /// Blocks until a task verification started in the Hand panel has finished (scripted
@@ -214,9 +232,10 @@ impl TrainerApp {
         self
     }
 
-    /// Installs the viewport's GPU resources into eframe's wgpu render state.
-    pub fn install_gpu(rs: &egui_wgpu::RenderState) {
-        let res = ViewportResources::new(&rs.device, rs.target_format);
+    /// Installs the viewport's GPU resources into eframe's wgpu render state; the 3D view
+    /// renders at `scale` × its pixels (see [`viewport::RENDER_SCALES`]).
+    pub fn install_gpu(rs: &egui_wgpu::RenderState, scale: f32) {
+        let res = ViewportResources::new(&rs.device, rs.target_format, scale);
         rs.renderer.write().callback_resources.insert(res);
     }
 

@@ -1,6 +1,8 @@
 //! The 3D viewport inside egui: an egui_wgpu paint callback. `prepare` renders the [`Frame`]
-//! into an off-screen target the size of the viewport (the same [`SceneRenderer`] as
-//! `taskman render`); `paint` copies it into egui's render pass with a one-triangle blit.
+//! into an off-screen target the size of the viewport times its render scale (the same
+//! [`SceneRenderer`] as `taskman render`); `paint` copies it into egui's render pass with a
+//! one-triangle blit, filtered where the scale is below 1 (a software rasterizer shades a
+//! quarter of the pixels at 0.5).
 //! Mouse: drag to orbit, right/middle-drag or shift-drag to pan, scroll to zoom.
 
 use crate::render::gpu::{RenderTarget, SceneRenderer};
@@ -14,11 +16,22 @@ pub struct ViewportResources {
     blit_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     bind_group: Option<wgpu::BindGroup>,
+    scale: f32,
+}
+
+/// The render scales the viewport accepts (its target's size over the viewport's).
+pub const RENDER_SCALES: std::ops::RangeInclusive<f32> = 0.25..=1.0;
+
+/// The render scale where none is asked for: half on a CPU device (a software rasterizer
+/// such as Mesa's lavapipe shades every pixel on the CPU), full otherwise.
+pub fn default_render_scale(cpu_device: bool) -> f32 {
+    if cpu_device { 0.5 } else { 1.0 }
 }
 
 impl ViewportResources {
-    /// Creates the scene renderer and the blit into a framebuffer of `target_format`.
-    pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat) -> Self {
+    /// Creates the scene renderer and the blit into a framebuffer of `target_format`; the
+    /// scene is rendered at `scale` × the viewport's pixels (clamped to [`RENDER_SCALES`]).
+    pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat, scale: f32) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("taskman blit shader"),
             source: wgpu::ShaderSource::Wgsl(include_str!("../render/blit.wgsl").into()),
@@ -80,8 +93,15 @@ impl ViewportResources {
         });
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("taskman blit sampler"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
+        let scale = if scale.is_finite() {
+            scale.clamp(*RENDER_SCALES.start(), *RENDER_SCALES.end())
+        } else {
+            1.0
+        };
         Self {
             renderer: SceneRenderer::new(device),
             target: None,
@@ -89,6 +109,7 @@ impl ViewportResources {
             blit_layout,
             sampler,
             bind_group: None,
+            scale,
         }
     }
 }
@@ -116,7 +137,8 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
             return Vec::new();
         };
         let max = device.limits().max_texture_dimension_2d.clamp(1, 8192);
-        let size = (self.size_px.0.clamp(1, max), self.size_px.1.clamp(1, max));
+        let scaled = |px: u32| ((px as f32 * r.scale).round() as u32).clamp(1, max);
+        let size = (scaled(self.size_px.0), scaled(self.size_px.1));
         if r.target.as_ref().is_none_or(|t| t.size != size) {
             let t = RenderTarget::new(device, size.0, size.1);
             let view = &t.view;
