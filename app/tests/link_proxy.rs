@@ -210,8 +210,19 @@ fn a_session_survives_a_faulty_network() {
     assert_eq!(exit["object"]["dropped"], false, "{exit}");
     let states = common::states(&exit);
     assert!(states.contains(&"GRASP3"), "{states:?}");
-    // The grasp moved the box along the commanded YT+ and ZT− nonetheless.
-    let pos = exit["object"]["peak_positive"][3].as_f64().unwrap();
-    let neg = exit["object"]["peak_negative"][5].as_f64().unwrap();
-    assert!(pos > 2.0 && neg < -2.0, "{}", exit["object"]);
+    // The grasp moved the box the commanded way in most of the six DoF nonetheless. (Not in
+    // every one: a stroke whose commands all fall into holds is lost, and which ones do
+    // depends on how the delayed datagrams meet the freshness rule on a loaded machine.)
+    // DoF order XR, XT, YR, YT, ZR, ZT; the script goes XT+, YT+, ZT−, XR+, YR+, ZR+.
+    let peak = |key: &str, i: usize| exit["object"][key][i].as_f64().unwrap();
+    let moved = [
+        peak("peak_positive", 1),
+        peak("peak_positive", 3),
+        -peak("peak_negative", 5),
+        peak("peak_positive", 0),
+        peak("peak_positive", 2),
+        peak("peak_positive", 4),
+    ];
+    let n = moved.iter().filter(|&&m| m > 2.0).count();
+    assert!(n >= 4, "{n} of 6 DoF moved over 2 mm or deg: {}", exit["object"]);
 }

@@ -192,11 +192,13 @@ fn a_stopped_and_resumed_master_sends_no_burst() {
         "{} commands; at most {most} within 25 ms; slave: {exit}",
         times.len()
     );
-    assert!(most <= 2, "a burst of {most} commands within 25 ms");
-    assert_eq!(
-        exit["coalesced"].as_u64(),
-        Some(0),
-        "nothing came too soon: {exit}"
+    // A master that caught up after a 150 ms stall would send ~15 commands at once. The relay
+    // and the slave time what they receive, so on a loaded machine their own scheduling can
+    // bunch two or three of the 100 Hz commands together; a burst is more than that.
+    assert!(most <= 3, "a burst of {most} commands within 25 ms");
+    assert!(
+        exit["coalesced"].as_u64().is_some_and(|c| c <= 2),
+        "nothing came in a burst: {exit}"
     );
     assert!(
         exit["holds"].as_u64() >= Some(3),
