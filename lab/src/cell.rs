@@ -1,0 +1,351 @@
+//! A cell's two ends: the master's ([`MasterCarrier`]) and the slave's ([`SlaveCarrier`]).
+//! Each publishes on one key and queues what arrives on the other in a bounded ring channel
+//! (the oldest payload dropped when full) that its loop polls without blocking, or waits on
+//! until a deadline.
+
+use std::time::{Duration, Instant};
+
+use zenoh::Wait;
+use zenoh::handlers::{RingChannel, RingChannelHandler};
+use zenoh::liveliness::LivelinessToken;
+use zenoh::pubsub::{Publisher, Subscriber};
+use zenoh::sample::{Sample, SampleKind};
+
+use crate::keys::{CellKeys, check_name, master_operator};
+use crate::{Error, Lab, QUEUE, Result};
+
+type Queue = Subscriber<RingChannelHandler<Sample>>;
+
+/// What one end knows of the other's liveliness token.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PeerState {
+    /// Never seen.
+    Never,
+    /// Its token is there.
+    Alive,
+    /// Seen, then its token went (the process ended, its session closed or its network
+    /// went away) at this instant.
+    Lost(Instant),
+}
+
+fn publisher(lab: &Lab, key: String) -> Result<Publisher<'static>> {
+    lab.session
+        .declare_publisher(key.clone())
+        .wait()
+        .map_err(|e| Error::Declare {
+            what: "publisher",
+            key,
+            reason: e.to_string(),
+        })
+}
+
+fn queue(lab: &Lab, key: String) -> Result<Queue> {
+    lab.session
+        .declare_subscriber(key.clone())
+        .with(RingChannel::new(QUEUE))
+        .wait()
+        .map_err(|e| Error::Declare {
+            what: "subscriber",
+            key,
+            reason: e.to_string(),
+        })
+}
+
+fn token(lab: &Lab, key: String) -> Result<LivelinessToken> {
+    lab.session
+        .liveliness()
+        .declare_token(key.clone())
+        .wait()
+        .map_err(|e| Error::Declare {
+            what: "liveliness token",
+            key,
+            reason: e.to_string(),
+        })
+}
+
+fn watch(lab: &Lab, key: String) -> Result<Queue> {
+    lab.session
+        .liveliness()
+        .declare_subscriber(key.clone())
+        .history(true)
+        .with(RingChannel::new(QUEUE))
+        .wait()
+        .map_err(|e| Error::Declare {
+            what: "liveliness subscriber",
+            key,
+            reason: e.to_string(),
+        })
+}
+
+fn put(publisher: &Publisher<'static>, bytes: &[u8]) -> Result<()> {
+    publisher.put(bytes).wait().map_err(|e| Error::Publish {
+        key: publisher.key_expr().to_string(),
+        reason: e.to_string(),
+    })
+}
+
+/// Takes one payload from `q`: at once, or waiting until `deadline`.
+fn take(q: &Queue, deadline: Option<Instant>) -> Option<Vec<u8>> {
+    let s = match deadline {
+        Some(d) => q.handler().recv_deadline(d).ok().flatten(),
+        None => q.handler().try_recv().ok().flatten(),
+    }?;
+    Some(s.payload().to_bytes().into_owned())
+}
+
+/// The master's end of a cell: link datagrams out on `cmd`, in on `ack`; the cell's master
+/// token, the slave's token watched, and the cell's other masters watched (a take-over).
+#[derive(Debug)]
+pub struct MasterCarrier {
+    _lab: Lab,
+    keys: CellKeys,
+    cmd: Publisher<'static>,
+    status: Publisher<'static>,
+    acks: Queue,
+    slave: Queue,
+    masters: Queue,
+    own: String,
+    before: Vec<String>,
+    _token: LivelinessToken,
+    slave_state: PeerState,
+    taken_over: Option<String>,
+}
+
+impl MasterCarrier {
+    /// Binds this master to `cell` for `operator`. A cell with a master already refuses it
+    /// ([`Error::CellHasMaster`]) unless `take_over`: then the current master sees this one
+    /// and stops commanding. `ask` bounds the wait for the lab's answer to "who commands?".
+    pub fn open(
+        lab: &Lab,
+        cell: &str,
+        operator: &str,
+        take_over: bool,
+        ask: Duration,
+    ) -> Result<Self> {
+        check_name("operator", operator)?;
+        let keys = lab.cell(cell)?;
+        // The masters there now: refused, or taken over (and not mistaken for a newer one).
+        let before = current_masters(lab, &keys, ask)?;
+        if !take_over && let Some(current) = before.first() {
+            return Err(Error::CellHasMaster {
+                cell: cell.to_string(),
+                operator: master_operator(current).unwrap_or("?").to_string(),
+            });
+        }
+        let own = keys.master_token(operator, &lab.id());
+        let masters = watch(lab, keys.masters())?;
+        let slave = watch(lab, keys.slave_token())?;
+        let token = token(lab, own.clone())?;
+        Ok(Self {
+            cmd: publisher(lab, keys.cmd())?,
+            status: publisher(lab, keys.master_status())?,
+            acks: queue(lab, keys.ack())?,
+            slave,
+            masters,
+            own,
+            before,
+            _token: token,
+            slave_state: PeerState::Never,
+            taken_over: None,
+            keys,
+            _lab: lab.clone(),
+        })
+    }
+
+    /// The cell's keys.
+    pub const fn keys(&self) -> &CellKeys {
+        &self.keys
+    }
+
+    /// Sends one link datagram to the cell's slave; refused once the cell was taken over.
+    pub fn send(&mut self, bytes: &[u8]) -> Result<()> {
+        self.update();
+        if let Some(operator) = &self.taken_over {
+            return Err(Error::TakenOver {
+                cell: self.keys.cell.clone(),
+                operator: operator.clone(),
+            });
+        }
+        put(&self.cmd, bytes)
+    }
+
+    /// Publishes this master's JSON status (for `taskman lab`).
+    pub fn publish_status(&self, json: &[u8]) -> Result<()> {
+        put(&self.status, json)
+    }
+
+    /// One datagram from the slave: at once (`None`), or waiting until `deadline`.
+    pub fn recv(&mut self, deadline: Option<Instant>) -> Option<Vec<u8>> {
+        self.update();
+        take(&self.acks, deadline)
+    }
+
+    /// Takes in the liveliness changes that arrived.
+    fn update(&mut self) {
+        while let Ok(Some(s)) = self.slave.handler().try_recv() {
+            self.slave_state = match s.kind() {
+                SampleKind::Put => PeerState::Alive,
+                SampleKind::Delete => PeerState::Lost(Instant::now()),
+            };
+        }
+        while let Ok(Some(s)) = self.masters.handler().try_recv() {
+            let key = s.key_expr().as_str();
+            if s.kind() == SampleKind::Put
+                && key != self.own
+                && !self.before.iter().any(|b| b == key)
+                && self.taken_over.is_none()
+            {
+                self.taken_over = Some(master_operator(key).unwrap_or("?").to_string());
+            }
+        }
+    }
+
+    /// What this master knows of the cell's slave.
+    pub fn slave(&mut self) -> PeerState {
+        self.update();
+        self.slave_state
+    }
+
+    /// The operator who took the cell over, if one did.
+    pub fn taken_over(&mut self) -> Option<&str> {
+        self.update();
+        self.taken_over.as_deref()
+    }
+}
+
+/// The tokens of the masters that command the cell `keys` names now.
+fn current_masters(lab: &Lab, keys: &CellKeys, ask: Duration) -> Result<Vec<String>> {
+    let key = keys.masters();
+    let replies = lab
+        .session
+        .liveliness()
+        .get(key.clone())
+        .timeout(ask)
+        .wait()
+        .map_err(|e| Error::Query {
+            key: key.clone(),
+            reason: e.to_string(),
+        })?;
+    let mut found = Vec::new();
+    while let Ok(reply) = replies.recv() {
+        if let Ok(s) = reply.result() {
+            found.push(s.key_expr().as_str().to_string());
+        }
+    }
+    Ok(found)
+}
+
+/// The slave's end of a cell: link datagrams in on `cmd`, out on `ack`; status, joint state
+/// and object pose published; the slave's token declared, the cell's masters watched.
+#[derive(Debug)]
+pub struct SlaveCarrier {
+    _lab: Lab,
+    keys: CellKeys,
+    ack: Publisher<'static>,
+    status: Publisher<'static>,
+    joints: Publisher<'static>,
+    ros_joints: Publisher<'static>,
+    ros_pose: Publisher<'static>,
+    cmds: Queue,
+    masters: Queue,
+    master: Option<String>,
+    _token: LivelinessToken,
+}
+
+impl SlaveCarrier {
+    /// The slave of `cell`: declares its token (a second slave of the same cell is the
+    /// operator's mistake; both would answer).
+    pub fn open(lab: &Lab, cell: &str) -> Result<Self> {
+        let keys = lab.cell(cell)?;
+        let cmds = queue(lab, keys.cmd())?;
+        let masters = watch(lab, keys.masters())?;
+        Ok(Self {
+            ack: publisher(lab, keys.ack())?,
+            status: publisher(lab, keys.slave_status())?,
+            joints: publisher(lab, keys.joints())?,
+            ros_joints: publisher(lab, keys.ros_joint_states())?,
+            ros_pose: publisher(lab, keys.ros_object_pose())?,
+            _token: token(lab, keys.slave_token())?,
+            cmds,
+            masters,
+            master: None,
+            keys,
+            _lab: lab.clone(),
+        })
+    }
+
+    /// The cell's keys.
+    pub const fn keys(&self) -> &CellKeys {
+        &self.keys
+    }
+
+    /// Sends one link datagram (an ack, a challenge) to the cell's master.
+    pub fn send(&self, bytes: &[u8]) -> Result<()> {
+        put(&self.ack, bytes)
+    }
+
+    /// One datagram from the master: at once (`None`), or waiting until `deadline`.
+    pub fn recv(&mut self, deadline: Option<Instant>) -> Option<Vec<u8>> {
+        take(&self.cmds, deadline)
+    }
+
+    /// The operator of the cell's newest master, while one is there.
+    pub fn master(&mut self) -> Option<&str> {
+        while let Ok(Some(s)) = self.masters.handler().try_recv() {
+            let op = master_operator(s.key_expr().as_str()).map(str::to_string);
+            match s.kind() {
+                SampleKind::Put => self.master = op,
+                SampleKind::Delete if self.master == op => self.master = None,
+                SampleKind::Delete => {}
+            }
+        }
+        self.master.as_deref()
+    }
+
+    /// Publishes the slave's JSON status (for `taskman lab`).
+    pub fn publish_status(&self, json: &[u8]) -> Result<()> {
+        put(&self.status, json)
+    }
+
+    /// Publishes the hand's joint state, CDR `sensor_msgs/msg/JointState`, on the cell's
+    /// `joints` key and its ROS 2 key `<cell>/joint_states`.
+    pub fn publish_joints(&self, cdr: &[u8]) -> Result<()> {
+        put(&self.joints, cdr)?;
+        put(&self.ros_joints, cdr)
+    }
+
+    /// Publishes the object's pose, CDR `geometry_msgs/msg/PoseStamped`, on `<cell>/object_pose`.
+    pub fn publish_pose(&self, cdr: &[u8]) -> Result<()> {
+        put(&self.ros_pose, cdr)
+    }
+}
+
+/// Payloads on any key expression of the lab network (a ROS 2 topic's key, a cell's status),
+/// queued for the caller to poll.
+#[derive(Debug)]
+pub struct Subscription {
+    _lab: Lab,
+    queue: Queue,
+}
+
+impl Subscription {
+    /// Subscribes to `key` (any key expression, `*` and `**` included).
+    pub fn open(lab: &Lab, key: &str) -> Result<Self> {
+        Ok(Self {
+            _lab: lab.clone(),
+            queue: queue(lab, key.to_string())?,
+        })
+    }
+
+    /// One payload with its key: at once (`None`), or waiting until `deadline`.
+    pub fn recv(&self, deadline: Option<Instant>) -> Option<(String, Vec<u8>)> {
+        let s = match deadline {
+            Some(d) => self.queue.handler().recv_deadline(d).ok().flatten(),
+            None => self.queue.handler().try_recv().ok().flatten(),
+        }?;
+        Some((
+            s.key_expr().as_str().to_string(),
+            s.payload().to_bytes().into_owned(),
+        ))
+    }
+}
