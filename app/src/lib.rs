@@ -9,6 +9,7 @@
 //! rest here lets `tests/headless/` drive the trainer, the renderer and the panels without a
 //! window.
 
+pub mod carrier;
 pub mod cli;
 pub mod error;
 pub mod experiment;

@@ -5,9 +5,13 @@
 //! adapter and the simulated hand at 100 Hz. Latency is measured from the glove sample that
 //! completed a recognition cycle to the slave's first joint targets built from that cycle's
 //! command (one clock: both threads share it).
+//!
+//! `--transport zenoh` carries the same datagrams over two Zenoh sessions on loopback TCP
+//! (the slave's listening, the master's connected; feature `zenoh`), `--transport both` runs
+//! UDP then Zenoh in one run; `--zenoh-relay` passes Zenoh's TCP stream through a relay here
+//! that counts its bytes (Zenoh's framing, TCP payload), at the cost of one more hop.
 
 use std::collections::HashMap;
-use std::net::UdpSocket;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -20,7 +24,8 @@ use workcell::{CONTROL_PERIOD, Workcell, WorkcellConfig};
 use super::net::{self, r3};
 use super::progress::{Progress, Unit};
 use super::session;
-use crate::master_side::{MasterSide, SlaveEndpoint, UdpSlave};
+use crate::carrier::{Carrier, UdpCarrier};
+use crate::master_side::{MasterSide, RemoteSlave, SlaveEndpoint};
 use crate::slave_side::SlaveSide;
 
 /// IPv4 + UDP header bytes per datagram.
@@ -44,13 +49,34 @@ pub struct Args {
     /// and ~10 the worst.
     #[arg(long, default_value_t = 5.0)]
     pub phase_ms: f64,
-    /// Print one JSON object.
+    /// Print one JSON object (one per transport).
     #[arg(long)]
     pub json: bool,
+    /// The carrier: `udp`, `zenoh` (feature `zenoh`) or `both` (UDP, then Zenoh).
+    #[arg(long, value_enum, default_value_t = BenchTransport::Udp)]
+    pub transport: BenchTransport,
+    /// Pass Zenoh's TCP stream through a counting relay (its bytes on the wire, one more hop).
+    #[arg(long)]
+    pub zenoh_relay: bool,
+}
+
+/// What `taskman bench link` carries the datagrams over.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BenchTransport {
+    /// UDP on loopback.
+    Udp,
+    /// Two Zenoh sessions on loopback TCP.
+    Zenoh,
+    /// UDP, then Zenoh.
+    Both,
 }
 
 #[derive(Debug, Serialize)]
 struct Report {
+    transport: &'static str,
+    /// Zenoh's TCP payload bytes both ways per command (framing, keep-alives and declarations
+    /// included), counted by the relay (`--zenoh-relay`).
+    zenoh_tcp_bytes_per_command: Option<f64>,
     keyed: bool,
     phase_ms: f64,
     seconds: f64,
@@ -90,10 +116,100 @@ fn quantile(v: &mut [f64], p: f64) -> Option<f64> {
 
 /// Runs the benchmark.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    let runs: &[&'static str] = match args.transport {
+        BenchTransport::Udp => &["udp"],
+        BenchTransport::Zenoh => &["zenoh"],
+        BenchTransport::Both => &["udp", "zenoh"],
+    };
+    for &t in runs {
+        let (master, slave, counted) = carriers(t, args.zenoh_relay)?;
+        let mut report = run_once(args, master, slave)?;
+        report.transport = t;
+        if let Some(c) = counted {
+            report.zenoh_tcp_bytes_per_command =
+                Some(r3(c.load(std::sync::atomic::Ordering::Relaxed) as f64
+                    / report.commands.max(1) as f64));
+        }
+        if args.json {
+            net::json_line(&report)?;
+        } else {
+            net::text_line(&report.text())?;
+        }
+    }
+    Ok(())
+}
+
+type Counter = std::sync::Arc<std::sync::atomic::AtomicU64>;
+
+/// The master's and the slave's carriers of transport `t`, and the relay's byte count.
+fn carriers(
+    t: &str,
+    relay: bool,
+) -> anyhow::Result<(Box<dyn Carrier>, Box<dyn Carrier>, Option<Counter>)> {
+    if t == "udp" {
+        let slave = UdpCarrier::listen(([127, 0, 0, 1], 0).into())?;
+        let master = UdpCarrier::connect(slave.local_addr()?)?;
+        return Ok((Box::new(master), Box::new(slave), None));
+    }
+    zenoh_carriers(relay)
+}
+
+#[cfg(not(feature = "zenoh"))]
+fn zenoh_carriers(
+    _relay: bool,
+) -> anyhow::Result<(Box<dyn Carrier>, Box<dyn Carrier>, Option<Counter>)> {
+    Err(super::transport::no_zenoh())
+}
+
+#[cfg(feature = "zenoh")]
+fn zenoh_carriers(
+    relay: bool,
+) -> anyhow::Result<(Box<dyn Carrier>, Box<dyn Carrier>, Option<Counter>)> {
+    use crate::carrier::zenoh::{ZenohMaster, ZenohSlave};
+    let port = free_port()?;
+    let listen = format!("tcp/127.0.0.1:{port}");
+    let slave_lab = lab::Lab::open(&lab::LabConfig {
+        listen: vec![listen],
+        ..lab::LabConfig::new("bench")
+    })?;
+    let slave = lab::SlaveCarrier::open(&slave_lab, "bench")?;
+    let (connect, counted) = if relay {
+        let (p, c) = super::bench_relay::start(port)?;
+        (p, Some(c))
+    } else {
+        (port, None)
+    };
+    let master_lab = lab::Lab::open(&lab::LabConfig {
+        connect: vec![format!("tcp/127.0.0.1:{connect}")],
+        ..lab::LabConfig::new("bench")
+    })?;
+    let master =
+        lab::MasterCarrier::open(&master_lab, "bench", "bench", false, super::transport::ASK)?;
+    // The slave's subscription reaches the master's session before the run starts.
+    let until = Instant::now() + Duration::from_secs(5);
+    let mut master = ZenohMaster::new(master);
+    while master.peer_alive() != Some(true) && Instant::now() < until {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    Ok((Box::new(master), Box::new(ZenohSlave::new(slave)), counted))
+}
+
+/// A free loopback TCP port.
+#[cfg(feature = "zenoh")]
+fn free_port() -> std::io::Result<u16> {
+    Ok(std::net::TcpListener::bind("127.0.0.1:0")?
+        .local_addr()?
+        .port())
+}
+
+/// One run over the carriers given.
+fn run_once(
+    args: &Args,
+    master_carrier: Box<dyn Carrier>,
+    mut slave_carrier: Box<dyn Carrier>,
+) -> anyhow::Result<Report> {
     let trace = session::session_trace(&args.script, args.seed, 100.0)?;
     let key = args.keyed.then(LinkKey::generate).transpose()?;
-    let slave_socket = UdpSocket::bind("127.0.0.1:0")?;
-    let slave_addr = slave_socket.local_addr()?;
     let end = trace.samples.last().map_or(0.0, |s| s.t) + 1.0;
     let (tx_lat, rx_lat) = mpsc::channel::<(u64, Instant)>();
     let (tx_rx, rx_rx) = mpsc::channel::<(u64, Instant)>();
@@ -138,7 +254,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 }
                 continue;
             }
-            if let Some((n, from)) = net::recv_until(&slave_socket, &mut buf, next_tick)? {
+            if let Some((n, from)) = slave_carrier.recv(&mut buf, Some(next_tick))? {
                 let t = secs(Instant::now());
                 let r = side.receive(&buf[..n], t);
                 if let SlaveEvent::Applied { seq, .. } = r.event {
@@ -146,7 +262,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     let _ = tx_rx.send((u64::from(seq), Instant::now()));
                 }
                 if let Some(reply) = r.reply {
-                    slave_socket.send_to(&reply, from)?;
+                    slave_carrier.send(&reply, Some(&from))?;
                     ack_bytes += reply.len() as u64;
                 }
             }
@@ -155,14 +271,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     });
 
     let mut side = MasterSide::new(HandymanConfig::default())?;
-    let mut remote = UdpSlave::connect(slave_addr, key)?;
+    let mut remote = RemoteSlave::over(master_carrier, key);
     let mut sample_at: HashMap<u64, Instant> = HashMap::new();
     let mut progress = Progress::new("bench link", end, Unit::Seconds);
     for s in &trace.samples {
         progress.update(s.t, "");
         let due = start + Duration::from_secs_f64(s.t);
         // Take acks until the sample is due.
-        while net::wait_readable(remote.socket(), due)? {
+        while remote.wait(due)? {
             side.poll(secs(Instant::now()), &mut remote);
         }
         let sampled = Instant::now();
@@ -190,6 +306,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let secs_run = trace.samples.last().map_or(1.0, |s| s.t).max(1e-9);
     let stats = remote.stats(side.master());
     let report = Report {
+        transport: "udp",
+        zenoh_tcp_bytes_per_command: None,
         keyed: args.keyed,
         phase_ms: args.phase_ms,
         seconds: r3(secs_run),
@@ -212,11 +330,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         slave_cycle_p50_ms: quantile(&mut cycle_ms, 0.5).map(r3),
         slave_cycle_p99_ms: quantile(&mut cycle_ms, 0.99).map(r3),
     };
-    if args.json {
-        net::json_line(&report)
-    } else {
-        net::text_line(&report.text())
-    }
+    Ok(report)
 }
 
 impl Report {
@@ -225,12 +339,17 @@ impl Report {
         let ms = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |x| format!("{x:.2} ms"));
         [
             format!(
-                "{} commands in {:.1} s over loopback ({}; slave ticks {:.1} ms after the glove \
-                 samples)",
+                "{}: {} commands in {:.1} s over loopback ({}; slave ticks {:.1} ms after the \
+                 glove samples){}",
+                self.transport,
                 self.commands,
                 self.seconds,
                 if self.keyed { "keyed" } else { "unkeyed" },
-                self.phase_ms
+                self.phase_ms,
+                self.zenoh_tcp_bytes_per_command
+                    .map_or_else(String::new, |b| format!(
+                        "; Zenoh's TCP stream: {b:.1} bytes per command both ways, framing included"
+                    ))
             ),
             format!(
                 "payload: {} bytes per command, {} per ack; {:.0} B/s of commands, {:.0} B/s of \

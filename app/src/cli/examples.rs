@@ -69,14 +69,21 @@ pub const SLAVE: &str = "\
 Examples:
   taskman slave --listen 0.0.0.0:7700 --output sim --control joint --json-status
   taskman slave --listen 127.0.0.1:7700 --output udp-joints:127.0.0.1:7800
-  taskman slave --listen 0.0.0.0:7700 --record slave.mcap";
+  taskman slave --transport zenoh --lab lab1 --cell west --zenoh-listen tcp/0.0.0.0:7447";
 
 /// `taskman master`.
 pub const MASTER: &str = "\
 Examples:
   taskman master --connect 127.0.0.1:7700 --input synthetic:3 --script session
-  taskman master --connect 127.0.0.1:7700 --input session.csv --record master.mcap
-  taskman master --connect 127.0.0.1:7700 --input cyberglove:/dev/ttyUSB0,sensors=18 --control joint";
+  taskman master --connect 127.0.0.1:7700 --input cyberglove:/dev/ttyUSB0,sensors=18 --control joint
+  taskman master --transport zenoh --lab lab1 --cell west --zenoh-connect tcp/10.0.0.2:7447 --operator ann";
+
+/// `taskman lab`.
+pub const LAB: &str = "\
+Examples:
+  taskman lab --lab lab1 --zenoh-connect tcp/10.0.0.1:7447
+  taskman lab --lab lab1 --zenoh-connect tcp/10.0.0.1:7447 --json --duration 10
+  taskman lab --lab lab1 --zenoh-mode router --zenoh-listen tcp/0.0.0.0:7447";
 
 /// `taskman hand-emulator`.
 pub const HAND_EMULATOR: &str = "\

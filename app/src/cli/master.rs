@@ -1,8 +1,13 @@
 //! `taskman master`: the operator's side of the link as a process. Glove samples (the
 //! synthetic operator in real time, a recorded trace, a CyberGlove or a gamepad) → the master
 //! side ([`MasterSide`]: HandyMan → the master TaskMan state machine) → one command datagram
-//! per 40 ms recognition cycle over UDP ([`UdpSlave`]); acks come back with the slave's state,
-//! hold and clock, from which sync, round-trip time, loss and the clock offset are shown.
+//! per 40 ms recognition cycle over UDP or the lab's Zenoh network ([`RemoteSlave`], the
+//! same bytes either way); acks come back with the slave's state, hold and clock, from which
+//! sync, round-trip time, loss and the clock offset are shown.
+//!
+//! On the lab network the master is bound to one cell: a cell with a master refuses a second
+//! unless it takes over (`--take-over`), and the master taken over stops; the slave's
+//! liveliness token going is reported at once (`"event": "slave_lost"`).
 //!
 //! Sync is what the slave acknowledged: with no ack for three cycles the status says "no
 //! slave" (nothing ever answered) or "lost" (a slave answered, then stopped). The command
@@ -24,14 +29,24 @@ use super::net::{self, r3};
 use super::pair::KeyArgs;
 use super::progress::{Progress, Unit};
 use super::session::session_trace;
-use crate::master_side::{MasterSide, SlaveEndpoint, UdpSlave};
+use super::transport::{Transport, TransportArgs};
+use crate::master_side::{MasterSide, RemoteSlave, SlaveEndpoint};
 
 /// Arguments of `taskman master`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The slave's address.
+    /// The slave's address (`--transport udp`).
+    #[arg(long, required_if_eq("transport", "udp"))]
+    pub connect: Option<String>,
+    /// UDP or the lab network, and the cell.
+    #[command(flatten)]
+    pub net: TransportArgs,
+    /// The operator's name, shown to the lab (`taskman lab`) with the cell.
+    #[arg(long, default_value = "operator")]
+    pub operator: String,
+    /// Take the cell over from the master commanding it (that master sees it and stops).
     #[arg(long)]
-    pub connect: String,
+    pub take_over: bool,
     /// Glove input: `synthetic[:SEED]`, a trace FILE (CSV or VirtualHand),
     /// `cyberglove:/dev/PORT[,option…]` (the `inputs` crate's driver) or `gamepad` (builds
     /// with the `gamepad` feature).
@@ -71,6 +86,10 @@ pub struct Args {
 struct Status<'a> {
     event: &'a str,
     t: f64,
+    /// Where the slave is (`udp ADDR`, `zenoh LAB/CELL`).
+    slave_at: &'a str,
+    /// The operator (`--operator`).
+    operator: &'a str,
     state: String,
     /// In sync with the slave's last ack.
     sync: bool,
@@ -173,8 +192,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let start = Instant::now();
     let mut input = open_input(&args.input, &args.script, args.rate, start)?;
     let key = args.link_key.resolve()?;
-    let addr = net::resolve(&args.connect, "--connect")?;
-    let mut remote = UdpSlave::connect(addr, key).context("--connect")?;
+    let mut remote = remote_slave(args, key)?;
+    let addr = remote.describe();
     let mut side = MasterSide::new(HandymanConfig::default())?;
     let recorder = args.record.start(
         crate::recorder::unix_now_ns().saturating_sub(start.elapsed().as_nanos() as u64),
@@ -207,12 +226,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut next_tick = start;
     let mut next_status = start + Duration::from_secs(1);
     let mut last_send = start;
-    let print = |event: &str, remote: &UdpSlave, side: &MasterSide, t: f64, input: &Input| {
+    let mut next_lab = start;
+    let mut slave_seen = false;
+    let mut slave_lost_at: Option<f64> = None;
+    let print = |event: &str, remote: &RemoteSlave, side: &MasterSide, t: f64, input: &Input| {
         let stats = remote.stats(side.master());
         let bytes = remote.bytes_sent();
         let s = Status {
             event,
             t: r3(t),
+            slave_at: &addr,
+            operator: &args.operator,
             state: side.master().state().label(),
             sync: stats.sync.is_in_sync(),
             slave: slave_word(stats.sync),
@@ -232,6 +256,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             },
             link: &stats,
         };
+        if event == "lab" {
+            if let Ok(j) = serde_json::to_vec(&s) {
+                remote.publish_status(&j);
+            }
+            return Ok(());
+        }
         if args.json_status {
             net::json_line(&s)
         } else {
@@ -373,8 +403,37 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
             next_status += Duration::from_secs(1);
         }
-        if net::wait_readable(remote.socket(), next_tick.min(next_status))? {
+        if remote.wait(next_tick.min(next_status))? {
             side.poll(secs(Instant::now()), &mut remote);
+        }
+        // The lab network: the slave's token, a take-over, the status for `taskman lab`.
+        match remote.carrier().peer_alive() {
+            Some(true) => slave_seen = true,
+            Some(false) if slave_seen && slave_lost_at.is_none() => {
+                let t = secs(Instant::now());
+                slave_lost_at = Some(t);
+                let line = serde_json::json!({"event": "slave_lost", "t": r3(t), "slave_at": addr});
+                if args.json_status {
+                    net::json_line(&line)?;
+                } else {
+                    net::text_line(&format!(
+                        "t {t:.3} s  the slave of {addr} is gone (its liveliness token was withdrawn)"
+                    ))?;
+                }
+            }
+            _ => {}
+        }
+        if let Some(by) = remote.carrier().taken_over() {
+            let t = secs(Instant::now());
+            if args.json_status {
+                net::json_line(&serde_json::json!({"event": "taken_over", "t": r3(t), "by": by}))?;
+            }
+            finish_recording(recorder.as_ref())?;
+            bail!("{addr} was taken over by operator {by}: this master stopped commanding");
+        }
+        if args.net.transport == Transport::Zenoh && now >= next_lab {
+            print("lab", &remote, &side, t, &input)?;
+            next_lab += Duration::from_millis(200);
         }
     }
     side.poll(secs(Instant::now()), &mut remote);
@@ -411,12 +470,47 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
     }
     match side.sync() {
+        SyncStatus::NoSlave if args.net.transport == Transport::Zenoh => bail!(
+            "no slave answered in {addr}: is `taskman slave --transport zenoh --lab {} --cell {}` running on the same lab network, with the same pairing key (--key) or both --insecure?",
+            args.net.lab.lab,
+            args.net.cell
+        ),
         SyncStatus::NoSlave => bail!(
-            "no slave answered at {addr}: is `taskman slave --listen {addr}` running, with the same pairing key (--key) or both --insecure?"
+            "no slave answered at {addr}: is `taskman slave --listen {}` running, with the same pairing key (--key) or both --insecure?",
+            args.connect.as_deref().unwrap_or("ADDR")
+        ),
+        _ if slave_lost_at.is_some() => bail!(
+            "the slave of {addr} went during the session (its liveliness token was withdrawn at t {:.3} s)",
+            slave_lost_at.unwrap_or_default()
         ),
         SyncStatus::Lost { cycles } => bail!(
             "the slave at {addr} stopped answering ({cycles} commands without an ack at the end)"
         ),
         _ => Ok(()),
     }
+}
+
+/// The master's end of the link: UDP to `--connect`, or the cell on the lab network.
+fn remote_slave(args: &Args, key: Option<tasklib::link::LinkKey>) -> anyhow::Result<RemoteSlave> {
+    match args.net.transport {
+        Transport::Udp => {
+            let Some(connect) = &args.connect else {
+                bail!("--transport udp needs --connect ADDR:PORT (the slave's address)");
+            };
+            let addr = net::resolve(connect, "--connect")?;
+            RemoteSlave::connect(addr, key).context("--connect")
+        }
+        Transport::Zenoh => zenoh_slave(args, key),
+    }
+}
+
+#[cfg(feature = "zenoh")]
+fn zenoh_slave(args: &Args, key: Option<tasklib::link::LinkKey>) -> anyhow::Result<RemoteSlave> {
+    let carrier = args.net.master(&args.operator, args.take_over)?;
+    Ok(RemoteSlave::over(Box::new(carrier), key))
+}
+
+#[cfg(not(feature = "zenoh"))]
+fn zenoh_slave(_args: &Args, _key: Option<tasklib::link::LinkKey>) -> anyhow::Result<RemoteSlave> {
+    Err(super::transport::no_zenoh())
 }

@@ -6,14 +6,17 @@ pub mod args;
 pub mod bench;
 pub mod bench_link;
 pub mod bench_record;
+#[cfg(feature = "zenoh")]
+mod bench_relay;
 pub mod check_urdf;
 pub mod demo;
 pub mod examples;
 pub mod experiment;
 pub mod glove_emulator;
 pub mod hand_emulator;
+pub mod lab_view;
 pub mod master;
-mod net;
+pub(crate) mod net;
 pub mod pair;
 pub mod pass_marks;
 mod progress;
@@ -23,6 +26,7 @@ pub mod scenario;
 pub mod session;
 pub mod slave;
 pub mod synth;
+pub mod transport;
 pub mod window;
 
 /// TaskMan Studio: gesture-commanded task-space telemanipulation of robot hands.
@@ -58,12 +62,15 @@ pub enum Command {
     /// Open the trainer window (what `taskman` with no arguments does).
     #[command(after_help = examples::WINDOW)]
     Window(window::Args),
-    /// The hand's side of the link: UDP commands → slave → adapter → sim or real hand.
+    /// The hand's side of the link: UDP or Zenoh commands → slave → adapter → sim or real hand.
     #[command(after_help = examples::SLAVE)]
     Slave(slave::Args),
-    /// The operator's side of the link: glove → HandyMan → master → UDP commands.
+    /// The operator's side of the link: glove → HandyMan → master → UDP or Zenoh commands.
     #[command(after_help = examples::MASTER)]
     Master(master::Args),
+    /// The cells on the lab's Zenoh network, live (builds with the `zenoh` feature).
+    #[command(after_help = examples::LAB)]
+    Lab(lab_view::Args),
     /// Make a new pairing key file for the link (mode 0600).
     Pair(pair::Args),
     /// A reference `udp-joints` receiver that simulates the hand and answers with its state.
@@ -95,6 +102,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Window(a)) => window::run(&a),
         Some(Command::Slave(a)) => slave::run(&a),
         Some(Command::Master(a)) => master::run(&a),
+        Some(Command::Lab(a)) => lab_view::run(&a),
         Some(Command::Pair(a)) => pair::run(&a),
         Some(Command::HandEmulator(a)) => hand_emulator::run(&a),
         Some(Command::GloveEmulator(a)) => glove_emulator::run(&a),

@@ -1,13 +1,14 @@
 //! `taskman slave`: the hand's side of the link as a process. Command datagrams arrive over
-//! UDP → the slave side ([`SlaveSide`]: the sans-IO slave link — freshness, authentication,
-//! fail-safe hold — and the slave TaskMan state machine) → the workcell at 100 Hz: the hand's
+//! UDP or the lab's Zenoh network (`--transport zenoh`: one cell, its status, joint state and
+//! object pose published for the lab and ROS 2) → the slave side ([`SlaveSide`]: the sans-IO
+//! slave link — freshness, authentication, fail-safe hold — and the slave TaskMan state
+//! machine) → the workcell at 100 Hz: the hand's
 //! adapter and the output end effector (the simulated hand with its object on its tray,
 //! `udp-joints`, or Dynamixel servos), behind the limits. Each intact datagram is
 //! acknowledged; while a master is known and nothing arrives, an ack goes out every 100 ms as
 //! a heartbeat.
 
 use std::collections::BTreeMap;
-use std::net::{SocketAddr, UdpSocket};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -20,15 +21,20 @@ use workcell::{CONTROL_PERIOD, Gravity, ObjectStatus, Workcell, WorkcellConfig};
 use super::args::{HandArgs, ObjectArgs, RecordArgs, finish_recording};
 use super::net::{self, r3};
 use super::pair::KeyArgs;
+use super::transport::{Transport, TransportArgs};
+use crate::carrier::{Carrier, Peer, UdpCarrier};
 use crate::slave_side::SlaveSide;
 
 /// Arguments of `taskman slave`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Address to receive commands on (`127.0.0.1:0` picks a free port; the first line
-    /// printed says which).
-    #[arg(long)]
-    pub listen: String,
+    /// printed says which), for `--transport udp`.
+    #[arg(long, required_if_eq("transport", "udp"))]
+    pub listen: Option<String>,
+    /// UDP or the lab network, and the cell.
+    #[command(flatten)]
+    pub net: TransportArgs,
     /// The hand.
     #[command(flatten)]
     pub hand: HandArgs,
@@ -106,7 +112,15 @@ struct Status<'a> {
     /// Fresh commands that waited for the rate limit, and those a newer one replaced.
     deferred: u64,
     coalesced: u64,
-    peer: Option<SocketAddr>,
+    peer: Option<String>,
+    /// The operator of the cell's master (the lab network).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    operator: Option<String>,
+    /// The slave's hand.
+    hand: &'a str,
+    /// The cell (the lab network).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cell: Option<&'a str>,
     /// Round-trip time as seen here: the slave has no clock of the master's in its 8-byte
     /// commands, so `null`; the master measures and prints it.
     rtt_ms: Option<f64>,
@@ -184,6 +198,86 @@ fn workcell(args: &Args) -> anyhow::Result<Workcell> {
 /// Control cycles a slave that fell behind runs back to back before it skips (0.1 s).
 const CATCH_UP: u32 = 10;
 
+/// The slave's status to the lab every 200 ms (5 Hz).
+const LAB_PERIOD: Duration = Duration::from_millis(200);
+
+/// The joint state and object pose to the lab every 4 control cycles (25 Hz).
+const ROS_EVERY: u64 = 4;
+
+/// Where commands arrive: a UDP socket on `--listen`, or the cell on the lab network; with
+/// what the `listening` line says.
+fn carrier(args: &Args) -> anyhow::Result<(Box<dyn Carrier>, String)> {
+    match args.net.transport {
+        Transport::Udp => {
+            let Some(listen) = &args.listen else {
+                bail!("--transport udp needs --listen ADDR:PORT");
+            };
+            let listen = net::resolve(listen, "--listen")?;
+            let c = UdpCarrier::listen(listen).with_context(|| format!("--listen {listen}"))?;
+            let local = c.local_addr()?.to_string();
+            Ok((Box::new(c), local))
+        }
+        Transport::Zenoh => zenoh_carrier(args),
+    }
+}
+
+#[cfg(feature = "zenoh")]
+fn zenoh_carrier(args: &Args) -> anyhow::Result<(Box<dyn Carrier>, String)> {
+    let c = args.net.slave()?;
+    let at = c.describe();
+    Ok((Box::new(c), at))
+}
+
+#[cfg(not(feature = "zenoh"))]
+fn zenoh_carrier(_args: &Args) -> anyhow::Result<(Box<dyn Carrier>, String)> {
+    Err(super::transport::no_zenoh())
+}
+
+/// The hand's joint state and the object's pose, as CDR ROS 2 messages, to the lab (frame:
+/// the hand's name; stamps in unix time).
+#[cfg(feature = "zenoh")]
+fn publish_ros(carrier: &dyn Carrier, cell: &Workcell, frame: &str) {
+    use lab::cdr::{Stamp, joint_state, pose_stamped};
+    let Ok(joints) = cell.measured_joints() else {
+        return;
+    };
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64());
+    let stamp = Stamp::from_secs(now);
+    let names: Vec<&str> = cell.joint_info().iter().map(|j| j.name.as_str()).collect();
+    let f = |g: fn(&tasklib::effector::JointState) -> f32| -> Vec<f64> {
+        joints.iter().map(|j| f64::from(g(j))).collect()
+    };
+    let js = joint_state(
+        stamp,
+        frame,
+        &names,
+        &f(|j| j.position),
+        &f(|j| j.velocity),
+        &f(|j| j.effort),
+    );
+    let pose = cell.object_pose().map(|p| {
+        let (t, q) = (p.translation, p.rotation);
+        pose_stamped(
+            stamp,
+            frame,
+            [f64::from(t.x), f64::from(t.y), f64::from(t.z)],
+            [
+                f64::from(q.x),
+                f64::from(q.y),
+                f64::from(q.z),
+                f64::from(q.w),
+            ],
+        )
+    });
+    carrier.publish_ros(&js, pose.as_deref());
+}
+
+/// Without the lab network, nothing to publish.
+#[cfg(not(feature = "zenoh"))]
+fn publish_ros(_carrier: &dyn Carrier, _cell: &Workcell, _frame: &str) {}
+
 /// Runs the subcommand.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let link_config = SlaveLinkConfig {
@@ -198,13 +292,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let keyed = key.is_some();
     let cell = workcell(args)?;
     let output_kind = args.output.split(':').next().unwrap_or("sim").to_string();
-    let listen = net::resolve(&args.listen, "--listen")?;
-    let socket = UdpSocket::bind(listen).with_context(|| format!("--listen {listen}"))?;
-    let local = socket.local_addr()?;
+    let mut carrier = carrier(args)?;
+    let cell_name = (args.net.transport == Transport::Zenoh).then_some(args.net.cell.as_str());
     net::json_line(&serde_json::json!({
-        "event": "listening", "addr": local.to_string(), "keyed": keyed,
-        "hand": args.hand.hand, "output": args.output,
+        "event": "listening", "addr": carrier.1, "keyed": keyed,
+        "hand": args.hand.hand, "output": args.output, "cell": cell_name,
     }))?;
+    let carrier = &mut carrier.0;
     let mut side = SlaveSide::new(cell, SlaveLinkConfig { key, ..link_config });
     let start = Instant::now();
     let mut meta = vec![
@@ -220,13 +314,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let period = Duration::from_secs_f64(CONTROL_PERIOD);
     let mut next_tick = start + period;
     let mut next_status = start + Duration::from_secs(1);
-    let mut peer: Option<SocketAddr> = None;
+    let mut peer: Option<Peer> = None;
+    let mut next_lab = start;
+    let lab = carrier.is_lab();
+    let mut lab_cycles = 0u64;
     let mut last_ack = start;
     let (mut acks_sent, mut overruns, mut ignored) = (0u64, 0u64, 0u64);
     let mut buf = [0u8; 2048];
     let status = |event: &str,
                   side: &SlaveSide,
-                  extra: (Option<SocketAddr>, u64, u64, u64),
+                  extra: (Option<&Peer>, u64, u64, u64, Option<String>),
                   states: Option<&[String]>,
                   now: Instant| {
         let link = side.link();
@@ -259,7 +356,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             sessions: c.sessions,
             deferred: c.deferred,
             coalesced: c.coalesced,
-            peer: extra.0,
+            peer: extra.0.map(ToString::to_string),
+            operator: extra.4,
+            hand: &args.hand.hand,
+            cell: cell_name,
             rtt_ms: None,
             last_heard_ms: link.last_heard().map(|t| r3((secs(now) - t) * 1e3)),
             acks_sent: extra.1,
@@ -276,8 +376,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             object: cell.object(),
             states,
         };
+        if event == "lab" {
+            return serde_json::to_vec(&s).map_err(anyhow::Error::from);
+        }
         if args.json_status {
-            net::json_line(&s)
+            net::json_line(&s).map(|()| Vec::new())
         } else {
             net::text_line(&format!(
                 "t {:.1} s  state {}  received {} applied {} rejected {}  fail-safe hold {}  peer {}  phase {}  output {}",
@@ -295,7 +398,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                         .join(", ")
                 },
                 if s.hold { "on" } else { "off" },
-                s.peer.map_or_else(|| "-".into(), |p| p.to_string()),
+                s.peer.as_deref().unwrap_or("-"),
                 s.phase.as_deref().unwrap_or("-"),
                 if s.output_health.connected {
                     "ok"
@@ -303,6 +406,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     "LOST"
                 },
             ))
+            .map(|()| Vec::new())
         }
     };
     loop {
@@ -323,12 +427,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if now >= next_tick {
             // An adapter error is kept by the workcell (and shown in the status).
             let _ = side.control(if output_ok { t } else { f64::NAN });
-            if let Some(p) = peer
+            lab_cycles += 1;
+            if lab && lab_cycles.is_multiple_of(ROS_EVERY) {
+                publish_ros(carrier.as_ref(), side.cell(), &args.hand.hand);
+            }
+            if let Some(p) = &peer
                 && now.duration_since(last_ack) >= Duration::from_millis(100)
                 && let Some(ack) = side.ack(t)
             {
                 // Heartbeat: the master sees the hold even when its commands are lost.
-                if socket.send_to(&ack, p).is_ok() {
+                if carrier.send(&ack, Some(p)).is_ok() {
                     acks_sent += 1;
                 }
                 last_ack = now;
@@ -346,14 +454,27 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             continue;
         }
         if now >= next_status {
+            let op = carrier.operator();
             status(
                 "status",
                 &side,
-                (peer, acks_sent, overruns, ignored),
+                (peer.as_ref(), acks_sent, overruns, ignored, op),
                 None,
                 now,
             )?;
             next_status += Duration::from_secs(1);
+        }
+        if lab && now >= next_lab {
+            let op = carrier.operator();
+            let json = status(
+                "lab",
+                &side,
+                (peer.as_ref(), acks_sent, overruns, ignored, op),
+                None,
+                now,
+            )?;
+            carrier.publish_status(&json);
+            next_lab += LAB_PERIOD;
         }
         // The link's own deadline (the fail-safe hold, a command waiting for its turn) is kept
         // to the microsecond, not to the next control tick.
@@ -367,18 +488,23 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             let held = side.link().hold();
             if side.poll(t)
                 && !held
-                && let (Some(p), Some(ack)) = (peer, side.ack(t))
+                && let (Some(p), Some(ack)) = (&peer, side.ack(t))
             {
                 // The hold engaged: tell the master at once.
-                if socket.send_to(&ack, p).is_ok() {
+                if carrier.send(&ack, Some(p)).is_ok() {
                     acks_sent += 1;
                 }
                 last_ack = Instant::now();
             }
             continue;
         }
-        let wake = link_due.map_or(next_tick, |d| d.min(next_tick));
-        match net::recv_until(&socket, &mut buf, wake.min(next_status)) {
+        let mut wake = link_due
+            .map_or(next_tick, |d| d.min(next_tick))
+            .min(next_status);
+        if lab {
+            wake = wake.min(next_lab);
+        }
+        match carrier.recv(&mut buf, Some(wake)) {
             Ok(Some(_)) if !output_ok => {
                 // Not even taken in (the master learns of the hold from the heartbeat).
                 ignored += 1;
@@ -389,10 +515,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 // Only a fresh command of the running session names the master: a replayed
                 // or forged datagram never redirects the heartbeats.
                 if receipt.fresh() {
-                    peer = Some(from);
+                    peer = Some(from.clone());
                 }
                 if let Some(reply) = receipt.reply {
-                    if socket.send_to(&reply, from).is_ok() {
+                    if carrier.send(&reply, Some(&from)).is_ok() {
                         acks_sent += 1;
                     }
                     last_ack = Instant::now();
@@ -403,10 +529,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             Err(_) => {}
         }
     }
+    let op = carrier.operator();
     status(
         "exit",
         &side,
-        (peer, acks_sent, overruns, ignored),
+        (peer.as_ref(), acks_sent, overruns, ignored, op),
         Some(side.states()),
         Instant::now(),
     )?;

@@ -7,7 +7,8 @@
 //! - [`endpoint`]: the [`SlaveEndpoint`] trait — where commands go;
 //! - [`in_process`]: [`InProcess`], a slave in this process (link datagrams really encoded
 //!   and decoded, the workcell beside it, simulated time);
-//! - [`udp`]: [`UdpSlave`], a slave process over UDP (`taskman slave`);
+//! - [`udp`]: [`RemoteSlave`] (alias [`UdpSlave`]), a slave process over UDP or the lab's
+//!   Zenoh network (`taskman slave`), through a [`crate::carrier::Carrier`];
 //! - [`control`]: switching what the slave behind an endpoint executes
 //!   ([`MasterSide::request_control`], [`SlaveControl`]).
 
@@ -21,4 +22,4 @@ pub use control::SlaveControl;
 pub use endpoint::SlaveEndpoint;
 pub use in_process::InProcess;
 pub use side::{MasterCycle, MasterSide};
-pub use udp::UdpSlave;
+pub use udp::{RemoteSlave, UdpSlave};

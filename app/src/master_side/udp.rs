@@ -1,11 +1,15 @@
-//! A slave process over UDP (`docs/protocol.md`): the master's end of the link as a small
-//! non-blocking endpoint that a loop calls once per cycle — `taskman master`, or the trainer
-//! driving `taskman slave` beside a real hand while its own simulation mirrors the commands.
+//! A slave process behind a carrier (`docs/protocol.md`): the master's end of the link as a
+//! small non-blocking endpoint that a loop calls once per cycle — `taskman master`, or the
+//! trainer driving `taskman slave` beside a real hand while its own simulation mirrors the
+//! commands. The datagrams travel over UDP ([`RemoteSlave::connect`]) or any other
+//! [`Carrier`] ([`RemoteSlave::over`]: the lab's Zenoh network); the bytes are the same.
 //!
-//! [`UdpSlave::send`] wraps the cycle's command in a datagram and sends it; [`UdpSlave::acks`]
-//! takes in whatever acks arrived. Nothing blocks; times are the caller's clock in seconds.
+//! [`RemoteSlave::send`] wraps the cycle's command in a datagram and sends it;
+//! [`RemoteSlave::acks`] takes in whatever acks arrived. Nothing blocks; times are the
+//! caller's clock in seconds.
 
-use std::net::{SocketAddr, UdpSocket};
+use std::net::SocketAddr;
+use std::time::Instant;
 
 use tasklib::link::{
     AckDatagram, LinkKey, MasterEvent, MasterLink, MasterLinkConfig, MasterLinkStats,
@@ -14,62 +18,51 @@ use tasklib::master::Master;
 use tasklib::wire::TaskCommand;
 
 use super::SlaveEndpoint;
+use crate::carrier::{Carrier, UdpCarrier};
 use crate::error::{Error, Result};
 use crate::recorder::Recorder;
 
 /// The master's end of the link to one remote slave.
 #[derive(Debug)]
-pub struct UdpSlave {
-    socket: UdpSocket,
+pub struct RemoteSlave {
+    carrier: Box<dyn Carrier>,
     link: MasterLink,
-    remote: SocketAddr,
     bytes_sent: u64,
     send_errors: u64,
     buf: Vec<u8>,
     recorder: Option<Recorder>,
 }
 
-fn io(remote: SocketAddr, what: &str, e: &std::io::Error) -> Error {
-    Error::Invalid(format!("link to {remote}: {what}: {e}"))
-}
+/// The master's end over UDP (the name before the carrier was generalised).
+pub type UdpSlave = RemoteSlave;
 
-impl UdpSlave {
-    /// A non-blocking socket aimed at `remote`; `key` pairs the link (`None`: `--insecure`).
+impl RemoteSlave {
+    /// A non-blocking UDP socket aimed at `remote`; `key` pairs the link (`None`:
+    /// `--insecure`).
     pub fn connect(remote: SocketAddr, key: Option<LinkKey>) -> Result<Self> {
-        let local: SocketAddr = if remote.is_ipv4() {
-            ([0, 0, 0, 0], 0).into()
-        } else {
-            (std::net::Ipv6Addr::UNSPECIFIED, 0).into()
-        };
-        let socket = UdpSocket::bind(local).map_err(|e| io(remote, "binding", &e))?;
-        socket
-            .connect(remote)
-            .map_err(|e| io(remote, "connecting", &e))?;
-        socket
-            .set_nonblocking(true)
-            .map_err(|e| io(remote, "configuring", &e))?;
-        Ok(Self {
-            socket,
+        let carrier = UdpCarrier::connect(remote)
+            .map_err(|e| Error::Invalid(format!("link to {remote}: {e}")))?;
+        Ok(Self::over(Box::new(carrier), key))
+    }
+
+    /// The link over `carrier`; `key` pairs it (`None`: `--insecure`).
+    pub fn over(carrier: Box<dyn Carrier>, key: Option<LinkKey>) -> Self {
+        Self {
+            carrier,
             link: MasterLink::new(MasterLinkConfig {
                 key,
                 ..MasterLinkConfig::default()
             }),
-            remote,
             bytes_sent: 0,
             send_errors: 0,
             buf: vec![0; 2048],
             recorder: None,
-        })
+        }
     }
 
     /// Records every datagram sent and received from now on into `recorder`.
     pub fn set_recorder(&mut self, recorder: Option<Recorder>) {
         self.recorder = recorder;
-    }
-
-    /// The slave's address.
-    pub const fn remote(&self) -> SocketAddr {
-        self.remote
     }
 
     /// The sequence number the next command gets.
@@ -82,14 +75,24 @@ impl UdpSlave {
         self.link.in_session()
     }
 
-    /// Sends that failed (the slave not listening yet, no route).
+    /// Sends that failed (the slave not listening yet, no route, the cell taken over).
     pub const fn send_errors(&self) -> u64 {
         self.send_errors
     }
 
-    /// The socket, to wait on it (`poll(2)`) between cycles.
-    pub const fn socket(&self) -> &UdpSocket {
-        &self.socket
+    /// Waits until a datagram from the slave is there or `deadline` passed (no spinning).
+    pub fn wait(&mut self, deadline: Instant) -> std::io::Result<bool> {
+        self.carrier.wait(deadline)
+    }
+
+    /// Publishes the master's JSON status to the lab (nothing over UDP).
+    pub fn publish_status(&self, json: &[u8]) {
+        self.carrier.publish_status(json);
+    }
+
+    /// The carrier (whether the slave is there, a take-over).
+    pub fn carrier(&mut self) -> &mut dyn Carrier {
+        self.carrier.as_mut()
     }
 }
 
@@ -103,10 +106,10 @@ pub(super) const fn session_ack(state: tasklib::state::SlaveState, hold: bool) -
     }
 }
 
-impl UdpSlave {
+impl RemoteSlave {
     /// Sends one datagram; returns the bytes sent (0: failed, counted).
     fn transmit(&mut self, d: &[u8]) -> usize {
-        match self.socket.send(d) {
+        match self.carrier.send(d, None) {
             Ok(n) => {
                 self.bytes_sent += n as u64;
                 n
@@ -119,7 +122,7 @@ impl UdpSlave {
     }
 }
 
-impl SlaveEndpoint for UdpSlave {
+impl SlaveEndpoint for RemoteSlave {
     fn send_joint(&mut self, angles: &[f32; tasklib::link::JOINT_ANGLES], now: f64) -> usize {
         let out = self.link.joint(angles, now);
         if let Some(r) = &self.recorder {
@@ -149,11 +152,11 @@ impl SlaveEndpoint for UdpSlave {
     }
 
     fn acks(&mut self, now: f64, out: &mut Vec<AckDatagram>) {
-        loop {
-            let n = match self.socket.recv(&mut self.buf) {
-                Ok(n) => n,
-                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+        // A bound on the datagrams taken per call, so a flood cannot keep the loop here.
+        for _ in 0..1024 {
+            let n = match self.carrier.recv(&mut self.buf, None) {
+                Ok(Some((n, _))) => n,
+                Ok(None) => break,
                 // An ICMP error from an earlier send (nobody listening): nothing arrived.
                 Err(_) => continue,
             };
@@ -179,13 +182,14 @@ impl SlaveEndpoint for UdpSlave {
     }
 
     fn describe(&self) -> String {
-        format!("udp {}", self.remote)
+        self.carrier.describe()
     }
 }
 
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
+    use std::net::UdpSocket;
     use std::time::Duration;
 
     use tasklib::gesture::{FingerMode, Formation, Gesture};
@@ -202,13 +206,13 @@ mod tests {
             .unwrap();
         let mut slave = SlaveLink::new(SlaveLinkConfig::default());
         let mut remote = UdpSlave::connect(slave_socket.local_addr().unwrap(), None).unwrap();
-        let wait = |remote: &UdpSlave| {
+        let wait = |remote: &mut UdpSlave| {
             // The reply is on loopback: wait for it with the socket's own readiness.
-            let mut fds = [rustix::event::PollFd::new(
-                remote.socket(),
-                rustix::event::PollFlags::IN,
-            )];
-            rustix::event::poll(&mut fds, None).unwrap();
+            assert!(
+                remote
+                    .wait(std::time::Instant::now() + Duration::from_secs(5))
+                    .unwrap()
+            );
         };
         let mut master = Master::new();
         master.apply(Gesture::Formation(Formation::Three)).unwrap();
@@ -221,7 +225,7 @@ mod tests {
         let (n, from) = slave_socket.recv_from(&mut buf).unwrap();
         let r = slave.receive(&buf[..n], 0.0);
         slave_socket.send_to(&r.reply.unwrap(), from).unwrap();
-        wait(&remote);
+        wait(&mut remote);
         let mut acks = Vec::new();
         remote.acks(0.001, &mut acks);
         assert_eq!(acks.len(), 1, "the challenge tells the slave's state");
@@ -234,7 +238,7 @@ mod tests {
             let r = slave.receive(&buf[..n], t);
             assert!(r.fresh());
             slave_socket.send_to(&r.reply.unwrap(), from).unwrap();
-            wait(&remote);
+            wait(&mut remote);
             let mut acks = Vec::new();
             remote.acks(t + 0.001, &mut acks);
             assert_eq!(acks.len(), 1);

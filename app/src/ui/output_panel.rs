@@ -5,6 +5,7 @@
 
 use workcell::Control;
 
+use crate::master_side::SlaveEndpoint as _;
 use crate::trainer::Trainer;
 
 use super::commands::UiCommand;
@@ -79,7 +80,7 @@ pub fn show(ui: &mut egui::Ui, tr: &Trainer, st: &mut OutputUi, out: &mut Vec<Ui
             let s = tr.link_stats();
             ui.label(format!(
                 "Output: remote slave {} (the local hand mirrors it)",
-                r.remote()
+                r.describe()
             ));
             let ms = |v: Option<f64>| v.map_or("–".into(), |v| format!("{:.2} ms", v * 1e3));
             ui.monospace(format!(
