@@ -89,15 +89,14 @@ fn a_second_master_is_refused_unless_it_takes_over() {
     // The token of a reaches b through the router: wait until b's question sees it.
     let mut refused = None;
     until("the refusal", || {
-        match MasterCarrier::open(&b_lab, "c1", "bob", false, ASK) {
-            Err(e) => refused = Some(e),
-            Ok(_) => {}
+        if let Err(e) = MasterCarrier::open(&b_lab, "c1", "bob", false, ASK) {
+            refused = Some(e);
         }
         refused.is_some()
     });
     match refused.unwrap() {
         Error::CellHasMaster { cell, operator } => {
-            assert_eq!((cell.as_str(), operator.as_str()), ("c1", "ann"))
+            assert_eq!((cell.as_str(), operator.as_str()), ("c1", "ann"));
         }
         e => panic!("{e}"),
     }

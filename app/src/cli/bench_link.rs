@@ -141,11 +141,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 
 type Counter = std::sync::Arc<std::sync::atomic::AtomicU64>;
 
+/// The master's carrier, the slave's, and the relay's byte count.
+type Carriers = (Box<dyn Carrier>, Box<dyn Carrier>, Option<Counter>);
+
 /// The master's and the slave's carriers of transport `t`, and the relay's byte count.
-fn carriers(
-    t: &str,
-    relay: bool,
-) -> anyhow::Result<(Box<dyn Carrier>, Box<dyn Carrier>, Option<Counter>)> {
+fn carriers(t: &str, relay: bool) -> anyhow::Result<Carriers> {
     if t == "udp" {
         let slave = UdpCarrier::listen(([127, 0, 0, 1], 0).into())?;
         let master = UdpCarrier::connect(slave.local_addr()?)?;
@@ -155,16 +155,12 @@ fn carriers(
 }
 
 #[cfg(not(feature = "zenoh"))]
-fn zenoh_carriers(
-    _relay: bool,
-) -> anyhow::Result<(Box<dyn Carrier>, Box<dyn Carrier>, Option<Counter>)> {
+fn zenoh_carriers(_relay: bool) -> anyhow::Result<Carriers> {
     Err(super::transport::no_zenoh())
 }
 
 #[cfg(feature = "zenoh")]
-fn zenoh_carriers(
-    relay: bool,
-) -> anyhow::Result<(Box<dyn Carrier>, Box<dyn Carrier>, Option<Counter>)> {
+fn zenoh_carriers(relay: bool) -> anyhow::Result<Carriers> {
     use crate::carrier::zenoh::{ZenohMaster, ZenohSlave};
     let port = free_port()?;
     let listen = format!("tcp/127.0.0.1:{port}");
