@@ -1,3 +1,4 @@
+#![cfg_attr(not(feature = "zenoh"), allow(missing_docs))]
 #![cfg(feature = "zenoh")]
 #![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a panic is a failure report
 //! `taskman master` and `taskman slave` on the lab's Zenoh network, loopback only
