@@ -224,5 +224,9 @@ fn a_session_survives_a_faulty_network() {
         peak("peak_positive", 4),
     ];
     let n = moved.iter().filter(|&&m| m > 2.0).count();
-    assert!(n >= 4, "{n} of 6 DoF moved over 2 mm or deg: {}", exit["object"]);
+    assert!(
+        n >= 4,
+        "{n} of 6 DoF moved over 2 mm or deg: {}",
+        exit["object"]
+    );
 }
