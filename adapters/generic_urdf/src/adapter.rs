@@ -421,11 +421,10 @@ fn locked_joints<'a>(model: &'a HandModel, fingers: &[&crate::FingerAnalysis]) -
         .iter()
         .filter(|j| j.locked)
         .filter(|j| {
-            model.links.get(j.child).is_some_and(|child| {
-                fingers
-                    .iter()
-                    .any(|f| f.links.iter().any(|l| *l == child.name))
-            })
+            model
+                .links
+                .get(j.child)
+                .is_some_and(|child| fingers.iter().any(|f| f.links.contains(&child.name)))
         })
         .map(|j| j.name.as_str())
         .collect()
