@@ -42,6 +42,9 @@ pub struct CellView {
 
 type Queue = Subscriber<RingChannelHandler<Sample>>;
 
+/// How long opening a watch waits for the tokens already declared.
+const TOKEN_QUERY: std::time::Duration = std::time::Duration::from_millis(500);
+
 /// Watches every cell of a lab.
 #[derive(Debug)]
 pub struct LabWatch {
@@ -70,20 +73,41 @@ impl LabWatch {
             .session
             .liveliness()
             .declare_subscriber(token_key.clone())
-            .history(true)
+            // Not `history(true)`: through a router, a subscriber with history never heard a
+            // client slave's token go (the tokens already there come from the query below).
+            .history(false)
             .with(RingChannel::new(QUEUE))
             .wait()
             .map_err(|e| Error::Declare {
                 what: "liveliness subscriber",
-                key: token_key,
+                key: token_key.clone(),
                 reason: e.to_string(),
             })?;
-        Ok(Self {
+        let mut watch = Self {
             lab: lab.lab.clone(),
             status,
             tokens,
             cells: BTreeMap::new(),
-        })
+        };
+        // The tokens declared before this watch: one liveliness query (the subscriber above
+        // reports what changes from now on).
+        let replies = lab
+            .session
+            .liveliness()
+            .get(token_key.clone())
+            .timeout(TOKEN_QUERY)
+            .wait()
+            .map_err(|e| Error::Query {
+                key: token_key,
+                reason: e.to_string(),
+            })?;
+        let mut changed = Vec::new();
+        while let Ok(reply) = replies.recv() {
+            if let Ok(sample) = reply.result() {
+                watch.token_sample(sample, &mut changed);
+            }
+        }
+        Ok(watch)
     }
 
     /// Takes in what arrived (waiting until `deadline` for the first, if given); returns the

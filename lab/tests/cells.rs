@@ -138,13 +138,9 @@ fn the_lab_watch_sees_cells_and_their_status() {
     drop(router);
 }
 
-/// Known defect (found by CI, 2026-12-21): through a router, the lab's view never sees a
-/// client slave's liveliness token go when the slave closes its session (5 of 5 runs time out
-/// after 5 s), so `taskman lab` would show a departed slave as alive. In peer mode the token
-/// goes at once (the first test), and a master bound to the cell sees its slave go through a
-/// router (`app/tests/lab_zenoh.rs`). Run with `--ignored` to see it fail.
+/// Through a router, the lab's view sees a client slave go when it closes its session (a
+/// liveliness subscriber with `history(true)` never did: CI, 2026-12-21, 5 of 5 runs).
 #[test]
-#[ignore = "known defect: the lab view through a router misses a client slave's token withdrawal"]
 fn the_lab_watch_through_a_router_sees_a_slave_go() {
     let port = free_port();
     let router = listening("t4", port, Mode::Router);
