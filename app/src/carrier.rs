@@ -211,8 +211,11 @@ pub mod zenoh {
                 Some(p) => Some(p),
                 None => self.carrier.recv(deadline),
             };
-            let cell = self.carrier.keys().cell.clone();
-            Ok(got.map(|b| (copy(&b, buf), Peer::Cell(cell))))
+            // The cell's name only for a datagram that came (this is polled every cycle).
+            Ok(got.map(|b| {
+                let cell = self.carrier.keys().cell.clone();
+                (copy(&b, buf), Peer::Cell(cell))
+            }))
         }
 
         fn wait(&mut self, deadline: Instant) -> io::Result<bool> {
@@ -283,11 +286,11 @@ pub mod zenoh {
             buf: &mut [u8],
             deadline: Option<Instant>,
         ) -> io::Result<Option<(usize, Peer)>> {
-            let cell = self.carrier.keys().cell.clone();
-            Ok(self
-                .carrier
-                .recv(deadline)
-                .map(|b| (copy(&b, buf), Peer::Cell(cell))))
+            // The cell's name only for a datagram that came (this is polled every cycle).
+            Ok(self.carrier.recv(deadline).map(|b| {
+                let cell = self.carrier.keys().cell.clone();
+                (copy(&b, buf), Peer::Cell(cell))
+            }))
         }
 
         fn wait(&mut self, _deadline: Instant) -> io::Result<bool> {
