@@ -124,17 +124,15 @@ impl GenericUrdf {
     /// the object lagged the command or turned aside (`check-urdf --verify`, strokes
     /// verified: the right Allegro 13, at 20 16; the left 14 both). A stiffer hold squeezes
     /// fewer radians under the same cap: at 40 (0.015 rad) the DLR/HIT Hand II model's
-    /// fingers, touching by lag, ended short of its box and let it fall.
+    /// fingers, touching by lag, ended short of its box and let it fall. The grasp runs closed
+    /// loop on the object where it is measured, with [`generic_feedback`]'s thresholds.
     pub fn default_config() -> GraspConfig {
         GraspConfig {
             hold_stiffness: 20.0,
             hold_squeeze: 0.06,
             max_grip_torque: 0.6,
             damping: 0.05,
-            feedback: Feedback {
-                rate: 0.0,
-                ..Feedback::default()
-            },
+            feedback: generic_feedback(),
             ..GraspConfig::default()
         }
     }
@@ -580,3 +578,22 @@ mod site;
 
 #[cfg(test)]
 mod tests;
+
+/// The object feedback of [`GenericUrdf::default_config`]: [`Feedback::default`] (3 mm / 4°
+/// of correction at most) corrected at 6 per second, and an object counted as not following
+/// only when it is 2 mm or 2° off its target for 0.3 s. A URDF hand's softer servo lets the
+/// object trail the fingertips by more than the built-in hand's 0.5 mm / 0.5° during a stroke:
+/// at those thresholds the feedback held strokes back until they were cut short as the
+/// workspace's edge. Measured with `check-urdf --verify` on the 17 corpus URDFs (tasks
+/// verified of 138 declared): open loop 104, [`Feedback::default`] 108, these 134; a session of
+/// every DoF out and back, twice with a re-grasp (Allegro right and left in 2- and 3-finger
+/// mode, D'Claw in 3): open loop 87 of 132 steps, these 129.
+pub fn generic_feedback() -> Feedback {
+    Feedback {
+        rate: 6.0,
+        follow_shift: 0.002,
+        follow_turn: 2f32.to_radians(),
+        accept_after: 0.3,
+        ..Feedback::default()
+    }
+}

@@ -6,7 +6,8 @@
 //! builds its own, so it checks that the two agree (same scene, same judgement, deterministic
 //! on every core), not that the task works more widely. That harder measure — how many kept
 //! manipulations still pass a third round out and back, one more than the verification runs —
-//! is printed with the hand × task-family table, not asserted (the right Allegro: 12 of 13).
+//! is printed with the hand × task-family table, not asserted (all of them: the right Allegro
+//! 22 of 22, the left 21 of 21, the D'Claw 12 of 12).
 //!
 //! Unset, the test says so and passes (the corpus is third-party data, never copied here).
 
