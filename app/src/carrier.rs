@@ -7,6 +7,48 @@ use std::io;
 use std::net::{SocketAddr, UdpSocket};
 use std::time::Instant;
 
+/// Why `--transport zenoh`, `taskman lab` or the window's Zenoh choice cannot work in this
+/// build (one sentence for the CLI and the window).
+pub const NO_ZENOH: &str = "this taskman was built without the `zenoh` feature, so it has no \
+    lab network: build it with `cargo build --release -p taskman --features zenoh` (or use \
+    --transport udp)";
+
+/// A cell of the lab network for a master to command, as the window's panels name it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CellTarget {
+    /// The lab's name.
+    pub lab: String,
+    /// Zenoh endpoints to connect to (`tcp/HOST:PORT`); none: only what the config finds.
+    pub connect: Vec<String>,
+    /// The cell.
+    pub cell: String,
+    /// The operator the cell's master token names.
+    pub operator: String,
+    /// Whether to take the cell over from a master that commands it now.
+    pub take_over: bool,
+}
+
+impl CellTarget {
+    /// The master's end of the cell, on `session` (the window's lab session, when it has one
+    /// for this lab and these endpoints) or on a session of its own (peer mode, the endpoints
+    /// given): refused if the cell has a master already and this target does not take over.
+    #[cfg(feature = "zenoh")]
+    pub fn open(&self, session: Option<&lab::Lab>) -> Result<zenoh::ZenohMaster, lab::Error> {
+        let own;
+        let lab = match session {
+            Some(l) => l,
+            None => {
+                own = lab::Lab::open(&lab::LabConfig {
+                    connect: self.connect.clone(),
+                    ..lab::LabConfig::new(&self.lab)
+                })?;
+                &own
+            }
+        };
+        zenoh::ZenohMaster::open(lab, &self.cell, &self.operator, self.take_over)
+    }
+}
+
 /// Where a datagram came from, to answer it there.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Peer {
@@ -157,7 +199,10 @@ impl Carrier for UdpCarrier {
 #[cfg(feature = "zenoh")]
 pub mod zenoh {
     use super::{Carrier, Peer, io};
-    use std::time::Instant;
+    use std::time::{Duration, Instant};
+
+    /// How long a master asks the lab whether its cell has a master already.
+    pub const ASK: Duration = Duration::from_millis(500);
 
     fn lab_err(e: &lab::Error) -> io::Error {
         match e {
@@ -188,6 +233,17 @@ pub mod zenoh {
                 carrier,
                 pending: None,
             }
+        }
+
+        /// Binds a master of `operator` to `cell` on `lab` (asking for [`ASK`] who commands
+        /// it): refused while it has a master, unless `take_over`.
+        pub fn open(
+            lab: &lab::Lab,
+            cell: &str,
+            operator: &str,
+            take_over: bool,
+        ) -> lab::Result<Self> {
+            lab::MasterCarrier::open(lab, cell, operator, take_over, ASK).map(Self::new)
         }
 
         /// The cell's carrier (its status, its keys).

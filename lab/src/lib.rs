@@ -112,6 +112,15 @@ pub enum Error {
         /// The operator who took over.
         operator: String,
     },
+    /// A CDR message that ended early or holds what its type cannot (a lab observer reading
+    /// a cell's joint state).
+    #[error("the CDR message is malformed at byte {at}, reading {what}")]
+    Cdr {
+        /// What was being read.
+        what: &'static str,
+        /// The byte offset.
+        at: usize,
+    },
     /// A liveliness query failed.
     #[error("asking who is alive on `{key}`: {reason}")]
     Query {

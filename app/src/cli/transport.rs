@@ -66,13 +66,10 @@ pub struct TransportArgs {
     pub lab: LabArgs,
 }
 
-/// The error for `--transport zenoh` in a build without it.
-#[cfg(not(feature = "zenoh"))]
+/// The error for `--transport zenoh` (and `taskman lab`) in a build without it
+/// ([`crate::carrier::NO_ZENOH`]); what `main` prints after `error: `.
 pub fn no_zenoh() -> anyhow::Error {
-    anyhow::anyhow!(
-        "this taskman was built without the `zenoh` feature, so it has no lab network: build \
-         it with `cargo build --release -p taskman --features zenoh` (or use --transport udp)"
-    )
+    anyhow::anyhow!(crate::carrier::NO_ZENOH)
 }
 
 #[cfg(feature = "zenoh")]
@@ -100,7 +97,7 @@ impl LabArgs {
 
 /// How long a master asks the lab whether its cell has a master already.
 #[cfg(feature = "zenoh")]
-pub const ASK: std::time::Duration = std::time::Duration::from_millis(500);
+pub use crate::carrier::zenoh::ASK;
 
 #[cfg(feature = "zenoh")]
 impl TransportArgs {
@@ -111,9 +108,8 @@ impl TransportArgs {
         take_over: bool,
     ) -> anyhow::Result<crate::carrier::zenoh::ZenohMaster> {
         let lab = self.lab.open()?;
-        let c = lab::MasterCarrier::open(&lab, &self.cell, operator, take_over, ASK)
-            .with_context(|| format!("--cell {}", self.cell))?;
-        Ok(crate::carrier::zenoh::ZenohMaster::new(c))
+        crate::carrier::zenoh::ZenohMaster::open(&lab, &self.cell, operator, take_over)
+            .with_context(|| format!("--cell {}", self.cell))
     }
 
     /// The slave's end of the cell.
@@ -122,5 +118,24 @@ impl TransportArgs {
         let c = lab::SlaveCarrier::open(&lab, &self.cell)
             .with_context(|| format!("--cell {}", self.cell))?;
         Ok(crate::carrier::zenoh::ZenohSlave::new(c))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// What `taskman master --transport zenoh` (and `slave`, `lab`) says in a build without
+    /// the feature: `main` prints it as `error: …` and exits with status 1. Tested here, on
+    /// the function both the feature-less CLI paths and the window call, since the
+    /// workspace's test build has the feature on.
+    #[test]
+    fn the_feature_less_error_is_a_sentence_that_says_how_to_build_it() {
+        let e = super::no_zenoh().to_string();
+        assert!(
+            e.starts_with("this taskman was built without the `zenoh` feature"),
+            "{e}"
+        );
+        assert!(e.contains("--features zenoh"), "{e}");
+        assert!(e.contains("--transport udp"), "{e}");
+        assert!(!e.contains('{') && !e.contains('\n'), "one sentence: {e}");
     }
 }

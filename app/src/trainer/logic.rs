@@ -398,6 +398,19 @@ impl Trainer {
         Ok(())
     }
 
+    /// [`Self::set_remote`] for the slave behind `carrier` (a cell of the lab network, or
+    /// UDP): the same link, keyed the same, the same control asked.
+    pub fn set_remote_over(&mut self, carrier: Box<dyn crate::carrier::Carrier>) -> Result<()> {
+        self.output.set_remote_over(carrier)?;
+        self.master.request_control(self.master.control());
+        Ok(())
+    }
+
+    /// The remote slave's link, mutably (its carrier: a take-over, the slave's liveliness).
+    pub fn remote_mut(&mut self) -> Option<&mut UdpSlave> {
+        self.output.remote_mut()
+    }
+
     /// The pairing key for remote slaves connected from now on (`None`: `--insecure`);
     /// without it, the default key file (see `taskman pair`).
     pub fn set_link_key(&mut self, key: Option<tasklib::link::LinkKey>) {

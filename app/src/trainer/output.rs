@@ -1,13 +1,15 @@
 //! Where the trainer's commands go: the local slave and its simulated hand (always), and
-//! optionally a remote slave over UDP (`taskman slave` beside a real hand) — then the remote
-//! one acknowledges and the local hand mirrors the same commands.
+//! optionally a remote slave over UDP or a cell of the lab's Zenoh network (`taskman slave`
+//! beside a real hand) — then the remote one acknowledges and the local hand mirrors the same
+//! commands.
 
 use std::net::SocketAddr;
 
 use tasklib::link::LinkKey;
 use workcell::Workcell;
 
-use crate::error::Result;
+use crate::carrier::{Carrier, UdpCarrier};
+use crate::error::{Error, Result};
 use crate::master_side::{InProcess, SlaveEndpoint, UdpSlave};
 use crate::recorder::Recorder;
 
@@ -67,21 +69,29 @@ impl Output {
     }
 
     /// Sends every command also to the remote slave at `addr`, or (`None`) to the local hand
-    /// only. The link is keyed with the key of [`Self::set_key`], else with the default
-    /// pairing key file, as `taskman slave` without `--key` is (made on first use; see
-    /// `taskman pair`).
+    /// only ([`Self::set_remote_over`] with a UDP carrier).
     pub fn set_remote(&mut self, addr: Option<SocketAddr>) -> Result<()> {
         let Some(a) = addr else {
             self.remote = None;
             return Ok(());
         };
+        let carrier =
+            UdpCarrier::connect(a).map_err(|e| Error::Invalid(format!("link to {a}: {e}")))?;
+        self.set_remote_over(Box::new(carrier))
+    }
+
+    /// Sends every command also to the remote slave behind `carrier` (UDP, or a cell of the
+    /// lab network). The link is keyed with the key of [`Self::set_key`], else with the
+    /// default pairing key file, as `taskman slave` without `--key` is (made on first use;
+    /// see `taskman pair`).
+    pub fn set_remote_over(&mut self, carrier: Box<dyn Carrier>) -> Result<()> {
         let key = match &self.key {
             Some(k) => k.clone(),
             None => crate::cli::pair::KeyArgs::default()
                 .resolve()
-                .map_err(|e| crate::error::Error::Invalid(format!("the pairing key: {e:#}")))?,
+                .map_err(|e| Error::Invalid(format!("the pairing key: {e:#}")))?,
         };
-        let mut remote = UdpSlave::connect(a, key)?;
+        let mut remote = UdpSlave::over(carrier, key);
         remote.set_recorder(self.recorder.clone());
         self.remote = Some(remote);
         Ok(())
@@ -95,6 +105,11 @@ impl Output {
     /// The remote slave, when commands go there too.
     pub const fn remote(&self) -> Option<&UdpSlave> {
         self.remote.as_ref()
+    }
+
+    /// The remote slave, mutably (its carrier: a take-over, the slave's liveliness).
+    pub fn remote_mut(&mut self) -> Option<&mut UdpSlave> {
+        self.remote.as_mut()
     }
 
     /// The local slave side.

@@ -19,6 +19,9 @@ pub enum UiCommand {
     OpenHand(String),
     /// Send the commands also to the remote slave at `ADDR:PORT`.
     ConnectRemote(String),
+    /// Send the commands also to a cell's slave on the lab network (feature `zenoh`; the
+    /// Output panel's Zenoh choice and the Lab panel's "Command").
+    ConnectCell(crate::carrier::CellTarget),
     /// Back to the local simulated hand only.
     LocalOnly,
     /// Execute task space (TaskMan) or joint space (the glove's angles mapped directly).
@@ -228,6 +231,26 @@ fn open_input(cmd: &UiCommand, tr: &Trainer) -> crate::Result<Option<LiveInput>>
     })
 }
 
+/// Commands also go to `target`'s slave, over the lab network: on `session` (the Lab
+/// panel's, for the same lab and endpoints) or a session of its own.
+#[cfg(feature = "zenoh")]
+pub fn connect_cell(
+    target: &crate::carrier::CellTarget,
+    session: Option<&lab::Lab>,
+    tr: &mut Trainer,
+) -> crate::Result<()> {
+    let carrier = target
+        .open(session)
+        .map_err(|e| crate::Error::Invalid(format!("cell {}: {e}", target.cell)))?;
+    tr.set_remote_over(Box::new(carrier))
+}
+
+/// Without the `zenoh` feature there is no lab network to connect to.
+#[cfg(not(feature = "zenoh"))]
+fn connect_cell(_target: &crate::carrier::CellTarget, _tr: &mut Trainer) -> crate::Result<()> {
+    Err(crate::Error::Invalid(crate::carrier::NO_ZENOH.into()))
+}
+
 /// Applies one command to the trainer and the history. Errors come back as text for the UI.
 pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Result<(), String> {
     let r: crate::Result<()> = (|| {
@@ -242,6 +265,10 @@ pub fn apply(cmd: &UiCommand, tr: &mut Trainer, hist: &mut HistoryState) -> Resu
                 })?;
                 tr.set_remote(Some(a))?;
             }
+            #[cfg(feature = "zenoh")]
+            UiCommand::ConnectCell(target) => connect_cell(target, None, tr)?,
+            #[cfg(not(feature = "zenoh"))]
+            UiCommand::ConnectCell(target) => connect_cell(target, tr)?,
             UiCommand::LocalOnly => tr.set_remote(None)?,
             UiCommand::SetControl(c) => tr.set_control(*c),
             UiCommand::UseSynthetic(_)

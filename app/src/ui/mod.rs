@@ -10,15 +10,17 @@ pub mod commands;
 mod frame_stats;
 pub mod hand_panel;
 pub mod input_panel;
+#[cfg(feature = "zenoh")]
+pub mod lab_panel;
 pub mod output_panel;
 pub mod panels;
+mod screenshot;
 pub mod states;
 pub mod training_metrics;
 pub mod training_panel;
 pub mod viewport;
 
 use std::path::PathBuf;
-use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use crate::render::{Camera, Frame};
@@ -27,6 +29,8 @@ use crate::trainer::Trainer;
 pub use commands::{HistoryState, UiCommand};
 pub use frame_stats::{Adapter, FrameSplit, FrameStats};
 pub use viewport::ViewportResources;
+
+use screenshot::{Screenshot, save_screenshot};
 
 /// What the left panel shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -40,25 +44,6 @@ pub enum Mode {
 /// The keyboard shortcuts, as shown in the window.
 pub const SHORTCUTS: &str = "Keys: Space run/pause · S step · Esc standby/release · \
     R restart attempt · N next prompt";
-
-/// A pending screenshot request.
-struct Screenshot {
-    path: PathBuf,
-    at_frame: usize,
-    requested: bool,
-    done: Arc<Mutex<Option<Result<(), String>>>>,
-}
-
-/// Writes egui's screenshot as a PNG (atomically).
-fn save_screenshot(img: &egui::ColorImage, path: &std::path::Path) -> crate::Result<()> {
-    let [w, h] = img.size;
-    let rgba = crate::render::RgbaImage {
-        width: w as u32,
-        height: h as u32,
-        pixels: img.pixels.iter().flat_map(|c| c.to_array()).collect(),
-    };
-    rgba.write_png(path)
-}
 
 /// The trainer window's state.
 pub struct TrainerApp {
@@ -80,6 +65,8 @@ pub struct TrainerApp {
     input_ui: input_panel::InputUi,
     hand_ui: hand_panel::HandUi,
     output_ui: output_panel::OutputUi,
+    #[cfg(feature = "zenoh")]
+    lab_ui: lab_panel::LabUi,
     training_ui: training_panel::TrainingUi,
     history: HistoryState,
     /// The wgpu adapter the window draws with, for the frame-time report.
@@ -121,6 +108,8 @@ impl TrainerApp {
             input_ui: input_panel::InputUi::default(),
             hand_ui: hand_panel::HandUi::default(),
             output_ui: output_panel::OutputUi::default(),
+            #[cfg(feature = "zenoh")]
+            lab_ui: lab_panel::LabUi::default(),
             training_ui: training_panel::TrainingUi::default(),
             history: HistoryState::new(HistoryState::default_path()),
             adapter: None,
@@ -221,17 +210,6 @@ impl TrainerApp {
         self
     }
 
-    /// Saves a screenshot of the window to `path` (PNG) at frame `at_frame`, then closes.
-    pub fn screenshot(mut self, path: PathBuf, at_frame: usize) -> Self {
-        self.screenshot = Some(Screenshot {
-            path,
-            at_frame,
-            requested: false,
-            done: Arc::new(Mutex::new(None)),
-        });
-        self
-    }
-
     /// Installs the viewport's GPU resources into eframe's wgpu render state; the 3D view
     /// renders at `scale` × its pixels (see [`viewport::RENDER_SCALES`]).
     pub fn install_gpu(rs: &egui_wgpu::RenderState, scale: f32) {
@@ -274,15 +252,23 @@ impl TrainerApp {
     /// queued single steps while paused. `wall_dt` is clamped to 0..=0.1 s.
     pub fn logic_step(&mut self, wall_dt: f64) {
         for cmd in std::mem::take(&mut self.commands) {
-            let result = commands::apply(&cmd, &mut self.trainer, &mut self.history);
+            let result = match &cmd {
+                // On the Lab panel's session, when it has one for that lab: one session.
+                #[cfg(feature = "zenoh")]
+                UiCommand::ConnectCell(t) => self.lab_ui.connect_cell(t, &mut self.trainer),
+                _ => commands::apply(&cmd, &mut self.trainer, &mut self.history),
+            };
             match cmd {
                 UiCommand::OpenHand(_) => self.hand_ui.error = result.err(),
-                UiCommand::ConnectRemote(_) | UiCommand::LocalOnly => {
-                    self.output_ui.error = result.err();
+                UiCommand::ConnectRemote(_) | UiCommand::ConnectCell(_) | UiCommand::LocalOnly => {
+                    self.output_ui.switched(&cmd, result);
                 }
                 _ => self.input_ui.error = result.err(),
             }
         }
+        output_panel::poll(&mut self.output_ui, &mut self.trainer);
+        #[cfg(feature = "zenoh")]
+        self.lab_ui.step();
         let dt = if self.running {
             wall_dt.clamp(0.0, 0.1) * self.speed
         } else {
@@ -370,6 +356,11 @@ impl TrainerApp {
                     (self.trainer.sim(), self.trainer.input())
                     && let Some(ghost) = rec.1.ghost_at(rec.0.position())
                 {
+                    frame.ghost_over(sim, &ghost);
+                }
+                // Observing a cell of the lab: its hand, translucent, over the live scene.
+                #[cfg(feature = "zenoh")]
+                if let (Some(sim), Some(ghost)) = (self.trainer.sim(), self.lab_ui.ghost()) {
                     frame.ghost_over(sim, &ghost);
                 }
                 viewport::show(ui, &mut self.camera, self.home, frame, self.has_gpu);
@@ -514,6 +505,13 @@ impl TrainerApp {
         ui.heading("Link");
         panels::link(ui, tr);
         output_panel::show(ui, tr, &mut self.output_ui, &mut self.commands);
+        #[cfg(feature = "zenoh")]
+        egui::CollapsingHeader::new(egui::RichText::new("Lab").heading())
+            .default_open(false)
+            .show(ui, |ui| {
+                let commanding = self.output_ui.commanding.as_ref();
+                lab_panel::show(ui, &mut self.lab_ui, commanding, &mut self.commands);
+            });
     }
 }
 
