@@ -26,6 +26,10 @@ pub enum Bench {
     /// glove sample to slave joint targets, round-trip time.
     #[command(after_help = super::examples::BENCH_LINK)]
     Link(super::bench_link::Args),
+    /// Many cells at once on one lab network on loopback (a router here, a slave and a master
+    /// process per cell): CPU per cell and missed control cycles (feature `zenoh`).
+    #[command(after_help = super::examples::BENCH_LAB)]
+    Lab(super::bench_lab::Args),
     /// What recording a session (MCAP) costs per cycle, and its bytes per minute.
     #[command(after_help = super::examples::BENCH_RECORD)]
     Record(super::bench_record::Args),
@@ -85,6 +89,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     match &args.which {
         Bench::Sim(a) => sim(a),
         Bench::Link(a) => super::bench_link::run(a),
+        Bench::Lab(a) => super::bench_lab::run(a),
         Bench::Record(a) => super::bench_record::run_cli(a),
     }
 }

@@ -45,6 +45,12 @@ Examples:
   taskman bench link
   taskman bench link --json --keyed";
 
+/// `taskman bench lab`.
+pub const BENCH_LAB: &str = "\
+Examples:
+  taskman bench lab --cells 8
+  taskman bench lab --cells 4 --script \"FORM3,GRASP3,3:XTP,FORM3,STANDBY\" --json";
+
 /// `taskman bench record`.
 pub const BENCH_RECORD: &str = "\
 Examples:

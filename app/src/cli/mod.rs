@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 
 pub mod args;
 pub mod bench;
+pub mod bench_lab;
 pub mod bench_link;
 pub mod bench_record;
 #[cfg(feature = "zenoh")]
