@@ -88,7 +88,7 @@ fn window() -> Harness<'static, TrainerApp> {
 fn until<T>(
     h: &mut Harness<'static, TrainerApp>,
     what: &str,
-    f: impl Fn(&TrainerApp) -> Option<T>,
+    mut f: impl FnMut(&TrainerApp) -> Option<T>,
 ) -> T {
     let guard = Instant::now() + GUARD;
     let mut last = Instant::now();
@@ -268,4 +268,83 @@ fn the_lab_panel_observes_a_cell_without_sending_it_anything() {
     assert_eq!(line["sessions"], 0, "{line}");
     assert_eq!(line["operator"], Value::Null, "{line}");
     assert_eq!(line["state"], "STANDBY", "{line}");
+}
+
+#[test]
+fn the_output_panel_commands_a_zenoh_cell_until_another_master_takes_it_over() {
+    let (_router, ep) = router("out");
+    let z = ["--zenoh-mode", "client", "--zenoh-connect", ep.as_str()];
+    let (_s, _) = slave("out", "c3", &z);
+    // The lab as `taskman lab` sees it, beside the window.
+    let viewer = lab::Lab::open(&lab::LabConfig {
+        mode: lab::Mode::Client,
+        connect: vec![ep.clone()],
+        ..lab::LabConfig::new("out")
+    })
+    .unwrap();
+    let mut view = lab::LabWatch::open(&viewer).unwrap();
+    let mut h = window();
+    h.run_steps(2);
+    h.get_by_label("Zenoh").click();
+    h.run_steps(1);
+    let o = h.state_mut().output_ui_mut();
+    o.lab = "out".into();
+    o.cell = "c3".into();
+    o.connect = ep.clone();
+    o.operator = "dan".into();
+    h.run_steps(1);
+    h.get_by_label("Connect cell").click();
+    h.run_steps(1);
+    let to = until(&mut h, "the window commanding the cell", |app| {
+        app.trainer().remote().map(|r| {
+            use taskman::master_side::SlaveEndpoint as _;
+            r.describe()
+        })
+    });
+    assert_eq!(to, "zenoh out/c3");
+    h.get_by_label_contains("Commanding cell c3 of lab out as operator dan.");
+    h.state_mut()
+        .send(UiCommand::Perform("GRASP3".parse().unwrap()));
+    let c = until(&mut h, "the slave grasping, dan's master in sync", |_| {
+        view.poll(None);
+        view.cells()
+            .get("c3")
+            .filter(|c| c.state.as_deref() == Some("GRASP3") && c.sync == Some(true))
+            .cloned()
+    });
+    assert_eq!(c.operator.as_deref(), Some("dan"), "{c:?}");
+    // Another master takes the cell over: the window sees it, says so and stops commanding.
+    let mut cat = Proc::spawn_capturing(&[
+        "master",
+        "--transport",
+        "zenoh",
+        "--lab",
+        "out",
+        "--cell",
+        "c3",
+        "--zenoh-mode",
+        "client",
+        "--zenoh-connect",
+        &ep,
+        "--operator",
+        "cat",
+        "--take-over",
+        "--input",
+        "synthetic:3",
+        "--script",
+        "FORM3,STANDBY",
+        "--json-status",
+    ]);
+    let by = until(&mut h, "the take-over seen by the window", |app| {
+        app.output_ui().taken_over.clone()
+    });
+    assert_eq!(by, "cat");
+    h.get_by_label_contains("Operator cat took the cell over: this window no longer commands it.");
+    until(&mut h, "the window's commands refused", |app| {
+        (app.trainer().remote()?.send_errors() > 0).then_some(())
+    });
+    let done = cat.event("done");
+    let (status, err) = cat.wait_stderr();
+    assert!(status.success(), "{status}: {err}");
+    assert_eq!(done["sync"], true, "{done}");
 }
