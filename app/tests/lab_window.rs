@@ -65,12 +65,13 @@ fn slave(lab: &str, cell: &str, zenoh: &[&str]) -> (Proc, Instant) {
 }
 
 /// The window, keyed like the slaves of this test binary (their default key file, which
-/// the first slave made), its panels in a window tall enough to show them all; its input the
-/// synthetic operator (in standby until asked to perform), not the looping demo.
-fn window() -> Harness<'static, TrainerApp> {
+/// the first slave made) or, without a slave, unkeyed; its panels in a window tall enough
+/// to show them all; its input the synthetic operator (in standby until asked to perform),
+/// not the looping demo.
+fn window(keyed: bool) -> Harness<'static, TrainerApp> {
     let mut tr = Trainer::new(TrainerConfig::default()).unwrap();
     let key = common::config_home().join("taskman/link.key");
-    tr.set_link_key(Some(tasklib::link::LinkKey::load(key).unwrap()));
+    tr.set_link_key(keyed.then(|| tasklib::link::LinkKey::load(key).unwrap()));
     let mut app = TrainerApp::new(tr, false);
     app.send(UiCommand::UseSynthetic(3));
     app.logic_step(0.0);
@@ -149,7 +150,7 @@ fn the_lab_panel_commands_a_zenoh_slave_and_its_state_follows_the_window() {
     let (_router, ep) = router("win");
     let z = ["--zenoh-mode", "client", "--zenoh-connect", ep.as_str()];
     let (s, _) = slave("win", "c1", &z);
-    let mut h = window();
+    let mut h = window(true);
     open_lab(&mut h, "win", &ep, "c1");
     h.get_by_label("Command").click();
     h.run_steps(1);
@@ -229,7 +230,7 @@ fn the_lab_panel_observes_a_cell_without_sending_it_anything() {
     // Peer mode: the slave listens, the window connects to it.
     let ep = format!("tcp/127.0.0.1:{}", free_port());
     let (s, started) = slave("obs", "c2", &["--zenoh-listen", &ep]);
-    let mut h = window();
+    let mut h = window(true);
     open_lab(&mut h, "obs", &ep, "c2");
     h.get_by_label("Observe").click();
     h.run_steps(1);
@@ -283,7 +284,7 @@ fn the_output_panel_commands_a_zenoh_cell_until_another_master_takes_it_over() {
     })
     .unwrap();
     let mut view = lab::LabWatch::open(&viewer).unwrap();
-    let mut h = window();
+    let mut h = window(true);
     h.run_steps(2);
     h.get_by_label("Zenoh").click();
     h.run_steps(1);
@@ -347,4 +348,41 @@ fn the_output_panel_commands_a_zenoh_cell_until_another_master_takes_it_over() {
     let (status, err) = cat.wait_stderr();
     assert!(status.success(), "{status}: {err}");
     assert_eq!(done["sync"], true, "{done}");
+}
+
+#[test]
+fn a_lab_nobody_answers_is_an_error_in_the_panel_and_the_window_runs_on_meanwhile() {
+    let ep = format!("tcp/127.0.0.1:{}", free_port());
+    let mut h = window(false);
+    h.run_steps(2);
+    h.get_by_label("Lab").click();
+    h.run_steps(2);
+    let ui = h.state_mut().lab_ui_mut();
+    ui.lab = "none".into();
+    ui.connect = ep.clone();
+    h.get_by_label("Open lab").click();
+    h.run_steps(1);
+    let t0 = h.state().trainer().time();
+    let mut slowest = Duration::ZERO;
+    let err = until(&mut h, "the panel's error", |app| {
+        app.lab_ui().error.clone()
+    });
+    // Joining happened off the window's thread: the simulation ran on (the logic steps were
+    // the window's own), and no frame waited for the endpoint.
+    let mut last = Instant::now();
+    for _ in 0..3 {
+        h.state_mut().logic_step(last.elapsed().as_secs_f64());
+        h.run_steps(1);
+        slowest = slowest.max(last.elapsed());
+        last = Instant::now();
+    }
+    assert!(
+        err.contains(&ep) && err.contains("no Zenoh peer or router answered"),
+        "{err}"
+    );
+    assert!(h.state().trainer().time() - t0 > 4.0, "the window ran on");
+    assert!(slowest < Duration::from_secs(1), "{slowest:?}");
+    assert!(!h.state().lab_ui().is_open());
+    h.get_by_label_contains("no Zenoh peer or router answered");
+    h.get_by_label("Open lab");
 }

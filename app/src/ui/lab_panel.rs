@@ -6,10 +6,11 @@
 //! a ghost over the 3D view from the joint states its slave publishes; nothing is sent to
 //! the cell).
 //!
-//! Drawing only queues; the logic step ([`LabUi::step`]) opens the watch, subscribes and
-//! takes in what arrived.
+//! Drawing only queues; the logic step ([`LabUi::step`]) subscribes and takes in what
+//! arrived; the lab is joined on a thread of its own.
 
 use std::collections::BTreeMap;
+use std::sync::mpsc;
 use std::time::Instant;
 
 use crate::carrier::CellTarget;
@@ -123,6 +124,8 @@ pub struct LabUi {
     /// Why the last action failed.
     pub error: Option<String>,
     watching: Option<Watching>,
+    /// The lab being joined, off the window's thread.
+    opening: Option<mpsc::Receiver<lab::Result<Watching>>>,
     observed: Option<Observed>,
     pending: Vec<Action>,
 }
@@ -136,6 +139,7 @@ impl Default for LabUi {
             take_over: false,
             error: None,
             watching: None,
+            opening: None,
             observed: None,
             pending: Vec::new(),
         }
@@ -196,13 +200,35 @@ impl LabUi {
         }
     }
 
-    /// The logic step's part: applies what the panel asked for (joining the lab waits for
-    /// its endpoint and one liveliness query, about half a second), then takes in what
-    /// arrived without waiting.
+    /// Whether the lab is being joined (off the window's thread).
+    pub fn is_opening(&self) -> bool {
+        self.opening.is_some()
+    }
+
+    /// The logic step's part: applies what the panel asked for, takes in the lab once it
+    /// was joined (off the window's thread: its endpoint and one liveliness query, about
+    /// half a second), then what arrived, without waiting.
     pub fn step(&mut self) {
         for action in std::mem::take(&mut self.pending) {
             if let Err(e) = self.apply(&action) {
                 self.error = Some(e.to_string());
+            }
+        }
+        if let Some(rx) = &self.opening {
+            match rx.try_recv() {
+                Ok(Ok(w)) => {
+                    self.watching = Some(w);
+                    self.opening = None;
+                }
+                Ok(Err(e)) => {
+                    self.error = Some(e.to_string());
+                    self.opening = None;
+                }
+                Err(mpsc::TryRecvError::Empty) => {}
+                Err(mpsc::TryRecvError::Disconnected) => {
+                    self.error = Some("joining the lab stopped without an answer".into());
+                    self.opening = None;
+                }
             }
         }
         if let Some(w) = &mut self.watching {
@@ -219,16 +245,24 @@ impl LabUi {
             Action::Open => {
                 self.close();
                 let connect = endpoints(&self.connect);
-                let lab = lab::Lab::open(&lab::LabConfig {
+                let config = lab::LabConfig {
                     connect: connect.clone(),
                     ..lab::LabConfig::new(self.lab.trim())
-                })?;
-                let watch = lab::LabWatch::open(&lab)?;
-                self.watching = Some(Watching {
-                    lab,
-                    connect,
-                    watch,
+                };
+                let (tx, rx) = mpsc::channel();
+                std::thread::spawn(move || {
+                    let joined = lab::Lab::open(&config).and_then(|lab| {
+                        let watch = lab::LabWatch::open(&lab)?;
+                        Ok(Watching {
+                            lab,
+                            connect,
+                            watch,
+                        })
+                    });
+                    // The window may have gone; then nobody needs the answer.
+                    let _ = tx.send(joined);
                 });
+                self.opening = Some(rx);
             }
             Action::Close => self.close(),
             Action::Observe(cell) => {
@@ -246,6 +280,7 @@ impl LabUi {
     fn close(&mut self) {
         self.observed = None;
         self.watching = None;
+        self.opening = None;
     }
 }
 
@@ -263,7 +298,7 @@ pub fn show(
     out: &mut Vec<UiCommand>,
 ) {
     egui::Grid::new("lab fields").num_columns(2).show(ui, |ui| {
-        let open = st.is_open();
+        let open = st.is_open() || st.is_opening();
         for (label, field, hover) in [
             ("Lab", &mut st.lab, "every key starts taskman/<lab>/"),
             (
@@ -290,6 +325,8 @@ pub fn show(
             if ui.button("Close lab").clicked() {
                 st.pending.push(Action::Close);
             }
+        } else if st.is_opening() {
+            ui.label(format!("Joining lab {}…", st.lab.trim()));
         } else if ui.button("Open lab").clicked() {
             st.pending.push(Action::Open);
         }
