@@ -3,12 +3,14 @@
 //! (the oldest payload dropped when full) that its loop polls without blocking, or waits on
 //! until a deadline.
 
+use std::sync::{Arc, Mutex, PoisonError};
 use std::time::{Duration, Instant};
 
 use zenoh::Wait;
 use zenoh::handlers::{RingChannel, RingChannelHandler};
 use zenoh::liveliness::LivelinessToken;
 use zenoh::pubsub::{Publisher, Subscriber};
+use zenoh::query::Queryable;
 use zenoh::sample::{Sample, SampleKind};
 
 use crate::keys::{CellKeys, check_name, master_operator};
@@ -104,6 +106,8 @@ pub struct MasterCarrier {
     acks: Queue,
     slave: Queue,
     masters: Queue,
+    /// The slave's word on who commands ([`CellKeys::owner`]).
+    owner: Queue,
     own: String,
     before: Vec<String>,
     _token: LivelinessToken,
@@ -135,6 +139,7 @@ impl MasterCarrier {
         let own = keys.master_token(operator, &lab.id());
         let masters = watch(lab, keys.masters())?;
         let slave = watch(lab, keys.slave_token())?;
+        let owner = queue(lab, keys.owner())?;
         let token = token(lab, own.clone())?;
         Ok(Self {
             cmd: publisher(lab, keys.cmd())?,
@@ -142,6 +147,7 @@ impl MasterCarrier {
             acks: queue(lab, keys.ack())?,
             slave,
             masters,
+            owner,
             own,
             before,
             _token: token,
@@ -188,14 +194,22 @@ impl MasterCarrier {
                 SampleKind::Delete => PeerState::Lost(Instant::now()),
             };
         }
+        let mut newer = Vec::new();
         while let Ok(Some(s)) = self.masters.handler().try_recv() {
-            let key = s.key_expr().as_str();
-            if s.kind() == SampleKind::Put
+            if s.kind() == SampleKind::Put {
+                newer.push(s.key_expr().as_str().to_string());
+            }
+        }
+        while let Ok(Some(s)) = self.owner.handler().try_recv() {
+            newer.push(String::from_utf8_lossy(&s.payload().to_bytes()).into_owned());
+        }
+        for key in newer {
+            if !key.is_empty()
                 && key != self.own
-                && !self.before.iter().any(|b| b == key)
+                && !self.before.contains(&key)
                 && self.taken_over.is_none()
             {
-                self.taken_over = Some(master_operator(key).unwrap_or("?").to_string());
+                self.taken_over = Some(master_operator(&key).unwrap_or("?").to_string());
             }
         }
     }
@@ -232,7 +246,35 @@ fn current_masters(lab: &Lab, keys: &CellKeys, ask: Duration) -> Result<Vec<Stri
             found.push(s.key_expr().as_str().to_string());
         }
     }
+    // The masters the slave sees (in peer mode they may reach only the slave).
+    let key = keys.owner();
+    let replies = lab
+        .session
+        .get(key.clone())
+        .timeout(ask)
+        .wait()
+        .map_err(|e| Error::Query {
+            key: key.clone(),
+            reason: e.to_string(),
+        })?;
+    while let Ok(reply) = replies.recv() {
+        if let Ok(s) = reply.result() {
+            let seen = String::from_utf8_lossy(&s.payload().to_bytes()).into_owned();
+            for token in seen.lines().filter(|t| !t.is_empty()) {
+                if !found.iter().any(|f| f == token) {
+                    found.push(token.to_string());
+                }
+            }
+        }
+    }
     Ok(found)
+}
+
+/// The master tokens a slave sees alive, in the order they came (newest last).
+type Seen = Arc<Mutex<Vec<String>>>;
+
+fn seen_lock(seen: &Seen) -> std::sync::MutexGuard<'_, Vec<String>> {
+    seen.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
 /// The slave's end of a cell: link datagrams in on `cmd`, out on `ack`; status, joint state
@@ -247,7 +289,13 @@ pub struct SlaveCarrier {
     ros_joints: Publisher<'static>,
     ros_pose: Publisher<'static>,
     cmds: Queue,
-    masters: Queue,
+    /// The master tokens seen alive, kept by the liveliness subscriber's callback.
+    seen: Seen,
+    _masters: Subscriber<()>,
+    owner: Publisher<'static>,
+    /// The newest master token last put on [`CellKeys::owner`] (`None` inside: none yet).
+    owner_sent: Mutex<Option<Option<String>>>,
+    _who: Queryable<()>,
     master: Option<String>,
     _token: LivelinessToken,
 }
@@ -258,8 +306,53 @@ impl SlaveCarrier {
     pub fn open(lab: &Lab, cell: &str) -> Result<Self> {
         let keys = lab.cell(cell)?;
         let cmds = queue(lab, keys.cmd())?;
-        let masters = watch(lab, keys.masters())?;
+        let seen: Seen = Arc::default();
+        let masters = {
+            let seen = seen.clone();
+            let key = keys.masters();
+            lab.session
+                .liveliness()
+                .declare_subscriber(key.clone())
+                .history(true)
+                .callback(move |s| {
+                    let token = s.key_expr().as_str().to_string();
+                    let mut seen = seen_lock(&seen);
+                    seen.retain(|t| *t != token);
+                    if s.kind() == SampleKind::Put {
+                        seen.push(token);
+                    }
+                })
+                .wait()
+                .map_err(|e| Error::Declare {
+                    what: "liveliness subscriber",
+                    key,
+                    reason: e.to_string(),
+                })?
+        };
+        let who = {
+            let seen = seen.clone();
+            let key = keys.owner();
+            let reply_key = key.clone();
+            lab.session
+                .declare_queryable(key.clone())
+                .callback(move |q| {
+                    let list = seen_lock(&seen).join("\n");
+                    // A master that asked and went meanwhile: nothing to tell.
+                    let _ = q.reply(reply_key.clone(), list).wait();
+                })
+                .wait()
+                .map_err(|e| Error::Declare {
+                    what: "queryable",
+                    key,
+                    reason: e.to_string(),
+                })?
+        };
         Ok(Self {
+            owner: publisher(lab, keys.owner())?,
+            owner_sent: Mutex::new(None),
+            _who: who,
+            seen,
+            _masters: masters,
             ack: publisher(lab, keys.ack())?,
             status: publisher(lab, keys.slave_status())?,
             joints: publisher(lab, keys.joints())?,
@@ -267,7 +360,6 @@ impl SlaveCarrier {
             ros_pose: publisher(lab, keys.ros_object_pose())?,
             _token: token(lab, keys.slave_token())?,
             cmds,
-            masters,
             master: None,
             keys,
             _lab: lab.clone(),
@@ -289,21 +381,36 @@ impl SlaveCarrier {
         take(&self.cmds, deadline)
     }
 
-    /// The operator of the cell's newest master, while one is there.
+    /// The operator of the cell's newest master, while one is there. A change is relayed on
+    /// [`CellKeys::owner`] (so is one found by [`Self::publish_status`]).
     pub fn master(&mut self) -> Option<&str> {
-        while let Ok(Some(s)) = self.masters.handler().try_recv() {
-            let op = master_operator(s.key_expr().as_str()).map(str::to_string);
-            match s.kind() {
-                SampleKind::Put => self.master = op,
-                SampleKind::Delete if self.master == op => self.master = None,
-                SampleKind::Delete => {}
-            }
-        }
+        let newest = self.relay();
+        self.master = newest
+            .as_deref()
+            .and_then(master_operator)
+            .map(str::to_string);
         self.master.as_deref()
     }
 
-    /// Publishes the slave's JSON status (for `taskman lab`).
+    /// The newest master the liveliness callback saw; when it changed, it is put on the owner
+    /// key: the masters that reach only this slave learn of a take-over from it.
+    fn relay(&self) -> Option<String> {
+        let newest = seen_lock(&self.seen).last().cloned();
+        let mut sent = self
+            .owner_sent
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner);
+        if sent.as_ref() != Some(&newest)
+            && put(&self.owner, newest.as_deref().unwrap_or("").as_bytes()).is_ok()
+        {
+            *sent = Some(newest.clone());
+        }
+        newest
+    }
+
+    /// Publishes the slave's JSON status (for `taskman lab`), and relays a change of master.
     pub fn publish_status(&self, json: &[u8]) -> Result<()> {
+        self.relay();
         put(&self.status, json)
     }
 

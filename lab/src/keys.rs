@@ -94,6 +94,14 @@ impl CellKeys {
         self.key("master/**")
     }
 
+    /// The master commanding the cell as its slave sees it: the slave puts the newest master
+    /// token it sees (empty: none) whenever that changes, and answers a query with every one
+    /// it sees, newest last. In peer mode the masters may reach only the slave, not one
+    /// another; the slave relays who commands so the one-master rule holds there too.
+    pub fn owner(&self) -> String {
+        self.key("owner")
+    }
+
     /// The liveliness token of the master run by `operator` in session `zid`.
     pub fn master_token(&self, operator: &str, zid: &str) -> String {
         self.key(&format!("master/{operator}/{zid}"))

@@ -51,6 +51,7 @@ pub struct LabWatch {
     lab: String,
     status: Queue,
     tokens: Queue,
+    owners: Queue,
     cells: BTreeMap<String, CellView>,
 }
 
@@ -83,10 +84,22 @@ impl LabWatch {
                 key: token_key.clone(),
                 reason: e.to_string(),
             })?;
+        let owner_key = format!("taskman/{}/*/owner", lab.lab);
+        let owners = lab
+            .session
+            .declare_subscriber(owner_key.clone())
+            .with(RingChannel::new(QUEUE))
+            .wait()
+            .map_err(|e| Error::Declare {
+                what: "subscriber",
+                key: owner_key.clone(),
+                reason: e.to_string(),
+            })?;
         let mut watch = Self {
             lab: lab.lab.clone(),
             status,
             tokens,
+            owners,
             cells: BTreeMap::new(),
         };
         // The tokens declared before this watch: one liveliness query (the subscriber above
@@ -105,6 +118,21 @@ impl LabWatch {
         while let Ok(reply) = replies.recv() {
             if let Ok(sample) = reply.result() {
                 watch.token_sample(sample, &mut changed);
+            }
+        }
+        // Who each slave says commands its cell (in peer mode the masters may reach only it).
+        let replies = lab
+            .session
+            .get(owner_key.clone())
+            .timeout(TOKEN_QUERY)
+            .wait()
+            .map_err(|e| Error::Query {
+                key: owner_key,
+                reason: e.to_string(),
+            })?;
+        while let Ok(reply) = replies.recv() {
+            if let Ok(sample) = reply.result() {
+                watch.owner_sample(sample, &mut changed);
             }
         }
         Ok(watch)
@@ -132,6 +160,24 @@ impl LabWatch {
         while let Ok(Some(s)) = self.status.handler().try_recv() {
             self.status_sample(&s, changed);
         }
+        while let Ok(Some(s)) = self.owners.handler().try_recv() {
+            self.owner_sample(&s, changed);
+        }
+    }
+
+    /// A slave's word on its cell's master: the newest token it sees last in the payload
+    /// (empty: none).
+    fn owner_sample(&mut self, s: &Sample, changed: &mut Vec<String>) {
+        let lab = self.lab.clone();
+        let key = s.key_expr().as_str().to_string();
+        let Some((cell, "owner")) = split(&lab, &key) else {
+            return;
+        };
+        let payload = String::from_utf8_lossy(&s.payload().to_bytes()).into_owned();
+        let newest = payload.lines().rfind(|l| !l.is_empty());
+        let v = self.entry(cell, changed);
+        v.master_alive = newest.is_some();
+        v.operator = newest.and_then(master_operator).map(str::to_string);
     }
 
     fn entry(&mut self, cell: &str, changed: &mut Vec<String>) -> &mut CellView {

@@ -116,6 +116,47 @@ fn a_second_master_is_refused_unless_it_takes_over() {
     drop(router);
 }
 
+/// Peer mode as docs/lab.md's one-machine example has it: the slave listens, the masters and
+/// the lab view only connect to it, so they reach the slave and not one another. The slave
+/// relays who commands: a second master is refused, a take-over is seen by the master it
+/// replaces, and the lab view names the operator.
+#[test]
+fn in_peer_mode_the_slave_relays_the_one_master_rule_to_masters_that_reach_only_it() {
+    let port = free_port();
+    let slave_lab = listening("t5", port, Mode::Peer);
+    let mut slave = SlaveCarrier::open(&slave_lab, "c1").unwrap();
+    let a_lab = connected("t5", port, Mode::Peer);
+    let mut a = MasterCarrier::open(&a_lab, "c1", "ann", false, ASK).unwrap();
+    until("the slave sees ann", || slave.master() == Some("ann"));
+    let b_lab = connected("t5", port, Mode::Peer);
+    match MasterCarrier::open(&b_lab, "c1", "bob", false, ASK) {
+        Err(Error::CellHasMaster { cell, operator }) => {
+            assert_eq!((cell.as_str(), operator.as_str()), ("c1", "ann"));
+        }
+        Err(e) => panic!("{e}"),
+        Ok(_) => panic!("a second master was let in beside ann"),
+    }
+    assert_eq!(a.taken_over(), None, "a refused master takes nothing over");
+    let watch_lab = connected("t5", port, Mode::Peer);
+    let mut watch = LabWatch::open(&watch_lab).unwrap();
+    until("the lab view names ann", || {
+        watch.poll(None);
+        watch.cells().get("c1").and_then(|c| c.operator.as_deref()) == Some("ann")
+    });
+    let mut b = MasterCarrier::open(&b_lab, "c1", "bob", true, ASK).unwrap();
+    until("ann sees the take-over", || {
+        slave.master();
+        a.taken_over() == Some("bob")
+    });
+    assert!(matches!(a.send(&[0; 8]), Err(Error::TakenOver { .. })));
+    assert_eq!(b.taken_over(), None, "the new master is not taken over");
+    b.send(&[0; 8]).unwrap();
+    until("the lab view names bob", || {
+        watch.poll(None);
+        watch.cells().get("c1").and_then(|c| c.operator.as_deref()) == Some("bob")
+    });
+}
+
 #[test]
 fn the_lab_watch_sees_cells_and_their_status() {
     let port = free_port();
