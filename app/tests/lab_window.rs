@@ -106,11 +106,21 @@ fn until<T>(
         }
         assert!(
             now < guard,
-            "{what} within {GUARD:?}; output error {:?}, lab error {:?}, cells {:?}",
+            "{what} within {GUARD:?}; output error {:?}, lab error {:?}, cells {:?}, observing {}",
             h.state().output_ui().error,
             h.state().lab_ui().error,
-            h.state().lab_ui().cells()
+            h.state().lab_ui().cells(),
+            h.state()
+                .lab_ui()
+                .observed()
+                .map_or("nothing".to_string(), |o| format!(
+                    "{} ({} joint states, {} malformed)",
+                    o.cell, o.updates, o.malformed
+                ))
         );
+        // Leave the cores to the slave and Zenoh's threads between polls (a loaded CI
+        // machine has two).
+        std::thread::yield_now();
     }
     unreachable!()
 }

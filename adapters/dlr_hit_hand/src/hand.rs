@@ -246,6 +246,7 @@ fn grasp_plan(mode: FingerMode, plan: &ApproachPlan, dof: &[[usize; 3]; 5], n: u
     }
     GraspPlan {
         mode,
+        must_touch: assigned.len(),
         fingers: assigned.to_vec(),
         preshape: assigned.iter().map(|&f| padded(plan.preshape[f])).collect(),
         close: assigned.iter().map(|&f| padded(plan.close[f])).collect(),

@@ -453,6 +453,20 @@ fn refuse(support: &mut [TaskSupport], mode: FingerMode, grasp: bool, reason: &s
     }
 }
 
+/// How many of a `mode` grasp's `assigned` fingers (the thumb first, then the others nearest
+/// it first: [`crate::support::assigned`]) must touch the object before the hold: all of them,
+/// but a whole-hand grasp may leave out its last finger, the farthest from the thumb, when it
+/// closes past the object's edge (the DLR/HIT Hand II model's little finger, 43 mm from its
+/// middle finger's line, misses the 57 mm box its 5-finger grasp search places). One finger
+/// more missing is not a whole-hand grasp, and the approach goes on until the grasp times out.
+fn must_touch(mode: FingerMode, assigned: usize) -> usize {
+    if mode == FingerMode::Five {
+        assigned.saturating_sub(1).max(3).min(assigned)
+    } else {
+        assigned
+    }
+}
+
 /// The controller's plan for `mode` with the assigned fingers `set`: each closes from its open
 /// pose, its free (non-closing) DoF at the grasp search's preshape values where it found one,
 /// towards its closed pose; every other DoF stays at rest.
@@ -484,6 +498,7 @@ fn plan(
     }
     GraspPlan {
         mode,
+        must_touch: must_touch(mode, set.len()),
         fingers: set.to_vec(),
         preshape: open,
         close,

@@ -152,7 +152,8 @@ fn run_static(d: &mut DirectSlave, step: &TaskStep, r: &mut TaskResult) -> Resul
             } else if let (false, Some(t), Some(n)) = (all, touching, assigned) {
                 r.note = Some(format!(
                     "held, but by {t} of its {n} fingers: the others do not touch the object \
-                     (the fingers' contact readout)"
+                     (the fingers' contact readout){}",
+                    followers_at_stops(d.cell())
                 ));
             }
         }

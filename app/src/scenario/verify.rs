@@ -166,6 +166,24 @@ fn verdict(r: &TaskResult) -> Verdict {
             )
         }
     });
+    // A grasp held by fewer than all of its fingers but one is not the grasp its mode names
+    // (the thumb and two fingers of a five-finger hand are a 3-finger grasp).
+    if let (true, Some(t), Some(n)) = (r.success, r.fingers_touching, r.fingers_assigned)
+        && t + 1 < n
+    {
+        return Verdict {
+            ok: false,
+            achieved: r.achieved,
+            unit: r.unit,
+            reached: r.reached,
+            workspace_limit: r.workspace_limit,
+            unintended: r.unintended,
+            note: format!(
+                "held by only {t} of its {n} fingers, and a grasp in this mode needs all of them \
+                 on the object but one ({note})"
+            ),
+        };
+    }
     Verdict {
         ok: r.success && r.applicable,
         achieved: r.achieved,

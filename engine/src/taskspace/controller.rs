@@ -56,6 +56,12 @@ pub struct GraspPlan {
     pub base: Vec<f32>,
     /// Fingers that follow an assigned one (soft, at contact stiffness).
     pub followers: Vec<Follower>,
+    /// The first this many of `fingers` must touch the object before the hold starts; each
+    /// one after them may instead close past it to its closed pose without touching
+    /// ([`FingerApproach::Missed`]: a five-finger hand whose little finger lies beyond the
+    /// object's edge) and is then left out of the grasp, back at its preshape. All of
+    /// `fingers` is the strict rule.
+    pub must_touch: usize,
 }
 
 /// The grasp in progress.
@@ -65,6 +71,8 @@ struct Active {
     phase: Phase,
     since: f64,
     approach: Vec<FingerApproach<N>>,
+    /// Per assigned finger: closed past the object, left out of the hold and the task frame.
+    left_out: Vec<bool>,
     hold: Vec<[f32; N]>,
     held_since: Option<f64>,
     /// Joint-space squeeze `hold target − measured` at the latch, per model DoF.
@@ -305,6 +313,7 @@ impl GraspController {
                 .iter()
                 .map(|p| FingerApproach::start(*p))
                 .collect(),
+            left_out: vec![false; plan.fingers.len()],
             hold: plan.preshape.clone(),
             held_since: None,
             offset: vec![0.0; n],
@@ -366,7 +375,15 @@ impl GraspController {
             for (i, pose) in poses.iter_mut().enumerate() {
                 *pose = a.approach[i].update(&readings[i], &plan.close[i], dt, &cfg);
             }
-            if a.approach.iter().all(FingerApproach::is_touching) {
+            let ready = a
+                .approach
+                .iter()
+                .enumerate()
+                .all(|(i, f)| f.is_touching() || (i >= plan.must_touch && f.is_missed()));
+            if ready {
+                for (i, f) in a.approach.iter().enumerate() {
+                    a.left_out[i] = !f.is_touching();
+                }
                 for (i, &f) in plan.fingers.iter().enumerate() {
                     if let Some(h) = a.approach[i].hold_targets(&self.layout[f].closing, &cfg) {
                         a.hold[i] = h;
@@ -383,8 +400,15 @@ impl GraspController {
             let settled = a.held_since.is_some_and(|t| now - t >= cfg.settle_time);
             if settled && !a.latched {
                 let q = io.positions();
+                let grasping: Vec<usize> = plan
+                    .fingers
+                    .iter()
+                    .zip(&a.left_out)
+                    .filter(|(_, out)| !**out)
+                    .map(|(&f, _)| f)
+                    .collect();
                 self.space
-                    .latch(&plan.fingers, q)
+                    .latch(&grasping, q)
                     .map_err(|e| tasklib::Error::Effector(e.to_string()))?;
                 a.q_ik.copy_from_slice(q);
                 a.offset.fill(0.0);
@@ -401,7 +425,11 @@ impl GraspController {
                 // (while every assigned finger still touches it).
                 let measured = match (a.object_at_latch, io.object(), self.space.frame()) {
                     (Some(at), Some(now_at), Some(frame))
-                        if readings.iter().all(|r| r.link_contact) && !a.saturated =>
+                        if readings
+                            .iter()
+                            .zip(&a.left_out)
+                            .all(|(r, out)| *out || r.link_contact)
+                            && !a.saturated =>
                     {
                         let f = frame.pose();
                         Some(f.inverse() * now_at * at.inverse() * f)
@@ -424,6 +452,9 @@ impl GraspController {
                 a.held_back = self.space.held_back();
                 self.ik_error = r.max_error;
                 for (i, &f) in plan.fingers.iter().enumerate() {
+                    if a.left_out[i] {
+                        continue;
+                    }
                     for (j, &k) in self.layout[f].dofs.iter().enumerate().take(N) {
                         poses[i].0[j] = a.q_ik[k] + a.offset[k];
                     }

@@ -202,6 +202,11 @@ impl<const N: usize> FingerApproach<N> {
         matches!(self, FingerApproach::Touching { .. })
     }
 
+    /// Whether the finger closed all the way without touching anything.
+    pub const fn is_missed(&self) -> bool {
+        matches!(self, FingerApproach::Missed)
+    }
+
     /// The hold targets once every finger touches: the contact pose with the closing joints
     /// (`closing`, as in [`FingerReading::closing`]) squeezed `cfg.squeeze()` further (capped
     /// grip torque); `None` unless touching.

@@ -7,8 +7,9 @@
 //! judgement (80 % of the command, under 10 % unintended motion): all of them in 3-finger
 //! mode on the right and left Allegro and the D'Claw (24 each), and in 2-finger mode on the
 //! right Allegro (20); at least 16 of 20 on the left Allegro, whose 2-finger rotations are
-//! marginal (17 measured: 0.5–0.7° unintended of 5°). The corpus is third-party data (`$TASKMAN_HAND_CORPUS`);
-//! unset, the tests say so and pass.
+//! marginal (17 measured: 0.5–0.7° unintended of 5°). The corpus is third-party data
+//! (`$TASKMAN_HAND_CORPUS`); unset, those tests say so and pass. The last test runs the
+//! project's own hand model through the generic adapter and needs no corpus.
 
 use tasklib::gesture::{Dof, FingerMode};
 use taskman::scenario::{DirectSlave, TaskResult, parse_tasks, run_steps};
@@ -32,9 +33,13 @@ fn out_and_back(mode: FingerMode) -> String {
     format!("{one},{one}")
 }
 
-/// Runs the session of `mode` on the corpus hand `rel`; `None` when the corpus lacks it.
+/// Runs the session of `mode` on the corpus hand `rel` (or the project's own model under
+/// `assets/`); `None` when the corpus lacks it.
 fn session(rel: &str, mode: FingerMode) -> Option<Vec<TaskResult>> {
-    let hand = headless::corpus_hand(rel)?;
+    let hand = match rel.strip_prefix("assets/") {
+        Some(_) => format!("{}/../../{rel}", env!("CARGO_MANIFEST_DIR")),
+        None => headless::corpus_hand(rel)?,
+    };
     let model = engine::builtin::load_hand(&hand, &Default::default()).expect(rel);
     let config = WorkcellConfig {
         hand,
@@ -48,9 +53,9 @@ fn session(rel: &str, mode: FingerMode) -> Option<Vec<TaskResult>> {
 
 /// Asserts what every session must hold (grasps and releases succeed, nothing drops) and that
 /// at least `min` manipulations succeed; prints each failure.
-fn check(rel: &str, mode: FingerMode, min_manipulations: usize) {
+fn check(rel: &str, mode: FingerMode, min_manipulations: usize) -> Vec<TaskResult> {
     let Some(results) = session(rel, mode) else {
-        return;
+        return Vec::new();
     };
     let (mut manip, mut ok) = (0, 0);
     for (i, r) in results.iter().enumerate() {
@@ -76,6 +81,7 @@ fn check(rel: &str, mode: FingerMode, min_manipulations: usize) {
         ok >= min_manipulations,
         "{rel} {mode}: {ok} of {manip} manipulations succeeded, {min_manipulations} needed"
     );
+    results
 }
 
 #[test]
@@ -97,4 +103,24 @@ fn left_allegro_moves_the_object_out_and_back_along_every_dof_across_a_regrasp()
 #[test]
 fn dclaw_moves_the_object_out_and_back_along_every_dof_across_a_regrasp() {
     check("dclaw_gripper/dclaw_gripper.urdf", FingerMode::Three, 24);
+}
+
+/// The project's own DLR/HIT Hand II model as a URDF a user brings (`assets/…urdf`, so the
+/// generic adapter, not the built-in one): its little finger lies beyond the edge of the box
+/// the 5-finger grasp search places and closes past it, so the grasp holds with the other
+/// four (the thumb and its two nearest fingers must touch) and says so. Measured: 23 of 24
+/// manipulations (5:YRP turned 1.7° aside once).
+#[test]
+fn a_five_finger_urdf_hand_grasps_with_the_fingers_that_reach_and_says_which_do_not() {
+    let results = check(
+        "assets/dlr_hit_hand/dlr_hit_hand.urdf",
+        FingerMode::Five,
+        22,
+    );
+    for grasp in results.iter().filter(|r| r.task == "GRASP5") {
+        assert_eq!(grasp.fingers_assigned, Some(5), "{grasp:?}");
+        assert_eq!(grasp.fingers_touching, Some(4), "{grasp:?}");
+        let note = grasp.note.as_deref().unwrap_or("");
+        assert!(note.contains("by 4 of its 5 fingers"), "{note}");
+    }
 }

@@ -89,9 +89,9 @@ fn j5_in_limits(j5: f32) -> bool {
 }
 
 /// As published the left SVH's palm part under the ring and little fingers stays flat (j5 on
-/// its stop at 0) while the opposition turns: the 5-finger grasp's approach finds the box with
-/// only some fingers (4 of 5 at best), so `--verify` refuses GRASP5, naming j5 and its limit
-/// in the measured reason, and keeps GRASP2 and GRASP3, which a grasp–release–grasp cycle
+/// its stop at 0) while the opposition turns: the 5-finger grasp holds the box with only the
+/// thumb and two fingers on it (3 of 5), so `--verify` refuses GRASP5 (a whole-hand grasp may
+/// leave out one finger, not two), naming j5 and its limit in the measured reason, and keeps GRASP2 and GRASP3, which a grasp–release–grasp cycle
 /// runs with j5 in its limits. With the multiplier fixed to −1 (a copy of the model in a
 /// temporary folder) nothing rests on a stop and GRASP5 verifies.
 #[test]
