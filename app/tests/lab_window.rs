@@ -12,7 +12,7 @@ mod common;
 
 use std::time::{Duration, Instant};
 
-use common::Proc;
+use common::{Proc, free_port, router};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use serde_json::Value;
@@ -21,27 +21,6 @@ use taskman::ui::{TrainerApp, UiCommand};
 
 /// How long any one awaited event may take before the test fails.
 const GUARD: Duration = Duration::from_secs(60);
-
-/// A free loopback port (bound, then released for Zenoh to listen on).
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
-}
-
-/// A router in this process, listening on a loopback port.
-fn router(lab: &str) -> (lab::Lab, String) {
-    let ep = format!("tcp/127.0.0.1:{}", free_port());
-    let r = lab::Lab::open(&lab::LabConfig {
-        mode: lab::Mode::Router,
-        listen: vec![ep.clone()],
-        ..lab::LabConfig::new(lab)
-    })
-    .unwrap();
-    (r, ep)
-}
 
 /// `taskman slave` of `cell` with the Zenoh options `zenoh`, once its `listening` line came.
 fn slave(lab: &str, cell: &str, zenoh: &[&str]) -> (Proc, Instant) {

@@ -10,32 +10,11 @@ mod common;
 
 use std::time::{Duration, Instant};
 
-use common::Proc;
+use common::{Proc, free_port, router};
 use serde_json::Value;
 use taskman::cli::session;
 use taskman::master_side::InProcess;
 use workcell::{Workcell, WorkcellConfig};
-
-/// A free loopback port (bound, then released for Zenoh to listen on).
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
-}
-
-/// A router in this process, listening on a loopback port.
-fn router(lab: &str) -> (lab::Lab, String) {
-    let ep = format!("tcp/127.0.0.1:{}", free_port());
-    let r = lab::Lab::open(&lab::LabConfig {
-        mode: lab::Mode::Router,
-        listen: vec![ep.clone()],
-        ..lab::LabConfig::new(lab)
-    })
-    .unwrap();
-    (r, ep)
-}
 
 /// `taskman slave` of `cell` on the lab network, and its `listening` line.
 fn slave(lab: &str, cell: &str, zenoh: &[&str], extra: &[&str]) -> (Proc, Value) {

@@ -204,3 +204,25 @@ pub fn hands() -> Vec<String> {
     }
     hands
 }
+
+/// A free loopback port (bound, then released for Zenoh to listen on).
+pub fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+/// A Zenoh router in this process, listening on a loopback port: the lab and its endpoint.
+#[cfg(feature = "zenoh")]
+pub fn router(lab: &str) -> (lab::Lab, String) {
+    let ep = format!("tcp/127.0.0.1:{}", free_port());
+    let r = lab::Lab::open(&lab::LabConfig {
+        mode: lab::Mode::Router,
+        listen: vec![ep.clone()],
+        ..lab::LabConfig::new(lab)
+    })
+    .unwrap();
+    (r, ep)
+}
