@@ -30,15 +30,20 @@ pub enum PeerState {
     Lost(Instant),
 }
 
+/// What Zenoh answered a declaration of `what` on `key` with, as this crate's error.
+pub(crate) fn declare_error(what: &'static str, key: String, e: &zenoh::Error) -> Error {
+    Error::Declare {
+        what,
+        key,
+        reason: e.to_string(),
+    }
+}
+
 fn publisher(lab: &Lab, key: String) -> Result<Publisher<'static>> {
     lab.session
         .declare_publisher(key.clone())
         .wait()
-        .map_err(|e| Error::Declare {
-            what: "publisher",
-            key,
-            reason: e.to_string(),
-        })
+        .map_err(|e| declare_error("publisher", key, &e))
 }
 
 fn queue(lab: &Lab, key: String) -> Result<Queue> {
@@ -46,11 +51,7 @@ fn queue(lab: &Lab, key: String) -> Result<Queue> {
         .declare_subscriber(key.clone())
         .with(RingChannel::new(QUEUE))
         .wait()
-        .map_err(|e| Error::Declare {
-            what: "subscriber",
-            key,
-            reason: e.to_string(),
-        })
+        .map_err(|e| declare_error("subscriber", key, &e))
 }
 
 fn token(lab: &Lab, key: String) -> Result<LivelinessToken> {
@@ -58,11 +59,7 @@ fn token(lab: &Lab, key: String) -> Result<LivelinessToken> {
         .liveliness()
         .declare_token(key.clone())
         .wait()
-        .map_err(|e| Error::Declare {
-            what: "liveliness token",
-            key,
-            reason: e.to_string(),
-        })
+        .map_err(|e| declare_error("liveliness token", key, &e))
 }
 
 fn watch(lab: &Lab, key: String) -> Result<Queue> {
@@ -72,11 +69,7 @@ fn watch(lab: &Lab, key: String) -> Result<Queue> {
         .history(true)
         .with(RingChannel::new(QUEUE))
         .wait()
-        .map_err(|e| Error::Declare {
-            what: "liveliness subscriber",
-            key,
-            reason: e.to_string(),
-        })
+        .map_err(|e| declare_error("liveliness subscriber", key, &e))
 }
 
 fn put(publisher: &Publisher<'static>, bytes: &[u8]) -> Result<()> {
@@ -323,11 +316,7 @@ impl SlaveCarrier {
                     }
                 })
                 .wait()
-                .map_err(|e| Error::Declare {
-                    what: "liveliness subscriber",
-                    key,
-                    reason: e.to_string(),
-                })?
+                .map_err(|e| declare_error("liveliness subscriber", key, &e))?
         };
         let who = {
             let seen = seen.clone();
@@ -341,11 +330,7 @@ impl SlaveCarrier {
                     let _ = q.reply(reply_key.clone(), list).wait();
                 })
                 .wait()
-                .map_err(|e| Error::Declare {
-                    what: "queryable",
-                    key,
-                    reason: e.to_string(),
-                })?
+                .map_err(|e| declare_error("queryable", key, &e))?
         };
         Ok(Self {
             owner: publisher(lab, keys.owner())?,

@@ -10,6 +10,7 @@ use zenoh::handlers::{RingChannel, RingChannelHandler};
 use zenoh::pubsub::Subscriber;
 use zenoh::sample::{Sample, SampleKind};
 
+use crate::cell::declare_error;
 use crate::keys::{master_operator, split};
 use crate::{Error, Lab, QUEUE, Result};
 
@@ -65,11 +66,7 @@ impl LabWatch {
             .declare_subscriber(status_key.clone())
             .with(RingChannel::new(QUEUE))
             .wait()
-            .map_err(|e| Error::Declare {
-                what: "subscriber",
-                key: status_key,
-                reason: e.to_string(),
-            })?;
+            .map_err(|e| declare_error("subscriber", status_key, &e))?;
         let tokens = lab
             .session
             .liveliness()
@@ -79,22 +76,14 @@ impl LabWatch {
             .history(false)
             .with(RingChannel::new(QUEUE))
             .wait()
-            .map_err(|e| Error::Declare {
-                what: "liveliness subscriber",
-                key: token_key.clone(),
-                reason: e.to_string(),
-            })?;
+            .map_err(|e| declare_error("liveliness subscriber", token_key.clone(), &e))?;
         let owner_key = format!("taskman/{}/*/owner", lab.lab);
         let owners = lab
             .session
             .declare_subscriber(owner_key.clone())
             .with(RingChannel::new(QUEUE))
             .wait()
-            .map_err(|e| Error::Declare {
-                what: "subscriber",
-                key: owner_key.clone(),
-                reason: e.to_string(),
-            })?;
+            .map_err(|e| declare_error("subscriber", owner_key.clone(), &e))?;
         let mut watch = Self {
             lab: lab.lab.clone(),
             status,
