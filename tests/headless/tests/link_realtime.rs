@@ -11,7 +11,8 @@ use std::time::{Duration, Instant};
 
 use tasklib::Gesture;
 use tasklib::link::{
-    LinkKey, MasterEvent, MasterLink, MasterLinkConfig, SlaveLink, SlaveLinkConfig,
+    HOLD_AFTER, HOLD_EARLY, LinkKey, MasterEvent, MasterLink, MasterLinkConfig, SlaveLink,
+    SlaveLinkConfig,
 };
 
 fn g(code: &str) -> Gesture {
@@ -81,11 +82,13 @@ fn real_time_round_trips_and_hold_reaction() {
     let e = m.receive(&buf[..len], epoch.elapsed().as_secs_f64());
     assert!(matches!(e, Ok(MasterEvent::Session { .. })), "{e:?}");
     let n = 3000;
+    let mut last_sent = 0.0;
     for i in 0..n {
         if i >= 10 {
             m.master_mut().apply(g("5:XTP")).unwrap();
         }
         let out = m.command(i as f32 * 0.01, epoch.elapsed().as_secs_f64());
+        last_sent = epoch.elapsed().as_secs_f64();
         sock.send_to(out.command().unwrap(), slave_addr).unwrap();
         let (len, _) = sock.recv_from(&mut buf).expect("ack");
         m.receive(&buf[..len], epoch.elapsed().as_secs_f64())
@@ -96,10 +99,11 @@ fn real_time_round_trips_and_hold_reaction() {
     assert_eq!(st.confirmed, n);
     let offset = st.clock_offset.unwrap();
     assert!(offset.abs() < 1e-3, "one clock: offset {offset}");
-    // Outage: the master goes silent; the slave's heartbeat reports the hold.
-    let silent_from = epoch.elapsed().as_secs_f64();
+    // Outage: the master goes silent; the slave's heartbeat reports the hold. Timed from the
+    // last command's send (the slave got it after that), so the hold cannot be reported
+    // sooner than it engages, however late the threads run.
     let (len, _) = sock.recv_from(&mut buf).expect("hold heartbeat");
-    let reported = epoch.elapsed().as_secs_f64() - silent_from;
+    let reported = epoch.elapsed().as_secs_f64() - last_sent;
     let mut probe: MasterLink = m.link().clone();
     let Ok(MasterEvent::Ack(ack)) = probe.receive(&buf[..len], epoch.elapsed().as_secs_f64())
     else {
@@ -107,8 +111,8 @@ fn real_time_round_trips_and_hold_reaction() {
     };
     assert!(ack.hold, "{ack:?}");
     assert!(
-        (0.095..0.250).contains(&reported),
-        "hold reported {reported} s after the last command"
+        (HOLD_AFTER - HOLD_EARLY..0.250).contains(&reported),
+        "hold reported {reported} s after the last command was sent"
     );
     stop.store(true, Ordering::Relaxed);
     let s = slave_thread.join().unwrap();
