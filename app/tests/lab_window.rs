@@ -125,6 +125,10 @@ fn open_lab(h: &mut Harness<'static, TrainerApp>, lab: &str, ep: &str, cell: &st
     });
     assert_eq!(c.hand.as_deref(), Some("builtin:dlr_hit_hand"), "{c:?}");
     assert_eq!(c.state.as_deref(), Some("STANDBY"), "{c:?}");
+    // A few frames for the cells' table to be laid out: egui sizes a new grid in a first,
+    // invisible pass, and a click at a button's place in that pass misses it (on a loaded
+    // machine the cell can appear right before the click).
+    h.run_steps(3);
     h.get_by_label(cell);
 }
 
