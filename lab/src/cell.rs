@@ -39,6 +39,14 @@ pub(crate) fn declare_error(what: &'static str, key: String, e: &zenoh::Error) -
     }
 }
 
+/// What Zenoh answered a query on `key` with, as this crate's error.
+pub(crate) fn query_error(key: String, e: &zenoh::Error) -> Error {
+    Error::Query {
+        key,
+        reason: e.to_string(),
+    }
+}
+
 fn publisher(lab: &Lab, key: String) -> Result<Publisher<'static>> {
     lab.session
         .declare_publisher(key.clone())
@@ -229,10 +237,7 @@ fn current_masters(lab: &Lab, keys: &CellKeys, ask: Duration) -> Result<Vec<Stri
         .get(key.clone())
         .timeout(ask)
         .wait()
-        .map_err(|e| Error::Query {
-            key: key.clone(),
-            reason: e.to_string(),
-        })?;
+        .map_err(|e| query_error(key.clone(), &e))?;
     let mut found = Vec::new();
     while let Ok(reply) = replies.recv() {
         if let Ok(s) = reply.result() {
@@ -246,10 +251,7 @@ fn current_masters(lab: &Lab, keys: &CellKeys, ask: Duration) -> Result<Vec<Stri
         .get(key.clone())
         .timeout(ask)
         .wait()
-        .map_err(|e| Error::Query {
-            key: key.clone(),
-            reason: e.to_string(),
-        })?;
+        .map_err(|e| query_error(key.clone(), &e))?;
     while let Ok(reply) = replies.recv() {
         if let Ok(s) = reply.result() {
             let seen = String::from_utf8_lossy(&s.payload().to_bytes()).into_owned();

@@ -10,9 +10,9 @@ use zenoh::handlers::{RingChannel, RingChannelHandler};
 use zenoh::pubsub::Subscriber;
 use zenoh::sample::{Sample, SampleKind};
 
-use crate::cell::declare_error;
+use crate::cell::{declare_error, query_error};
 use crate::keys::{master_operator, split};
-use crate::{Error, Lab, QUEUE, Result};
+use crate::{Lab, QUEUE, Result};
 
 /// One cell as the lab sees it.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
@@ -99,10 +99,7 @@ impl LabWatch {
             .get(token_key.clone())
             .timeout(TOKEN_QUERY)
             .wait()
-            .map_err(|e| Error::Query {
-                key: token_key,
-                reason: e.to_string(),
-            })?;
+            .map_err(|e| query_error(token_key, &e))?;
         let mut changed = Vec::new();
         while let Ok(reply) = replies.recv() {
             if let Ok(sample) = reply.result() {
@@ -115,10 +112,7 @@ impl LabWatch {
             .get(owner_key.clone())
             .timeout(TOKEN_QUERY)
             .wait()
-            .map_err(|e| Error::Query {
-                key: owner_key,
-                reason: e.to_string(),
-            })?;
+            .map_err(|e| query_error(owner_key, &e))?;
         while let Ok(reply) = replies.recv() {
             if let Ok(sample) = reply.result() {
                 watch.owner_sample(sample, &mut changed);
