@@ -16,6 +16,7 @@ pub mod experiment;
 pub mod glove_emulator;
 pub mod hand_emulator;
 pub mod lab_view;
+mod malloc_tuning;
 pub mod master;
 pub(crate) mod net;
 pub mod pair;

@@ -132,6 +132,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if !display_available() {
         anyhow::bail!(NO_DISPLAY_HINT);
     }
+    // Before the renderer starts: a software rasterizer's per-frame buffers stay in the heap.
+    super::malloc_tuning::keep_large_blocks();
     if let Some(s) = args.frame_step
         && !(s.is_finite() && (0.001..=0.1).contains(&s))
     {
