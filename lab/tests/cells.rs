@@ -86,11 +86,16 @@ fn a_second_master_is_refused_unless_it_takes_over() {
     let a_lab = connected("t2", port, Mode::Client);
     let mut a = MasterCarrier::open(&a_lab, "c1", "ann", false, ASK).unwrap();
     let b_lab = connected("t2", port, Mode::Client);
-    // The token of a reaches b through the router: wait until b's question sees it.
+    // The token of a reaches b through the router: wait until b's question sees it. Until
+    // then b's open succeeds and its carrier is dropped at once; the token that one declared
+    // can still be seen by the next question (its undeclaration travels too), and refuses b
+    // in b's own name: not the refusal this waits for.
     let mut refused = None;
     until("the refusal", || {
-        if let Err(e) = MasterCarrier::open(&b_lab, "c1", "bob", false, ASK) {
-            refused = Some(e);
+        match MasterCarrier::open(&b_lab, "c1", "bob", false, ASK) {
+            Err(Error::CellHasMaster { operator, .. }) if operator == "bob" => {}
+            Err(e) => refused = Some(e),
+            Ok(_) => {}
         }
         refused.is_some()
     });

@@ -33,6 +33,8 @@ struct Round {
     in_reach: bool,
     /// Hand links touching the object at the end of the hold.
     touching: u32,
+    /// The most hand links touching it at once while the glove was closed.
+    touching_most: u32,
     /// The object was held off its tray at the end of the hold.
     held: bool,
     /// Hand links touching it once the glove had opened.
@@ -54,9 +56,11 @@ fn grasp_rounds(cell: &mut Workcell, closed: &[f32; 22], rounds: usize) -> Vec<R
             cell.joint_cycle(&blend(&open, closed, i as f32 / 30.0))
                 .unwrap();
         }
+        let mut touching_most = 0;
         for _ in 0..200 {
             let r = cell.joint_cycle(closed).unwrap();
             assert_eq!(r.phase, Phase::JointSpace);
+            touching_most = touching_most.max(touching(cell));
         }
         let o = cell.object().unwrap();
         let (held, touching_hold) = (o.held && !o.on_support, touching(cell));
@@ -70,6 +74,7 @@ fn grasp_rounds(cell: &mut Workcell, closed: &[f32; 22], rounds: usize) -> Vec<R
         out.push(Round {
             in_reach,
             touching: touching_hold,
+            touching_most,
             held,
             touching_open: touching(cell),
         });
@@ -142,8 +147,11 @@ fn the_glove_closes_and_opens_a_corpus_hand() {
     println!("allegro, joint space: {rounds:?}");
     for (i, r) in rounds.iter().enumerate() {
         assert!(r.in_reach, "round {i}: the object waits in reach");
+        // The Allegro's fingers close on the box in joint space but do not hold it (nothing
+        // adapts the pose to the object), so where it ends after 2 s of pushing turns on the
+        // last bits of the arithmetic: count the contact while the glove is closed.
         assert!(
-            r.touching >= 2,
+            r.touching_most >= 2,
             "round {i}: the fingers close on the object: {r:?}"
         );
         assert_eq!(r.touching_open, 0, "round {i}: and open off it");
