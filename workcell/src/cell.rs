@@ -7,14 +7,14 @@ use std::path::PathBuf;
 use engine::taskspace::{TaskFrame, from_frame_pose};
 use engine::{HandModel, ObjectId, Pose, Sim};
 use tasklib::adapter::{Adapter, CycleReport, Phase, TaskInput};
-use tasklib::effector::{EffectorHealth, EffectorLimits, EndEffector, LimitedEffector};
+use tasklib::effector::{EffectorHealth, EndEffector, LimitedEffector};
 use tasklib::gesture::FingerMode;
 
 use crate::control::{Control, Ramp};
 use crate::error::{Error, Result};
 use crate::object::ObjectKind;
 use crate::recovery::{APPROACH_CYCLES, Action, Recovery};
-use crate::scene::{Placed, SetDown, build, observe};
+use crate::scene::{Placed, SetDown, observe};
 use crate::support::{DROP_SPEED, PLACE_SPEED, RISE_SPEED};
 use crate::tracker::ObjectStatus;
 
@@ -25,8 +25,9 @@ const ARRIVED: f32 = 5e-4;
 /// How close (rad) the tray's turn must be to the set-down's to be lined up beneath the
 /// object: well above what an `f32` quaternion's angle resolves near zero (~1e-3).
 const LINED_UP: f32 = 0.01;
-/// Longest a release waits for the tray to come up under the object (cycles).
-pub const PLACE_CYCLES: u32 = 40;
+/// Longest a release waits for the tray to come up under the object (cycles): time for it to
+/// rise [`crate::support::DROP`] at [`PLACE_SPEED`] and more.
+pub const PLACE_CYCLES: u32 = 60;
 
 /// Whether objects weigh.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
@@ -149,68 +150,6 @@ impl std::fmt::Debug for Workcell {
 }
 
 impl Workcell {
-    /// The simulated workcell `config` describes: the hand and its adapter, the object at the
-    /// adapter's grasp site on its tray, a floor below.
-    pub fn new(config: WorkcellConfig) -> Result<Self> {
-        let model = engine::builtin::load_hand(&config.hand, &Default::default())?;
-        Self::with_model(model, config)
-    }
-
-    /// As [`Workcell::new`], for a hand model already loaded from `config.hand`.
-    pub fn with_model(model: HandModel, config: WorkcellConfig) -> Result<Self> {
-        let adapter = crate::hand::adapter_for(&config.hand, &model, config.hand_toml.as_deref())?;
-        let (sim, object) = build(&model, adapter.as_ref(), &config)?;
-        let hand = Hand::Sim {
-            hand: Box::new(LimitedEffector::new(sim, EffectorLimits::default())),
-            object,
-            offset: 0.0,
-        };
-        Self::assemble(config, model, adapter, hand)
-    }
-
-    /// A workcell whose joint commands go to a real hand's driver `effector` (behind the same
-    /// limits); it simulates no object.
-    pub fn with_effector(config: WorkcellConfig, effector: Box<dyn EndEffector>) -> Result<Self> {
-        let model = engine::builtin::load_hand(&config.hand, &Default::default())?;
-        let adapter = crate::hand::adapter_for(&config.hand, &model, config.hand_toml.as_deref())?;
-        let hand = Hand::Real(Box::new(LimitedEffector::new(
-            effector,
-            EffectorLimits::default(),
-        )));
-        Self::assemble(config, model, adapter, hand)
-    }
-
-    fn assemble(
-        config: WorkcellConfig,
-        model: HandModel,
-        adapter: Box<dyn Adapter>,
-        hand: Hand,
-    ) -> Result<Self> {
-        Ok(Self {
-            steps: steps_per_cycle(config.physics_dt)?,
-            control: config.control,
-            ramp: Ramp::default(),
-            joint_touch: 0,
-            joint_peak: 0.0,
-            joint_armed: true,
-            hand,
-            config,
-            model,
-            adapter,
-            grasping: false,
-            recovery: Recovery::None,
-            approaching: 0,
-            held_input: None,
-            placing: 0,
-            last: None,
-            error: None,
-            errors: 0,
-            cycles: 0,
-            limited: 0,
-            held_back: 0,
-        })
-    }
-
     /// One control cycle of `input`: re-places a lost object when a grasp begins, lets the
     /// adapter command the hand, moves the tray (down while the grasp holds, up otherwise),
     /// advances the simulation one [`CONTROL_PERIOD`] and measures the object. An adapter error
@@ -219,14 +158,15 @@ impl Workcell {
     pub fn cycle(&mut self, input: &TaskInput) -> Result<CycleReport> {
         self.expect_control(Control::Task)?;
         let grasping = input.state.is_grasping();
-        if grasping && !self.grasping {
-            let moved = match input.state.grasp_mode() {
-                Some(mode) => self.place_for(mode)?,
-                None => false,
-            };
-            if !moved {
-                self.replace_if_lost()?;
-            }
+        // A grasp in another mode is placed for as it begins, or as soon as it is commanded
+        // without a hold to keep (straight from another mode's grasp).
+        let begun = grasping && !self.grasping;
+        let moved = match input.state.grasp_mode() {
+            Some(mode) if begun || !self.holds() => self.place_for(mode)?,
+            _ => false,
+        };
+        if begun && !moved {
+            self.replace_if_lost()?;
         }
         self.grasping = grasping;
         self.cycles += 1;
@@ -318,6 +258,12 @@ impl Workcell {
             }
         }
         Ok(())
+    }
+
+    /// Whether the adapter's last cycle held a grasp (holding still or manipulating).
+    fn holds(&self) -> bool {
+        self.last
+            .is_some_and(|r| matches!(r.phase, Phase::Hold | Phase::Manipulate))
     }
 
     /// Whether the object was lost by a grasp that is still commanded (see [`crate::recovery`]).
@@ -587,6 +533,7 @@ fn steps_per_cycle(dt: f32) -> Result<usize> {
     Ok(n as usize)
 }
 
+mod construct;
 mod effector_state;
 mod joint;
 mod placing;

@@ -18,10 +18,15 @@ use engine::{Pose, Rotation, SupportPart, SupportSpec, Vec3};
 
 use crate::object::ObjectKind;
 
-/// How far the tray drops while the hand holds the object, at least (m): more where its
-/// walls rise higher, so that they always end [`DROP_MARGIN`] below the object's lowest
-/// point at the grasp site.
-pub const DROP: f32 = 0.04;
+/// How far the tray drops while the hand holds the object, at least (m): more than a
+/// manipulation carries the object down (strokes reach 30 mm, and a 5 cm cube turned about
+/// an axis lowers its corner by up to 18 mm; at 40 mm the built-in hand's pinch pushed the box
+/// into the waiting tray and let go), and more where its walls rise higher, so that they
+/// always end [`DROP_MARGIN`] below the object's lowest point at the grasp site.
+pub const DROP: f32 = 0.065;
+/// The same for the pistol's cradle (m): the tool is gripped, not carried about in task
+/// space.
+pub const CRADLE_DROP: f32 = 0.04;
 /// How far below the object the tray's highest wall ends while it waits (m).
 pub const DROP_MARGIN: f32 = 0.02;
 /// How fast it drops (m/s).
@@ -150,7 +155,12 @@ pub fn tray(kind: ObjectKind, site: Pose, width: f32, down: Vec3) -> Option<Tray
     let up = Pose::from_parts(site.translation, site.rotation * rotation);
     // The highest wall rises this far above the floor, which the object rests on.
     let wall = socket.backstop.max(socket.top) - socket.floor;
-    let drop = DROP.max(wall + DROP_MARGIN);
+    let least = if kind == ObjectKind::Pistol {
+        CRADLE_DROP
+    } else {
+        DROP
+    };
+    let drop = least.max(wall + DROP_MARGIN);
     let down_pose = Pose::from_parts(site.translation + down * drop, up.rotation);
     Some(Tray {
         spec: SupportSpec {

@@ -3,20 +3,29 @@
 //! candidate grasp.
 //!
 //! `cargo run --release -p dlr_hit_hand --example workspace_search -- MODE [--iters N]
-//! [--box W]`, MODE one of:
+//! [--box W] [--seed S]`, MODE one of (`SPAN=1` scores a DoF by both directions together,
+//! as Table IV's span, instead of by the weaker one):
 //! - `--place [--mount]`: a 3-finger grasp by contact placement (box centre, tilt, where the
 //!   pads touch), with `--mount` also the thumb's mounting rotation (`FIX_XYZ=1` keeps the
 //!   published base position; `MOUNT="x y z roll yaw pre"` starts from a mount; `COS_MIN`
 //!   bounds how far a distal phalanx may lean on its face). It then prints the 2-finger pinch
 //!   of the same box.
-//! - `--two`: the box placement whose centred thumb–index pinch has the largest 5-DoF
-//!   workspace (a 2-finger-only placement: Y-translation ±20 mm instead of +6/−19 mm).
+//! - `--two`: the box placement whose centred thumb–index pinch, pads facing each other
+//!   (`COS_MIN`), has the largest 5-DoF workspace, climbing from
+//!   [`dlr_hit_hand::site::BOX_PINCH`] or `--around "x y z pitch yaw"`. With `--candidates
+//!   [--spread S]` it instead prints every placement it samples around that one (S scales
+//!   ±15 mm and ±0.5 rad) whose pinch is reachable, one line each: the score, the kinematic
+//!   Y-translation span (mm), then the 11 numbers `pinch_search` (the `headless` crate's
+//!   example) tries in physics: centre, pitch, yaw, thumb and index joint values.
+//! - `--at "thumb index [middle]"`: the ranges from measured joint values (as a simulated
+//!   grasp ended: compare them with the planned grasp's).
 //! - none: a grasp by joint values.
 //!
 //! This is the tool behind the built-in model's thumb mount and the box approach plan
 //! ([`dlr_hit_hand::site::BOX_GRASP`]); it only uses kinematics (no physics).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use std::io::Write;
 use std::path::Path;
 
 use engine::Vec3;
@@ -179,14 +188,26 @@ fn hand(m: &Mount) -> Hand {
 /// Grasp pose: [abd, mcp, pip] of thumb, index, middle.
 type Pose = [[f32; 3]; 3];
 
-/// Checks the pose holds a 5 cm box: thumb pad 5 cm from the fingers' pads, the two fingers
-/// on one face, pads facing the box. Returns the penalty (0 when fine).
+/// One DoF's share of the goal `goal` per direction: the weaker direction's, or with `SPAN=1`
+/// both directions' together (Table IV's span, as `span_table` measures it).
+fn dof_score(p: f32, n: f32, goal: f32) -> f32 {
+    if *SPAN.get_or_init(|| std::env::var_os("SPAN").is_some()) {
+        (p + n) / (2.0 * goal)
+    } else {
+        p.min(n) / goal
+    }
+}
+
+static SPAN: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+
 /// Least cosine between a distal phalanx and the face normal it presses into (`COS_MIN`,
 /// default 0.5): the cap, not the capsule's side, touches.
 fn cos_min() -> f32 {
     COS_MIN.get().copied().unwrap_or(0.5)
 }
 
+/// Checks the pose holds a 5 cm box: thumb pad 5 cm from the fingers' pads, the two fingers
+/// on one face, pads facing the box. Returns the penalty (0 when fine).
 fn box_penalty(h: &Hand, q: &[f32], width: f32) -> f32 {
     let cos_min = cos_min();
     let c = |f: usize| h.space.chains().tip(f, q).unwrap();
@@ -203,6 +224,15 @@ fn box_penalty(h: &Hand, q: &[f32], width: f32) -> f32 {
         + (cos_min - n(1).dot(-axis)).max(0.0)
         + (cos_min - n(2).dot(-axis)).max(0.0);
     p
+}
+
+/// How squarely thumb and index caps press into each other's face in a pinch: the lesser
+/// cosine between a distal phalanx and the pinch axis.
+fn pinch_facing(h: &Hand, q: &[f32]) -> f32 {
+    let c = |f: usize| h.space.chains().tip(f, q).unwrap();
+    let n = |f: usize| (c(f) - h.pads.tip(f, q).unwrap()) / R;
+    let axis = (c(1) - c(0)).normalize();
+    n(0).dot(axis).min(n(1).dot(-axis))
 }
 
 /// A grasp by contact placement: box centre `c` (m), approach axis tilt (rad, about y and z
@@ -296,7 +326,7 @@ fn evaluate_q(h: &mut Hand, q: &[f32], width: f32, verbose: bool) -> f32 {
         let goal = 0.6 * TABLE_IV[d];
         let p = reach(h, &q, d, 1.0, 1.6 * goal);
         let n = reach(h, &q, d, -1.0, 1.6 * goal);
-        score = score.min(p / goal).min(n / goal);
+        score = score.min(dof_score(p, n, goal));
         out += &format!(
             " {}:+{p:.1}/-{n:.1}",
             ["XR", "XT", "YR", "YT", "ZR", "ZT"][d]
@@ -316,9 +346,40 @@ fn main() -> Result<(), String> {
     let cos = env_f32("COS_MIN", 0.5)?;
     let _ = COS_MIN.set(cos);
     let mount = start_mount()?;
-    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut rng = ChaCha8Rng::seed_from_u64(arg(&args, "--seed", 7)?);
+    if let Some(i) = args.iter().position(|a| a == "--at") {
+        let q: Vec<f32> = args
+            .get(i + 1)
+            .ok_or("--at needs joint values")?
+            .split_whitespace()
+            .map(|s| s.parse::<f32>().map_err(|e| format!("--at {s:?}: {e}")))
+            .collect::<Result<_, _>>()?;
+        at(&mut hand(&mount), &q);
+        return Ok(());
+    }
     if args.iter().any(|a| a == "--two") {
-        two_search(&mut rng, iters, width, mount);
+        let g = dlr_hit_hand::site::BOX_PINCH;
+        let around = match args.iter().position(|a| a == "--around") {
+            None => [g.centre[0], g.centre[1], g.centre[2], g.pitch, g.yaw],
+            Some(i) => {
+                let v: Vec<f32> = args
+                    .get(i + 1)
+                    .ok_or("--around needs 5 numbers")?
+                    .split_whitespace()
+                    .map(|s| s.parse::<f32>().map_err(|e| format!("--around {s:?}: {e}")))
+                    .collect::<Result<_, _>>()?;
+                let [x, y, z, pitch, yaw] = v[..] else {
+                    return Err("--around needs 5 numbers: x y z pitch yaw".into());
+                };
+                [x, y, z, pitch, yaw]
+            }
+        };
+        let sample = if args.iter().any(|a| a == "--candidates") {
+            Some(arg(&args, "--spread", 1.0f32)?)
+        } else {
+            None
+        };
+        two_search(&mut rng, iters, width, mount, around, sample);
         return Ok(());
     }
     if args.iter().any(|a| a == "--place") {
@@ -471,7 +532,7 @@ fn two_finger(h: &mut Hand, p: &Placement, width: f32, q0: &[f32]) {
                 let goal = 0.6 * TABLE_IV[d];
                 let pr = reach(h, &q, d, 1.0, 1.6 * goal);
                 let nr = reach(h, &q, d, -1.0, 1.6 * goal);
-                score = score.min(pr / goal).min(nr / goal);
+                score = score.min(dof_score(pr, nr, goal));
                 out += &format!(
                     " {}:+{pr:.1}/-{nr:.1}",
                     ["XR", "XT", "YR", "YT", "ZR", "ZT"][d]
@@ -493,12 +554,19 @@ fn two_finger(h: &mut Hand, p: &Placement, width: f32, q0: &[f32]) {
 }
 
 /// `--two`: the box placement (centre and tilt) whose pinch through the centre by thumb and
-/// index has the largest 5-DoF workspace (no Z-rotation with two fingers).
-fn two_search(rng: &mut ChaCha8Rng, iters: usize, width: f32, mount: Mount) {
+/// index has the largest 5-DoF workspace (no Z-rotation with two fingers), climbing from
+/// `around` (`[x, y, z, pitch, yaw]`); with `sample` (a spread) it prints candidates instead.
+fn two_search(
+    rng: &mut ChaCha8Rng,
+    iters: usize,
+    width: f32,
+    mount: Mount,
+    around: [f32; 5],
+    sample: Option<f32>,
+) {
     let warm: Pose = [[0.0, 0.45, 0.9], [0.0, 0.4, 1.0], [0.0, 0.4, 1.0]];
     let mut h = hand(&mount);
-    let g = dlr_hit_hand::site::BOX_GRASP;
-    let (mut best_c, mut best_tilt) = (g.centre, [g.pitch, g.yaw]);
+    let (mut best_c, mut best_tilt) = ([around[0], around[1], around[2]], [around[3], around[4]]);
     let mut best = f32::NEG_INFINITY;
     let ik = engine::taskspace::IkParams {
         max_iterations: 200,
@@ -507,7 +575,14 @@ fn two_search(rng: &mut ChaCha8Rng, iters: usize, width: f32, mount: Mount) {
     for it in 0..iters {
         let scale = if it < iters / 2 { 1.0 } else { 0.3 };
         let (mut c, mut tilt) = (best_c, best_tilt);
-        if it > 0 {
+        if let Some(spread) = sample {
+            for v in &mut c {
+                *v += rng.random_range(-0.015..0.015) * spread;
+            }
+            for v in &mut tilt {
+                *v += rng.random_range(-0.5..0.5) * spread;
+            }
+        } else if it > 0 {
             for v in &mut c {
                 *v += rng.random_range(-0.01..0.01) * scale;
             }
@@ -533,31 +608,76 @@ fn two_search(rng: &mut ChaCha8Rng, iters: usize, width: f32, mount: Mount) {
             .chain
             .solve(centre + a * (width / 2.0 + R), &mut q, &ik)
             .unwrap();
-        if ri.error > 3e-4 || rt.error > 3e-4 {
+        if ri.error > 3e-4 || rt.error > 3e-4 || pinch_facing(&h, &q) < cos_min() {
             continue;
         }
         h.space.latch(&[0, 1], &q).unwrap();
         let mut score = f32::INFINITY;
         let mut out = String::new();
+        let mut yt = 0.0;
         for d in [0, 1, 2, 3, 5] {
             let goal = 0.6 * TABLE_IV[d];
             let pr = reach(&mut h, &q, d, 1.0, 1.6 * goal);
             let nr = reach(&mut h, &q, d, -1.0, 1.6 * goal);
-            score = score.min(pr / goal).min(nr / goal);
+            score = score.min(dof_score(pr, nr, goal));
+            if d == 3 {
+                yt = pr + nr;
+            }
             out += &format!(
                 " {}:+{pr:.1}/-{nr:.1}",
                 ["XR", "XT", "YR", "YT", "ZR", "ZT"][d]
             );
         }
-        if score > best {
+        let thumb = h.dof[0].map(|k| q[k]);
+        let index = h.dof[1].map(|k| q[k]);
+        if sample.is_some() {
+            let numbers = [c[0], c[1], c[2], tilt[0], tilt[1]]
+                .into_iter()
+                .chain(thumb)
+                .chain(index)
+                .map(|v| format!("{v:.6}"))
+                .collect::<Vec<_>>()
+                .join(" ");
+            // Stop quietly when the reader has had enough (`| head`).
+            if writeln!(std::io::stdout(), "{score:.3} {yt:.1} {numbers}").is_err() {
+                return;
+            }
+        } else if score > best {
             best = score;
             best_c = c;
             best_tilt = tilt;
-            let thumb = h.dof[0].map(|k| q[k]);
-            let index = h.dof[1].map(|k| q[k]);
             println!(
                 "it {it}: {best:.3} centre {c:?} pitch/yaw {tilt:?} thumb {thumb:?} index {index:?}{out}"
             );
         }
     }
+}
+
+/// `--at "thumb index [middle]"`: the ranges from a measured grasp (3 joint values per finger,
+/// as a simulated grasp ended), for the fingers given.
+fn at(h: &mut Hand, values: &[f32]) {
+    let fingers: Vec<usize> = (0..values.len() / 3).collect();
+    let mut q = vec![0.0; h.n];
+    for &f in &fingers {
+        for j in 0..3 {
+            q[h.dof[f][j]] = values[3 * f + j];
+        }
+    }
+    let facing = if fingers.len() == 2 {
+        pinch_facing(h, &q)
+    } else {
+        f32::NAN
+    };
+    h.space.latch(&fingers, &q).unwrap();
+    let mut out = format!("pinch facing {facing:.2}, ranges");
+    for d in 0..6 {
+        let goal = 0.6 * TABLE_IV[d];
+        let pr = reach(h, &q, d, 1.0, 1.6 * goal);
+        let nr = reach(h, &q, d, -1.0, 1.6 * goal);
+        out += &format!(
+            " {}:+{pr:.1}/-{nr:.1}",
+            ["XR", "XT", "YR", "YT", "ZR", "ZT"][d]
+        );
+    }
+    println!("{out}");
 }

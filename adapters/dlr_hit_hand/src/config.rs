@@ -60,19 +60,19 @@ fn beyond(p: FingerPose) -> FingerPose {
 }
 
 impl ApproachPlan {
-    /// The plan for the 5 cm box placed at [`crate::site::BOX_GRASP`] in `mode`:
-    /// thumb, index and middle open [`PRESHAPE_OPENING`] from the contact pose and close
+    /// The plan for the 5 cm box placed for `mode` ([`crate::site::BoxGrasp::for_mode`]):
+    /// the assigned fingers open [`PRESHAPE_OPENING`] from their contact pose and close
     /// towards [`CLOSE_OVERSHOOT`] beyond it; ring and little stay extended and spread (in
-    /// 5-finger mode they follow the middle finger's flexion, [`FOLLOWERS`]); in 2-finger
-    /// mode thumb and index pinch the box nearer its centre line and the middle finger stays at its preshape, clear of
-    /// the box.
+    /// 5-finger mode they follow the middle finger's flexion, [`FOLLOWERS`]); in 2-finger mode
+    /// thumb and index pinch the box through its centre and the middle finger stays at its
+    /// preshape, clear of the box.
     pub fn box_for(mode: FingerMode) -> ApproachPlan {
-        let grasp = crate::site::BOX_GRASP;
-        let mut contact = grasp.contact;
-        if mode == FingerMode::Two {
-            contact[0] = grasp.two[0];
-            contact[1] = grasp.two[1];
-        }
+        Self::box_at(mode, &crate::site::BoxGrasp::for_mode(mode))
+    }
+
+    /// As [`ApproachPlan::box_for`], for the box placed at `site`.
+    pub fn box_at(mode: FingerMode, site: &crate::site::BoxGrasp) -> ApproachPlan {
+        let contact = site.contact;
         let preshape = [
             opened(contact[0]),
             opened(contact[1]),

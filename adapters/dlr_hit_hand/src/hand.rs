@@ -23,7 +23,7 @@ use crate::error::{Error, Result};
 use crate::grasp::FingerReading;
 use crate::joint_space::JointMap;
 use crate::pistol::{PistolGrip, PistolPlan};
-use crate::site::BOX_GRASP;
+use crate::site::BoxGrasp;
 
 /// The DLR/HIT Hand II adapter: preshape, contact-aware grasp and task-space manipulation.
 #[derive(Debug, Clone)]
@@ -38,6 +38,8 @@ pub struct DlrHitHand {
     support: Vec<TaskSupport>,
     /// Where the tool sits for the pistol grip (palm frame).
     tool: Option<engine::Pose>,
+    /// Where the box sits for each finger mode's grasp, in [`FingerMode::ALL`] order.
+    sites: [BoxGrasp; 3],
     /// Glove-to-robot map of the joint-space baseline.
     pub joint_map: JointMap,
 }
@@ -58,8 +60,19 @@ impl DlrHitHand {
         )
     }
 
+    /// The adapter grasping the box at other placements than the built-in ones (one per finger
+    /// mode, in [`FingerMode::ALL`] order: 2, 3, 5), each with its plan
+    /// ([`ApproachPlan::box_at`]): how a placement search tries its candidates in physics.
+    pub fn with_placements(config: GraspConfig, sites: [BoxGrasp; 3]) -> Result<Self> {
+        let plans = [0, 1, 2].map(|i| ApproachPlan::box_at(FingerMode::ALL[i], &sites[i]));
+        let mut hand = Self::with_config(config, plans)?;
+        hand.sites = sites;
+        Ok(hand)
+    }
+
     /// The adapter with the given gains and approach plans (one per finger mode, in
-    /// [`FingerMode::ALL`] order: 2, 3, 5).
+    /// [`FingerMode::ALL`] order: 2, 3, 5) for the built-in box placements
+    /// ([`BoxGrasp::for_mode`]).
     pub fn with_config(config: GraspConfig, plans: [ApproachPlan; 3]) -> Result<Self> {
         let model = engine::builtin::dlr_hit_hand()?;
         let specs: Vec<FingerSpec> = FINGERS
@@ -114,6 +127,7 @@ impl DlrHitHand {
             pistol: None,
             support: support(),
             tool: crate::pistol::pistol_pose().ok(),
+            sites: FingerMode::ALL.map(BoxGrasp::for_mode),
             joint_map: JointMap::default(),
         })
     }
@@ -311,12 +325,14 @@ impl Adapter for DlrHitHand {
         self.task_frame().map(|f| f.frame_pose())
     }
 
-    fn grasp_site(&self, _mode: FingerMode) -> Option<GraspSite> {
-        // Every mode grasps the same box: its plans differ in which fingers close on it.
+    fn grasp_site(&self, mode: FingerMode) -> Option<GraspSite> {
+        // The built-in pinch has a box placement of its own; 3 and 5 fingers share one.
+        let i = FingerMode::ALL.iter().position(|m| *m == mode).unwrap_or(1);
+        let site = self.sites[i];
         Some(GraspSite {
-            pose: to_frame_pose(BOX_GRASP.pose()),
+            pose: to_frame_pose(site.pose()),
             round: false,
-            width: BOX_GRASP.size,
+            width: site.size,
         })
     }
 

@@ -4,6 +4,8 @@ use std::path::{Path, PathBuf};
 
 use engine::{HandModel, ObjectId, ObjectSpec, Sim, SimConfig, Vec3};
 
+pub mod spans;
+
 /// The shared URDF hand corpus from `TASKMAN_HAND_CORPUS`, if set. A relative value is relative
 /// to the workspace root (cargo runs integration tests in the crate's own directory).
 pub fn corpus_dir() -> Option<PathBuf> {
@@ -29,17 +31,17 @@ pub fn corpus_hand(rel: &str) -> Option<String> {
     Some(p.to_string_lossy().into_owned())
 }
 
-/// The built-in DLR/HIT hand in zero gravity with the 5 cm, 0.1 kg box where its thumb, index
-/// and middle close on it ([`dlr_hit_hand::site::BOX_GRASP`]): the scene the adapter tests
+/// The built-in DLR/HIT hand in zero gravity with the 5 cm, 0.1 kg box where `mode`'s grasp
+/// closes on it ([`dlr_hit_hand::site::BoxGrasp::for_mode`]): the scene the adapter tests
 /// grasp in.
-pub fn builtin_box_scene() -> engine::Result<(HandModel, Sim, ObjectId)> {
+pub fn builtin_box_scene(mode: tasklib::FingerMode) -> engine::Result<(HandModel, Sim, ObjectId)> {
     let model = engine::builtin::dlr_hit_hand()?;
     let config = SimConfig {
         gravity: Vec3::ZERO,
         ..SimConfig::default()
     };
     let mut sim = Sim::new(&model, &config)?;
-    let grasp = dlr_hit_hand::site::BOX_GRASP;
+    let grasp = dlr_hit_hand::site::BoxGrasp::for_mode(mode);
     let object = sim.add_object(&ObjectSpec::cube("box", grasp.size, 0.1, grasp.pose()));
     Ok((model, sim, object))
 }

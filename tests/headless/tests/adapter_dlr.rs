@@ -30,7 +30,7 @@ impl Rig {
     }
 
     fn with_mode(mode: FingerMode) -> Self {
-        let (_, sim, object) = headless::builtin_box_scene().unwrap();
+        let (_, sim, object) = headless::builtin_box_scene(mode).unwrap();
         Self {
             mode,
             hand: LimitedEffector::new(sim, EffectorLimits::default()),

@@ -158,26 +158,14 @@ fn builtin_hand_five_fingers_reaches_table_iv() {
 }
 
 /// Two fingers: 5 DoF (Z-rotation about the pinch axis is not controllable, so it is not
-/// counted as unintended). Y-translation reaches ~25 of Table IV's 26 mm, +6 / −19 mm: the
-/// thumb's and index's ±15° abduction bound the pinch's sideways travel (see the workspace
-/// search), so +Y is commanded 6 mm and −Y 18 mm, and the range is checked against 23.5 mm.
+/// counted as unintended), at the pinch's own box placement (`dlr_hit_hand::site::BOX_PINCH`,
+/// where thumb and index share the sideways travel their ±15° abduction allows).
 #[test]
-fn builtin_hand_two_fingers_reaches_table_iv_but_y_translation() {
-    let runs = run_mode(engine::builtin::DEFAULT_HAND, FingerMode::Two, |m| {
-        match (m.dof, m.dir.sign() > 0.0) {
-            (Dof::YT, true) => 6.0,
-            (Dof::YT, false) => 18.0,
-            _ => table_amount(m),
-        }
-    });
+fn builtin_hand_two_fingers_reaches_table_iv() {
+    let runs = run_mode(engine::builtin::DEFAULT_HAND, FingerMode::Two, table_amount);
     assert_eq!(runs.len(), 10, "no ZR with two fingers");
     let range = check_directions("built-in, 2 fingers", &runs);
-    check_table_iv(
-        "built-in, 2 fingers",
-        FingerMode::Two,
-        range,
-        &[(Dof::YT, 23.5)],
-    );
+    check_table_iv("built-in, 2 fingers", FingerMode::Two, range, &[]);
 }
 
 /// Every refused task names a reason.

@@ -391,7 +391,7 @@ fn hittwo_dlr_model_has_five_fingers_with_only_abduction_free() {
 
 #[test]
 fn builtin_hand_grasps_the_box_through_the_generic_adapter() {
-    let (model, sim, object) = headless::builtin_box_scene().unwrap();
+    let (model, sim, object) = headless::builtin_box_scene(FingerMode::Three).unwrap();
     let mut hand = LimitedEffector::new(sim, EffectorLimits::default());
     let mut adapter = GenericUrdf::new(&model, None).unwrap();
     let mut slave = Slave::new();

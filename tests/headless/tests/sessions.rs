@@ -399,3 +399,58 @@ fn soft_fingertips_keep_a_pinched_box_from_turning_about_the_pinch_axis() {
         }
     }
 }
+
+/// The built-in hand pinches the box where the pinch reaches furthest, not where the 3- and
+/// 5-finger grasps hold it (`dlr_hit_hand::site::BOX_PINCH`): two rounds of 3-, 2- and
+/// 5-finger grasps in one session, each moving the box sideways 15 mm out and back — the
+/// resting box is re-placed for each mode whose placement differs from the last, every grasp
+/// and release succeeds there, and every stroke moves the box at least 80 % of the way,
+/// under 15 % aside (the pinch after a re-placement moves it 11–13 % aside; the conformance
+/// suite holds fresh grasps to 10 %).
+#[test]
+fn each_finger_mode_grasps_the_box_at_its_own_placement_in_one_session() {
+    let mut d = builtin(ObjectKind::Box, FingerMode::Three);
+    let mut switches = 0;
+    let mut last = FingerMode::Three;
+    for round in 0..2 {
+        for mode in [FingerMode::Three, FingerMode::Two, FingerMode::Five] {
+            let n = mode.fingers();
+            let results = run(
+                &mut d,
+                &format!("GRASP{n},{n}:YTP:15mm,{n}:YTN:15mm,STANDBY"),
+            );
+            for r in &results {
+                let what = format!("round {round}, {mode} fingers, {}", r.task);
+                assert!(!r.dropped, "{what}: dropped");
+                if r.stroke == 0.0 {
+                    assert!(r.success, "{what}: {:?}", r.note);
+                    continue;
+                }
+                let share = r.achieved / r.commanded;
+                assert!(share >= 0.8, "{what}: {:.0} % of the way", share * 100.0);
+                assert!(
+                    r.unintended <= 0.15 * r.achieved.abs(),
+                    "{what}: {:.1} aside of {:.1}",
+                    r.unintended,
+                    r.achieved
+                );
+            }
+            let placement = dlr_hit_hand::site::BoxGrasp::for_mode(mode);
+            let site = d.cell().site().unwrap();
+            let off = (site.translation - Vec3::from_array(placement.centre)).length();
+            assert!(off < 1e-5, "round {round}, {mode} fingers: site {site:?}");
+            if placement != dlr_hit_hand::site::BoxGrasp::for_mode(last) {
+                switches += 1;
+            }
+            last = mode;
+        }
+    }
+    // 3 → 2 and 2 → 5 move the box each round; 5 → 3 shares the placement.
+    assert_eq!(switches, 4);
+    let o = d.cell().object().unwrap();
+    assert_eq!(o.replaced, switches, "{o:?}");
+    assert!(
+        o.on_support && o.in_reach && !o.dropped && o.drops == 0,
+        "{o:?}"
+    );
+}

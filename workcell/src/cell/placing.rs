@@ -32,15 +32,15 @@ impl Workcell {
         Ok(lost)
     }
 
-    /// A grasp in another finger mode than the object was placed for: where that mode's
+    /// A grasp begun in another finger mode than the object was placed for: where that mode's
     /// grasp site is elsewhere or sized otherwise (beyond [`SITE_MOVES`]: a URDF hand's pinch
-    /// and whole-hand grasps meet in different places), the resting object is placed and sized
-    /// for it afresh, the session's counts kept. Returns whether it was.
+    /// and whole-hand grasps meet in different places, and so do the built-in hand's), the
+    /// object is placed and sized for it afresh on its tray, the hand open, the session's
+    /// counts kept. Returns whether it was. Called as a grasp begins, or while one is
+    /// commanded with no hold to keep: an object still in the opening fingers, or still being
+    /// set down, is placed too — the new grasp would otherwise close where the object is not.
     pub(super) fn place_for(&mut self, mode: FingerMode) -> Result<bool> {
-        if mode == self.config.mode
-            || !self.config.object.is_plain()
-            || self.object().is_some_and(|o| o.held)
-        {
+        if mode == self.config.mode || !self.config.object.is_plain() {
             return Ok(false);
         }
         let (Some(now), Some(next)) = (

@@ -165,3 +165,24 @@ fn an_effector_without_the_hands_joints_is_an_error() {
     let e = a.cycle(&TaskInput::STANDBY, &mut other).unwrap_err();
     assert!(e.to_string().contains("thumb_abd"), "{e}");
 }
+
+#[test]
+fn each_mode_grasps_at_its_placement_and_a_caller_can_give_others() {
+    use crate::site::{BOX_GRASP, BOX_PINCH};
+    let site = |a: &DlrHitHand, m: FingerMode| a.grasp_site(m).unwrap().pose;
+    let a = DlrHitHand::new().unwrap();
+    assert_eq!(site(&a, FingerMode::Two), to_frame_pose(BOX_PINCH.pose()));
+    assert_eq!(site(&a, FingerMode::Three), to_frame_pose(BOX_GRASP.pose()));
+    assert_eq!(site(&a, FingerMode::Five), to_frame_pose(BOX_GRASP.pose()));
+    // The pinch closes thumb and index on its own placement's contact pose.
+    let plan = ApproachPlan::box_for(FingerMode::Two);
+    assert_eq!(plan.close[1][0], BOX_PINCH.contact[1][0]);
+    let moved = BoxGrasp {
+        centre: [0.09, 0.0, 0.17],
+        ..BOX_PINCH
+    };
+    let b =
+        DlrHitHand::with_placements(GraspConfig::default(), [moved, BOX_GRASP, BOX_GRASP]).unwrap();
+    assert_eq!(site(&b, FingerMode::Two), to_frame_pose(moved.pose()));
+    assert_eq!(site(&b, FingerMode::Three), to_frame_pose(BOX_GRASP.pose()));
+}
