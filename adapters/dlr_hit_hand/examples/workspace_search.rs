@@ -120,6 +120,18 @@ where
     }
 }
 
+/// The numbers of `flag`'s value (one argument, space-separated), if the flag is given.
+fn numbers(args: &[String], flag: &str) -> Result<Option<Vec<f32>>, String> {
+    let Some(i) = args.iter().position(|a| a == flag) else {
+        return Ok(None);
+    };
+    let text = args.get(i + 1).ok_or(format!("{flag} needs numbers"))?;
+    text.split_whitespace()
+        .map(|s| s.parse::<f32>().map_err(|e| format!("{flag} {s:?}: {e}")))
+        .collect::<Result<Vec<_>, _>>()
+        .map(Some)
+}
+
 fn urdf(m: &Mount) -> String {
     let text = engine::builtin::DLR_HIT_HAND_URDF;
     let old_abd = r#"<origin xyz="0.0622 0.0444 0.0787" rpy="-0.547 0 3.537"/>"#;
@@ -347,27 +359,15 @@ fn main() -> Result<(), String> {
     let _ = COS_MIN.set(cos);
     let mount = start_mount()?;
     let mut rng = ChaCha8Rng::seed_from_u64(arg(&args, "--seed", 7)?);
-    if let Some(i) = args.iter().position(|a| a == "--at") {
-        let q: Vec<f32> = args
-            .get(i + 1)
-            .ok_or("--at needs joint values")?
-            .split_whitespace()
-            .map(|s| s.parse::<f32>().map_err(|e| format!("--at {s:?}: {e}")))
-            .collect::<Result<_, _>>()?;
+    if let Some(q) = numbers(&args, "--at")? {
         at(&mut hand(&mount), &q);
         return Ok(());
     }
     if args.iter().any(|a| a == "--two") {
         let g = dlr_hit_hand::site::BOX_PINCH;
-        let around = match args.iter().position(|a| a == "--around") {
+        let around = match numbers(&args, "--around")? {
             None => [g.centre[0], g.centre[1], g.centre[2], g.pitch, g.yaw],
-            Some(i) => {
-                let v: Vec<f32> = args
-                    .get(i + 1)
-                    .ok_or("--around needs 5 numbers")?
-                    .split_whitespace()
-                    .map(|s| s.parse::<f32>().map_err(|e| format!("--around {s:?}: {e}")))
-                    .collect::<Result<_, _>>()?;
+            Some(v) => {
                 let [x, y, z, pitch, yaw] = v[..] else {
                     return Err("--around needs 5 numbers: x y z pitch yaw".into());
                 };
