@@ -309,6 +309,26 @@ fn reach(h: &mut Hand, q0: &[f32], dof: usize, sign: f32, cap: f32) -> f32 {
     best
 }
 
+/// Each of `dofs`' reach both ways from `q` (the grasp latched), capped at 0.96× Table IV:
+/// the least [`dof_score`], the Y-translation span (mm) and a printable row.
+fn ranges(h: &mut Hand, q: &[f32], dofs: &[usize]) -> (f32, f32, String) {
+    let (mut score, mut yt, mut out) = (f32::INFINITY, 0.0, String::new());
+    for &d in dofs {
+        let goal = 0.6 * TABLE_IV[d];
+        let p = reach(h, q, d, 1.0, 1.6 * goal);
+        let n = reach(h, q, d, -1.0, 1.6 * goal);
+        score = score.min(dof_score(p, n, goal));
+        if d == 3 {
+            yt = p + n;
+        }
+        out += &format!(
+            " {}:+{p:.1}/-{n:.1}",
+            ["XR", "XT", "YR", "YT", "ZR", "ZT"][d]
+        );
+    }
+    (score, yt, out)
+}
+
 fn evaluate(h: &mut Hand, pose: &Pose, width: f32, verbose: bool) -> f32 {
     let mut q = vec![0.0; h.n];
     for (f, p) in pose.iter().enumerate() {
@@ -326,18 +346,7 @@ fn evaluate_q(h: &mut Hand, q: &[f32], width: f32, verbose: bool) -> f32 {
         return -pen;
     }
     h.space.latch(&[0, 1, 2], &q).unwrap();
-    let mut score = f32::INFINITY;
-    let mut out = String::new();
-    for d in 0..6 {
-        let goal = 0.6 * TABLE_IV[d];
-        let p = reach(h, &q, d, 1.0, 1.6 * goal);
-        let n = reach(h, &q, d, -1.0, 1.6 * goal);
-        score = score.min(dof_score(p, n, goal));
-        out += &format!(
-            " {}:+{p:.1}/-{n:.1}",
-            ["XR", "XT", "YR", "YT", "ZR", "ZT"][d]
-        );
-    }
+    let (score, _, out) = ranges(h, &q, &[0, 1, 2, 3, 4, 5]);
     if verbose {
         println!("score {score:.3} penalty {pen:.3} {out}");
     }

@@ -7,7 +7,7 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use std::io::Write;
 
-use super::{Hand, Mount, Placement, Pose, R, TABLE_IV, cos_min, dof_score, hand, reach};
+use super::{Hand, Mount, Placement, Pose, R, cos_min, hand, ranges};
 
 /// How squarely thumb and index caps press into each other's face in a pinch: the lesser
 /// cosine between a distal phalanx and the pinch axis.
@@ -46,18 +46,7 @@ pub(super) fn two_finger(h: &mut Hand, p: &Placement, width: f32, q0: &[f32]) {
                 continue;
             }
             h.space.latch(&[0, 1], &q).unwrap();
-            let mut score = f32::INFINITY;
-            let mut out = String::new();
-            for d in [0, 1, 2, 3, 5] {
-                let goal = 0.6 * TABLE_IV[d];
-                let pr = reach(h, &q, d, 1.0, 1.6 * goal);
-                let nr = reach(h, &q, d, -1.0, 1.6 * goal);
-                score = score.min(dof_score(pr, nr, goal));
-                out += &format!(
-                    " {}:+{pr:.1}/-{nr:.1}",
-                    ["XR", "XT", "YR", "YT", "ZR", "ZT"][d]
-                );
-            }
+            let (score, _, out) = ranges(h, &q, &[0, 1, 2, 3, 5]);
             if score > best.0 {
                 let thumb = h.dof[0].map(|k| q[k]);
                 let idx = h.dof[1].map(|k| q[k]);
@@ -132,22 +121,7 @@ pub(super) fn two_search(
             continue;
         }
         h.space.latch(&[0, 1], &q).unwrap();
-        let mut score = f32::INFINITY;
-        let mut out = String::new();
-        let mut yt = 0.0;
-        for d in [0, 1, 2, 3, 5] {
-            let goal = 0.6 * TABLE_IV[d];
-            let pr = reach(&mut h, &q, d, 1.0, 1.6 * goal);
-            let nr = reach(&mut h, &q, d, -1.0, 1.6 * goal);
-            score = score.min(dof_score(pr, nr, goal));
-            if d == 3 {
-                yt = pr + nr;
-            }
-            out += &format!(
-                " {}:+{pr:.1}/-{nr:.1}",
-                ["XR", "XT", "YR", "YT", "ZR", "ZT"][d]
-            );
-        }
+        let (score, yt, out) = ranges(&mut h, &q, &[0, 1, 2, 3, 5]);
         let thumb = h.dof[0].map(|k| q[k]);
         let index = h.dof[1].map(|k| q[k]);
         if sample.is_some() {
@@ -189,15 +163,6 @@ pub(super) fn at(h: &mut Hand, values: &[f32]) {
         f32::NAN
     };
     h.space.latch(&fingers, &q).unwrap();
-    let mut out = format!("pinch facing {facing:.2}, ranges");
-    for d in 0..6 {
-        let goal = 0.6 * TABLE_IV[d];
-        let pr = reach(h, &q, d, 1.0, 1.6 * goal);
-        let nr = reach(h, &q, d, -1.0, 1.6 * goal);
-        out += &format!(
-            " {}:+{pr:.1}/-{nr:.1}",
-            ["XR", "XT", "YR", "YT", "ZR", "ZT"][d]
-        );
-    }
-    println!("{out}");
+    let (_, _, out) = ranges(h, &q, &[0, 1, 2, 3, 4, 5]);
+    println!("pinch facing {facing:.2}, ranges{out}");
 }
